@@ -1,0 +1,36 @@
+# Common build settings for every DVPF package (included by relative path from each package).
+include_guard(GLOBAL)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Target CPU for the numerical kernels. "native" is right for the machine that runs the
+# benchmarks and tests; set -DDVPF_MARCH=x86-64-v3 (or empty) when building for another host.
+set(DVPF_MARCH "native" CACHE STRING "-march value for project code (empty: compiler default)")
+
+# Warnings are errors in project code (never applied to generated or third-party code).
+function(dvpf_project_target target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                           -Wold-style-cast -Wcast-align -Woverloaded-virtual
+                                           -Wnull-dereference -Wdouble-promotion -Werror)
+  if(DVPF_MARCH)
+    target_compile_options(${target} PRIVATE -march=${DVPF_MARCH})
+  endif()
+endfunction()
+
+# Registers a GoogleTest executable with CTest (one ctest entry per test case).
+function(dvpf_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(${name} ${ARG_SOURCES})
+  dvpf_project_target(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
