@@ -108,6 +108,15 @@ class Lattice {
   /// a non-finite component.
   Memberships memberships(const State4& s) const;
 
+  /// The flat index of c + (dx, dy, dz, dyaw): x, y, z clamped onto the lattice (the boundary
+  /// fold that conserves probability mass), yaw wrapped around the circle.
+  std::size_t neighbour(const Coord4& c, int dx, int dy, int dz, int dyaw) const {
+    const auto clampi = [](int v, int n) { return v < 0 ? 0 : (v >= n ? n - 1 : v); };
+    int yaw = c[3] + dyaw;
+    yaw = yaw < 0 ? yaw + n_[3] : (yaw >= n_[3] ? yaw - n_[3] : yaw);
+    return index({clampi(c[0] + dx, n_[0]), clampi(c[1] + dy, n_[1]), clampi(c[2] + dz, n_[2]), yaw});
+  }
+
   /// Difference b - a on the state manifold (yaw difference wrapped onto [-pi, pi)).
   static Eigen::Vector4d difference(const State4& a, const State4& b);
 

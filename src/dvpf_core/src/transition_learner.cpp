@@ -1,0 +1,171 @@
+#include "dvpf/core/transition_learner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+
+#include "dvpf/core/belief_filter.hpp"
+
+namespace dvpf::core {
+
+SampleSet make_transition_samples(const Lattice& lattice, const ActionBasis& basis,
+                                  std::span<const Demonstration> demos) {
+  SampleSet set;
+  for (const Demonstration& d : demos) {
+    d.validate();
+    if (d.state.size() < 2) continue;
+    std::vector<SparseBelief> beliefs;
+    beliefs.reserve(d.state.size());
+    for (const State4& s : d.state) {
+      const Memberships m = lattice.memberships(s);
+      if (m.clamped) ++set.clamped_states;
+      beliefs.push_back(SparseBelief::from_memberships(m));
+    }
+    for (std::size_t t = 0; t + 1 < d.state.size(); ++t) {
+      set.samples.push_back({beliefs[t], basis.beta(d.action[t]), beliefs[t + 1]});
+    }
+  }
+  return set;
+}
+
+TransitionLoss::TransitionLoss(const Lattice& lattice)
+    : lattice_(lattice), scratch_(lattice.size(), 0.0), flags_(lattice.size(), 0) {
+  touched_.reserve(4096);
+}
+
+double TransitionLoss::evaluate(const TransitionModel& model, const TransitionSample& sample,
+                                std::array<Kernel, kNumActions>* dkernel) {
+  const Kernel k = model.blend(sample.beta);
+  predict_sparse_into(lattice_, k, sample.from, scratch_, flags_, touched_);
+  // scratch := residual b' - g on the union of both supports.
+  for (std::size_t i = 0; i < sample.to.size(); ++i) {
+    const std::uint32_t t = sample.to.index[i];
+    scratch_[t] -= sample.to.prob[i];
+    if (!flags_[t]) {
+      flags_[t] = 1;
+      touched_.push_back(t);
+    }
+  }
+  double loss = 0.0;
+  for (std::uint32_t t : touched_) loss += scratch_[t] * scratch_[t];
+  if (dkernel != nullptr) {
+    // dL/dK(k) = sum_i b(i) * 2 r(target(i, k)); dL/dT_j(k) = beta_j dL/dK(k).
+    Kernel dk{};
+    for (std::size_t i = 0; i < sample.from.size(); ++i) {
+      const Coord4 c = lattice_.coord(sample.from.index[i]);
+      const double p2 = 2.0 * sample.from.prob[i];
+      for (int tap = 0; tap < kKernelTaps; ++tap) {
+        const auto o = tap_offset(tap);
+        dk[static_cast<std::size_t>(tap)] +=
+            p2 * scratch_[lattice_.neighbour(c, o[0], o[1], o[2], o[3])];
+      }
+    }
+    for (std::size_t j = 0; j < kNumActions; ++j) {
+      const double b = sample.beta[j];
+      if (b == 0.0) continue;
+      for (std::size_t tap = 0; tap < kKernelTaps; ++tap) (*dkernel)[j][tap] += b * dk[tap];
+    }
+  }
+  for (std::uint32_t t : touched_) {
+    scratch_[t] = 0.0;
+    flags_[t] = 0;
+  }
+  touched_.clear();
+  return loss;
+}
+
+TransitionModel train_transition_model(
+    const Lattice& lattice, std::span<const TransitionSample> samples,
+    const TransitionTrainOptions& options,
+    const std::function<void(const TransitionEpochReport&)>& progress) {
+  if (options.epochs < 0 || options.batch_size < 1 || !(options.learning_rate > 0.0)) {
+    throw std::invalid_argument(
+        "train_transition_model: epochs >= 0, batch_size >= 1 and learning_rate > 0 required");
+  }
+  TransitionModel model = TransitionModel::random(options.seed, options.init_stddev);
+  if (samples.empty()) return model;
+  std::mt19937_64 rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
+  std::vector<std::size_t> order(samples.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  TransitionLoss loss_fn(lattice);
+  std::array<Kernel, kNumActions> dkernel{};
+  std::array<Kernel, kNumActions> dlogit{};
+  std::array<Kernel, kNumActions> m1{};
+  std::array<Kernel, kNumActions> m2{};
+  std::array<Kernel, kNumActions> logits = model.all_logits();
+  constexpr double kBeta1 = 0.9;
+  constexpr double kBeta2 = 0.999;
+  constexpr double kEps = 1e-8;
+  double lr = options.learning_rate;
+  long step = 0;
+  for (int epoch = 1; epoch <= options.epochs; ++epoch) {
+    std::shuffle(order.begin(), order.end(), rng);
+    double total = 0.0;
+    for (std::size_t start = 0; start < order.size();
+         start += static_cast<std::size_t>(options.batch_size)) {
+      const std::size_t end =
+          std::min(order.size(), start + static_cast<std::size_t>(options.batch_size));
+      for (auto& k : dkernel) k.fill(0.0);
+      for (std::size_t i = start; i < end; ++i) {
+        total += loss_fn.evaluate(model, samples[order[i]], &dkernel);
+      }
+      const double scale = 1.0 / static_cast<double>(end - start);
+      model.kernel_grad_to_logit_grad(dkernel, dlogit);
+      ++step;
+      for (std::size_t j = 0; j < kNumActions; ++j) {
+        for (std::size_t t = 0; t < kKernelTaps; ++t) {
+          const double g = dlogit[j][t] * scale;
+          if (options.optimizer == TransitionTrainOptions::Optimizer::kSgd) {
+            logits[j][t] -= lr * g;
+          } else {
+            m1[j][t] = kBeta1 * m1[j][t] + (1.0 - kBeta1) * g;
+            m2[j][t] = kBeta2 * m2[j][t] + (1.0 - kBeta2) * g * g;
+            const double mh = m1[j][t] / (1.0 - std::pow(kBeta1, static_cast<double>(step)));
+            const double vh = m2[j][t] / (1.0 - std::pow(kBeta2, static_cast<double>(step)));
+            logits[j][t] -= lr * mh / (std::sqrt(vh) + kEps);
+          }
+        }
+        model.set_logits(static_cast<int>(j), logits[j]);
+      }
+    }
+    if (progress) progress({epoch, total / static_cast<double>(samples.size()), lr});
+    lr *= options.lr_decay;
+  }
+  return model;
+}
+
+Table1 evaluate_table1(const Lattice& lattice, const ActionBasis& basis,
+                       const TransitionModel& model, std::span<const Demonstration> demos,
+                       double min_speed_mps) {
+  Table1 table;
+  std::array<double, kNumActions> sum{};
+  double all = 0.0;
+  for (const Demonstration& d : demos) {
+    d.validate();
+    for (std::size_t t = 0; t < d.steps(); ++t) {
+      const Eigen::Vector3d v = d.executed_velocity(t).head<3>();
+      const Beta beta = basis.beta(d.action[t]);
+      const Eigen::Vector4d off = model.expected_offset_cells(beta);
+      const Eigen::Vector3d q(off[0] * lattice.cell(0) / d.dt_s, off[1] * lattice.cell(1) / d.dt_s,
+                              off[2] * lattice.cell(2) / d.dt_s);
+      if (v.norm() < min_speed_mps || q.norm() < 1e-12) continue;
+      const double c = v.dot(q) / (v.norm() * q.norm());
+      const auto j = static_cast<std::size_t>(ActionBasis::dominant(beta));
+      sum[j] += c;
+      ++table.count[j];
+      all += c;
+      ++table.samples;
+    }
+  }
+  for (std::size_t j = 0; j < kNumActions; ++j) {
+    table.cosine[j] = table.count[j] > 0 ? sum[j] / static_cast<double>(table.count[j])
+                                         : std::numeric_limits<double>::quiet_NaN();
+  }
+  table.all = table.samples > 0 ? all / static_cast<double>(table.samples)
+                                : std::numeric_limits<double>::quiet_NaN();
+  return table;
+}
+
+}  // namespace dvpf::core
