@@ -20,7 +20,9 @@ function(dvpf_project_target target)
                                            -Wold-style-cast -Wcast-align -Woverloaded-virtual
                                            -Wnull-dereference -Wdouble-promotion -Werror)
   if(DVPF_MARCH)
-    target_compile_options(${target} PRIVATE -march=${DVPF_MARCH})
+    # GCC 12 reports false "maybe-uninitialized" positives inside its own AVX-512 intrinsic
+    # headers (the `__m256d __Y = __Y;` idiom) once Eigen is inlined with -march=native.
+    target_compile_options(${target} PRIVATE -march=${DVPF_MARCH} -Wno-maybe-uninitialized)
   endif()
 endfunction()
 

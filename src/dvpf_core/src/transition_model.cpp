@@ -44,7 +44,7 @@ TransitionModel TransitionModel::from_kernels(const std::array<Kernel, kNumActio
       }
       sum += v;
       logits[static_cast<std::size_t>(j)][static_cast<std::size_t>(t)] =
-          std::log(std::max(v, 1e-12));
+          std::log(std::max(v, 1e-30));
     }
     if (std::abs(sum - 1.0) > 1e-6) {
       std::ostringstream err;

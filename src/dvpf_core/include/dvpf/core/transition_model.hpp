@@ -43,7 +43,7 @@ class TransitionModel {
   /// Seeded random logits ~ N(0, stddev^2).
   static TransitionModel random(std::uint64_t seed, double stddev = 0.5);
   /// Kernels from probabilities. Throws std::invalid_argument when a kernel has a negative or
-  /// non-finite tap or does not sum to 1 within 1e-6. Zero taps get logit log(1e-12).
+  /// non-finite tap or does not sum to 1 within 1e-6. Zero taps get logit log(1e-30).
   static TransitionModel from_kernels(const std::array<Kernel, kNumActions>& kernels);
   /// Throws std::invalid_argument on a non-finite logit.
   static TransitionModel from_logits(const std::array<Kernel, kNumActions>& logits);

@@ -1,0 +1,160 @@
+#include "dvpf/core/transition_learner.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "test_util.hpp"
+
+namespace dvpf::core {
+namespace {
+
+using testing::axis_kernels;
+using testing::random_beta;
+using testing::test_spec;
+
+// Tests the analytic gradient of the squared belief loss (through blend and softmax) against
+// central finite differences on the logits.
+TEST(TransitionLoss, GradientMatchesFiniteDifferences) {
+  const Lattice l(test_spec(6, 6, 5, 6));
+  TransitionLoss loss(l);
+  std::mt19937_64 rng(9);
+  TransitionModel model = TransitionModel::random(4, 0.7);
+  for (int trial = 0; trial < 3; ++trial) {
+    TransitionSample s;
+    // Near an edge on one trial, so the fold is exercised.
+    const State4 from = trial == 0 ? State4(0.02, 0.26, 0.13, 3.0) : State4(0.23, 0.31, 0.2, -1.0);
+    s.from = SparseBelief::from_memberships(l.memberships(from));
+    s.beta = random_beta(rng);
+    s.to = SparseBelief::from_memberships(l.memberships(from + State4(0.07, -0.04, 0.02, 0.3)));
+    std::array<Kernel, kNumActions> dk{};
+    loss.evaluate(model, s, &dk);
+    std::array<Kernel, kNumActions> dlogit{};
+    model.kernel_grad_to_logit_grad(dk, dlogit);
+    constexpr double h = 1e-6;
+    for (int j = 0; j < kNumActions; ++j) {
+      for (int t = 0; t < kKernelTaps; t += 7) {
+        Kernel lp = model.logits(j);
+        Kernel lm = lp;
+        lp[static_cast<std::size_t>(t)] += h;
+        lm[static_cast<std::size_t>(t)] -= h;
+        TransitionModel mp = model, mm = model;
+        mp.set_logits(j, lp);
+        mm.set_logits(j, lm);
+        const double fd = (loss.evaluate(mp, s, nullptr) - loss.evaluate(mm, s, nullptr)) / (2 * h);
+        EXPECT_NEAR(dlogit[static_cast<std::size_t>(j)][static_cast<std::size_t>(t)], fd, 1e-7)
+            << "trial " << trial << " action " << j << " tap " << t;
+      }
+    }
+  }
+}
+
+// Tests that training on data generated from known kernels recovers each action's expected
+// displacement within 0.1 cell.
+TEST(TrainTransitionModel, RecoversKnownKernels) {
+  const Lattice l(test_spec(12, 12, 8, 8));
+  const TransitionModel truth = axis_kernels(0.7, 0.1);
+  const ActionBasis basis(ActionScale{1, 1, 1, 1});
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.25, 0.85);
+  std::uniform_real_distribution<double> uz(0.2, 0.5);
+  std::uniform_real_distribution<double> uyaw(-kPi, kPi);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<TransitionSample> samples;
+  for (int n = 0; n < 6000; ++n) {
+    const State4 s(u(rng), u(rng), uz(rng), uyaw(rng));
+    // Mostly pure actions, some mixes: pick the executed basis action with probability beta_j,
+    // then an offset from its true kernel.
+    Beta beta{};
+    if (n % 3 == 0) {
+      beta = random_beta(rng);
+    } else {
+      beta[rng() % kNumActions] = 1.0;
+    }
+    double r = unit(rng);
+    int j = 0;
+    while (j < kNumActions - 1 && r > beta[static_cast<std::size_t>(j)]) {
+      r -= beta[static_cast<std::size_t>(j)];
+      ++j;
+    }
+    r = unit(rng);
+    int tap = 0;
+    while (tap < kKernelTaps - 1 && r > truth.kernel(j)[static_cast<std::size_t>(tap)]) {
+      r -= truth.kernel(j)[static_cast<std::size_t>(tap)];
+      ++tap;
+    }
+    const auto o = tap_offset(tap);
+    State4 next = s;
+    for (int a = 0; a < 4; ++a) next[a] += o[static_cast<std::size_t>(a)] * l.cell(a);
+    samples.push_back({SparseBelief::from_memberships(l.memberships(s)), beta,
+                       SparseBelief::from_memberships(l.memberships(next))});
+  }
+  (void)basis;
+  TransitionTrainOptions opt;
+  opt.epochs = 12;
+  opt.seed = 3;
+  std::vector<double> losses;
+  const TransitionModel learned = train_transition_model(
+      l, samples, opt, [&](const TransitionEpochReport& r) { losses.push_back(r.mean_loss); });
+  ASSERT_EQ(losses.size(), 12u);
+  EXPECT_LT(losses.back(), losses.front());
+  for (int j = 0; j < kNumActions; ++j) {
+    const Eigen::Vector4d want = truth.expected_offset_cells(j);
+    const Eigen::Vector4d got = learned.expected_offset_cells(j);
+    for (int a = 0; a < 4; ++a) {
+      EXPECT_NEAR(got[a], want[a], 0.1) << kActionNames[static_cast<std::size_t>(j)] << " axis " << a;
+    }
+  }
+}
+
+// Tests that the same seed gives the same model and a different seed a different one.
+TEST(TrainTransitionModel, IsDeterministicBySeed) {
+  const Lattice l(test_spec(6, 6, 4, 4));
+  std::vector<TransitionSample> samples;
+  std::mt19937_64 rng(1);
+  for (int n = 0; n < 50; ++n) {
+    const State4 s(0.2 + 0.001 * n, 0.25, 0.15, 0.1);
+    samples.push_back({SparseBelief::from_memberships(l.memberships(s)), random_beta(rng),
+                       SparseBelief::from_memberships(l.memberships(s + State4(0.05, 0, 0, 0)))});
+  }
+  TransitionTrainOptions opt;
+  opt.epochs = 2;
+  const auto a = train_transition_model(l, samples, opt);
+  const auto b = train_transition_model(l, samples, opt);
+  opt.seed = 2;
+  const auto c = train_transition_model(l, samples, opt);
+  EXPECT_EQ(a.all_logits(), b.all_logits());
+  EXPECT_NE(a.all_logits(), c.all_logits());
+}
+
+// Tests Table 1 on a demonstration that moves exactly as the model predicts: cosine 1.
+TEST(Table1, PerfectModelGivesUnitCosine) {
+  const Lattice l(test_spec(20, 20, 10, 8));
+  const TransitionModel truth = axis_kernels(0.8, 0.0);
+  const ActionBasis basis(ActionScale::from_lattice(l, 0.1));
+  Demonstration d;
+  d.name = "square";
+  d.dt_s = 0.1;
+  State4 s(0.5, 0.5, 0.4, 0.0);
+  d.state.push_back(s);
+  const Velocity4 dirs[4] = {{0.5, 0, 0, 0}, {0, 0.5, 0, 0}, {-0.5, 0, 0, 0}, {0, 0, 0.3, 0}};
+  for (int t = 0; t < 40; ++t) {
+    const Velocity4 a = dirs[t / 10];
+    const Eigen::Vector4d off = truth.expected_offset_cells(basis.beta(a));
+    for (int k = 0; k < 4; ++k) s[k] += off[k] * l.cell(k);
+    d.action.push_back(a);
+    d.state.push_back(s);
+  }
+  const Demonstration demos[] = {d};
+  const Table1 t = evaluate_table1(l, basis, truth, demos);
+  EXPECT_EQ(t.samples, 40u);
+  EXPECT_NEAR(t.all, 1.0, 1e-9);
+  EXPECT_EQ(t.count[0], 10u);
+  EXPECT_EQ(t.count[1], 10u);
+  EXPECT_EQ(t.count[4], 10u);
+  EXPECT_TRUE(std::isnan(t.cosine[5]));
+}
+
+}  // namespace
+}  // namespace dvpf::core
