@@ -55,6 +55,13 @@ void check_observation(const State4& o) {
   }
 }
 
+// exp(-(q - qmin) / 2), flushed to zero well before the result turns subnormal (subnormal
+// arithmetic is two orders of magnitude slower, and such cells are pruned anyway).
+inline double likelihood_ratio(double q, double qmin) {
+  const double e = 0.5 * (q - qmin);
+  return e < 600.0 ? std::exp(-e) : 0.0;
+}
+
 inline double mahalanobis2(const Eigen::Matrix4d& P, double d0, double d1, double d2, double d3) {
   const Eigen::Vector4d d(d0, d1, d2, d3);
   return d.dot(P * d);
@@ -131,37 +138,66 @@ CorrectionResult correct_dense(const Lattice& lattice, const ObservationModel& m
   }
   double sum = 0.0;
   for_each_cell([&](std::size_t i, double q) {
-    belief[i] *= std::exp(-0.5 * (q - qmin));
+    belief[i] *= likelihood_ratio(q, qmin);
     sum += belief[i];
   });
+  // Normalise; probabilities below 1e-200 are flushed to zero so later predictions never
+  // compute on subnormals (far below any threshold that matters).
   const double inv = 1.0 / sum;
-  for (double& p : belief) p *= inv;
+  for (double& p : belief) p = p * inv < 1e-200 ? 0.0 : p * inv;
   return r;
 }
 
 void predict_sparse_into(const Lattice& lattice, const Kernel& kernel, const SparseBelief& in,
                          std::span<double> scratch, std::span<std::uint8_t> flags,
                          std::vector<std::uint32_t>& touched) {
+  // Nonzero taps with their offsets, and the flat-index offset used for interior cells (all
+  // four coordinates at least one cell away from an edge: no fold and no wrap needed).
   std::array<std::array<int, 4>, kKernelTaps> offsets{};
+  std::array<std::ptrdiff_t, kKernelTaps> flat{};
   std::array<double, kKernelTaps> weights{};
   int taps = 0;
   for (int k = 0; k < kKernelTaps; ++k) {
-    if (kernel[static_cast<std::size_t>(k)] > 0.0) {
-      offsets[static_cast<std::size_t>(taps)] = tap_offset(k);
-      weights[static_cast<std::size_t>(taps)] = kernel[static_cast<std::size_t>(k)];
-      ++taps;
+    const double w = kernel[static_cast<std::size_t>(k)];
+    if (!(w > 0.0)) continue;
+    const auto o = tap_offset(k);
+    offsets[static_cast<std::size_t>(taps)] = o;
+    std::ptrdiff_t f = 0;
+    for (int a = 0; a < 4; ++a) {
+      f += static_cast<std::ptrdiff_t>(lattice.stride(a)) * o[static_cast<std::size_t>(a)];
     }
+    flat[static_cast<std::size_t>(taps)] = f;
+    weights[static_cast<std::size_t>(taps)] = w;
+    ++taps;
   }
+  const auto mark = [&](std::size_t t) {
+    if (!flags[t]) {
+      flags[t] = 1;
+      touched.push_back(static_cast<std::uint32_t>(t));
+    }
+  };
   for (std::size_t i = 0; i < in.size(); ++i) {
-    const Coord4 c = lattice.coord(in.index[i]);
+    const std::size_t idx = in.index[i];
+    const Coord4 c = lattice.coord(idx);
     const double p = in.prob[i];
-    for (int k = 0; k < taps; ++k) {
-      const auto& o = offsets[static_cast<std::size_t>(k)];
-      const std::size_t t = lattice.neighbour(c, o[0], o[1], o[2], o[3]);
-      scratch[t] += weights[static_cast<std::size_t>(k)] * p;
-      if (!flags[t]) {
-        flags[t] = 1;
-        touched.push_back(static_cast<std::uint32_t>(t));
+    bool interior = true;
+    for (int a = 0; a < 4; ++a) {
+      interior = interior && c[static_cast<std::size_t>(a)] > 0 &&
+                 c[static_cast<std::size_t>(a)] < lattice.bins(a) - 1;
+    }
+    if (interior) {
+      for (int k = 0; k < taps; ++k) {
+        const std::size_t t = static_cast<std::size_t>(
+            static_cast<std::ptrdiff_t>(idx) + flat[static_cast<std::size_t>(k)]);
+        scratch[t] += weights[static_cast<std::size_t>(k)] * p;
+        mark(t);
+      }
+    } else {
+      for (int k = 0; k < taps; ++k) {
+        const auto& o = offsets[static_cast<std::size_t>(k)];
+        const std::size_t t = lattice.neighbour(c, o[0], o[1], o[2], o[3]);
+        scratch[t] += weights[static_cast<std::size_t>(k)] * p;
+        mark(t);
       }
     }
   }
@@ -180,10 +216,16 @@ BeliefFilter::BeliefFilter(const Lattice& lattice, const Options& options)
   belief_.index.reserve(4096);
   belief_.prob.reserve(4096);
   log_lik_.reserve(4096);
+  for (int a = 0; a < 4; ++a) {
+    axis_delta_[static_cast<std::size_t>(a)].assign(static_cast<std::size_t>(lattice_.bins(a)), 0.0);
+  }
 }
 
 void BeliefFilter::reset(const State4& state) {
-  belief_ = SparseBelief::from_memberships(lattice_.memberships(state));
+  // Reuses the support vectors (no allocation once they have grown).
+  const SparseBelief b = SparseBelief::from_memberships(lattice_.memberships(state));
+  belief_.index.assign(b.index.begin(), b.index.end());
+  belief_.prob.assign(b.prob.begin(), b.prob.end());
 }
 
 void BeliefFilter::reset(const SparseBelief& b) {
@@ -215,7 +257,6 @@ void BeliefFilter::reset(const SparseBelief& b) {
 }
 
 void BeliefFilter::gather_from_scratch() {
-  std::sort(touched_list_.begin(), touched_list_.end());
   belief_.clear();
   for (std::uint32_t t : touched_list_) {
     belief_.index.push_back(t);
@@ -234,12 +275,27 @@ void BeliefFilter::predict(const Kernel& blended_kernel) {
 CorrectionResult BeliefFilter::correct(const State4& o) {
   check_observation(o);
   CorrectionResult r;
+  // Per-axis displacements of the lattice coordinates from the observation (yaw wrapped).
+  for (int a = 0; a < 4; ++a) {
+    auto& d = axis_delta_[static_cast<std::size_t>(a)];
+    for (int i = 0; i < lattice_.bins(a); ++i) {
+      Coord4 c{0, 0, 0, 0};
+      c[static_cast<std::size_t>(a)] = i;
+      const double v = lattice_.point(c)[a] - o[a];
+      d[static_cast<std::size_t>(i)] = a == 3 ? wrap_angle(v) : v;
+    }
+  }
+  const Eigen::Matrix4d& P = precision_;
   const std::size_t n = belief_.size();
   log_lik_.resize(n);
   double qmin = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector4d d = Lattice::difference(o, lattice_.point(belief_.index[i]));
-    const double q = d.dot(precision_ * d);
+    const Coord4 c = lattice_.coord(belief_.index[i]);
+    const Eigen::Vector4d d(axis_delta_[0][static_cast<std::size_t>(c[0])],
+                            axis_delta_[1][static_cast<std::size_t>(c[1])],
+                            axis_delta_[2][static_cast<std::size_t>(c[2])],
+                            axis_delta_[3][static_cast<std::size_t>(c[3])]);
+    const double q = d.dot(P * d);
     log_lik_[i] = q;
     if (belief_.prob[i] > 0.0) qmin = std::min(qmin, q);
   }
@@ -251,10 +307,10 @@ CorrectionResult BeliefFilter::correct(const State4& o) {
   }
   double sum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    belief_.prob[i] *= std::exp(-0.5 * (log_lik_[i] - qmin));
+    belief_.prob[i] *= likelihood_ratio(log_lik_[i], qmin);
     sum += belief_.prob[i];
   }
-  // Normalise, prune, renormalise what is kept.
+  // Normalise and prune; the survivors go through the dense scratch to come out sorted.
   const double inv = 1.0 / sum;
   std::size_t out = 0;
   double kept = 0.0;
@@ -262,15 +318,20 @@ CorrectionResult BeliefFilter::correct(const State4& o) {
     const double p = belief_.prob[i] * inv;
     if (p > options_.prune_threshold) {
       belief_.index[out] = belief_.index[i];
-      belief_.prob[out] = p;
+      scratch_[belief_.index[i]] = p;
       kept += p;
       ++out;
     }
   }
   belief_.index.resize(out);
   belief_.prob.resize(out);
+  std::sort(belief_.index.begin(), belief_.index.end());
   const double inv_kept = 1.0 / kept;
-  for (double& p : belief_.prob) p *= inv_kept;
+  for (std::size_t i = 0; i < out; ++i) {
+    double& cell = scratch_[belief_.index[i]];
+    belief_.prob[i] = cell * inv_kept;
+    cell = 0.0;
+  }
   return r;
 }
 

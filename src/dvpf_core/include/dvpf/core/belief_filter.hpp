@@ -2,6 +2,7 @@
 // blended kernel, correction by a 4D Gaussian observation model).
 #pragma once
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -73,6 +74,8 @@ class BeliefFilter {
   /// Correction with an observation; see correct_dense.
   CorrectionResult correct(const State4& observation);
 
+  /// The current belief. Indices are sorted after reset() and correct(); after predict() they
+  /// are in scatter order (unsorted) until the next correction.
   const SparseBelief& belief() const { return belief_; }
   State4 mean() const { return mean_state(lattice_, belief_); }
 
@@ -87,6 +90,7 @@ class BeliefFilter {
   std::vector<std::uint8_t> touched_;  // dense flags, all zero between steps
   std::vector<std::uint32_t> touched_list_;
   std::vector<double> log_lik_;
+  std::array<std::vector<double>, 4> axis_delta_;
 };
 
 /// Sparse prediction into a dense scratch array (zero on entry outside `touched`): adds
