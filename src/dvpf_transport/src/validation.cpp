@@ -1,0 +1,256 @@
+#include "dvpf/msg/validation.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "dvpf/msg/fields.hpp"
+
+namespace dvpf::msg {
+namespace {
+
+constexpr std::uint64_t kMaxCells = std::uint64_t{1} << 32;
+
+template <class V>
+std::string str(const V& v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Returns a failure naming `type.field` when `v` is not finite.
+Validation finite(const char* type, const char* field, double v) {
+  if (std::isfinite(v)) return Validation::Ok();
+  return Validation::Fail(std::string(type) + "." + field + " is not finite (" + str(v) + ")");
+}
+
+#define DVPF_CHECK(expr)    \
+  do {                      \
+    Validation v_ = (expr); \
+    if (!v_.ok) return v_;  \
+  } while (false)
+
+#define DVPF_FINITE(type, m, field) DVPF_CHECK(finite(#type, #field, (m).field))
+
+Validation in_unit(const char* type, const char* field, double v) {
+  DVPF_CHECK(finite(type, field, v));
+  if (v < 0.0 || v > 1.0) {
+    return Validation::Fail(std::string(type) + "." + field + " = " + str(v) +
+                            " is outside [0, 1]");
+  }
+  return Validation::Ok();
+}
+
+Validation size_match(const char* type, const char* a, std::size_t na, const char* b,
+                      std::size_t nb) {
+  if (na == nb) return Validation::Ok();
+  return Validation::Fail(std::string(type) + ": " + a + ".size() = " + str(na) + " but " + b +
+                          ".size() = " + str(nb));
+}
+
+Validation client_id(const char* type, const Correlation& c) {
+  if (!c.client_id.empty()) return Validation::Ok();
+  return Validation::Fail(std::string(type) + ".correlation.client_id is empty");
+}
+
+Validation axis(const char* name, double lo, double hi, std::int32_t bins) {
+  const std::string n(name);
+  DVPF_CHECK(finite("LatticeSpec", (n + "_min_m").c_str(), lo));
+  DVPF_CHECK(finite("LatticeSpec", (n + "_max_m").c_str(), hi));
+  if (!(hi > lo)) {
+    return Validation::Fail("LatticeSpec." + n + "_max_m = " + str(hi) + " is not above " + n +
+                            "_min_m = " + str(lo));
+  }
+  if (bins < 2) return Validation::Fail("LatticeSpec." + n + "_bins = " + str(bins) + " < 2");
+  return Validation::Ok();
+}
+
+}  // namespace
+
+std::uint64_t cell_count_xyz(const LatticeSpec& s) {
+  if (s.x_bins <= 0 || s.y_bins <= 0 || s.z_bins <= 0) return 0;
+  return static_cast<std::uint64_t>(s.x_bins) * static_cast<std::uint64_t>(s.y_bins) *
+         static_cast<std::uint64_t>(s.z_bins);
+}
+
+std::uint64_t cell_count(const LatticeSpec& s) {
+  if (s.yaw_bins <= 0) return 0;
+  return cell_count_xyz(s) * static_cast<std::uint64_t>(s.yaw_bins);
+}
+
+const char* type_name(MsgKind kind) {
+  return visit_kind(kind, [](auto t) { return MsgTraits<typename decltype(t)::type>::name; });
+}
+
+Validation validate(const LatticeSpec& m) {
+  DVPF_CHECK(axis("x", m.x_min_m, m.x_max_m, m.x_bins));
+  DVPF_CHECK(axis("y", m.y_min_m, m.y_max_m, m.y_bins));
+  DVPF_CHECK(axis("z", m.z_min_m, m.z_max_m, m.z_bins));
+  if (m.yaw_bins < 3) return Validation::Fail("LatticeSpec.yaw_bins = " + str(m.yaw_bins) + " < 3");
+  if (cell_count(m) > kMaxCells) {
+    return Validation::Fail("LatticeSpec has " + str(cell_count(m)) + " cells (more than 2^32)");
+  }
+  return Validation::Ok();
+}
+
+Validation validate(const PoseStamped& m) {
+  DVPF_FINITE(PoseStamped, m, x_m);
+  DVPF_FINITE(PoseStamped, m, y_m);
+  DVPF_FINITE(PoseStamped, m, z_m);
+  DVPF_FINITE(PoseStamped, m, roll_rad);
+  DVPF_FINITE(PoseStamped, m, pitch_rad);
+  DVPF_FINITE(PoseStamped, m, yaw_rad);
+  return Validation::Ok();
+}
+
+Validation validate(const Odometry& m) {
+  DVPF_FINITE(Odometry, m, x_m);
+  DVPF_FINITE(Odometry, m, y_m);
+  DVPF_FINITE(Odometry, m, z_m);
+  DVPF_FINITE(Odometry, m, roll_rad);
+  DVPF_FINITE(Odometry, m, pitch_rad);
+  DVPF_FINITE(Odometry, m, yaw_rad);
+  DVPF_FINITE(Odometry, m, vx_mps);
+  DVPF_FINITE(Odometry, m, vy_mps);
+  DVPF_FINITE(Odometry, m, vz_mps);
+  DVPF_FINITE(Odometry, m, yaw_rate_radps);
+  for (std::size_t i = 0; i < m.covariance.size(); ++i) {
+    DVPF_CHECK(finite("Odometry", ("covariance[" + str(i) + "]").c_str(), m.covariance[i]));
+  }
+  return Validation::Ok();
+}
+
+Validation validate(const VelocityCommand& m) {
+  DVPF_FINITE(VelocityCommand, m, vx_mps);
+  DVPF_FINITE(VelocityCommand, m, vy_mps);
+  DVPF_FINITE(VelocityCommand, m, vz_mps);
+  DVPF_FINITE(VelocityCommand, m, yaw_rate_radps);
+  return Validation::Ok();
+}
+
+Validation validate(const VehicleStatus& m) {
+  if (m.mode > kVehicleModeMax) {
+    return Validation::Fail("VehicleStatus.mode = " + str(int{m.mode}) + " is unknown");
+  }
+  DVPF_CHECK(in_unit("VehicleStatus", "battery_fraction", m.battery_fraction));
+  DVPF_FINITE(VehicleStatus, m, last_command_age_s);
+  return Validation::Ok();
+}
+
+Validation validate(const Heartbeat& m) {
+  if (m.health > kHealthMax) {
+    return Validation::Fail("Heartbeat.health = " + str(int{m.health}) + " is unknown");
+  }
+  return Validation::Ok();
+}
+
+Validation validate(const PointCloud& m) {
+  if (m.xyz_m.size() % 3 != 0) {
+    return Validation::Fail("PointCloud.xyz_m.size() = " + str(m.xyz_m.size()) +
+                            " is not a multiple of 3");
+  }
+  if (!m.rgb.empty())
+    DVPF_CHECK(size_match("PointCloud", "rgb", m.rgb.size(), "xyz_m", m.xyz_m.size()));
+  for (std::size_t i = 0; i < m.xyz_m.size(); ++i) {
+    if (!std::isfinite(m.xyz_m[i])) {
+      return Validation::Fail("PointCloud.xyz_m[" + str(i) + "] is not finite (" + str(m.xyz_m[i]) +
+                              ")");
+    }
+  }
+  return Validation::Ok();
+}
+
+Validation validate(const VoxelGrid& m) {
+  DVPF_CHECK(validate(m.lattice));
+  DVPF_CHECK(size_match("VoxelGrid", "indices", m.indices.size(), "occupancy", m.occupancy.size()));
+  const std::uint64_t cells = cell_count_xyz(m.lattice);
+  for (std::size_t i = 0; i < m.indices.size(); ++i) {
+    if (m.indices[i] >= cells) {
+      return Validation::Fail("VoxelGrid.indices[" + str(i) + "] = " + str(m.indices[i]) +
+                              " is outside the " + str(cells) + " cells");
+    }
+    DVPF_CHECK(in_unit("VoxelGrid", ("occupancy[" + str(i) + "]").c_str(), m.occupancy[i]));
+  }
+  return Validation::Ok();
+}
+
+Validation validate(const SparseBelief& m) {
+  DVPF_CHECK(validate(m.lattice));
+  DVPF_CHECK(size_match("SparseBelief", "indices", m.indices.size(), "probabilities",
+                        m.probabilities.size()));
+  const std::uint64_t cells = cell_count(m.lattice);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < m.indices.size(); ++i) {
+    if (m.indices[i] >= cells) {
+      return Validation::Fail("SparseBelief.indices[" + str(i) + "] = " + str(m.indices[i]) +
+                              " is outside the " + str(cells) + " cells");
+    }
+    const double p = m.probabilities[i];
+    if (!std::isfinite(p) || p < 0.0) {
+      return Validation::Fail("SparseBelief.probabilities[" + str(i) + "] = " + str(p) +
+                              " is not a finite non-negative mass");
+    }
+    sum += p;
+  }
+  if (!m.indices.empty() && std::abs(sum - 1.0) > kBeliefMassTolerance) {
+    return Validation::Fail("SparseBelief.probabilities sum to " + str(sum) + ", not 1");
+  }
+  DVPF_FINITE(SparseBelief, m, mean_x_m);
+  DVPF_FINITE(SparseBelief, m, mean_y_m);
+  DVPF_FINITE(SparseBelief, m, mean_z_m);
+  DVPF_FINITE(SparseBelief, m, mean_yaw_rad);
+  return Validation::Ok();
+}
+
+Validation validate(const TransitionModel& m) {
+  DVPF_CHECK(validate(m.lattice));
+  DVPF_FINITE(TransitionModel, m, dt_s);
+  if (!(m.dt_s > 0.0)) return Validation::Fail("TransitionModel.dt_s = " + str(m.dt_s) + " <= 0");
+  for (std::size_t i = 0; i < m.kernels.size(); ++i) {
+    if (!std::isfinite(m.kernels[i]) || m.kernels[i] < 0.0) {
+      return Validation::Fail("TransitionModel.kernels[" + str(i) + "] = " + str(m.kernels[i]) +
+                              " is not a finite non-negative probability");
+    }
+  }
+  return Validation::Ok();
+}
+
+Validation validate(const PolicyField& m) {
+  DVPF_CHECK(validate(m.lattice));
+  if (m.values_per_cell < 1) return Validation::Fail("PolicyField.values_per_cell = 0");
+  const std::uint64_t expected = cell_count(m.lattice) * m.values_per_cell;
+  if (m.values.size() != expected) {
+    return Validation::Fail("PolicyField.values.size() = " + str(m.values.size()) +
+                            " but the lattice needs " + str(expected) + " (cells x " +
+                            str(m.values_per_cell) + ")");
+  }
+  for (std::size_t i = 0; i < m.values.size(); ++i) {
+    if (!std::isfinite(m.values[i])) {
+      return Validation::Fail("PolicyField.values[" + str(i) + "] is not finite (" +
+                              str(m.values[i]) + ")");
+    }
+  }
+  return Validation::Ok();
+}
+
+Validation validate(const LearnerRequest& m) { return client_id("LearnerRequest", m.correlation); }
+
+Validation validate(const LearnerReply& m) {
+  DVPF_CHECK(client_id("LearnerReply", m.correlation));
+  for (std::size_t i = 0; i < m.metrics.size(); ++i) {
+    // A metric may legitimately be inf (e.g. an unbounded loss); NaN is not reportable.
+    if (std::isnan(m.metrics[i].value)) {
+      return Validation::Fail("LearnerReply.metrics[" + str(i) + "] (" + m.metrics[i].name +
+                              ") is NaN");
+    }
+  }
+  return Validation::Ok();
+}
+
+Validation validate(const LearnerProgress& m) {
+  DVPF_CHECK(client_id("LearnerProgress", m.correlation));
+  DVPF_CHECK(in_unit("LearnerProgress", "fraction", static_cast<double>(m.fraction)));
+  if (std::isnan(m.loss)) return Validation::Fail("LearnerProgress.loss is NaN");
+  return Validation::Ok();
+}
+
+}  // namespace dvpf::msg
