@@ -23,7 +23,9 @@ struct ValueIterationOptions {
   /// Kernel taps with T_a(k) < tap_tolerance (kernels sum to 1, so this is relative to the
   /// kernel mass) are dropped and the remaining taps renormalised to sum 1. 0 keeps every
   /// nonzero tap (exact). Groups of 3 x-taps that are zero for all 8 actions are skipped.
-  double tap_tolerance = 0.0;
+  /// The default 1e-9 is below float32 resolution (6e-8) and removes the 1e-12 taps that
+  /// TransitionModel::from_kernels gives zero probabilities, so sparse kernels are fast.
+  double tap_tolerance = 1e-9;
 };
 
 /// Value iteration (the VI-RCNN):

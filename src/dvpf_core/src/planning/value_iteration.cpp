@@ -1,0 +1,417 @@
+#include "dvpf/core/value_iteration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <cstdint>
+#include <cstring>
+#include <iterator>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace dvpf::core {
+namespace {
+
+// Width of one x block of the sweep (floats). 16 floats = one AVX-512 or two AVX2 registers.
+constexpr int kBlock = 16;
+// 27 groups of 3 x-taps: group g = ((dyaw + 1) * 3 + (dz + 1)) * 3 + (dy + 1).
+constexpr int kGroups = 27;
+
+inline float fmadd(float a, float b, float c) {
+#ifdef __FMA__
+  return std::fma(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
+
+// acc[a][x] = sum over groups g of w_g[a][0] p_g[x] + w_g[a][1] p_g[x + 1] + w_g[a][2] p_g[x + 2]
+// with p_g = src[g] + xb, for one block of kBlock x values and all 8 actions. The sum runs over
+// groups in a fixed order, so the result does not depend on the thread that computes it.
+#if defined(__GNUC__) && (defined(__AVX512F__) || defined(__AVX2__))
+// GCC/Clang vector extensions: one 16-float vector per action (one zmm with AVX-512).
+typedef float Vec16 __attribute__((vector_size(64)));
+inline Vec16 load16(const float* p) {
+  Vec16 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void accumulate_block(const float* const* src, const float* const* wsrc, std::size_t ngroups,
+                             std::size_t xb, float (&out)[kNumActions][kBlock]) {
+  static_assert(kBlock == 16);
+  Vec16 acc[kNumActions] = {};
+  for (std::size_t gi = 0; gi < ngroups; ++gi) {
+    const float* p = src[gi] + xb;
+    const float* w = wsrc[gi];
+    const Vec16 pm = load16(p), p0 = load16(p + 1), pp = load16(p + 2);
+    for (int a = 0; a < kNumActions; ++a) {
+      // Same association as the scalar path: ((acc + wm pm) + w0 p0) + wp pp.
+      acc[a] = acc[a] + w[3 * a] * pm;
+      acc[a] = acc[a] + w[3 * a + 1] * p0;
+      acc[a] = acc[a] + w[3 * a + 2] * pp;
+    }
+  }
+  std::memcpy(out, acc, sizeof out);
+}
+#else
+inline void accumulate_block(const float* const* src, const float* const* wsrc, std::size_t ngroups,
+                             std::size_t xb, float (&acc)[kNumActions][kBlock]) {
+  for (auto& row : acc) std::fill(std::begin(row), std::end(row), 0.0f);
+  for (std::size_t gi = 0; gi < ngroups; ++gi) {
+    const float* p = src[gi] + xb;
+    const float* w = wsrc[gi];
+    for (int a = 0; a < kNumActions; ++a) {
+      const float wm = w[3 * a], w0 = w[3 * a + 1], wp = w[3 * a + 2];
+      float* acc_a = acc[a];
+      for (int x = 0; x < kBlock; ++x) {
+        acc_a[x] = fmadd(wp, p[x + 2], fmadd(w0, p[x + 1], fmadd(wm, p[x], acc_a[x])));
+      }
+    }
+  }
+}
+#endif
+
+// A fixed set of persistent workers. run() executes fn(ctx, w) for w in [0, threads) with
+// w = 0 on the calling thread, and returns when every worker has finished. No allocation.
+class WorkerPool {
+ public:
+  explicit WorkerPool(int threads) : threads_(threads) {
+    workers_.reserve(static_cast<std::size_t>(threads - 1));
+    for (int w = 1; w < threads; ++w) workers_.emplace_back([this, w] { loop(w); });
+  }
+  ~WorkerPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    start_.notify_all();
+    for (auto& t : workers_) t.join();
+  }
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  int threads() const { return threads_; }
+
+  void run(void (*fn)(void*, int), void* ctx) {
+    if (threads_ == 1) {
+      fn(ctx, 0);
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      fn_ = fn;
+      ctx_ = ctx;
+      pending_ = threads_ - 1;
+      ++generation_;
+    }
+    start_.notify_all();
+    fn(ctx, 0);
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return pending_ == 0; });
+  }
+
+ private:
+  void loop(int worker) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      void (*fn)(void*, int) = nullptr;
+      void* ctx = nullptr;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        start_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+        fn = fn_;
+        ctx = ctx_;
+      }
+      fn(ctx, worker);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        --pending_;
+      }
+      done_.notify_one();
+    }
+  }
+
+  int threads_;
+  std::mutex mutex_;
+  std::condition_variable start_;
+  std::condition_variable done_;
+  std::uint64_t generation_ = 0;
+  int pending_ = 0;
+  bool stop_ = false;
+  void (*fn_)(void*, int) = nullptr;
+  void* ctx_ = nullptr;
+  std::vector<std::thread> workers_;
+};
+
+void validate(const ValueIterationOptions& o) {
+  const auto fail = [](const char* field, double value, const char* want) {
+    std::ostringstream os;
+    os << "ValueIterationOptions." << field << " = " << value << ": must be " << want;
+    throw std::invalid_argument(os.str());
+  };
+  if (!(o.gamma >= 0.0 && o.gamma < 1.0)) fail("gamma", o.gamma, "in [0, 1)");
+  if (!(o.tolerance >= 0.0) || !std::isfinite(o.tolerance))
+    fail("tolerance", o.tolerance, "finite and >= 0");
+  if (o.max_iterations < 1) fail("max_iterations", o.max_iterations, ">= 1");
+  if (o.threads < 1) fail("threads", o.threads, ">= 1");
+  if (!(o.tap_tolerance >= 0.0 && o.tap_tolerance <= 1.0 / kKernelTaps))
+    fail("tap_tolerance", o.tap_tolerance, "in [0, 1/81]");
+}
+
+}  // namespace
+
+struct ValueIteration::Impl {
+  Impl(const Lattice& l, const ValueIterationOptions& o)
+      : lattice(l), options(o), pool(o.threads) {}
+
+  Lattice lattice;
+  ValueIterationOptions options;
+  std::array<Kernel, kNumActions> kernels{};
+  // Gamma-scaled float weights: weights[g][a][dx + 1].
+  std::array<std::array<std::array<float, 3>, kNumActions>, kGroups> weights{};
+  std::vector<int> active;  // groups with a nonzero tap for some action
+
+  std::size_t n = 0;
+  int nx = 0, ny = 0, nz = 0, nyaw = 0;
+  int nxr = 0;             // nx rounded up to kBlock
+  std::size_t stride = 0;  // padded row stride (floats)
+  std::vector<float> r, q, v;
+  // Padded copies of V, one row per (y, z, yaw): pad[0] = V[0], pad[1 + x] = V[x],
+  // pad[1 + x] = V[nx - 1] for x >= nx (the clamp at the x edges, as loads).
+  std::array<std::vector<float>, 2> vpad;
+  int cur = 0;
+  std::vector<double> worker_residual;
+  WorkerPool pool;
+
+  void init_storage() {
+    n = lattice.size();
+    nx = lattice.nx();
+    ny = lattice.ny();
+    nz = lattice.nz();
+    nyaw = lattice.nyaw();
+    nxr = (nx + kBlock - 1) / kBlock * kBlock;
+    stride = static_cast<std::size_t>(nxr + kBlock);
+    r.assign(kNumActions * n, 0.0f);
+    q.assign(kNumActions * n, 0.0f);
+    v.assign(n, 0.0f);
+    const std::size_t rows = static_cast<std::size_t>(ny) * nz * nyaw;
+    vpad[0].assign(rows * stride, 0.0f);
+    vpad[1].assign(rows * stride, 0.0f);
+    worker_residual.assign(static_cast<std::size_t>(options.threads), 0.0);
+  }
+
+  void write_padded_row(float* pad, const float* row) const {
+    pad[0] = row[0];
+    for (int x = 0; x < nx; ++x) pad[1 + x] = row[x];
+    for (int x = nx; x <= nxr; ++x) pad[1 + x] = row[nx - 1];
+  }
+
+  void load_value_into_pad() {
+    const std::size_t rows = static_cast<std::size_t>(ny) * nz * nyaw;
+    for (std::size_t row = 0; row < rows; ++row) {
+      write_padded_row(vpad[static_cast<std::size_t>(cur)].data() + row * stride,
+                       v.data() + row * static_cast<std::size_t>(nx));
+    }
+  }
+
+  void set_model(const TransitionModel& model) {
+    const double tol = options.tap_tolerance;
+    for (int a = 0; a < kNumActions; ++a) {
+      Kernel k = model.kernel(a);
+      double sum = 0.0;
+      for (double& t : k) {
+        if (t < tol || t <= 0.0) t = 0.0;
+        sum += t;
+      }
+      if (sum <= 0.0) throw std::invalid_argument("ValueIteration: a kernel has no mass left");
+      for (double& t : k) t /= sum;
+      kernels[static_cast<std::size_t>(a)] = k;
+    }
+    active.clear();
+    for (int g = 0; g < kGroups; ++g) {
+      const int dy = g % 3 - 1, dz = (g / 3) % 3 - 1, dyaw = g / 9 - 1;
+      bool any = false;
+      for (int a = 0; a < kNumActions; ++a) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const double t = kernels[static_cast<std::size_t>(a)]
+                                  [static_cast<std::size_t>(tap_index(dx, dy, dz, dyaw))];
+          weights[static_cast<std::size_t>(g)][static_cast<std::size_t>(a)]
+                 [static_cast<std::size_t>(dx + 1)] = static_cast<float>(options.gamma * t);
+          any = any || t > 0.0;
+        }
+      }
+      if (any) active.push_back(g);
+    }
+  }
+
+  // Sweeps the (yaw, z) slabs [slab_begin, slab_end); returns max |V_new - V_old| there.
+  double sweep_slabs(int slab_begin, int slab_end) {
+    const float* vin = vpad[static_cast<std::size_t>(cur)].data();
+    float* vout = vpad[static_cast<std::size_t>(1 - cur)].data();
+    const std::size_t ngroups = active.size();
+    std::array<const float*, kGroups> src{};
+    std::array<const float*, kGroups> wsrc{};
+    for (std::size_t gi = 0; gi < ngroups; ++gi) {
+      wsrc[gi] = weights[static_cast<std::size_t>(active[gi])][0].data();
+    }
+    double residual = 0.0;
+    for (int slab = slab_begin; slab < slab_end; ++slab) {
+      const int iyaw = slab / nz;
+      const int iz = slab % nz;
+      for (int iy = 0; iy < ny; ++iy) {
+        const std::size_t row = static_cast<std::size_t>(slab) * ny + static_cast<std::size_t>(iy);
+        for (std::size_t gi = 0; gi < ngroups; ++gi) {
+          const int g = active[gi];
+          const int dy = g % 3 - 1, dz = (g / 3) % 3 - 1, dyaw = g / 9 - 1;
+          const int sy = std::clamp(iy + dy, 0, ny - 1);
+          const int sz = std::clamp(iz + dz, 0, nz - 1);
+          int syaw = iyaw + dyaw;
+          syaw = syaw < 0 ? syaw + nyaw : (syaw >= nyaw ? syaw - nyaw : syaw);
+          const std::size_t srow =
+              (static_cast<std::size_t>(syaw) * nz + static_cast<std::size_t>(sz)) * ny +
+              static_cast<std::size_t>(sy);
+          src[gi] = vin + srow * stride;
+        }
+        float* pad_out = vout + row * stride;
+        const std::size_t base = row * static_cast<std::size_t>(nx);
+        for (int xb = 0; xb < nxr; xb += kBlock) {
+          alignas(64) float acc[kNumActions][kBlock];
+          accumulate_block(src.data(), wsrc.data(), ngroups, static_cast<std::size_t>(xb), acc);
+          const int count = std::min(kBlock, nx - xb);
+          alignas(64) float vmax[kBlock];
+          for (int x = 0; x < kBlock; ++x) vmax[x] = -std::numeric_limits<float>::infinity();
+          for (int a = 0; a < kNumActions; ++a) {
+            const std::size_t off =
+                static_cast<std::size_t>(a) * n + base + static_cast<std::size_t>(xb);
+            const float* __restrict ra = r.data() + off;
+            float* __restrict qa = q.data() + off;
+            for (int x = 0; x < count; ++x) {
+              const float qv = ra[x] + acc[a][x];
+              qa[x] = qv;
+              vmax[x] = std::max(vmax[x], qv);
+            }
+          }
+          float* __restrict vrow = v.data() + base + static_cast<std::size_t>(xb);
+          for (int x = 0; x < count; ++x) {
+            residual = std::max(residual, static_cast<double>(std::abs(vmax[x] - vrow[x])));
+            vrow[x] = vmax[x];
+            pad_out[1 + xb + x] = vmax[x];
+          }
+        }
+        pad_out[0] = pad_out[1];
+        for (int x = nx; x <= nxr; ++x) pad_out[1 + x] = pad_out[nx];
+      }
+    }
+    return residual;
+  }
+
+  static void sweep_worker(void* ctx, int worker) {
+    auto& self = *static_cast<Impl*>(ctx);
+    const int slabs = self.nz * self.nyaw;
+    const int threads = self.pool.threads();
+    const int begin = static_cast<int>(static_cast<long long>(slabs) * worker / threads);
+    const int end = static_cast<int>(static_cast<long long>(slabs) * (worker + 1) / threads);
+    self.worker_residual[static_cast<std::size_t>(worker)] = self.sweep_slabs(begin, end);
+  }
+
+  double sweep() {
+    pool.run(&Impl::sweep_worker, this);
+    cur = 1 - cur;
+    double residual = 0.0;
+    for (double rw : worker_residual) residual = std::max(residual, rw);
+    return residual;
+  }
+};
+
+ValueIteration::ValueIteration(const Lattice& lattice, const TransitionModel& model,
+                               const ValueIterationOptions& options) {
+  validate(options);
+  impl_ = std::make_unique<Impl>(lattice, options);
+  impl_->init_storage();
+  impl_->set_model(model);
+  r_ = impl_->r.data();
+  q_ = impl_->q.data();
+  n_ = impl_->n;
+}
+
+ValueIteration::~ValueIteration() = default;
+ValueIteration::ValueIteration(ValueIteration&&) noexcept = default;
+ValueIteration& ValueIteration::operator=(ValueIteration&&) noexcept = default;
+
+const Lattice& ValueIteration::lattice() const { return impl_->lattice; }
+const ValueIterationOptions& ValueIteration::options() const { return impl_->options; }
+
+void ValueIteration::set_model(const TransitionModel& model) { impl_->set_model(model); }
+const Kernel& ValueIteration::effective_kernel(int action) const {
+  if (action < 0 || action >= kNumActions)
+    throw std::invalid_argument("ValueIteration::effective_kernel: action " +
+                                std::to_string(action) + " out of range");
+  return impl_->kernels[static_cast<std::size_t>(action)];
+}
+int ValueIteration::active_tap_groups() const { return static_cast<int>(impl_->active.size()); }
+
+std::span<float> ValueIteration::reward() { return impl_->r; }
+std::span<const float> ValueIteration::reward() const { return impl_->r; }
+std::span<const float> ValueIteration::reward(int action) const {
+  if (action < 0 || action >= kNumActions)
+    throw std::invalid_argument("ValueIteration::reward: action " + std::to_string(action) +
+                                " out of range");
+  return std::span<const float>(impl_->r).subspan(static_cast<std::size_t>(action) * n_, n_);
+}
+std::span<const float> ValueIteration::q() const { return impl_->q; }
+std::span<const float> ValueIteration::q(int action) const {
+  if (action < 0 || action >= kNumActions)
+    throw std::invalid_argument("ValueIteration::q: action " + std::to_string(action) +
+                                " out of range");
+  return std::span<const float>(impl_->q).subspan(static_cast<std::size_t>(action) * n_, n_);
+}
+std::span<const float> ValueIteration::value() const { return impl_->v; }
+
+void ValueIteration::set_value(std::span<const float> value) {
+  if (value.size() != n_) {
+    throw std::invalid_argument("ValueIteration::set_value: size " + std::to_string(value.size()) +
+                                " != lattice size " + std::to_string(n_));
+  }
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    if (!std::isfinite(value[i]))
+      throw std::invalid_argument("ValueIteration::set_value: non-finite value at cell " +
+                                  std::to_string(i));
+  }
+  std::copy(value.begin(), value.end(), impl_->v.begin());
+  impl_->load_value_into_pad();
+}
+
+void ValueIteration::reset() {
+  std::fill(impl_->r.begin(), impl_->r.end(), 0.0f);
+  std::fill(impl_->q.begin(), impl_->q.end(), 0.0f);
+  std::fill(impl_->v.begin(), impl_->v.end(), 0.0f);
+  impl_->load_value_into_pad();
+}
+
+double ValueIteration::sweep() { return impl_->sweep(); }
+
+ValueIteration::SolveResult ValueIteration::solve() { return solve(impl_->options.max_iterations); }
+
+ValueIteration::SolveResult ValueIteration::solve(int max_iterations) {
+  if (max_iterations < 1)
+    throw std::invalid_argument("ValueIteration::solve: max_iterations " +
+                                std::to_string(max_iterations) + " < 1");
+  SolveResult result;
+  while (result.iterations < max_iterations) {
+    result.residual = sweep();
+    ++result.iterations;
+    if (result.residual <= impl_->options.tolerance) {
+      result.converged = true;
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace dvpf::core
