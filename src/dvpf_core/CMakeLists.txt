@@ -15,6 +15,7 @@ set(DVPF_CORE_SOURCES
   src/belief_filter.cpp
   src/demonstration.cpp
   src/transition_learner.cpp
+  src/belief_tracker.cpp
 )
 file(GLOB DVPF_CORE_EXTRA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/planning/*.cpp)
 
