@@ -1,0 +1,53 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "convert.hpp"
+#include "dvpf/msg/testing.hpp"
+#include "dvpf/transport/cyclone.hpp"
+
+namespace dvpf::transport::cyclone {
+namespace {
+
+using namespace std::chrono_literals;
+
+template <class T>
+class CycloneConvertTest : public ::testing::Test {};
+using AllTypes =
+    ::testing::Types<msg::PoseStamped, msg::Odometry, msg::VelocityCommand, msg::VehicleStatus,
+                     msg::Heartbeat, msg::PointCloud, msg::VoxelGrid, msg::SparseBelief,
+                     msg::TransitionModel, msg::PolicyField, msg::LearnerRequest, msg::LearnerReply,
+                     msg::LearnerProgress>;
+TYPED_TEST_SUITE(CycloneConvertTest, AllTypes);
+
+// Tests that neutral -> C -> neutral keeps every field, for empty and non-empty sequences.
+TYPED_TEST(CycloneConvertTest, RoundTripKeepsEveryField) {
+  for (std::size_t len : {std::size_t{0}, std::size_t{1}, std::size_t{9}}) {
+    const TypeParam m = msg::testing::random_message<TypeParam>(11 + len, len);
+    Arena arena;
+    typename CType<TypeParam>::type c{};
+    to_c(m, c, arena);
+    TypeParam back;
+    from_c(c, back);
+    EXPECT_EQ(msg::testing::first_difference(m, back), "") << "sequence length " << len;
+  }
+}
+
+// Tests a Cyclone-only loopback on a private domain: write, read, compare.
+TEST(CycloneParticipantTest, LoopbackPose) {
+  ParticipantOptions o;
+  o.domain_id = 61;
+  auto p = make_participant(o);
+  EXPECT_EQ(p->vendor(), "cyclonedds");
+  auto sub = p->create_subscriber<msg::PoseStamped>("dvpf/test/pose", Qos::status());
+  auto pub = p->create_publisher<msg::PoseStamped>("dvpf/test/pose", Qos::status());
+  ASSERT_TRUE(pub->wait_for_subscribers(1, 5s));
+  const auto m = msg::testing::random_message<msg::PoseStamped>(3);
+  ASSERT_TRUE(pub->publish(m));
+  auto got = sub->wait_take(5s);
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(msg::testing::first_difference(m, *got), "");
+}
+
+}  // namespace
+}  // namespace dvpf::transport::cyclone
