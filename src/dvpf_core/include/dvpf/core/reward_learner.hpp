@@ -1,0 +1,127 @@
+// QMDP-RCNN backpropagation: inverse reinforcement learning of a tabular reward R(s, a) from
+// demonstrations (the paper's Algorithm 1), for DVPF (soft targets) and the vanilla baseline.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "dvpf/core/action_basis.hpp"
+#include "dvpf/core/belief.hpp"
+#include "dvpf/core/belief_filter.hpp"
+#include "dvpf/core/demonstration.hpp"
+#include "dvpf/core/lattice.hpp"
+#include "dvpf/core/qmdp_policy.hpp"
+#include "dvpf/core/transition_model.hpp"
+#include "dvpf/core/value_iteration.hpp"
+
+namespace dvpf::core {
+
+/// One training step: the belief at o_t and the target action distribution.
+struct RewardSample {
+  SparseBelief belief;
+  Beta target{};
+};
+
+/// Cross entropy L = -sum_j target_j log y_j with y = softmax(Q(b) / temperature), Q(b) from
+/// belief_q. When dloss_dqb is not null it receives dL/dQ(b, a) = (y_a - target_a) / temperature.
+/// The gradient into R with V held fixed is then dL/dR(s, a) = b(s) * dL/dQ(b, a).
+double qmdp_loss(std::span<const float> q, std::size_t cells, const SparseBelief& belief,
+                 const Beta& target, double temperature, ActionValues* dloss_dqb = nullptr);
+
+struct RewardTrainOptions {
+  /// kSoft: DVPF, target beta(a_t). kOneHot: the vanilla QMDP-RCNN, one-hot of the dominant
+  /// basis action of a_t.
+  enum class Target { kSoft, kOneHot };
+  enum class Optimizer { kSgd, kRmsProp, kAdam };
+  /// Teacher forcing: kMemberships uses b_t = memberships(o_t) (the paper's ground-truth
+  /// belief); kFilter runs the BeliefFilter along each demonstration (predict with the blended
+  /// kernel of beta_{t-1}, correct with o_t) and uses its corrected belief, truncated to cells
+  /// with p >= belief_min_prob and renormalised. Both are computed once (T is frozen).
+  enum class BeliefSource { kMemberships, kFilter };
+
+  Target target = Target::kSoft;
+  Optimizer optimizer = Optimizer::kAdam;
+  BeliefSource belief = BeliefSource::kMemberships;
+  double temperature = 1.0;
+  double learning_rate = 0.05;
+  double rms_decay = 0.9;  ///< RMSProp rho
+  double adam_beta1 = 0.9;
+  double adam_beta2 = 0.999;
+  double epsilon = 1e-8;
+  int epochs = 20;
+  /// Delayed feedback: each demonstration is split into consecutive "trajectories" of at most
+  /// chunk_steps steps; one VI sweep runs after each. A 15,000-step demonstration at 128 steps
+  /// gets 118 sweeps per epoch, so V follows R closely while R is learned.
+  std::size_t chunk_steps = 128;
+  bool shuffle_chunks = true;  ///< chunk order reshuffled every epoch (seeded)
+  std::uint64_t seed = 1;
+  /// Steps whose action has scaled L1 speed below this (hover) are skipped: no direction.
+  double min_scaled_l1 = 1e-3;
+  /// After the last epoch, ValueIteration::solve(final_sweeps) propagates the reward
+  /// (0: none). Uses vi.tolerance.
+  int final_sweeps = 200;
+  ValueIterationOptions vi;
+  BeliefFilter::Options filter;
+  double belief_min_prob = 1e-4;
+};
+
+struct RewardEpochReport {
+  int epoch = 0;           ///< 1-based
+  double mean_loss = 0.0;  ///< mean L_t over the epoch's steps (before each update)
+  std::size_t steps = 0;
+  std::size_t chunks = 0;
+  double bellman_residual = 0.0;  ///< of the last sweep of the epoch
+};
+
+/// Trains R by per-step gradient descent on L_t (Algorithm 1) with V held fixed within a
+/// trajectory: an update of R(s, a) also moves Q(s, a) by the same amount
+/// (ValueIteration::add_reward), and one VI sweep after each trajectory propagates it into V.
+/// Optimiser state is per (s, a); RMSProp and Adam update only the entries a step touches
+/// (lazy, Adam's bias correction uses the global step count). Deterministic for a seed.
+class RewardLearner {
+ public:
+  /// Throws std::invalid_argument on bad options (temperature, learning rate, epochs < 0,
+  /// chunk_steps == 0, ...) or bad ValueIterationOptions.
+  RewardLearner(const Lattice& lattice, const TransitionModel& model, const ActionBasis& basis,
+                const RewardTrainOptions& options);
+
+  /// Converts demonstrations into samples, grouped into trajectories (chunks). Validates them.
+  void add_demonstrations(std::span<const Demonstration> demos);
+
+  std::size_t num_samples() const;
+  std::size_t num_chunks() const { return chunks_.size(); }
+  const std::vector<std::vector<RewardSample>>& chunks() const { return chunks_; }
+
+  /// One gradient step on one sample (Q(b), softmax, update of R and Q). Returns L before it.
+  double step(const RewardSample& sample);
+  /// One epoch over every chunk (one sweep after each chunk).
+  RewardEpochReport train_epoch();
+  /// options().epochs epochs, then the final propagation sweeps. `progress` (optional) is
+  /// called after every epoch.
+  std::vector<RewardEpochReport> train(
+      const std::function<void(const RewardEpochReport&)>& progress = {});
+
+  /// Mean loss over all samples under the current Q (no update).
+  double mean_loss() const;
+
+  ValueIteration& planner() { return vi_; }
+  const ValueIteration& planner() const { return vi_; }
+  const RewardTrainOptions& options() const { return options_; }
+  const Lattice& lattice() const { return lattice_; }
+
+ private:
+  Lattice lattice_;
+  TransitionModel model_;
+  ActionBasis basis_;
+  RewardTrainOptions options_;
+  ValueIteration vi_;
+  std::vector<std::vector<RewardSample>> chunks_;
+  std::vector<double> m1_, m2_;  // optimiser moments per (s, a), action-major
+  std::uint64_t step_count_ = 0;
+  std::uint64_t shuffle_state_;
+  int epoch_ = 0;
+};
+
+}  // namespace dvpf::core

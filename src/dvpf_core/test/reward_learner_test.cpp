@@ -1,0 +1,189 @@
+#include "dvpf/core/reward_learner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "dvpf/core/rollout.hpp"
+#include "test_util.hpp"
+
+namespace dvpf::core {
+namespace {
+
+// A synthetic horizontal circle like the real flights: radius 1.75 m around the origin,
+// 1.4 m/s, z = 0.75 m, yaw tangent, sampled at 16 Hz; actions are the executed velocities.
+Demonstration circle_demo(double laps, double phase0_rad = 0.0) {
+  Demonstration d;
+  d.name = "circle";
+  d.dt_s = 1.0 / 16.0;
+  const double radius = 1.75, speed = 1.4;
+  const double omega = speed / radius;
+  const auto steps = static_cast<std::size_t>(laps * kTwoPi / omega / d.dt_s);
+  for (std::size_t t = 0; t <= steps; ++t) {
+    const double phase = phase0_rad + omega * d.dt_s * static_cast<double>(t);
+    d.state.emplace_back(radius * std::cos(phase), radius * std::sin(phase), 0.75,
+                         wrap_angle(phase + kPi / 2.0));
+  }
+  for (std::size_t t = 0; t < steps; ++t) d.action.push_back(d.executed_velocity(t));
+  return d;
+}
+
+LatticeSpec circle_spec() {
+  LatticeSpec spec;
+  spec.x = {-2.5, 2.5, 21};  // 0.25 m cells
+  spec.y = {-2.5, 2.5, 21};
+  spec.z = {0.25, 1.25, 3};
+  spec.yaw_bins = 8;
+  return spec;
+}
+
+class RewardLearnerTest : public ::testing::Test {
+ protected:
+  Lattice lattice_{circle_spec()};
+  ActionBasis basis_{ActionScale::from_lattice(lattice_, 1.0 / 16.0)};
+  TransitionModel model_ = testing::axis_kernels(0.5, 0.0);
+};
+
+// Tests that dL/dR(s, a) = b(s) (y_a - beta_a) / tau matches central finite differences of the
+// loss with V held fixed.
+TEST_F(RewardLearnerTest, AnalyticGradientMatchesFiniteDifferences) {
+  ValueIteration vi(lattice_, model_);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (auto& r : vi.reward()) r = u(rng);
+  vi.solve(5);
+  const SparseBelief b =
+      SparseBelief::from_memberships(lattice_.memberships(State4(0.33, -0.71, 0.61, 1.3)));
+  const Beta target = basis_.beta(Velocity4(0.8, -0.5, 0.1, 0.4));
+  for (double tau : {1.0, 0.3}) {
+    ActionValues dq{};
+    qmdp_loss(vi.q(), lattice_.size(), b, target, tau, &dq);
+    const float eps = 1e-2f;
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      for (int a = 0; a < kNumActions; ++a) {
+        const std::size_t s = b.index[i];
+        vi.add_reward(s, a, eps);
+        const double lp = qmdp_loss(vi.q(), lattice_.size(), b, target, tau);
+        vi.add_reward(s, a, -2.0f * eps);
+        const double lm = qmdp_loss(vi.q(), lattice_.size(), b, target, tau);
+        vi.add_reward(s, a, eps);
+        const double fd = (lp - lm) / (2.0 * static_cast<double>(eps));
+        const double analytic = b.prob[i] * dq[static_cast<std::size_t>(a)];
+        EXPECT_NEAR(analytic, fd, 1e-4 + 1e-3 * std::abs(fd)) << "cell " << s << " action " << a;
+      }
+    }
+  }
+}
+
+// Tests that training lowers the loss, is deterministic for a seed, and reports progress.
+TEST_F(RewardLearnerTest, TrainingLowersLossDeterministically) {
+  const std::vector<Demonstration> demos{circle_demo(1.0)};
+  RewardTrainOptions options;
+  options.epochs = 4;
+  options.chunk_steps = 32;
+  std::vector<std::vector<float>> rewards;
+  for (int run = 0; run < 2; ++run) {
+    RewardLearner learner(lattice_, model_, basis_, options);
+    learner.add_demonstrations(demos);
+    const double before = learner.mean_loss();
+    int calls = 0;
+    const auto reports = learner.train([&](const RewardEpochReport&) { ++calls; });
+    EXPECT_EQ(calls, 4);
+    EXPECT_LT(reports.back().mean_loss, reports.front().mean_loss);
+    EXPECT_LT(learner.mean_loss(), before);
+    rewards.emplace_back(learner.planner().reward().begin(), learner.planner().reward().end());
+  }
+  EXPECT_EQ(rewards[0], rewards[1]);
+}
+
+// Tests the paper's Table 2 experiment on a synthetic circle: DVPF (soft targets, continuous
+// field) reconstructs the demonstration with a lower deviation and lower accelerations than the
+// vanilla QMDP-RCNN (one-hot targets, argmax, unit basis velocities).
+TEST_F(RewardLearnerTest, CircleDvpfBeatsVanillaQmdp) {
+  const std::vector<Demonstration> demos{circle_demo(2.0)};
+  RewardTrainOptions options;
+  options.epochs = 15;
+  options.chunk_steps = 32;
+  options.vi.gamma = 0.9;
+  const SpeedModel speed = SpeedModel::fit(lattice_, basis_, demos);
+
+  RewardLearner dvpf_learner(lattice_, model_, basis_, options);
+  dvpf_learner.add_demonstrations(demos);
+  dvpf_learner.train();
+  options.target = RewardTrainOptions::Target::kOneHot;
+  RewardLearner vanilla_learner(lattice_, model_, basis_, options);
+  vanilla_learner.add_demonstrations(demos);
+  vanilla_learner.train();
+
+  const auto copy_q = [](const RewardLearner& l) {
+    return std::vector<float>(l.planner().q().begin(), l.planner().q().end());
+  };
+  VectorPolicyField dvpf(lattice_, basis_, copy_q(dvpf_learner), speed, PolicyKind::kDvpf);
+  VectorPolicyField vanilla(lattice_, basis_, copy_q(vanilla_learner), speed, PolicyKind::kVanilla);
+  KinematicPlant plant;
+  RolloutOptions ro;
+  ro.seeds = 3;
+  Table2 table;
+  table.dvpf = evaluate_policy(lattice_, dvpf, plant, demos, ro);
+  table.vanilla = evaluate_policy(lattice_, vanilla, plant, demos, ro);
+  std::printf("%s", format_table2(table, "synthetic circle").c_str());
+  EXPECT_EQ(table.dvpf.rollouts, 3u);
+  EXPECT_LT(table.dvpf.deviation, 0.03);
+  EXPECT_LT(table.dvpf.deviation, table.vanilla.deviation);
+  EXPECT_LT(table.dvpf.max_accel, table.vanilla.max_accel);
+}
+
+// Tests that the vanilla target is the one-hot of the dominant action and hover steps are skipped.
+TEST_F(RewardLearnerTest, OneHotTargetsAndHoverSkipping) {
+  Demonstration d = circle_demo(0.25);
+  d.action[3] = Velocity4::Zero();
+  RewardTrainOptions options;
+  options.target = RewardTrainOptions::Target::kOneHot;
+  options.chunk_steps = 10;
+  RewardLearner learner(lattice_, model_, basis_, options);
+  learner.add_demonstrations(std::vector<Demonstration>{d});
+  EXPECT_EQ(learner.num_samples(), d.steps() - 1);
+  EXPECT_EQ(learner.num_chunks(), (learner.num_samples() + 9) / 10);
+  for (const auto& c : learner.chunks()) {
+    for (const auto& s : c) {
+      double sum = 0.0, mx = 0.0;
+      for (double v : s.target) {
+        sum += v;
+        mx = std::max(mx, v);
+      }
+      EXPECT_DOUBLE_EQ(sum, 1.0);
+      EXPECT_DOUBLE_EQ(mx, 1.0);
+    }
+  }
+}
+
+// Tests that filter beliefs are normalised, and bad options are rejected.
+TEST_F(RewardLearnerTest, FilterBeliefsAndBadOptions) {
+  RewardTrainOptions options;
+  options.belief = RewardTrainOptions::BeliefSource::kFilter;
+  options.filter.observation = ObservationModel::from_lattice(lattice_);
+  RewardLearner learner(lattice_, model_, basis_, options);
+  learner.add_demonstrations(std::vector<Demonstration>{circle_demo(0.2)});
+  ASSERT_GT(learner.num_samples(), 0u);
+  for (const auto& c : learner.chunks()) {
+    for (const auto& s : c) EXPECT_NEAR(s.belief.mass(), 1.0, 1e-9);
+  }
+  const auto make = [&](RewardTrainOptions o) { RewardLearner l(lattice_, model_, basis_, o); };
+  RewardTrainOptions bad;
+  bad.temperature = 0.0;
+  EXPECT_THROW(make(bad), std::invalid_argument);
+  bad = {};
+  bad.learning_rate = -1.0;
+  EXPECT_THROW(make(bad), std::invalid_argument);
+  bad = {};
+  bad.chunk_steps = 0;
+  EXPECT_THROW(make(bad), std::invalid_argument);
+  bad = {};
+  bad.vi.gamma = 1.5;
+  EXPECT_THROW(make(bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dvpf::core
