@@ -51,7 +51,9 @@ if(BUILD_TESTING)
     dvpf_project_target(dvpf_core_asan)
     target_include_directories(dvpf_core_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
     target_link_libraries(dvpf_core_asan PUBLIC Eigen3::Eigen Threads::Threads)
-    target_compile_options(dvpf_core_asan PUBLIC ${_san} -O1 -g)
+    # GCC 12 misreports its own AVX-512 intrinsic headers as uninitialised at -O1 (the
+    # `__m256d __Y = __Y;` idiom); the Release build keeps the warning.
+    target_compile_options(dvpf_core_asan PUBLIC ${_san} -O1 -g -Wno-uninitialized)
     target_link_options(dvpf_core_asan PUBLIC ${_san})
     add_executable(dvpf_core_test_asan ${DVPF_CORE_TESTS})
     dvpf_project_target(dvpf_core_test_asan)
