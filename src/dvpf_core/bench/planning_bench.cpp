@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "dvpf/core/reward_learner.hpp"
 #include "dvpf/core/value_iteration.hpp"
 
 namespace {
@@ -60,5 +61,54 @@ void BM_ValueIterationSweepSparse(benchmark::State& state) {
   state.counters["tap_groups"] = vi.active_tap_groups();
 }
 BENCHMARK(BM_ValueIterationSweepSparse)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// Kernels that move one cell along the action's axis with probability 0.5, else stay.
+TransitionModel sparse_axis_model() {
+  std::array<Kernel, kNumActions> kernels{};
+  for (int a = 0; a < kNumActions; ++a) {
+    std::array<int, 4> off{0, 0, 0, 0};
+    off[static_cast<std::size_t>(action_axis(a))] = action_sign(a);
+    kernels[static_cast<std::size_t>(a)][kCentreTap] = 0.5;
+    kernels[static_cast<std::size_t>(a)]
+           [static_cast<std::size_t>(tap_index(off[0], off[1], off[2], off[3]))] += 0.5;
+  }
+  return TransitionModel::from_kernels(kernels);
+}
+
+// A 15,000-step demonstration: horizontal circles (1.75 m, 1.4 m/s, z 0.75 m, yaw tangent) at
+// 16 Hz with a slow vertical wobble.
+Demonstration long_circle_demo() {
+  Demonstration d;
+  d.dt_s = 1.0 / 16.0;
+  const double omega = 1.4 / 1.75;
+  for (int t = 0; t <= 15000; ++t) {
+    const double phase = omega * d.dt_s * t;
+    d.state.emplace_back(1.75 * std::cos(phase), 1.75 * std::sin(phase),
+                         0.75 + 0.2 * std::sin(0.05 * phase), wrap_angle(phase + kPi / 2.0));
+  }
+  for (std::size_t t = 0; t + 1 < d.state.size(); ++t) d.action.push_back(d.executed_velocity(t));
+  return d;
+}
+
+// One IRL epoch (Algorithm 1: 15,000 QMDP steps, one VI sweep per 128-step trajectory, 118
+// sweeps) on 32x32x16x16 with 2 threads. Arg: 0 sparse axis kernels, 1 dense kernels.
+void BM_RewardLearnerEpoch(benchmark::State& state) {
+  const Lattice lattice(bench_spec());
+  const ActionBasis basis(ActionScale::from_lattice(lattice, 1.0 / 16.0));
+  const TransitionModel model =
+      state.range(0) == 0 ? sparse_axis_model() : TransitionModel::random(1, 0.5);
+  RewardTrainOptions options;
+  options.chunk_steps = 128;
+  options.vi.threads = 2;
+  RewardLearner learner(lattice, model, basis, options);
+  const std::vector<Demonstration> demos{long_circle_demo()};
+  learner.add_demonstrations(demos);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(learner.train_epoch().mean_loss);
+  }
+  state.counters["steps"] = static_cast<double>(learner.num_samples());
+  state.counters["sweeps"] = static_cast<double>(learner.num_chunks());
+}
+BENCHMARK(BM_RewardLearnerEpoch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace

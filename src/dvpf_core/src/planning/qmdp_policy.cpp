@@ -65,7 +65,8 @@ SpeedModel::SpeedModel(const Lattice& lattice, double prior_weight)
 }
 
 SpeedModel SpeedModel::fit(const Lattice& lattice, const ActionBasis& basis,
-                           std::span<const Demonstration> demos, double prior_weight) {
+                           std::span<const Demonstration> demos, double prior_weight,
+                           double min_scaled_l1) {
   SpeedModel m(lattice, prior_weight);
   double sum = 0.0;
   std::size_t count = 0;
@@ -73,6 +74,7 @@ SpeedModel SpeedModel::fit(const Lattice& lattice, const ActionBasis& basis,
     d.validate();
     for (std::size_t t = 0; t < d.steps(); ++t) {
       const double speed = basis.scaled_l1(d.action[t]);
+      if (speed < min_scaled_l1) continue;
       const Memberships mb = lattice.memberships(d.state[t]);
       for (int i = 0; i < Memberships::kCorners; ++i) {
         const std::size_t c = mb.index[static_cast<std::size_t>(i)];
@@ -149,6 +151,9 @@ VectorPolicyField::VectorPolicyField(const Lattice& lattice, const ActionBasis& 
                                   std::to_string(i));
   }
   softmax(ActionValues{}, options_.temperature);  // validates the temperature
+  if (!std::isfinite(options_.vanilla_scaled_speed)) {
+    throw std::invalid_argument("VectorPolicyField: vanilla_scaled_speed must be finite");
+  }
   if (!(options_.min_direction_l1 >= 0.0)) {
     throw std::invalid_argument("VectorPolicyField: min_direction_l1 must be >= 0");
   }
@@ -176,7 +181,9 @@ Velocity4 VectorPolicyField::command_from_values(const ActionValues& values,
   if (kind_ == PolicyKind::kVanilla) {
     const int best =
         static_cast<int>(std::max_element(values.begin(), values.end()) - values.begin());
-    return basis_.velocity(one_hot(best), speed_.global_mean());
+    const double v =
+        options_.vanilla_scaled_speed > 0.0 ? options_.vanilla_scaled_speed : speed_.global_mean();
+    return basis_.velocity(one_hot(best), v);
   }
   const Beta y = softmax(values, options_.temperature);
   Eigen::Vector4d d = Eigen::Vector4d::Zero();

@@ -30,6 +30,21 @@ KinematicPlant::KinematicPlant(double lag_s) : lag_s_(lag_s) {
   }
 }
 
+void KinematicPlant::set_bounds(const Eigen::Vector3d& min_m, const Eigen::Vector3d& max_m) {
+  if (!min_m.allFinite() || !max_m.allFinite() || !(min_m.array() < max_m.array()).all()) {
+    throw std::invalid_argument("KinematicPlant::set_bounds: need finite min_m < max_m");
+  }
+  bounded_ = true;
+  min_m_ = min_m;
+  max_m_ = max_m;
+}
+
+void KinematicPlant::set_bounds(const Lattice& lattice) {
+  const LatticeSpec& s = lattice.spec();
+  set_bounds(Eigen::Vector3d(s.x.min_m, s.y.min_m, s.z.min_m),
+             Eigen::Vector3d(s.x.max_m, s.y.max_m, s.z.max_m));
+}
+
 void KinematicPlant::reset(const State4& /*start*/) { velocity_ = Velocity4::Zero(); }
 
 State4 KinematicPlant::step(const State4& state, const Velocity4& command, double dt_s) {
@@ -40,6 +55,14 @@ State4 KinematicPlant::step(const State4& state, const Velocity4& command, doubl
   }
   State4 next = state + velocity_ * dt_s;
   next[3] = wrap_angle(next[3]);
+  if (bounded_) {
+    for (int i = 0; i < 3; ++i) {
+      if (next[i] < min_m_[i] || next[i] > max_m_[i]) {
+        next[i] = std::clamp(next[i], min_m_[i], max_m_[i]);
+        velocity_[i] = 0.0;
+      }
+    }
+  }
   return next;
 }
 
@@ -80,6 +103,18 @@ double trajectory_deviation(const Lattice& lattice, std::span<const State4> roll
   return sum / static_cast<double>(rollout_states.size()) / lattice.diagonal_m();
 }
 
+double time_aligned_deviation(const Lattice& lattice, std::span<const State4> rollout_states,
+                              std::span<const State4> path) {
+  if (rollout_states.empty() || path.empty())
+    throw std::invalid_argument("time_aligned_deviation: empty rollout or path");
+  double sum = 0.0;
+  for (std::size_t t = 0; t < rollout_states.size(); ++t) {
+    const State4& p = path[std::min(t, path.size() - 1)];
+    sum += (rollout_states[t].head<3>() - p.head<3>()).norm();
+  }
+  return sum / static_cast<double>(rollout_states.size()) / lattice.diagonal_m();
+}
+
 double max_acceleration(const Lattice& lattice, std::span<const State4> rollout_states) {
   double best = 0.0;
   for (std::size_t t = 1; t + 1 < rollout_states.size(); ++t) {
@@ -108,7 +143,18 @@ PolicyMetrics evaluate_policy(const Lattice& lattice, VelocityPolicy& policy, Pl
       for (int i = 0; i < 3; ++i) start[i] += options.start_noise_m * normal(rng);
       start[3] = wrap_angle(start[3] + options.start_noise_yaw_rad * normal(rng));
       const std::vector<State4> states = rollout(policy, plant, start, steps, dt);
-      m.deviation += trajectory_deviation(lattice, states, d.state);
+      switch (options.deviation) {
+        case DeviationMetric::kToPath:
+          m.deviation += trajectory_deviation(lattice, states, d.state);
+          break;
+        case DeviationMetric::kSymmetric:
+          m.deviation += 0.5 * (trajectory_deviation(lattice, states, d.state) +
+                                trajectory_deviation(lattice, d.state, states));
+          break;
+        case DeviationMetric::kTimeAligned:
+          m.deviation += time_aligned_deviation(lattice, states, d.state);
+          break;
+      }
       m.max_accel += max_acceleration(lattice, states);
       ++m.rollouts;
     }

@@ -47,8 +47,11 @@ class SpeedModel {
   explicit SpeedModel(const Lattice& lattice, double prior_weight = 1.0);
 
   /// Throws std::invalid_argument on a bad demonstration or prior_weight <= 0.
+  /// Steps slower than min_scaled_l1 (hover, sensor noise at rest) are left out, as in
+  /// RewardTrainOptions::min_scaled_l1; use the same value for both.
   static SpeedModel fit(const Lattice& lattice, const ActionBasis& basis,
-                        std::span<const Demonstration> demos, double prior_weight = 1.0);
+                        std::span<const Demonstration> demos, double prior_weight = 1.0,
+                        double min_scaled_l1 = 0.0);
   /// From stored parts (policy files). Throws std::invalid_argument on size mismatch,
   /// negative or non-finite entries, or prior_weight <= 0.
   static SpeedModel from_parts(const Lattice& lattice, std::vector<double> weight,
@@ -88,13 +91,17 @@ enum class PolicyKind {
   /// (no preferred direction) gives zero velocity.
   kDvpf,
   /// Vanilla QMDP-RCNN: argmax_a Q(b, a) and the unit basis velocity e_a at the nominal
-  /// speed: the speed model's global mean (the demonstrations' mean scaled speed).
+  /// speed PolicyOptions::vanilla_scaled_speed (default 1: the ActionScale nominal speed, one
+  /// lattice cell per step with ActionScale::from_lattice, i.e. the discrete planner's move).
   kVanilla,
 };
 
 struct PolicyOptions {
   double temperature = 1.0;
   double min_direction_l1 = 1e-3;
+  /// Scaled L1 speed of the vanilla command; <= 0 uses the speed model's global mean (the
+  /// demonstrations' mean speed) instead of the nominal speed.
+  double vanilla_scaled_speed = 1.0;
 };
 
 /// A vector policy field over the continuous state space, from Q values on the lattice.

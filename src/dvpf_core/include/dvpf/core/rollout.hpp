@@ -30,12 +30,21 @@ class KinematicPlant : public Plant {
  public:
   /// Throws std::invalid_argument on a negative or non-finite lag.
   explicit KinematicPlant(double lag_s = 0.0);
+  /// Keeps x, y, z inside [min_m, max_m] (walls and the ground): a step that would leave the
+  /// box ends on its face and the velocity component into the face is zeroed. Typically the
+  /// lattice bounds (the modelled world). Throws std::invalid_argument unless min < max.
+  void set_bounds(const Eigen::Vector3d& min_m, const Eigen::Vector3d& max_m);
+  /// Bounds from a lattice's metric axes.
+  void set_bounds(const Lattice& lattice);
   void reset(const State4& start) override;
   State4 step(const State4& state, const Velocity4& command, double dt_s) override;
   const Velocity4& velocity() const { return velocity_; }
 
  private:
   double lag_s_;
+  bool bounded_ = false;
+  Eigen::Vector3d min_m_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max_m_ = Eigen::Vector3d::Zero();
   Velocity4 velocity_ = Velocity4::Zero();
 };
 
@@ -56,6 +65,22 @@ double trajectory_deviation(const Lattice& lattice, std::span<const State4> roll
 /// Per step^2, i.e. |dv| * dt / diagonal; multiply by 1 / dt^2 for per s^2. 0 for < 3 states.
 double max_acceleration(const Lattice& lattice, std::span<const State4> rollout);
 
+/// Time-aligned variant: mean over t of |p_rollout(t) - p_path(min(t, end))| / diagonal.
+/// Penalises a rollout that stalls on the path or runs at the wrong speed.
+double time_aligned_deviation(const Lattice& lattice, std::span<const State4> rollout,
+                              std::span<const State4> path);
+
+/// How evaluate_policy measures deviation.
+enum class DeviationMetric {
+  /// trajectory_deviation: rollout points to the path polyline (the paper's wording; a
+  /// rollout that stalls on the path scores well).
+  kToPath,
+  /// (rollout -> path + path -> rollout) / 2: also requires the rollout to cover the path.
+  kSymmetric,
+  /// time_aligned_deviation.
+  kTimeAligned,
+};
+
 struct RolloutOptions {
   /// Rollout length; 0: as long as the demonstration.
   std::size_t steps = 0;
@@ -68,6 +93,7 @@ struct RolloutOptions {
   double start_noise_m = 0.05;
   double start_noise_yaw_rad = 0.05;
   std::uint64_t seed = 1;
+  DeviationMetric deviation = DeviationMetric::kToPath;
 };
 
 /// Averages over rollouts: deviation is the mean of trajectory_deviation; max_accel the mean of
