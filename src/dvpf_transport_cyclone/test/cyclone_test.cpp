@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <thread>
 
 #include "convert.hpp"
 #include "dvpf/msg/testing.hpp"
@@ -47,6 +48,23 @@ TEST(CycloneParticipantTest, LoopbackPose) {
   auto got = sub->wait_take(5s);
   ASSERT_TRUE(got.has_value());
   EXPECT_EQ(msg::testing::first_difference(m, *got), "");
+}
+
+// Tests that a command subscriber counts missed deadlines once the publisher goes quiet.
+TEST(CycloneParticipantTest, CommandDeadlineMissIsCounted) {
+  ParticipantOptions o;
+  o.domain_id = 62;
+  auto p = make_participant(o);
+  auto sub = p->create_subscriber<msg::VelocityCommand>("dvpf/test/cmd", Qos::command(50ms));
+  auto pub = p->create_publisher<msg::VelocityCommand>("dvpf/test/cmd", Qos::command(50ms));
+  ASSERT_TRUE(pub->wait_for_subscribers(1, 5s));
+  ASSERT_TRUE(pub->publish(msg::VelocityCommand{}));
+  ASSERT_TRUE(sub->wait_take(5s).has_value());
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (sub->stats().deadline_missed == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_GT(sub->stats().deadline_missed, 0U);
 }
 
 }  // namespace

@@ -2,6 +2,11 @@
 // named topics. Backends (Cyclone DDS, Fast DDS, in-process) implement the two type-erased
 // factory methods; node code only sees the typed role interfaces below.
 //
+// Discovery: a reliable VOLATILE subscriber only gets samples written after BOTH ends have
+// matched (a reader that has not yet discovered a writer drops its data, seen with a Cyclone
+// reader and a Fast DDS writer). Wait with Publisher::wait_for_subscribers() and
+// Subscriber::wait_for_publishers(), or use a transient-local QoS.
+//
 // Threading: a Participant's create_* calls are made from one thread at a time. publish()
 // and take() are thread-safe. Subscriber callbacks run on a middleware thread (DDS listener)
 // or, in-process, on the publishing thread; they must return quickly (a long job would stall

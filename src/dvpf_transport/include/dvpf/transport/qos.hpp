@@ -35,9 +35,11 @@ struct Qos {
   static Qos status(int depth = 10) {
     return {Reliability::kReliable, Durability::kVolatile, depth, Duration::zero()};
   }
-  /// Request / reply / progress topics of a service (see service.hpp).
+  /// Request / reply topics of a service (see service.hpp). Both transient local, so a
+  /// request or reply written while the other side has matched only half-way (the writer
+  /// saw the reader, the reader not yet the writer) is still delivered.
   static Qos service_request() {
-    return {Reliability::kReliable, Durability::kVolatile, 64, Duration::zero()};
+    return {Reliability::kReliable, Durability::kTransientLocal, 64, Duration::zero()};
   }
   static Qos service_reply() {
     return {Reliability::kReliable, Durability::kTransientLocal, 64, Duration::zero()};

@@ -104,7 +104,11 @@ class ServiceClient {
   std::map<std::uint64_t, Rep> pending_;
 };
 
-/// Receives requests on the node's own thread and sends replies.
+/// Receives requests on the node's own thread and sends replies. The request topic is
+/// transient local (see Qos::service_request), so a request is delivered once even when it
+/// was written before the server had fully matched; requests already seen (same client id
+/// and request id) are dropped. A restarted server receives again up to 64 recent requests of
+/// each client still alive, so requests should be safe to redo.
 template <class Req, class Rep>
 requires Correlated<Req> && Correlated<Rep>
 class ServiceServer {
@@ -115,7 +119,21 @@ class ServiceServer {
 
   /// The next valid request, waiting up to `timeout`. Invalid requests (see
   /// dvpf::msg::validate) are dropped and counted in request_stats().
-  std::optional<Req> wait_request(Duration timeout) { return requests_->wait_take(timeout); }
+  std::optional<Req> wait_request(Duration timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      const auto now = std::chrono::steady_clock::now();
+      auto r = requests_->wait_take(
+          std::max(Duration::zero(), std::chrono::duration_cast<Duration>(deadline - now)));
+      if (!r) return std::nullopt;
+      auto& last = last_seen_[r->correlation.client_id];
+      if (r->correlation.request_id > last) {
+        last = r->correlation.request_id;
+        return r;
+      }
+      if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+    }
+  }
 
   /// Sends `reply` with the correlation of `request`.
   bool reply(const Req& request, Rep reply) {
@@ -128,6 +146,7 @@ class ServiceServer {
  private:
   std::unique_ptr<Subscriber<Req>> requests_;
   std::unique_ptr<Publisher<Rep>> replies_;
+  std::map<std::string, std::uint64_t> last_seen_;  // highest request id per client
 };
 
 }  // namespace dvpf::transport

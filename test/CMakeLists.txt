@@ -1,0 +1,18 @@
+cmake_minimum_required(VERSION 3.16)
+project(dvpf_integration_tests LANGUAGES CXX)
+include(${CMAKE_CURRENT_LIST_DIR}/../cmake/DvpfCommon.cmake)
+
+# Integration tests of the DVPF system. Each test binary lives in its own folder; later
+# closed-loop tests add folders and find_package() what they need here.
+#
+# Domain ids: every test uses its own DDS domain so parallel tests never see each other.
+# Taken: 100-149 cross_vendor. (Unit tests of the backends use 61-64.)
+find_package(dvpf_transport REQUIRED)
+find_package(dvpf_transport_dds REQUIRED)
+
+include(CTest)
+if(BUILD_TESTING)
+  dvpf_add_gtest(dvpf_cross_vendor_test
+    SOURCES cross_vendor/cross_vendor_test.cpp
+    LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport)
+endif()
