@@ -61,7 +61,7 @@ if(BUILD_TESTING)
     world_generator simulator rgbd_camera occupancy_grid path_planner circle_expert goal_expert
     demonstration dataset params_io)
   foreach(t ${DVPF_SIM_TESTS})
-    dvpf_add_gtest(${t}_test SOURCES test/${t}_test.cpp LIBS dvpf_sim)
+    dvpf_add_gtest(${t}_test SOURCES test/${t}_test.cpp LIBS dvpf_sim yaml-cpp)
     target_compile_definitions(${t}_test PRIVATE
       DVPF_REAL_FLIGHTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../shared/data/real_flights")
   endforeach()

@@ -184,8 +184,8 @@ int run_fly(const Args& a, const dvpf::sim::DatasetOptions& opts) {
     Fan f;
     f.p_W_m = Eigen::Vector3d(-3.1, 0.0, 0.8);
     f.direction_W = Eigen::Vector3d::UnitX();
-    f.speed_mps = 4.0;
-    f.nozzle_radius_m = 0.3;
+    f.speed_mps = 6.0;
+    f.nozzle_radius_m = 0.5;
     sc.world.fans.push_back(f);
   }
   sc.initial_p_W_m = Eigen::Vector3d(cp.center_W_m.x(), cp.center_W_m.y(), 0.0);

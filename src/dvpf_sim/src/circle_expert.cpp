@@ -41,6 +41,8 @@ void CircleExpertParams::validate() const {
   need(std::isfinite(climb_speed_mps) && climb_speed_mps > 0.0, "climb_speed_mps", climb_speed_mps);
   need(std::isfinite(position_gain_1ps) && position_gain_1ps > 0.0, "position_gain_1ps",
        position_gain_1ps);
+  need(std::isfinite(lookahead_s) && lookahead_s >= 0.0 && lookahead_s < 2.0, "lookahead_s",
+       lookahead_s);
   need(std::isfinite(yaw_gain_1ps) && yaw_gain_1ps >= 0.0, "yaw_gain_1ps", yaw_gain_1ps);
   need(std::isfinite(yaw_offset_rad) && std::isfinite(fixed_yaw_rad) &&
            std::isfinite(plane_heading_rad),
@@ -178,7 +180,8 @@ Demonstration fly_circle(Simulator& sim, const CircleExpertParams& params,
     const CircleReference ref = traj.at(t);
     const CircleReference next = traj.at(t + dt_s);
     VelocityCommand cmd;
-    cmd.v_W_mps = ref.v_W_mps + params.position_gain_1ps * (ref.p_W_m - p_obs);
+    const CircleReference lead = traj.at(t + params.lookahead_s);
+    cmd.v_W_mps = lead.v_W_mps + params.position_gain_1ps * (ref.p_W_m - p_obs);
     const double n = cmd.v_W_mps.norm();
     if (n > params.max_command_speed_mps) cmd.v_W_mps *= params.max_command_speed_mps / n;
     cmd.yaw_rate_radps = (next.yaw_rad - ref.yaw_rad) / dt_s +

@@ -37,16 +37,16 @@ std::vector<Fan> random_fans(std::mt19937_64& rng, const ArenaBounds& arena) {
   a.p_W_m = Eigen::Vector3d(arena.min_m.x() - 0.6, detail::uniform(rng, -1.0, 1.0),
                             detail::uniform(rng, 0.5, 1.2));
   a.direction_W = Eigen::Vector3d(1.0, detail::uniform(rng, -0.25, 0.25), 0.0).normalized();
-  a.speed_mps = detail::uniform(rng, 3.0, 4.5);
-  a.nozzle_radius_m = 0.3;
+  a.speed_mps = detail::uniform(rng, 5.0, 7.0);
+  a.nozzle_radius_m = 0.45;
   a.spread_rad = detail::uniform(rng, 0.15, 0.3);
   fans.push_back(a);
   Fan b;
   b.p_W_m = Eigen::Vector3d(detail::uniform(rng, -1.0, 1.0), arena.max_m.y() + 0.6,
                             detail::uniform(rng, 0.5, 1.2));
   b.direction_W = Eigen::Vector3d(detail::uniform(rng, -0.25, 0.25), -1.0, 0.0).normalized();
-  b.speed_mps = detail::uniform(rng, 3.0, 4.5);
-  b.nozzle_radius_m = 0.3;
+  b.speed_mps = detail::uniform(rng, 5.0, 7.0);
+  b.nozzle_radius_m = 0.45;
   b.spread_rad = detail::uniform(rng, 0.15, 0.3);
   fans.push_back(b);
   return fans;

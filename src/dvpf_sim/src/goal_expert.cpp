@@ -60,8 +60,10 @@ std::optional<Demonstration> fly_to_goal(Simulator& sim, const GoalExpertParams&
     }
     Eigen::Vector3d p_ref, v_ref;
     traj.sample(t, p_ref, v_ref);
+    Eigen::Vector3d p_lead, v_lead;
+    traj.sample(t + params.lookahead_s, p_lead, v_lead);
     VelocityCommand cmd;
-    cmd.v_W_mps = v_ref + params.position_gain_1ps * (p_ref - p_obs);
+    cmd.v_W_mps = v_lead + params.position_gain_1ps * (p_ref - p_obs);
     const double speed = cmd.v_W_mps.norm();
     if (speed > params.max_command_speed_mps) cmd.v_W_mps *= params.max_command_speed_mps / speed;
     // Face the direction of travel while moving.

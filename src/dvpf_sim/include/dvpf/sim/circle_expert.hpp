@@ -33,6 +33,9 @@ struct CircleExpertParams {
   double rate_hz = 100.0;
   double climb_speed_mps = 0.5;
   double position_gain_1ps = 1.5;
+  /// The commanded velocity leads the reference by this much, to make up for the lag of the
+  /// vehicle's velocity loop (0 disables).
+  double lookahead_s = 0.2;
   double yaw_gain_1ps = 2.0;
   double max_command_speed_mps = 2.0;
 

@@ -17,6 +17,8 @@ struct GoalExpertParams {
   /// Expert loop rate: rows of the demonstration.
   double rate_hz = 50.0;
   double position_gain_1ps = 1.5;
+  /// The commanded velocity leads the reference by this much (velocity-loop lag).
+  double lookahead_s = 0.2;
   /// Heading follows the direction of travel, turning at most this fast.
   double max_yaw_rate_radps = 1.0;
   double yaw_gain_1ps = 1.5;
