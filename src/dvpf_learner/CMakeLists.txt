@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.22)
+project(dvpf_learner VERSION 0.1.0 LANGUAGES CXX)
+include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/DvpfCommon.cmake)
+
+find_package(dvpf_core REQUIRED)
+find_package(dvpf_io REQUIRED)
+
+# The learning jobs as a library (no argument parsing, no files): tests call them directly.
+add_library(dvpf_learner_lib STATIC src/transition_job.cpp)
+dvpf_project_target(dvpf_learner_lib)
+target_include_directories(dvpf_learner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dvpf_learner_lib PUBLIC dvpf_core::dvpf_core dvpf_io::dvpf_io)
+
+# dvpf_learn: one source file per subcommand (src/<name>_command.cpp), registered in main.cpp.
+add_executable(dvpf_learn src/main.cpp src/transition_command.cpp)
+dvpf_project_target(dvpf_learn)
+target_link_libraries(dvpf_learn PRIVATE dvpf_learner_lib)
+install(TARGETS dvpf_learn RUNTIME DESTINATION bin)
+install(FILES package.xml DESTINATION share/dvpf_learner)
+
+option(BUILD_TESTING "Build tests" ON)
+if(BUILD_TESTING)
+  enable_testing()
+  foreach(t transition_job table1_real_flights cli)
+    dvpf_add_gtest(dvpf_learner_${t}_test SOURCES test/${t}_test.cpp LIBS dvpf_learner_lib)
+    target_compile_definitions(dvpf_learner_${t}_test PRIVATE
+      DVPF_REAL_FLIGHTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../shared/data/real_flights"
+      DVPF_LEARN_EXE="$<TARGET_FILE:dvpf_learn>")
+  endforeach()
+  add_dependencies(dvpf_learner_cli_test dvpf_learn)
+  add_test(NAME dvpf_learn_help COMMAND dvpf_learn transition --help)
+  add_test(NAME dvpf_learn_rejects_unknown_option COMMAND dvpf_learn transition --bogus)
+  set_tests_properties(dvpf_learn_rejects_unknown_option PROPERTIES WILL_FAIL TRUE)
+endif()

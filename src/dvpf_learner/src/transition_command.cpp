@@ -1,0 +1,110 @@
+// `dvpf_learn transition`: loads demonstration CSVs, trains the transition kernels, saves the
+// model file, prints Table 1 and writes the metrics JSON.
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <vector>
+
+#include "dvpf/io/args.hpp"
+#include "dvpf/io/atomic_file.hpp"
+#include "dvpf/io/config.hpp"
+#include "dvpf/io/demonstration_csv.hpp"
+#include "dvpf/io/log.hpp"
+#include "dvpf/io/model_file.hpp"
+#include "dvpf/io/progress.hpp"
+#include "dvpf/io/stop_signal.hpp"
+#include "dvpf/learner/transition_job.hpp"
+#include "subcommands.hpp"
+
+namespace dvpf::learner {
+namespace {
+
+void throw_if_stopped() {
+  if (io::stop_requested()) throw io::StopRequested{io::stop_signal()};
+}
+
+int run_transition(std::span<const std::string> args) {
+  std::vector<std::string> demo_paths;
+  std::string out_path;
+  std::string json_path;
+  std::string params_path;
+  std::string lattice_path;
+  double dt_s = 0.0;
+  int epochs = 0;
+  std::uint64_t seed = 0;
+  io::ArgParser p("dvpf_learn transition",
+                  "Learns the 8 transition kernels from demonstrations (executed or commanded\n"
+                  "velocities as actions), saves a DVPF-TRANSITION model file, prints paper\n"
+                  "Table 1 on the demonstrations and writes it as JSON.\n"
+                  "Settings: built-in defaults < --params < --lattice < --dt/--epochs/--seed.");
+  p.list("--demos", "FILE", "demonstration CSV files (see dvpf/io/demonstration_csv.hpp)",
+         &demo_paths)
+      .required();
+  p.option("--out", "MODEL", "model file to write (DVPF-TRANSITION v1)", &out_path).required();
+  p.option("--json", "METRICS", "metrics JSON file to write", &json_path).required();
+  p.option("--params", "YAML", "DVPF config file (lattice, dt_s, training, ...)", &params_path);
+  p.option("--lattice", "YAML", "config file whose `lattice` section is used", &lattice_path);
+  p.option("--dt", "S", "resampling / filter step in seconds (default 0.0625)", &dt_s);
+  p.option("--epochs", "N", "training epochs (default 30)", &epochs);
+  p.option("--seed", "N", "seed of the initial kernels and the shuffling (default 1)", &seed);
+  io::add_log_level_option(p);
+  if (!p.parse(args)) {
+    std::cout << p.help();
+    return 0;
+  }
+
+  io::DvpfConfig config;
+  if (!params_path.empty()) config = io::load_config(params_path, config);
+  if (!lattice_path.empty()) config.lattice = io::load_config(lattice_path, config).lattice;
+  if (p.given("--dt")) {
+    if (!(dt_s > 0.0)) throw io::UsageError("--dt: must be > 0");
+    config.dt_s = dt_s;
+  }
+  if (p.given("--epochs")) {
+    if (epochs < 0) throw io::UsageError("--epochs: must be >= 0");
+    config.training.epochs = epochs;
+  }
+  if (p.given("--seed")) config.training.seed = seed;
+  const core::Lattice lattice(config.lattice);
+  io::log_info("lattice ", lattice.describe(), ", dt ", config.dt_s, " s, ", config.training.epochs,
+               " epochs, seed ", config.training.seed);
+
+  std::vector<core::Demonstration> demos;
+  for (const std::string& path : demo_paths) {
+    throw_if_stopped();
+    demos.push_back(io::load_demonstration_csv(path, config.csv_options()));
+    io::log_info("loaded ", path, ": ", demos.back().steps(), " steps of ", config.dt_s, " s");
+  }
+
+  io::ProgressLine progress("epoch", static_cast<std::size_t>(config.training.epochs));
+  const TransitionJobResult result =
+      learn_transitions(demos, config, [&](const core::TransitionEpochReport& e) {
+        std::ostringstream detail;
+        detail << "loss " << e.mean_loss << " lr " << e.learning_rate;
+        progress.update(static_cast<std::size_t>(e.epoch), detail.str());
+        throw_if_stopped();
+      });
+  io::log_info("trained on ", result.training_samples, " samples in ", progress.elapsed_s(), " s");
+  if (result.clamped_states > 0) {
+    io::log_warn(result.clamped_states, " observed states lay outside the lattice (clamped)");
+  }
+  throw_if_stopped();
+
+  io::save_dynamics_model(out_path, result.model);
+  io::log_info("wrote model ", out_path);
+  std::ostringstream json;
+  write_metrics_json(json, result, config);
+  io::write_file_atomic(json_path, json.str());
+  io::log_info("wrote metrics ", json_path);
+  std::cout << format_table1(result.table1);
+  return 0;
+}
+
+}  // namespace
+
+io::Subcommand transition_subcommand() {
+  return {"transition", "learn transition kernels from demonstrations, print Table 1",
+          run_transition};
+}
+
+}  // namespace dvpf::learner
