@@ -1,0 +1,130 @@
+// The command watchdog / failsafe of the vehicle link: checks every velocity command against
+// limits and decides, from the time since the last valid command, whether the vehicle tracks
+// commands, holds its position or lands. Pure logic: no clock, no middleware; the caller
+// passes `now_ns` (monotonic, int64 nanoseconds) to every call.
+//
+// State machine (times are measured from the last *accepted* command, t_cmd):
+//
+//   kWaiting --valid command--> kTracking
+//   kTracking --now - t_cmd >= hold_after_s--> kHold            (failsafe_active)
+//   kHold --valid command--> kTracking
+//   kHold --now - t_cmd >= land_after_s--> kLanding              (failsafe_active)
+//   kLanding --vehicle reports landed--> kLanded                 (failsafe_active)
+//   kLanded --valid command--> kTracking                         (explicit re-launch)
+//
+// - kWaiting (no command yet) asks for nothing: the vehicle stays in its start mode.
+// - In kLanding, commands are checked and counted but ignored (`ignored_commands()`): a
+//   failsafe landing is latched until touchdown, so a stuttering command source cannot
+//   bounce the vehicle between landing and flight.
+// - Rejected commands (NaN/Inf, or beyond a speed limit) never refresh t_cmd: a stream of bad
+//   commands triggers the failsafe like no commands at all.
+// - Time going backwards (now_ns < t_cmd) is treated as age 0 (never a spurious failsafe).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace dvpf::vehicle_link {
+
+/// A velocity command in the world frame (the DVPF action).
+struct Command {
+  double vx_mps = 0.0;
+  double vy_mps = 0.0;
+  double vz_mps = 0.0;
+  double yaw_rate_radps = 0.0;
+  bool operator==(const Command&) const = default;
+};
+
+struct WatchdogParams {
+  /// No accepted command for this long: hold position. > 0.
+  double hold_after_s = 0.5;
+  /// No accepted command for this long (from the last command, not from the hold): land.
+  /// >= hold_after_s.
+  double land_after_s = 3.0;
+  /// Limits; a command beyond one is rejected (not clipped). > 0.
+  double max_speed_xy_mps = 2.0;  ///< on the horizontal norm sqrt(vx^2 + vy^2)
+  double max_speed_z_mps = 1.0;   ///< on |vz|
+  double max_yaw_rate_radps = 2.0;
+
+  /// Throws std::invalid_argument naming the field and the value when a value is non-finite
+  /// or out of range.
+  void validate() const;
+};
+
+enum class FailsafeState { kWaiting, kTracking, kHold, kLanding, kLanded };
+/// "waiting", "tracking", "hold", "landing", "landed".
+std::string_view to_string(FailsafeState state);
+
+/// Why a command was rejected (kAccepted when it was not).
+enum class CommandVerdict { kAccepted, kNotFinite, kSpeedXyLimit, kSpeedZLimit, kYawRateLimit };
+/// "accepted", "not finite", ...
+std::string_view to_string(CommandVerdict verdict);
+
+/// What the vehicle should do now.
+struct Setpoint {
+  enum class Kind {
+    kNone,      ///< nothing asked (kWaiting, kLanded): leave the vehicle's mode alone
+    kVelocity,  ///< track `velocity`
+    kHold,      ///< hold the current position
+    kLand,      ///< land where it is
+  };
+  Kind kind = Kind::kNone;
+  Command velocity;
+  bool operator==(const Setpoint&) const = default;
+};
+
+class CommandWatchdog {
+ public:
+  /// Validates `params` (throws std::invalid_argument).
+  explicit CommandWatchdog(WatchdogParams params);
+
+  /// Checks `command` (received at `now_ns`). When accepted, it becomes the tracked command
+  /// and refreshes the timer (unless in kLanding, where it is ignored and counted). Rejected
+  /// commands are counted per reason and change nothing else.
+  CommandVerdict on_command(const Command& command, std::int64_t now_ns);
+
+  /// Advances the state machine to `now_ns`; `landed` is the vehicle's touchdown flag (used
+  /// to leave kLanding). Returns the set point for the vehicle. Call it at the control rate.
+  Setpoint update(std::int64_t now_ns, bool landed);
+
+  FailsafeState state() const { return state_; }
+  /// True in kHold, kLanding and kLanded.
+  bool failsafe_active() const;
+  /// Seconds since the last accepted command at `now_ns` (0 before the first one).
+  double command_age_s(std::int64_t now_ns) const;
+  /// The current set point (as returned by the last update()).
+  const Setpoint& setpoint() const { return setpoint_; }
+
+  std::uint64_t accepted_commands() const { return accepted_; }
+  std::uint64_t rejected_commands() const { return rejected_; }
+  std::uint64_t rejected(CommandVerdict reason) const;
+  /// Valid commands that arrived during a failsafe landing.
+  std::uint64_t ignored_commands() const { return ignored_; }
+  /// Number of state changes so far (to detect them cheaply).
+  std::uint64_t transitions() const { return transitions_; }
+
+  const WatchdogParams& params() const { return params_; }
+
+  /// The verdict for `command` under `params`, without any state.
+  static CommandVerdict check(const Command& command, const WatchdogParams& params);
+
+ private:
+  void enter(FailsafeState s);
+
+  WatchdogParams params_;
+  std::int64_t hold_after_ns_;
+  std::int64_t land_after_ns_;
+  FailsafeState state_ = FailsafeState::kWaiting;
+  Setpoint setpoint_;
+  Command last_command_;
+  bool have_command_ = false;
+  std::int64_t last_command_ns_ = 0;
+  std::uint64_t accepted_ = 0;
+  std::uint64_t rejected_ = 0;
+  std::uint64_t rejected_by_reason_[5] = {0, 0, 0, 0, 0};
+  std::uint64_t ignored_ = 0;
+  std::uint64_t transitions_ = 0;
+};
+
+}  // namespace dvpf::vehicle_link

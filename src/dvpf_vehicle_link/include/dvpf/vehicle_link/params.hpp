@@ -1,0 +1,80 @@
+// Parameters of the vehicle link node, read from YAML (`--params FILE.yaml`).
+//
+// Every key is optional (defaults below, also in config/vehicle_link.yaml); unknown keys and
+// values of the wrong type are rejected with the key path named:
+//
+//   node_name: vehicle_link        # heartbeat node name
+//   frame_id: world                # frame of poses (and of clouds when camera.express_in_world)
+//   world_file: ""                 # dvpf_sim world YAML; relative to the params file; "" = empty
+//   arena seed: 1                        # simulator randomness (wind gusts, noise, dropouts)
+//   initial_pose: {x_m: 0.0, y_m: 0.0, z_m: 1.0, yaw_rad: 0.0}
+//   start: hovering                # hovering (airborne, hold) | takeoff | ground (idle)
+//   time_scale: 1.0                # simulated seconds per wall second (> 0)
+//   step_period_s: 0.002           # wall period of the vehicle thread's loop
+//   rates: {status_hz: 10.0, heartbeat_hz: 1.0, camera_hz: 0.0}   # 0 = off
+//   limits: {max_speed_xy_mps: 2.0, max_speed_z_mps: 1.0, max_yaw_rate_radps: 2.0}
+//   failsafe: {hold_after_s: 0.5, land_after_s: 3.0}
+//   mocap: {rate_hz: 100.0, position_noise_std_m: 0.0003, yaw_noise_std_rad: 0.002,
+//           dropout_probability: 0.005, dropout_mean_length_samples: 3.0}
+//   camera: {width_px: 160, height_px: 120, horizontal_fov_rad: 0.995,
+//            position_m: [0, -6, 2.6], target_m: [0, 0, 0.6], express_in_world: true}
+//   dds: {vendor: cyclonedds, domain_id: 0}   # --dds / --domain-id / DVPF_DDS / DVPF_DOMAIN_ID win
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "dvpf/sim/mocap.hpp"
+#include "dvpf/sim/rgbd_camera.hpp"
+#include "dvpf/vehicle_link/command_watchdog.hpp"
+
+namespace dvpf::vehicle_link {
+
+enum class StartMode { kHovering, kTakeoff, kGround };
+
+struct VehicleLinkParams {
+  std::string node_name = "vehicle_link";
+  std::string frame_id = "world";
+  std::filesystem::path world_file;  ///< empty: the default empty arena
+  std::uint64_t seed = 1;
+  double initial_x_m = 0.0;
+  double initial_y_m = 0.0;
+  double initial_z_m = 1.0;
+  double initial_yaw_rad = 0.0;
+  StartMode start = StartMode::kHovering;
+  double time_scale = 1.0;
+  double step_period_s = 0.002;
+  double status_rate_hz = 10.0;
+  double heartbeat_rate_hz = 1.0;
+  double camera_rate_hz = 0.0;
+  WatchdogParams watchdog;
+  sim::MocapParams mocap;
+  sim::RgbdCameraParams camera = default_camera();
+  std::string vendor = "cyclonedds";
+  int domain_id = 0;
+
+  /// Throws std::invalid_argument naming the field for an out-of-range value.
+  void validate() const;
+  static sim::RgbdCameraParams default_camera();
+};
+
+/// Error in a parameter file: "<source>: <key path>: <problem>".
+class ParamsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parses YAML text over `base` (only the keys present change) and validates the result.
+/// `source` names the input in errors; a relative world_file is resolved against
+/// `base_dir`. Throws ParamsError.
+VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
+                               const std::filesystem::path& base_dir, VehicleLinkParams base = {});
+/// Reads a file (relative world_file resolved against its folder). Throws ParamsError.
+VehicleLinkParams load_params(const std::filesystem::path& path, VehicleLinkParams base = {});
+
+/// The parameters as YAML in the schema above.
+std::string to_yaml(const VehicleLinkParams& params);
+
+}  // namespace dvpf::vehicle_link

@@ -1,0 +1,62 @@
+// The names and QoS profiles of every DVPF topic, in ONE place that every node includes
+// (header-only; target dvpf_vehicle_link::topics). Provisional home: the lead may move this
+// header into dvpf_transport; keep names and profiles here until then.
+//
+// Conventions: names are "dvpf/<area>/<what>"; publisher and subscriber of a topic use the
+// same profile (the command deadline must match on both sides). Stamps (Header::stamp_ns)
+// are int64 nanoseconds of the system clock, CLOCK_REALTIME; the vehicle link stamps with
+// "simulated wall time" = its start time + simulation time, so in real-time runs stamps are
+// comparable with other nodes' clocks on the same host.
+#pragma once
+
+#include <chrono>
+
+#include "dvpf/msg/messages.hpp"
+#include "dvpf/transport/qos.hpp"
+
+namespace dvpf::topics {
+
+using transport::Qos;
+
+// ---- vehicle link (publisher: dvpf_vehicle_link)
+/// msg::PoseStamped, 100 Hz, frame "world". Sensor QoS. Subscribers: belief tracker, tests.
+inline constexpr const char* kPose = "dvpf/vehicle/pose";
+/// msg::VehicleStatus, 10 Hz and on every failsafe state change. Status QoS.
+inline constexpr const char* kVehicleStatus = "dvpf/vehicle/status";
+/// msg::PointCloud from the simulated RGB-D camera, 0 (off) to 10 Hz. Sensor QoS (depth 2).
+/// Subscriber: perception.
+inline constexpr const char* kCameraCloud = "dvpf/camera/cloud";
+/// msg::VelocityCommand (world frame), at the control rate. Command QoS. Publisher: planner;
+/// subscriber: vehicle link.
+inline constexpr const char* kVelocityCommand = "dvpf/vehicle/cmd_vel";
+
+// ---- every node
+/// msg::Heartbeat from every node (Heartbeat::node_name tells them apart), 1 Hz. Status QoS.
+inline constexpr const char* kHeartbeat = "dvpf/heartbeat";
+
+// ---- estimator / planner / learner (names reserved for the other nodes)
+/// msg::VoxelGrid on the planning lattice. Publisher: perception. Sensor QoS (depth 2).
+inline constexpr const char* kVoxelGrid = "dvpf/perception/voxels";
+/// msg::SparseBelief at the pose rate. Publisher: belief tracker. Sensor QoS.
+inline constexpr const char* kBelief = "dvpf/belief/sparse";
+/// msg::Odometry, the belief's estimate. Publisher: belief tracker. Sensor QoS.
+inline constexpr const char* kEstimate = "dvpf/belief/estimate";
+/// msg::TransitionModel. Publisher: learner service. Latched-model QoS.
+inline constexpr const char* kTransitionModel = "dvpf/model/transition";
+/// msg::PolicyField. Publisher: learner service. Latched-model QoS.
+inline constexpr const char* kPolicyField = "dvpf/model/policy_field";
+/// The learner service (request / reply / progress topics: see transport/service.hpp).
+inline constexpr const char* kLearnerService = "dvpf/learner";
+
+// ---- QoS profiles
+/// Deadline of the command topic (both sides): twice the planner's slowest control period.
+inline constexpr std::chrono::milliseconds kCommandDeadline{200};
+
+inline Qos pose_qos() { return Qos::sensor(5); }
+inline Qos status_qos() { return Qos::status(10); }
+inline Qos heartbeat_qos() { return Qos::status(10); }
+inline Qos cloud_qos() { return Qos::sensor(2); }
+inline Qos command_qos() { return Qos::command(kCommandDeadline); }
+inline Qos model_qos() { return Qos::latched_model(); }
+
+}  // namespace dvpf::topics

@@ -1,0 +1,122 @@
+// The vehicle link node: a VehicleBackend (the simulator by default) behind the DDS topics of
+// topics.hpp. It owns the CommandWatchdog and the publications; the backend and the
+// participant come in through the constructor (in-process transport in unit tests).
+//
+// Threading: velocity commands arrive on a middleware thread and are only queued there.
+// Everything else (watchdog, backend, publishing) runs on the caller of advance(), normally
+// the node's vehicle thread started by start(), which paces the backend in (scaled) real time.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "dvpf/msg/messages.hpp"
+#include "dvpf/transport/participant.hpp"
+#include "dvpf/vehicle_link/command_watchdog.hpp"
+#include "dvpf/vehicle_link/params.hpp"
+#include "dvpf/vehicle_link/vehicle_backend.hpp"
+
+namespace dvpf::vehicle_link {
+
+/// Counters of a running node (a consistent snapshot).
+struct NodeStats {
+  std::uint64_t poses_published = 0;
+  std::uint64_t publish_failures = 0;  ///< on every topic
+  std::uint64_t statuses_published = 0;
+  std::uint64_t heartbeats_published = 0;
+  std::uint64_t clouds_published = 0;
+  std::uint64_t commands_received = 0;
+  std::uint64_t commands_accepted = 0;
+  std::uint64_t commands_rejected = 0;  ///< by the watchdog (NaN/Inf, limits)
+  std::uint64_t commands_ignored = 0;   ///< valid, during a failsafe landing
+  std::uint64_t commands_dropped = 0;   ///< queue overflow (more than 64 between two steps)
+  std::uint64_t backend_errors = 0;     ///< exceptions from the backend, caught and logged
+  std::uint64_t lagging_steps = 0;      ///< steps where the loop fell behind real time
+  std::int64_t sim_time_ns = 0;         ///< backend time
+  std::int64_t wall_time_ns = 0;        ///< wall time the vehicle thread ran
+  double real_time_factor = 0.0;        ///< sim time / wall time of the vehicle thread
+  double max_step_wall_ms = 0.0;        ///< longest advance() call
+  FailsafeState failsafe = FailsafeState::kWaiting;
+};
+
+class VehicleLinkNode {
+ public:
+  /// Creates the publishers and the command subscriber on `participant` (which must outlive
+  /// the node) and applies the start mode to `backend`. `stamp_offset_ns` is added to backend
+  /// times to make message stamps (system clock at start in the executable, 0 in tests).
+  /// Throws TransportError, or std::invalid_argument for invalid params.
+  VehicleLinkNode(const VehicleLinkParams& params, std::unique_ptr<VehicleBackend> backend,
+                  transport::Participant& participant, std::int64_t stamp_offset_ns = 0);
+  ~VehicleLinkNode();
+  VehicleLinkNode(const VehicleLinkNode&) = delete;
+  VehicleLinkNode& operator=(const VehicleLinkNode&) = delete;
+
+  /// One step of `dt_ns` backend time: drains queued commands into the watchdog, applies its
+  /// set point, steps the backend and publishes what is due. Never throws for a bad message or
+  /// a backend error (logs and counts). Not thread-safe: one caller at a time.
+  void advance(std::int64_t dt_ns);
+
+  /// Starts the vehicle thread: advance() every params.step_period_s of wall time, by the wall
+  /// time elapsed times params.time_scale (at most 50 ms of wall time per step; beyond that the
+  /// simulation lags and `lagging_steps` counts it).
+  void start();
+  /// Stops and joins the vehicle thread (idempotent; also done by the destructor).
+  void stop();
+
+  NodeStats stats() const;
+
+ private:
+  void apply(const Setpoint& sp);
+  void publish_poses();
+  void publish_status(bool force);
+  void publish_heartbeat();
+  void publish_cloud();
+  msg::VehicleStatus make_status() const;
+  std::int64_t stamp(std::int64_t t_ns) const { return stamp_offset_ns_ + t_ns; }
+  void on_command(const msg::VelocityCommand& m);
+  void run();
+
+  VehicleLinkParams params_;
+  std::unique_ptr<VehicleBackend> backend_;
+  std::int64_t stamp_offset_ns_;
+  CommandWatchdog watchdog_;
+
+  std::unique_ptr<transport::Publisher<msg::PoseStamped>> pose_pub_;
+  std::unique_ptr<transport::Publisher<msg::VehicleStatus>> status_pub_;
+  std::unique_ptr<transport::Publisher<msg::Heartbeat>> heartbeat_pub_;
+  std::unique_ptr<transport::Publisher<msg::PointCloud>> cloud_pub_;
+  std::unique_ptr<transport::Subscriber<msg::VelocityCommand>> command_sub_;
+
+  // Command mailbox (middleware thread -> vehicle thread).
+  std::mutex inbox_mutex_;
+  std::deque<Command> inbox_;
+  std::uint64_t received_ = 0;
+  std::uint64_t dropped_ = 0;
+
+  // Vehicle-thread state.
+  Setpoint::Kind applied_ = Setpoint::Kind::kNone;
+  std::uint64_t last_transitions_ = 0;
+  std::int64_t next_status_ns_ = 0;
+  std::int64_t next_heartbeat_ns_ = 0;
+  std::int64_t next_cloud_ns_ = 0;
+  std::uint64_t heartbeat_counter_ = 0;
+  std::uint64_t rejected_logged_ = 0;
+  std::uint64_t rejected_at_last_heartbeat_ = 0;
+  CloudFrame cloud_;
+
+  mutable std::mutex stats_mutex_;
+  NodeStats stats_;
+
+  std::thread thread_;
+  std::mutex run_mutex_;
+  std::condition_variable run_cv_;
+  bool stop_ = false;
+};
+
+}  // namespace dvpf::vehicle_link

@@ -1,0 +1,162 @@
+#include "dvpf/vehicle_link/command_watchdog.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace dvpf::vehicle_link {
+namespace {
+
+std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+
+void require(bool ok, const char* field, double value, const char* rule) {
+  if (ok) return;
+  std::ostringstream out;
+  out << "WatchdogParams." << field << " = " << value << ": must be " << rule;
+  throw std::invalid_argument(out.str());
+}
+
+}  // namespace
+
+void WatchdogParams::validate() const {
+  require(std::isfinite(hold_after_s) && hold_after_s > 0.0 && hold_after_s < 1e6, "hold_after_s",
+          hold_after_s, "finite, > 0 and < 1e6");
+  require(std::isfinite(land_after_s) && land_after_s >= hold_after_s && land_after_s < 1e6,
+          "land_after_s", land_after_s, "finite, >= hold_after_s and < 1e6");
+  require(std::isfinite(max_speed_xy_mps) && max_speed_xy_mps > 0.0, "max_speed_xy_mps",
+          max_speed_xy_mps, "finite and > 0");
+  require(std::isfinite(max_speed_z_mps) && max_speed_z_mps > 0.0, "max_speed_z_mps",
+          max_speed_z_mps, "finite and > 0");
+  require(std::isfinite(max_yaw_rate_radps) && max_yaw_rate_radps > 0.0, "max_yaw_rate_radps",
+          max_yaw_rate_radps, "finite and > 0");
+}
+
+std::string_view to_string(FailsafeState state) {
+  switch (state) {
+    case FailsafeState::kWaiting:
+      return "waiting";
+    case FailsafeState::kTracking:
+      return "tracking";
+    case FailsafeState::kHold:
+      return "hold";
+    case FailsafeState::kLanding:
+      return "landing";
+    case FailsafeState::kLanded:
+      return "landed";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(CommandVerdict verdict) {
+  switch (verdict) {
+    case CommandVerdict::kAccepted:
+      return "accepted";
+    case CommandVerdict::kNotFinite:
+      return "not finite";
+    case CommandVerdict::kSpeedXyLimit:
+      return "horizontal speed beyond limit";
+    case CommandVerdict::kSpeedZLimit:
+      return "vertical speed beyond limit";
+    case CommandVerdict::kYawRateLimit:
+      return "yaw rate beyond limit";
+  }
+  return "unknown";
+}
+
+CommandWatchdog::CommandWatchdog(WatchdogParams params) : params_(params) {
+  params_.validate();
+  hold_after_ns_ = seconds_to_ns(params_.hold_after_s);
+  land_after_ns_ = seconds_to_ns(params_.land_after_s);
+}
+
+CommandVerdict CommandWatchdog::check(const Command& c, const WatchdogParams& p) {
+  if (!std::isfinite(c.vx_mps) || !std::isfinite(c.vy_mps) || !std::isfinite(c.vz_mps) ||
+      !std::isfinite(c.yaw_rate_radps)) {
+    return CommandVerdict::kNotFinite;
+  }
+  if (std::hypot(c.vx_mps, c.vy_mps) > p.max_speed_xy_mps) return CommandVerdict::kSpeedXyLimit;
+  if (std::abs(c.vz_mps) > p.max_speed_z_mps) return CommandVerdict::kSpeedZLimit;
+  if (std::abs(c.yaw_rate_radps) > p.max_yaw_rate_radps) return CommandVerdict::kYawRateLimit;
+  return CommandVerdict::kAccepted;
+}
+
+CommandVerdict CommandWatchdog::on_command(const Command& command, std::int64_t now_ns) {
+  const CommandVerdict verdict = check(command, params_);
+  if (verdict != CommandVerdict::kAccepted) {
+    ++rejected_;
+    ++rejected_by_reason_[static_cast<int>(verdict)];
+    return verdict;
+  }
+  ++accepted_;
+  if (state_ == FailsafeState::kLanding) {
+    ++ignored_;
+    return verdict;
+  }
+  last_command_ = command;
+  last_command_ns_ = now_ns;
+  have_command_ = true;
+  enter(FailsafeState::kTracking);
+  setpoint_ = {Setpoint::Kind::kVelocity, command};
+  return verdict;
+}
+
+Setpoint CommandWatchdog::update(std::int64_t now_ns, bool landed) {
+  const std::int64_t age_ns =
+      have_command_ && now_ns > last_command_ns_ ? now_ns - last_command_ns_ : 0;
+  switch (state_) {
+    case FailsafeState::kWaiting:
+    case FailsafeState::kLanded:
+      setpoint_ = {};
+      break;
+    case FailsafeState::kTracking:
+      if (age_ns >= land_after_ns_) {
+        enter(FailsafeState::kLanding);
+        setpoint_ = {Setpoint::Kind::kLand, {}};
+      } else if (age_ns >= hold_after_ns_) {
+        enter(FailsafeState::kHold);
+        setpoint_ = {Setpoint::Kind::kHold, {}};
+      } else {
+        setpoint_ = {Setpoint::Kind::kVelocity, last_command_};
+      }
+      break;
+    case FailsafeState::kHold:
+      if (age_ns >= land_after_ns_) {
+        enter(FailsafeState::kLanding);
+        setpoint_ = {Setpoint::Kind::kLand, {}};
+      } else {
+        setpoint_ = {Setpoint::Kind::kHold, {}};
+      }
+      break;
+    case FailsafeState::kLanding:
+      if (landed) {
+        enter(FailsafeState::kLanded);
+        setpoint_ = {};
+      } else {
+        setpoint_ = {Setpoint::Kind::kLand, {}};
+      }
+      break;
+  }
+  return setpoint_;
+}
+
+bool CommandWatchdog::failsafe_active() const {
+  return state_ == FailsafeState::kHold || state_ == FailsafeState::kLanding ||
+         state_ == FailsafeState::kLanded;
+}
+
+double CommandWatchdog::command_age_s(std::int64_t now_ns) const {
+  if (!have_command_ || now_ns <= last_command_ns_) return 0.0;
+  return static_cast<double>(now_ns - last_command_ns_) * 1e-9;
+}
+
+std::uint64_t CommandWatchdog::rejected(CommandVerdict reason) const {
+  return rejected_by_reason_[static_cast<int>(reason)];
+}
+
+void CommandWatchdog::enter(FailsafeState s) {
+  if (s == state_) return;
+  state_ = s;
+  ++transitions_;
+}
+
+}  // namespace dvpf::vehicle_link

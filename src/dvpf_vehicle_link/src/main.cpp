@@ -1,0 +1,133 @@
+// dvpf_vehicle_link: the simulator behind DDS topics (see vehicle_link_node.hpp, topics.hpp).
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dvpf/io/args.hpp"
+#include "dvpf/io/log.hpp"
+#include "dvpf/io/stop_signal.hpp"
+#include "dvpf/sim/world_io.hpp"
+#include "dvpf/transport/factory.hpp"
+#include "dvpf/transport/options.hpp"
+#include "dvpf/vehicle_link/params.hpp"
+#include "dvpf/vehicle_link/sim_backend.hpp"
+#include "dvpf/vehicle_link/vehicle_link_node.hpp"
+
+namespace vl = dvpf::vehicle_link;
+namespace io = dvpf::io;
+
+namespace {
+
+vl::SimBackendConfig backend_config(const vl::VehicleLinkParams& p) {
+  vl::SimBackendConfig c;
+  if (!p.world_file.empty()) c.simulator.world = dvpf::sim::load_world(p.world_file);
+  c.simulator.mocap = p.mocap;
+  c.simulator.seed = p.seed;
+  c.simulator.initial_p_W_m = Eigen::Vector3d(p.initial_x_m, p.initial_y_m, p.initial_z_m);
+  c.simulator.initial_yaw_rad = p.initial_yaw_rad;
+  c.simulator.start_hovering = p.start == vl::StartMode::kHovering;
+  // Commands beyond the watchdog's limits are rejected; the controller must not clip below.
+  c.simulator.controller.max_speed_xy_mps =
+      std::max(c.simulator.controller.max_speed_xy_mps, p.watchdog.max_speed_xy_mps);
+  c.simulator.controller.max_speed_z_mps =
+      std::max(c.simulator.controller.max_speed_z_mps, p.watchdog.max_speed_z_mps);
+  c.simulator.controller.max_yaw_rate_radps =
+      std::max(c.simulator.controller.max_yaw_rate_radps, p.watchdog.max_yaw_rate_radps);
+  if (p.camera_rate_hz > 0.0) c.camera = p.camera;
+  return c;
+}
+
+int run(int argc, char** argv) {
+  std::string params_file;
+  std::string dds;
+  int domain_id = -1;
+  bool print_params = false;
+  io::ArgParser parser(
+      "dvpf_vehicle_link",
+      "Runs the quadrotor simulator in (scaled) real time behind DDS topics: publishes the pose "
+      "(100 Hz), vehicle status, heartbeat and camera clouds; takes velocity commands through a "
+      "watchdog that holds position when commands stop and lands after a timeout.");
+  parser.option("--params", "FILE.yaml", "parameter file (see config/vehicle_link.yaml)",
+                &params_file);
+  parser.option("--dds", "VENDOR",
+                "cyclonedds | fastdds | inprocess (default: env DVPF_DDS, "
+                "then the params file, then cyclonedds)",
+                &dds);
+  parser.option("--domain-id", "N",
+                "DDS domain id (default: env DVPF_DOMAIN_ID, then the "
+                "params file, then 0)",
+                &domain_id);
+  parser.flag("--print-params", "print the effective parameters as YAML and exit", &print_params);
+  io::add_log_level_option(parser);
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (!parser.parse(args)) {
+    std::cout << parser.help();
+    return 0;
+  }
+
+  vl::VehicleLinkParams params;
+  if (!params_file.empty()) params = vl::load_params(params_file);
+  dvpf::transport::ParticipantOptions defaults;
+  defaults.vendor = dvpf::transport::parse_vendor(params.vendor);
+  defaults.domain_id = params.domain_id;
+  defaults.name = params.node_name;
+  const dvpf::transport::ParticipantOptions popts =
+      dvpf::transport::participant_options_from(argc, argv, defaults);
+  params.vendor = dvpf::transport::to_string(popts.vendor);
+  params.domain_id = popts.domain_id;
+  if (print_params) {
+    std::cout << vl::to_yaml(params);
+    return 0;
+  }
+
+  io::install_stop_handlers();
+  auto participant = dvpf::transport::make_participant(popts);
+  const auto stamp_offset_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                   std::chrono::system_clock::now().time_since_epoch())
+                                   .count();
+  vl::VehicleLinkNode node(params, std::make_unique<vl::SimBackend>(backend_config(params)),
+                           *participant, stamp_offset_ns);
+  node.start();
+  io::log_info("running (time scale ", params.time_scale, ", step ", params.step_period_s * 1e3,
+               " ms, camera ", params.camera_rate_hz, " Hz); Ctrl-C to stop");
+  auto next_report = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!io::stop_requested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (std::chrono::steady_clock::now() >= next_report) {
+      next_report += std::chrono::seconds(10);
+      const vl::NodeStats s = node.stats();
+      io::log_debug("sim ", s.sim_time_ns * 1e-9, " s, rtf ", s.real_time_factor, ", poses ",
+                    s.poses_published, ", commands ", s.commands_accepted, "/", s.commands_received,
+                    ", failsafe ", vl::to_string(s.failsafe));
+    }
+  }
+  node.stop();
+  const vl::NodeStats s = node.stats();
+  io::log_info("stopped by signal ", io::stop_signal(), ": sim ", s.sim_time_ns * 1e-9,
+               " s in wall ", s.wall_time_ns * 1e-9, " s (real-time factor ", s.real_time_factor,
+               ", longest step ", s.max_step_wall_ms, " ms, lagging steps ", s.lagging_steps,
+               "); poses ", s.poses_published, ", statuses ", s.statuses_published, ", clouds ",
+               s.clouds_published, ", commands ", s.commands_accepted, " accepted / ",
+               s.commands_rejected, " rejected / ", s.commands_ignored, " ignored / ",
+               s.commands_dropped, " dropped, publish failures ", s.publish_failures,
+               ", backend errors ", s.backend_errors);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const io::UsageError& e) {
+    std::cerr << "dvpf_vehicle_link: " << e.what() << "\nTry 'dvpf_vehicle_link --help'.\n";
+    return 2;
+  } catch (const std::exception& e) {
+    io::log_error("dvpf_vehicle_link: ", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,278 @@
+#include "dvpf/vehicle_link/params.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+namespace dvpf::vehicle_link {
+namespace {
+
+class Reader {
+ public:
+  Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
+    throw ParamsError(source_ + ": " + path + ": " + problem);
+  }
+
+  void check_keys(const YAML::Node& map, const std::string& path,
+                  const std::set<std::string>& allowed) const {
+    if (!map.IsMap()) fail(path.empty() ? "<document>" : path, "expected a mapping");
+    for (const auto& kv : map) {
+      const std::string key = kv.first.as<std::string>();
+      if (!allowed.contains(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(join(path, key), "unknown key (known: " + list + ")");
+      }
+    }
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  template <class T>
+  void get(const YAML::Node& map, const std::string& path, const char* key, T* out) const {
+    const YAML::Node n = map[key];
+    if (!n) return;
+    try {
+      if (!n.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "not a scalar");
+      *out = n.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(join(path, key), "expected " + type_name<T>() + ", got '" + text(n) + "'");
+    }
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(*out)) fail(join(path, key), "must be finite");
+    }
+  }
+
+  void get_vec3(const YAML::Node& map, const std::string& path, const char* key,
+                Eigen::Vector3d* out) const {
+    const YAML::Node n = map[key];
+    if (!n) return;
+    if (!n.IsSequence() || n.size() != 3) fail(join(path, key), "expected [x, y, z]");
+    for (int i = 0; i < 3; ++i) {
+      try {
+        (*out)[i] = n[i].as<double>();
+      } catch (const YAML::Exception&) {
+        fail(join(path, key), "expected a number at index " + std::to_string(i));
+      }
+      if (!std::isfinite((*out)[i])) fail(join(path, key), "must be finite");
+    }
+  }
+
+ private:
+  template <class T>
+  static std::string type_name() {
+    if constexpr (std::is_same_v<T, bool>)
+      return "true or false";
+    else if constexpr (std::is_floating_point_v<T>)
+      return "a number";
+    else if constexpr (std::is_integral_v<T>)
+      return "an integer";
+    else
+      return "a string";
+  }
+  static std::string text(const YAML::Node& n) {
+    if (n.IsScalar()) return n.Scalar();
+    return n.IsSequence() ? "<sequence>" : "<mapping>";
+  }
+
+  std::string source_;
+};
+
+void require(bool ok, const std::string& field, double value, const char* rule) {
+  if (ok) return;
+  std::ostringstream out;
+  out << field << " = " << value << ": must be " << rule;
+  throw std::invalid_argument(out.str());
+}
+
+const char* start_name(StartMode m) {
+  switch (m) {
+    case StartMode::kHovering:
+      return "hovering";
+    case StartMode::kTakeoff:
+      return "takeoff";
+    case StartMode::kGround:
+      return "ground";
+  }
+  return "hovering";
+}
+
+}  // namespace
+
+sim::RgbdCameraParams VehicleLinkParams::default_camera() {
+  sim::RgbdCameraParams c;
+  c.express_in_world = true;
+  return c;
+}
+
+void VehicleLinkParams::validate() const {
+  require(time_scale > 0.0 && time_scale <= 100.0, "time_scale", time_scale, "in (0, 100]");
+  require(step_period_s >= 1e-4 && step_period_s <= 0.05, "step_period_s", step_period_s,
+          "in [0.0001, 0.05]");
+  require(status_rate_hz >= 0.0 && status_rate_hz <= 1000.0, "rates.status_hz", status_rate_hz,
+          "in [0, 1000]");
+  require(heartbeat_rate_hz >= 0.0 && heartbeat_rate_hz <= 100.0, "rates.heartbeat_hz",
+          heartbeat_rate_hz, "in [0, 100]");
+  require(camera_rate_hz >= 0.0 && camera_rate_hz <= 60.0, "rates.camera_hz", camera_rate_hz,
+          "in [0, 60]");
+  require(domain_id >= 0 && domain_id <= 232, "dds.domain_id", domain_id, "in [0, 232]");
+  watchdog.validate();
+  mocap.validate();
+  camera.validate();
+}
+
+VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
+                               const std::filesystem::path& base_dir, VehicleLinkParams p) {
+  Reader r(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml));
+  } catch (const YAML::Exception& e) {
+    throw ParamsError(source + ": YAML syntax error: " + e.what());
+  }
+  if (root.IsNull()) return p;  // empty file: defaults
+  r.check_keys(
+      root, "",
+      {"node_name", "frame_id", "world_file", "seed", "initial_pose", "start", "time_scale",
+       "step_period_s", "rates", "limits", "failsafe", "mocap", "camera", "dds"});
+  r.get(root, "", "node_name", &p.node_name);
+  r.get(root, "", "frame_id", &p.frame_id);
+  std::string world;
+  if (root["world_file"]) {
+    r.get(root, "", "world_file", &world);
+    p.world_file = world.empty()                                ? std::filesystem::path()
+                   : std::filesystem::path(world).is_absolute() ? std::filesystem::path(world)
+                                                                : base_dir / world;
+  }
+  r.get(root, "", "seed", &p.seed);
+  if (const YAML::Node n = root["initial_pose"]) {
+    r.check_keys(n, "initial_pose", {"x_m", "y_m", "z_m", "yaw_rad"});
+    r.get(n, "initial_pose", "x_m", &p.initial_x_m);
+    r.get(n, "initial_pose", "y_m", &p.initial_y_m);
+    r.get(n, "initial_pose", "z_m", &p.initial_z_m);
+    r.get(n, "initial_pose", "yaw_rad", &p.initial_yaw_rad);
+  }
+  if (root["start"]) {
+    std::string s;
+    r.get(root, "", "start", &s);
+    if (s == "hovering")
+      p.start = StartMode::kHovering;
+    else if (s == "takeoff")
+      p.start = StartMode::kTakeoff;
+    else if (s == "ground")
+      p.start = StartMode::kGround;
+    else
+      r.fail("start", "'" + s + "' is not one of hovering, takeoff, ground");
+  }
+  r.get(root, "", "time_scale", &p.time_scale);
+  r.get(root, "", "step_period_s", &p.step_period_s);
+  if (const YAML::Node n = root["rates"]) {
+    r.check_keys(n, "rates", {"status_hz", "heartbeat_hz", "camera_hz"});
+    r.get(n, "rates", "status_hz", &p.status_rate_hz);
+    r.get(n, "rates", "heartbeat_hz", &p.heartbeat_rate_hz);
+    r.get(n, "rates", "camera_hz", &p.camera_rate_hz);
+  }
+  if (const YAML::Node n = root["limits"]) {
+    r.check_keys(n, "limits", {"max_speed_xy_mps", "max_speed_z_mps", "max_yaw_rate_radps"});
+    r.get(n, "limits", "max_speed_xy_mps", &p.watchdog.max_speed_xy_mps);
+    r.get(n, "limits", "max_speed_z_mps", &p.watchdog.max_speed_z_mps);
+    r.get(n, "limits", "max_yaw_rate_radps", &p.watchdog.max_yaw_rate_radps);
+  }
+  if (const YAML::Node n = root["failsafe"]) {
+    r.check_keys(n, "failsafe", {"hold_after_s", "land_after_s"});
+    r.get(n, "failsafe", "hold_after_s", &p.watchdog.hold_after_s);
+    r.get(n, "failsafe", "land_after_s", &p.watchdog.land_after_s);
+  }
+  if (const YAML::Node n = root["mocap"]) {
+    r.check_keys(n, "mocap",
+                 {"rate_hz", "position_noise_std_m", "yaw_noise_std_rad", "dropout_probability",
+                  "dropout_mean_length_samples"});
+    r.get(n, "mocap", "rate_hz", &p.mocap.rate_hz);
+    r.get(n, "mocap", "position_noise_std_m", &p.mocap.position_noise_std_m);
+    r.get(n, "mocap", "yaw_noise_std_rad", &p.mocap.yaw_noise_std_rad);
+    r.get(n, "mocap", "dropout_probability", &p.mocap.dropout_probability);
+    r.get(n, "mocap", "dropout_mean_length_samples", &p.mocap.dropout_mean_length_samples);
+  }
+  if (const YAML::Node n = root["camera"]) {
+    r.check_keys(n, "camera",
+                 {"width_px", "height_px", "horizontal_fov_rad", "position_m", "target_m",
+                  "express_in_world", "min_range_m", "max_range_m"});
+    r.get(n, "camera", "width_px", &p.camera.width_px);
+    r.get(n, "camera", "height_px", &p.camera.height_px);
+    r.get(n, "camera", "horizontal_fov_rad", &p.camera.horizontal_fov_rad);
+    r.get_vec3(n, "camera", "position_m", &p.camera.p_W_m);
+    r.get_vec3(n, "camera", "target_m", &p.camera.target_W_m);
+    r.get(n, "camera", "express_in_world", &p.camera.express_in_world);
+    r.get(n, "camera", "min_range_m", &p.camera.min_range_m);
+    r.get(n, "camera", "max_range_m", &p.camera.max_range_m);
+  }
+  if (const YAML::Node n = root["dds"]) {
+    r.check_keys(n, "dds", {"vendor", "domain_id"});
+    r.get(n, "dds", "vendor", &p.vendor);
+    r.get(n, "dds", "domain_id", &p.domain_id);
+  }
+  try {
+    p.validate();
+  } catch (const std::exception& e) {
+    throw ParamsError(source + ": " + e.what());
+  }
+  return p;
+}
+
+VehicleLinkParams load_params(const std::filesystem::path& path, VehicleLinkParams base) {
+  std::ifstream in(path);
+  if (!in) throw ParamsError(path.string() + ": cannot open the parameter file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_params(text.str(), path.string(), path.parent_path(), std::move(base));
+}
+
+std::string to_yaml(const VehicleLinkParams& p) {
+  std::ostringstream o;
+  o.precision(12);
+  const auto v3 = [](const Eigen::Vector3d& v) {
+    std::ostringstream s;
+    s.precision(12);
+    s << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+    return s.str();
+  };
+  o << "node_name: " << p.node_name << "\n"
+    << "frame_id: " << p.frame_id << "\n"
+    << "world_file: \"" << p.world_file.string() << "\"\n"
+    << "seed: " << p.seed << "\n"
+    << "initial_pose: {x_m: " << p.initial_x_m << ", y_m: " << p.initial_y_m
+    << ", z_m: " << p.initial_z_m << ", yaw_rad: " << p.initial_yaw_rad << "}\n"
+    << "start: " << start_name(p.start) << "\n"
+    << "time_scale: " << p.time_scale << "\n"
+    << "step_period_s: " << p.step_period_s << "\n"
+    << "rates: {status_hz: " << p.status_rate_hz << ", heartbeat_hz: " << p.heartbeat_rate_hz
+    << ", camera_hz: " << p.camera_rate_hz << "}\n"
+    << "limits: {max_speed_xy_mps: " << p.watchdog.max_speed_xy_mps
+    << ", max_speed_z_mps: " << p.watchdog.max_speed_z_mps
+    << ", max_yaw_rate_radps: " << p.watchdog.max_yaw_rate_radps << "}\n"
+    << "failsafe: {hold_after_s: " << p.watchdog.hold_after_s
+    << ", land_after_s: " << p.watchdog.land_after_s << "}\n"
+    << "mocap: {rate_hz: " << p.mocap.rate_hz
+    << ", position_noise_std_m: " << p.mocap.position_noise_std_m
+    << ", yaw_noise_std_rad: " << p.mocap.yaw_noise_std_rad
+    << ", dropout_probability: " << p.mocap.dropout_probability
+    << ", dropout_mean_length_samples: " << p.mocap.dropout_mean_length_samples << "}\n"
+    << "camera: {width_px: " << p.camera.width_px << ", height_px: " << p.camera.height_px
+    << ", horizontal_fov_rad: " << p.camera.horizontal_fov_rad
+    << ", position_m: " << v3(p.camera.p_W_m) << ", target_m: " << v3(p.camera.target_W_m)
+    << ", express_in_world: " << (p.camera.express_in_world ? "true" : "false")
+    << ", min_range_m: " << p.camera.min_range_m << ", max_range_m: " << p.camera.max_range_m
+    << "}\n"
+    << "dds: {vendor: " << p.vendor << ", domain_id: " << p.domain_id << "}\n";
+  return o.str();
+}
+
+}  // namespace dvpf::vehicle_link

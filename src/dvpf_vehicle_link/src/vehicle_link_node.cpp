@@ -1,0 +1,378 @@
+#include "dvpf/vehicle_link/vehicle_link_node.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "dvpf/io/log.hpp"
+#include "dvpf/vehicle_link/topics.hpp"
+
+namespace dvpf::vehicle_link {
+namespace {
+
+constexpr std::size_t kInboxCapacity = 64;
+constexpr std::int64_t kMaxStepWallNs = 50'000'000;  // 50 ms
+
+std::int64_t period_ns(double rate_hz) {
+  return rate_hz > 0.0 ? static_cast<std::int64_t>(std::llround(1e9 / rate_hz)) : 0;
+}
+
+std::string describe(const Command& c) {
+  std::ostringstream o;
+  o << "(vx " << c.vx_mps << ", vy " << c.vy_mps << ", vz " << c.vz_mps << ", yaw rate "
+    << c.yaw_rate_radps << ")";
+  return o.str();
+}
+
+// Rejections logged individually before switching to every 100th.
+constexpr std::uint64_t kRejectionsLoggedInFull = 10;
+
+}  // namespace
+
+VehicleLinkNode::VehicleLinkNode(const VehicleLinkParams& params,
+                                 std::unique_ptr<VehicleBackend> backend,
+                                 transport::Participant& participant, std::int64_t stamp_offset_ns)
+    : params_(params),
+      backend_(std::move(backend)),
+      stamp_offset_ns_(stamp_offset_ns),
+      watchdog_(params.watchdog) {
+  params_.validate();
+  pose_pub_ = participant.create_publisher<msg::PoseStamped>(topics::kPose, topics::pose_qos());
+  status_pub_ = participant.create_publisher<msg::VehicleStatus>(topics::kVehicleStatus,
+                                                                 topics::status_qos());
+  heartbeat_pub_ =
+      participant.create_publisher<msg::Heartbeat>(topics::kHeartbeat, topics::heartbeat_qos());
+  if (params_.camera_rate_hz > 0.0) {
+    cloud_pub_ =
+        participant.create_publisher<msg::PointCloud>(topics::kCameraCloud, topics::cloud_qos());
+  }
+  transport::SubscriberOptions<msg::VelocityCommand> options;
+  // The watchdog checks and counts every command itself (NaN included), so the transport's
+  // validation is off here: a bad command must reach it to be counted in the status.
+  options.validate = false;
+  options.on_message = [this](const msg::VelocityCommand& m) { on_command(m); };
+  command_sub_ = participant.create_subscriber<msg::VelocityCommand>(
+      topics::kVelocityCommand, topics::command_qos(), std::move(options));
+
+  switch (params_.start) {
+    case StartMode::kHovering:
+      break;  // the backend starts airborne in hold
+    case StartMode::kTakeoff:
+      backend_->set_mode(BackendMode::kTakeoff);
+      break;
+    case StartMode::kGround:
+      break;
+  }
+  io::log_info("vehicle link '", params_.node_name, "' on ", participant.vendor(), " domain ",
+               participant.domain_id(), ": pose on ", topics::kPose, ", commands on ",
+               topics::kVelocityCommand, ", failsafe hold after ", params_.watchdog.hold_after_s,
+               " s, land after ", params_.watchdog.land_after_s, " s");
+}
+
+VehicleLinkNode::~VehicleLinkNode() {
+  stop();
+  // Unsubscribe before the members the callback touches go away.
+  command_sub_.reset();
+}
+
+void VehicleLinkNode::on_command(const msg::VelocityCommand& m) {
+  std::lock_guard lock(inbox_mutex_);
+  ++received_;
+  if (inbox_.size() >= kInboxCapacity) {
+    inbox_.pop_front();
+    ++dropped_;
+  }
+  inbox_.push_back({m.vx_mps, m.vy_mps, m.vz_mps, m.yaw_rate_radps});
+}
+
+void VehicleLinkNode::apply(const Setpoint& sp) {
+  try {
+    switch (sp.kind) {
+      case Setpoint::Kind::kNone:
+        break;
+      case Setpoint::Kind::kVelocity:
+        if (applied_ != Setpoint::Kind::kVelocity) backend_->set_mode(BackendMode::kVelocity);
+        backend_->set_velocity_command(sp.velocity);
+        break;
+      case Setpoint::Kind::kHold:
+        if (applied_ != Setpoint::Kind::kHold) backend_->set_mode(BackendMode::kHold);
+        break;
+      case Setpoint::Kind::kLand:
+        if (applied_ != Setpoint::Kind::kLand) backend_->set_mode(BackendMode::kLand);
+        break;
+    }
+    applied_ = sp.kind;
+  } catch (const std::exception& e) {
+    std::lock_guard lock(stats_mutex_);
+    ++stats_.backend_errors;
+    io::log_error("backend refused the set point: ", e.what());
+  }
+}
+
+void VehicleLinkNode::advance(std::int64_t dt_ns) {
+  // 1. Commands -> watchdog (at the current backend time).
+  std::deque<Command> commands;
+  std::uint64_t received = 0;
+  std::uint64_t dropped = 0;
+  {
+    std::lock_guard lock(inbox_mutex_);
+    commands.swap(inbox_);
+    received = received_;
+    dropped = dropped_;
+  }
+  const std::int64_t now_ns = backend_->time_ns();
+  for (const Command& c : commands) {
+    const CommandVerdict v = watchdog_.on_command(c, now_ns);
+    if (v != CommandVerdict::kAccepted) {
+      const std::uint64_t n = watchdog_.rejected_commands();
+      if (n <= kRejectionsLoggedInFull || n % 100 == 0) {
+        io::log_warn("rejected velocity command ", describe(c), ": ", to_string(v), " (", n,
+                     " rejected so far",
+                     n == kRejectionsLoggedInFull ? "; logging every 100th from now on)" : ")");
+      }
+    }
+  }
+
+  // 2. Failsafe state machine -> backend.
+  const BackendStatus before = backend_->status();
+  const Setpoint sp = watchdog_.update(now_ns, before.landed);
+  const bool changed = watchdog_.transitions() != last_transitions_;
+  if (changed) {
+    last_transitions_ = watchdog_.transitions();
+    const FailsafeState s = watchdog_.state();
+    if (watchdog_.failsafe_active()) {
+      io::log_warn("failsafe: ", to_string(s), " (no valid command for ",
+                   watchdog_.command_age_s(now_ns), " s)");
+    } else {
+      io::log_info("command watchdog: ", to_string(s));
+    }
+  }
+  apply(sp);
+
+  // 3. Step the backend.
+  if (dt_ns > 0) {
+    try {
+      backend_->step(dt_ns);
+    } catch (const std::exception& e) {
+      std::lock_guard lock(stats_mutex_);
+      ++stats_.backend_errors;
+      io::log_error("backend step failed: ", e.what());
+    }
+  }
+
+  // 4. Publications.
+  publish_poses();
+  const std::int64_t t = backend_->time_ns();
+  if (changed || (period_ns(params_.status_rate_hz) > 0 && t >= next_status_ns_)) {
+    publish_status(changed);
+  }
+  if (period_ns(params_.heartbeat_rate_hz) > 0 && t >= next_heartbeat_ns_) publish_heartbeat();
+  if (cloud_pub_ && t >= next_cloud_ns_) publish_cloud();
+
+  std::lock_guard lock(stats_mutex_);
+  stats_.commands_received = received;
+  stats_.commands_dropped = dropped;
+  stats_.commands_accepted = watchdog_.accepted_commands();
+  stats_.commands_rejected = watchdog_.rejected_commands();
+  stats_.commands_ignored = watchdog_.ignored_commands();
+  stats_.sim_time_ns = t;
+  stats_.failsafe = watchdog_.state();
+}
+
+void VehicleLinkNode::publish_poses() {
+  std::uint64_t ok = 0;
+  std::uint64_t failed = 0;
+  for (const PoseSample& s : backend_->take_pose_samples()) {
+    msg::PoseStamped m;
+    m.header.stamp_ns = stamp(s.t_ns);
+    m.header.frame_id = params_.frame_id;
+    m.x_m = s.x_m;
+    m.y_m = s.y_m;
+    m.z_m = s.z_m;
+    m.roll_rad = s.roll_rad;
+    m.pitch_rad = s.pitch_rad;
+    m.yaw_rad = s.yaw_rad;
+    (pose_pub_->publish(m) ? ok : failed) += 1;
+  }
+  std::lock_guard lock(stats_mutex_);
+  stats_.poses_published += ok;
+  stats_.publish_failures += failed;
+}
+
+msg::VehicleStatus VehicleLinkNode::make_status() const {
+  const BackendStatus b = backend_->status();
+  msg::VehicleStatus m;
+  m.header.stamp_ns = stamp(b.t_ns);
+  m.header.frame_id = params_.frame_id;
+  m.armed = b.armed;
+  m.failsafe_active = watchdog_.failsafe_active();
+  m.battery_fraction = std::clamp(b.battery_fraction, 0.0, 1.0);
+  m.last_command_age_s = watchdog_.command_age_s(b.t_ns);
+  m.rejected_commands = static_cast<std::uint32_t>(
+      std::min<std::uint64_t>(watchdog_.rejected_commands(), UINT32_MAX));
+  msg::VehicleMode mode = msg::VehicleMode::kIdle;
+  if (b.collided) {
+    mode = msg::VehicleMode::kError;
+  } else {
+    switch (watchdog_.state()) {
+      case FailsafeState::kHold:
+        mode = msg::VehicleMode::kHold;
+        break;
+      case FailsafeState::kLanding:
+        mode = msg::VehicleMode::kLanding;
+        break;
+      case FailsafeState::kLanded:
+        mode = b.landed ? msg::VehicleMode::kLanded : msg::VehicleMode::kLanding;
+        break;
+      case FailsafeState::kWaiting:
+      case FailsafeState::kTracking:
+        switch (b.mode) {
+          case BackendMode::kIdle:
+            mode = msg::VehicleMode::kIdle;
+            break;
+          case BackendMode::kTakeoff:
+            mode = msg::VehicleMode::kArmed;
+            break;
+          case BackendMode::kHold:
+            mode = msg::VehicleMode::kHold;
+            break;
+          case BackendMode::kLand:
+            mode = msg::VehicleMode::kLanding;
+            break;
+          case BackendMode::kVelocity:
+            mode = msg::VehicleMode::kFlying;
+            break;
+        }
+        break;
+    }
+  }
+  m.mode = static_cast<std::uint8_t>(mode);
+  std::ostringstream text;
+  text << "failsafe " << to_string(watchdog_.state()) << ", backend " << to_string(b.mode);
+  if (b.collided) text << ", COLLIDED";
+  m.message = text.str();
+  return m;
+}
+
+void VehicleLinkNode::publish_status(bool /*force*/) {
+  const bool ok = status_pub_->publish(make_status());
+  next_status_ns_ = backend_->time_ns() + period_ns(params_.status_rate_hz);
+  std::lock_guard lock(stats_mutex_);
+  (ok ? stats_.statuses_published : stats_.publish_failures) += 1;
+}
+
+void VehicleLinkNode::publish_heartbeat() {
+  const BackendStatus b = backend_->status();
+  msg::Heartbeat m;
+  m.header.stamp_ns = stamp(b.t_ns);
+  m.header.frame_id = params_.frame_id;
+  m.node_name = params_.node_name;
+  m.counter = ++heartbeat_counter_;
+  const std::uint64_t rejected = watchdog_.rejected_commands();
+  NodeStats s = stats();
+  std::ostringstream detail;
+  detail << "failsafe " << to_string(watchdog_.state()) << ", poses " << s.poses_published
+         << ", commands " << s.commands_accepted << " accepted / " << rejected << " rejected, rtf "
+         << s.real_time_factor;
+  msg::Health h = msg::Health::kOk;
+  if (b.collided || s.backend_errors > 0) {
+    h = msg::Health::kError;
+  } else if (watchdog_.failsafe_active() || rejected != rejected_at_last_heartbeat_ ||
+             s.lagging_steps > 0) {
+    h = msg::Health::kWarn;
+  }
+  rejected_at_last_heartbeat_ = rejected;
+  m.health = static_cast<std::uint8_t>(h);
+  m.detail = detail.str();
+  const bool ok = heartbeat_pub_->publish(m);
+  next_heartbeat_ns_ = b.t_ns + period_ns(params_.heartbeat_rate_hz);
+  std::lock_guard lock(stats_mutex_);
+  (ok ? stats_.heartbeats_published : stats_.publish_failures) += 1;
+}
+
+void VehicleLinkNode::publish_cloud() {
+  next_cloud_ns_ = backend_->time_ns() + period_ns(params_.camera_rate_hz);
+  bool ok = false;
+  try {
+    if (!backend_->camera_cloud(cloud_)) return;
+    msg::PointCloud m;
+    m.header.stamp_ns = stamp(cloud_.t_ns);
+    m.header.frame_id = cloud_.frame_id;
+    m.xyz_m = cloud_.xyz_m;
+    m.rgb = cloud_.rgb;
+    ok = cloud_pub_->publish(m);
+  } catch (const std::exception& e) {
+    std::lock_guard lock(stats_mutex_);
+    ++stats_.backend_errors;
+    io::log_error("camera render failed: ", e.what());
+    return;
+  }
+  std::lock_guard lock(stats_mutex_);
+  (ok ? stats_.clouds_published : stats_.publish_failures) += 1;
+}
+
+NodeStats VehicleLinkNode::stats() const {
+  std::lock_guard lock(stats_mutex_);
+  return stats_;
+}
+
+void VehicleLinkNode::start() {
+  if (thread_.joinable()) return;
+  {
+    std::lock_guard lock(run_mutex_);
+    stop_ = false;
+  }
+  thread_ = std::thread([this] { run(); });
+}
+
+void VehicleLinkNode::stop() {
+  {
+    std::lock_guard lock(run_mutex_);
+    stop_ = true;
+  }
+  run_cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void VehicleLinkNode::run() {
+  using Clock = std::chrono::steady_clock;
+  const auto period = std::chrono::nanoseconds(
+      static_cast<std::int64_t>(std::llround(params_.step_period_s * 1e9)));
+  const auto t0 = Clock::now();
+  const std::int64_t sim0 = backend_->time_ns();
+  std::int64_t wall_done_ns = 0;  // wall time already turned into sim time
+  auto next = t0;
+  for (;;) {
+    next += period;
+    {
+      std::unique_lock lock(run_mutex_);
+      if (run_cv_.wait_until(lock, next, [this] { return stop_; })) break;
+    }
+    const auto now = Clock::now();
+    if (now - next > 4 * period) next = now;  // do not burst after a stall
+    const std::int64_t wall_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(now - t0).count();
+    std::int64_t wall_step_ns = wall_ns - wall_done_ns;
+    bool lagging = false;
+    if (wall_step_ns > kMaxStepWallNs) {
+      wall_step_ns = kMaxStepWallNs;
+      lagging = true;
+    }
+    wall_done_ns = wall_ns;
+    const auto dt_ns = static_cast<std::int64_t>(
+        std::llround(static_cast<double>(wall_step_ns) * params_.time_scale));
+    const auto a0 = Clock::now();
+    if (dt_ns > 0) advance(dt_ns);
+    const double step_ms = std::chrono::duration<double, std::milli>(Clock::now() - a0).count();
+    std::lock_guard lock(stats_mutex_);
+    stats_.wall_time_ns = wall_ns;
+    stats_.real_time_factor =
+        wall_ns > 0 ? static_cast<double>(backend_->time_ns() - sim0) / static_cast<double>(wall_ns)
+                    : 0.0;
+    stats_.max_step_wall_ms = std::max(stats_.max_step_wall_ms, step_ms);
+    if (lagging) ++stats_.lagging_steps;
+  }
+}
+
+}  // namespace dvpf::vehicle_link

@@ -1,0 +1,206 @@
+// Tests of CommandWatchdog: the failsafe state machine with time moved by hand.
+#include "dvpf/vehicle_link/command_watchdog.hpp"
+
+#include <cmath>
+#include <limits>
+#include <regex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace dvpf::vehicle_link {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+using Kind = Setpoint::Kind;
+using S = FailsafeState;
+
+const Command kForward{0.5, 0.0, 0.0, 0.0};
+
+// One scripted event: at t_ms, optionally a command, then update(); expect state and set point.
+struct Event {
+  std::int64_t t_ms;
+  bool send;
+  Command command;
+  bool landed;
+  S state;
+  Kind kind;
+};
+
+struct Script {
+  const char* name;
+  std::vector<Event> events;
+};
+
+// Tests that scripted command streams drive the documented state machine (default params:
+// hold after 0.5 s, land after 3 s).
+TEST(CommandWatchdogTest, FollowsTheDocumentedStateMachine) {
+  const std::vector<Script> scripts = {
+      {"no command ever: waits, asks nothing",
+       {{0, false, {}, false, S::kWaiting, Kind::kNone},
+        {10'000, false, {}, false, S::kWaiting, Kind::kNone}}},
+      {"steady commands keep tracking",
+       {{0, true, kForward, false, S::kTracking, Kind::kVelocity},
+        {400, true, kForward, false, S::kTracking, Kind::kVelocity},
+        {800, true, kForward, false, S::kTracking, Kind::kVelocity},
+        {1200, false, {}, false, S::kTracking, Kind::kVelocity}}},
+      {"stop: hold at exactly 0.5 s, land at exactly 3 s, landed on touchdown",
+       {{0, true, kForward, false, S::kTracking, Kind::kVelocity},
+        {499, false, {}, false, S::kTracking, Kind::kVelocity},
+        {500, false, {}, false, S::kHold, Kind::kHold},
+        {2999, false, {}, false, S::kHold, Kind::kHold},
+        {3000, false, {}, false, S::kLanding, Kind::kLand},
+        {5000, false, {}, false, S::kLanding, Kind::kLand},
+        {6000, false, {}, true, S::kLanded, Kind::kNone}}},
+      {"a command during hold resumes tracking",
+       {{0, true, kForward, false, S::kTracking, Kind::kVelocity},
+        {1000, false, {}, false, S::kHold, Kind::kHold},
+        {1100, true, kForward, false, S::kTracking, Kind::kVelocity},
+        {1500, false, {}, false, S::kTracking, Kind::kVelocity},
+        {1600, false, {}, false, S::kHold, Kind::kHold}}},
+      {"a command during landing is ignored until touchdown",
+       {{0, true, kForward, false, S::kTracking, Kind::kVelocity},
+        {3000, false, {}, false, S::kLanding, Kind::kLand},
+        {3100, true, kForward, false, S::kLanding, Kind::kLand},
+        {3200, false, {}, true, S::kLanded, Kind::kNone},
+        {3300, true, kForward, false, S::kTracking, Kind::kVelocity}}},
+      {"a long gap jumps straight from tracking to landing",
+       {{0, true, kForward, false, S::kTracking, Kind::kVelocity},
+        {10'000, false, {}, false, S::kLanding, Kind::kLand}}},
+      {"rejected commands do not refresh the timer",
+       {{0, true, kForward, false, S::kTracking, Kind::kVelocity},
+        {300, true, {kNaN, 0, 0, 0}, false, S::kTracking, Kind::kVelocity},
+        {500, true, {9.0, 0, 0, 0}, false, S::kHold, Kind::kHold},
+        {3000, true, {0, 0, 0, kInf}, false, S::kLanding, Kind::kLand}}},
+      {"bad commands alone never leave waiting",
+       {{0, true, {kNaN, kNaN, kNaN, kNaN}, false, S::kWaiting, Kind::kNone},
+        {100, true, {0, 0, 5.0, 0}, false, S::kWaiting, Kind::kNone}}},
+      {"time going backwards is age 0, not a failsafe",
+       {{1000, true, kForward, false, S::kTracking, Kind::kVelocity},
+        {200, false, {}, false, S::kTracking, Kind::kVelocity},
+        {1400, false, {}, false, S::kTracking, Kind::kVelocity}}},
+      {"landed flag while tracking or holding changes nothing",
+       {{0, true, kForward, true, S::kTracking, Kind::kVelocity},
+        {600, false, {}, true, S::kHold, Kind::kHold}}},
+  };
+  for (const Script& script : scripts) {
+    SCOPED_TRACE(script.name);
+    CommandWatchdog w(WatchdogParams{});
+    for (const Event& e : script.events) {
+      SCOPED_TRACE("t = " + std::to_string(e.t_ms) + " ms");
+      if (e.send) w.on_command(e.command, e.t_ms * kMs);
+      const Setpoint sp = w.update(e.t_ms * kMs, e.landed);
+      EXPECT_EQ(w.state(), e.state) << to_string(w.state()) << " vs " << to_string(e.state);
+      EXPECT_EQ(sp.kind, e.kind);
+      EXPECT_EQ(w.failsafe_active(),
+                e.state == S::kHold || e.state == S::kLanding || e.state == S::kLanded);
+      if (e.kind == Kind::kVelocity) {
+        EXPECT_EQ(sp.velocity, kForward);
+      }
+    }
+  }
+}
+
+struct VerdictCase {
+  Command command;
+  CommandVerdict verdict;
+};
+
+// Tests that each command is judged against the limits (NaN, Inf, beyond or at each limit).
+TEST(CommandWatchdogTest, ChecksEveryComponentAgainstItsLimit) {
+  WatchdogParams p;
+  p.max_speed_xy_mps = 2.0;
+  p.max_speed_z_mps = 1.0;
+  p.max_yaw_rate_radps = 1.5;
+  const std::vector<VerdictCase> cases = {
+      {{0, 0, 0, 0}, CommandVerdict::kAccepted},
+      {{2.0, 0, 0, 0}, CommandVerdict::kAccepted},        // at the limit
+      {{1.4, 1.4, 0, 0}, CommandVerdict::kAccepted},      // norm 1.98
+      {{1.5, 1.5, 0, 0}, CommandVerdict::kSpeedXyLimit},  // norm 2.12: each axis is fine
+      {{-2.01, 0, 0, 0}, CommandVerdict::kSpeedXyLimit},
+      {{0, 0, -1.0, 0}, CommandVerdict::kAccepted},
+      {{0, 0, 1.01, 0}, CommandVerdict::kSpeedZLimit},
+      {{0, 0, 0, -1.6}, CommandVerdict::kYawRateLimit},
+      {{kNaN, 0, 0, 0}, CommandVerdict::kNotFinite},
+      {{0, kNaN, 0, 0}, CommandVerdict::kNotFinite},
+      {{0, 0, kNaN, 0}, CommandVerdict::kNotFinite},
+      {{0, 0, 0, kNaN}, CommandVerdict::kNotFinite},
+      {{kInf, 0, 0, 0}, CommandVerdict::kNotFinite},
+      {{0, 0, -kInf, 0}, CommandVerdict::kNotFinite},
+      {{1e308, 1e308, 0, 0}, CommandVerdict::kSpeedXyLimit},  // hypot does not overflow to NaN
+  };
+  CommandWatchdog w(p);
+  std::uint64_t expected_rejected = 0;
+  for (const VerdictCase& c : cases) {
+    SCOPED_TRACE(std::string(to_string(c.verdict)));
+    EXPECT_EQ(CommandWatchdog::check(c.command, p), c.verdict);
+    EXPECT_EQ(w.on_command(c.command, 0), c.verdict);
+    if (c.verdict != CommandVerdict::kAccepted) ++expected_rejected;
+  }
+  EXPECT_EQ(w.rejected_commands(), expected_rejected);
+  EXPECT_EQ(w.rejected(CommandVerdict::kNotFinite), 6U);
+  EXPECT_EQ(w.rejected(CommandVerdict::kSpeedXyLimit), 3U);
+  EXPECT_EQ(w.rejected(CommandVerdict::kSpeedZLimit), 1U);
+  EXPECT_EQ(w.rejected(CommandVerdict::kYawRateLimit), 1U);
+  EXPECT_EQ(w.accepted_commands(), cases.size() - expected_rejected);
+}
+
+// Tests that custom timings are honoured and that ignored commands are counted.
+TEST(CommandWatchdogTest, HonoursCustomTimingsAndCountsIgnoredCommands) {
+  WatchdogParams p;
+  p.hold_after_s = 0.2;
+  p.land_after_s = 0.2;  // equal: straight to landing
+  CommandWatchdog w(p);
+  w.on_command(kForward, 0);
+  EXPECT_EQ(w.update(199 * kMs, false).kind, Kind::kVelocity);
+  EXPECT_EQ(w.update(200 * kMs, false).kind, Kind::kLand);
+  EXPECT_DOUBLE_EQ(w.command_age_s(200 * kMs), 0.2);
+  w.on_command(kForward, 250 * kMs);
+  w.on_command(kForward, 260 * kMs);
+  EXPECT_EQ(w.ignored_commands(), 2U);
+  EXPECT_EQ(w.accepted_commands(), 3U);
+  EXPECT_EQ(w.state(), S::kLanding);
+}
+
+struct BadParams {
+  const char* field;
+  WatchdogParams params;
+};
+
+// Tests that invalid parameters throw, naming the field.
+TEST(CommandWatchdogTest, RejectsInvalidParametersNamingTheField) {
+  auto with = [](auto set) {
+    WatchdogParams p;
+    set(p);
+    return p;
+  };
+  const std::vector<BadParams> cases = {
+      {"hold_after_s", with([](WatchdogParams& p) { p.hold_after_s = 0.0; })},
+      {"hold_after_s", with([](WatchdogParams& p) { p.hold_after_s = -1.0; })},
+      {"hold_after_s", with([](WatchdogParams& p) { p.hold_after_s = kNaN; })},
+      {"land_after_s", with([](WatchdogParams& p) { p.land_after_s = 0.4; })},
+      {"land_after_s", with([](WatchdogParams& p) { p.land_after_s = kInf; })},
+      {"max_speed_xy_mps", with([](WatchdogParams& p) { p.max_speed_xy_mps = 0.0; })},
+      {"max_speed_z_mps", with([](WatchdogParams& p) { p.max_speed_z_mps = kNaN; })},
+      {"max_yaw_rate_radps", with([](WatchdogParams& p) { p.max_yaw_rate_radps = -2.0; })},
+  };
+  for (const BadParams& c : cases) {
+    SCOPED_TRACE(c.field);
+    try {
+      CommandWatchdog w(c.params);
+      ADD_FAILURE() << "no exception";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_TRUE(std::regex_search(e.what(),
+                                    std::regex(std::string("WatchdogParams\\.") + c.field + " = ")))
+          << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dvpf::vehicle_link

@@ -1,0 +1,191 @@
+// Tests of VehicleLinkNode on the in-process transport, stepped by hand (no wall clock).
+#include "dvpf/vehicle_link/vehicle_link_node.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "dvpf/transport/inprocess.hpp"
+#include "dvpf/vehicle_link/sim_backend.hpp"
+#include "dvpf/vehicle_link/topics.hpp"
+
+namespace dvpf::vehicle_link {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+constexpr std::int64_t kStep = 2 * kMs;
+
+int next_domain() {
+  static std::atomic<int> d{150};
+  return d++;
+}
+
+class VehicleLinkNodeTest : public ::testing::Test {
+ protected:
+  VehicleLinkNodeTest() : participant_(transport::make_inprocess_participant(next_domain())) {
+    params_.mocap.dropout_probability = 0.0;
+  }
+
+  void make_node() {
+    SimBackendConfig c;
+    c.simulator.start_hovering = params_.start == StartMode::kHovering;
+    c.simulator.initial_p_W_m = Eigen::Vector3d(0.0, 0.0, 1.0);
+    c.simulator.mocap = params_.mocap;
+    if (params_.camera_rate_hz > 0.0) c.camera = params_.camera;
+    poses_ = participant_->create_subscriber<msg::PoseStamped>(
+        topics::kPose, topics::pose_qos(),
+        {[this](const msg::PoseStamped& m) { pose_log_.push_back(m); }, true, {}});
+    statuses_ = participant_->create_subscriber<msg::VehicleStatus>(
+        topics::kVehicleStatus, topics::status_qos(),
+        {[this](const msg::VehicleStatus& m) { status_log_.push_back(m); }, true, {}});
+    heartbeats_ = participant_->create_subscriber<msg::Heartbeat>(
+        topics::kHeartbeat, topics::heartbeat_qos(),
+        {[this](const msg::Heartbeat& m) { heartbeat_log_.push_back(m); }, true, {}});
+    clouds_ = participant_->create_subscriber<msg::PointCloud>(
+        topics::kCameraCloud, topics::cloud_qos(),
+        {[this](const msg::PointCloud& m) { cloud_log_.push_back(m); }, true, {}});
+    commands_ = participant_->create_publisher<msg::VelocityCommand>(topics::kVelocityCommand,
+                                                                     topics::command_qos());
+    node_ =
+        std::make_unique<VehicleLinkNode>(params_, std::make_unique<SimBackend>(c), *participant_);
+  }
+
+  // Runs for `ms` of simulated time; sends `cmd` every 20 ms when given.
+  void run_ms(std::int64_t ms, const msg::VelocityCommand* cmd = nullptr) {
+    for (std::int64_t t = 0; t < ms * kMs; t += kStep) {
+      if (cmd != nullptr && (t % (20 * kMs)) == 0) commands_->publish(*cmd);
+      node_->advance(kStep);
+    }
+  }
+
+  static msg::VelocityCommand command(double vx, double vy = 0.0, double vz = 0.0) {
+    msg::VelocityCommand c;
+    c.vx_mps = vx;
+    c.vy_mps = vy;
+    c.vz_mps = vz;
+    return c;
+  }
+
+  VehicleLinkParams params_;
+  std::unique_ptr<transport::Participant> participant_;
+  std::unique_ptr<transport::Subscriber<msg::PoseStamped>> poses_;
+  std::unique_ptr<transport::Subscriber<msg::VehicleStatus>> statuses_;
+  std::unique_ptr<transport::Subscriber<msg::Heartbeat>> heartbeats_;
+  std::unique_ptr<transport::Subscriber<msg::PointCloud>> clouds_;
+  std::unique_ptr<transport::Publisher<msg::VelocityCommand>> commands_;
+  std::vector<msg::PoseStamped> pose_log_;
+  std::vector<msg::VehicleStatus> status_log_;
+  std::vector<msg::Heartbeat> heartbeat_log_;
+  std::vector<msg::PointCloud> cloud_log_;
+  std::unique_ptr<VehicleLinkNode> node_;
+};
+
+// Tests that poses come at 100 Hz, status at 10 Hz and heartbeats at 1 Hz of simulated time.
+TEST_F(VehicleLinkNodeTest, PublishesPoseStatusAndHeartbeatAtTheirRates) {
+  make_node();
+  run_ms(2000);
+  EXPECT_NEAR(static_cast<double>(pose_log_.size()), 200.0, 2.0);
+  EXPECT_NEAR(static_cast<double>(status_log_.size()), 20.0, 1.0);
+  EXPECT_NEAR(static_cast<double>(heartbeat_log_.size()), 2.0, 1.0);
+  EXPECT_TRUE(cloud_log_.empty());  // camera off by default
+  ASSERT_FALSE(pose_log_.empty());
+  EXPECT_EQ(pose_log_.back().header.frame_id, "world");
+  EXPECT_NEAR(pose_log_.back().z_m, 1.0, 0.05);
+  EXPECT_EQ(heartbeat_log_.back().node_name, "vehicle_link");
+  EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kHold));
+  EXPECT_FALSE(status_log_.back().failsafe_active);
+  EXPECT_EQ(node_->stats().failsafe, FailsafeState::kWaiting);
+}
+
+// Tests that commands move the vehicle, and that stopping them holds, then lands.
+TEST_F(VehicleLinkNodeTest, TracksCommandsThenHoldsThenLandsWhenTheyStop) {
+  make_node();
+  const msg::VelocityCommand fwd = command(0.5);
+  run_ms(2000, &fwd);
+  ASSERT_FALSE(pose_log_.empty());
+  EXPECT_GT(pose_log_.back().x_m, 0.6);
+  EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kFlying));
+  EXPECT_EQ(node_->stats().failsafe, FailsafeState::kTracking);
+
+  status_log_.clear();
+  run_ms(600);  // > 0.5 s without commands
+  EXPECT_EQ(node_->stats().failsafe, FailsafeState::kHold);
+  ASSERT_FALSE(status_log_.empty());
+  EXPECT_TRUE(status_log_.back().failsafe_active);
+  EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kHold));
+  EXPECT_GT(status_log_.back().last_command_age_s, 0.5);
+  const double x_hold = pose_log_.back().x_m;
+  run_ms(1000);
+  EXPECT_NEAR(pose_log_.back().x_m, x_hold, 0.3);  // stopped, not drifting on
+
+  run_ms(1600);  // past 3 s since the last command
+  EXPECT_EQ(node_->stats().failsafe, FailsafeState::kLanding);
+  EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kLanding));
+  run_ms(5000);
+  EXPECT_EQ(node_->stats().failsafe, FailsafeState::kLanded);
+  EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kLanded));
+  EXPECT_FALSE(status_log_.back().armed);
+  EXPECT_LT(pose_log_.back().z_m, 0.2);
+}
+
+// Tests that NaN and out-of-limit commands are counted, reported in the status, and survived.
+TEST_F(VehicleLinkNodeTest, CountsAndSurvivesBadCommands) {
+  make_node();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  commands_->publish(command(nan));
+  commands_->publish(command(0.0, 0.0, 50.0));
+  commands_->publish(command(std::numeric_limits<double>::infinity()));
+  run_ms(500);
+  const NodeStats s = node_->stats();
+  EXPECT_EQ(s.commands_received, 3U);
+  EXPECT_EQ(s.commands_rejected, 3U);
+  EXPECT_EQ(s.commands_accepted, 0U);
+  EXPECT_EQ(s.backend_errors, 0U);
+  ASSERT_FALSE(status_log_.empty());
+  EXPECT_EQ(status_log_.back().rejected_commands, 3U);
+  EXPECT_EQ(s.failsafe, FailsafeState::kWaiting);
+  // Still alive and flying normally.
+  const msg::VelocityCommand good = command(0.0, 0.4);
+  const std::size_t before = pose_log_.size();
+  run_ms(1000, &good);
+  EXPECT_GT(pose_log_.size(), before + 90);
+  EXPECT_GT(pose_log_.back().y_m, 0.2);
+}
+
+// Tests that the camera publishes finite clouds at its configured rate.
+TEST_F(VehicleLinkNodeTest, PublishesCameraCloudsAtTheConfiguredRate) {
+  params_.camera_rate_hz = 5.0;
+  params_.camera.width_px = 80;
+  params_.camera.height_px = 60;
+  make_node();
+  run_ms(1000);
+  EXPECT_NEAR(static_cast<double>(cloud_log_.size()), 5.0, 1.0);
+  ASSERT_FALSE(cloud_log_.empty());
+  EXPECT_GT(cloud_log_.back().xyz_m.size(), 0U);
+  EXPECT_EQ(node_->stats().clouds_published, cloud_log_.size());
+}
+
+// Tests that the real-time thread runs the simulation near wall speed and stops cleanly.
+TEST_F(VehicleLinkNodeTest, RealTimeThreadKeepsPaceAndStops) {
+  params_.time_scale = 2.0;
+  make_node();
+  node_->start();
+  const auto t0 = std::chrono::steady_clock::now();
+  while (node_->stats().sim_time_ns < 1'000'000'000 &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  node_->stop();
+  const NodeStats s = node_->stats();
+  EXPECT_GE(s.sim_time_ns, 1'000'000'000);
+  EXPECT_GT(s.real_time_factor, 1.5);
+  EXPECT_LT(s.real_time_factor, 2.2);
+  EXPECT_GT(s.poses_published, 95U);
+}
+
+}  // namespace
+}  // namespace dvpf::vehicle_link

@@ -1,0 +1,293 @@
+// Integration test of the dvpf_vehicle_link executable over real DDS on loopback: the node
+// runs as a subprocess (Cyclone DDS) on its own domain; this process subscribes to its pose
+// and status and sends velocity commands, with Cyclone DDS and with Fast DDS (cross-vendor).
+// Every wait is a condition with a timeout; the node's log is printed when a test fails.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "dvpf/transport/factory.hpp"
+#include "dvpf/vehicle_link/topics.hpp"
+
+namespace dvpf {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+// Polls `pred` every 5 ms until it holds or `timeout` passes.
+bool wait_until(const std::function<bool()>& pred, Clock::duration timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (!pred()) {
+    if (Clock::now() >= deadline) return pred();
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
+// The node as a child process; output goes to a log file.
+class NodeProcess {
+ public:
+  NodeProcess(const std::vector<std::string>& args, const std::filesystem::path& log) : log_(log) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      std::vector<char*> argv;
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  ~NodeProcess() {
+    if (pid_ > 0 && !exited_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  bool alive() {
+    if (exited_) return false;
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      exited_ = true;
+      status_ = status;
+    }
+    return !exited_;
+  }
+  /// SIGINT, then waits; returns the exit status (-1 when it had to be killed).
+  int interrupt(Clock::duration timeout) {
+    if (alive()) kill(pid_, SIGINT);
+    if (!wait_until([&] { return !alive(); }, timeout)) return -1;
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
+  }
+  std::string log() const {
+    std::ifstream in(log_);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+ private:
+  std::filesystem::path log_;
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  int status_ = 0;
+};
+
+struct PoseLog {
+  std::mutex mutex;
+  std::vector<msg::PoseStamped> poses;
+  std::vector<Clock::time_point> arrivals;
+  std::size_t size() {
+    std::lock_guard lock(mutex);
+    return poses.size();
+  }
+  msg::PoseStamped last() {
+    std::lock_guard lock(mutex);
+    return poses.empty() ? msg::PoseStamped{} : poses.back();
+  }
+  // Poses that arrived in [from, to).
+  std::size_t count_between(Clock::time_point from, Clock::time_point to) {
+    std::lock_guard lock(mutex);
+    return static_cast<std::size_t>(std::count_if(arrivals.begin(), arrivals.end(),
+                                                  [&](auto t) { return t >= from && t < to; }));
+  }
+};
+
+struct StatusLog {
+  std::mutex mutex;
+  msg::VehicleStatus last;
+  std::size_t count = 0;
+  msg::VehicleStatus get() {
+    std::lock_guard lock(mutex);
+    return last;
+  }
+};
+
+class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Vendor> {
+ protected:
+  void SetUp() override {
+    domain_ = GetParam() == transport::Vendor::kCycloneDds ? 41 : 42;
+    dir_ = std::filesystem::temp_directory_path() /
+           ("dvpf_vl_it_" + std::to_string(getpid()) + "_" + std::to_string(domain_));
+    std::filesystem::create_directories(dir_);
+    const auto params = dir_ / "params.yaml";
+    std::ofstream(params) << "mocap: {dropout_probability: 0.0}\n"
+                             "failsafe: {hold_after_s: 0.5, land_after_s: 3.0}\n"
+                             "limits: {max_speed_xy_mps: 2.0, max_speed_z_mps: 1.0}\n"
+                             "rates: {status_hz: 20, heartbeat_hz: 2}\n";
+    node_ = std::make_unique<NodeProcess>(
+        std::vector<std::string>{DVPF_VEHICLE_LINK_EXE, "--dds", "cyclonedds", "--domain-id",
+                                 std::to_string(domain_), "--params", params.string()},
+        dir_ / "node.log");
+
+    participant_ = transport::make_participant(
+        transport::ParticipantOptions{GetParam(), domain_, "vehicle_link_it"});
+    pose_sub_ = participant_->create_subscriber<msg::PoseStamped>(
+        topics::kPose, topics::pose_qos(),
+        {[this](const msg::PoseStamped& m) {
+           std::lock_guard lock(poses_.mutex);
+           poses_.poses.push_back(m);
+           poses_.arrivals.push_back(Clock::now());
+         },
+         true,
+         {}});
+    status_sub_ = participant_->create_subscriber<msg::VehicleStatus>(
+        topics::kVehicleStatus, topics::status_qos(),
+        {[this](const msg::VehicleStatus& m) {
+           std::lock_guard lock(status_.mutex);
+           status_.last = m;
+           ++status_.count;
+         },
+         true,
+         {}});
+    cmd_pub_ = participant_->create_publisher<msg::VelocityCommand>(topics::kVelocityCommand,
+                                                                    topics::command_qos());
+  }
+
+  void TearDown() override {
+    sending_ = false;
+    if (sender_.joinable()) sender_.join();
+    const int status = node_->interrupt(10s);
+    EXPECT_EQ(status, 0) << "the node did not exit cleanly on SIGINT";
+    if (HasFailure()) std::cerr << "---- node log ----\n" << node_->log() << "------------\n";
+    cmd_pub_.reset();
+    pose_sub_.reset();
+    status_sub_.reset();
+    participant_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+
+  void start_sending(double vx, double vy) {
+    sending_ = true;
+    sender_ = std::thread([this, vx, vy] {
+      auto next = Clock::now();
+      while (sending_) {
+        msg::VelocityCommand c;
+        c.header.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                std::chrono::system_clock::now().time_since_epoch())
+                                .count();
+        c.vx_mps = vx;
+        c.vy_mps = vy;
+        cmd_pub_->publish(c);
+        next += 20ms;  // 50 Hz
+        std::this_thread::sleep_until(next);
+      }
+    });
+  }
+  Clock::time_point stop_sending() {
+    sending_ = false;
+    if (sender_.joinable()) sender_.join();
+    return Clock::now();
+  }
+
+  void wait_for_node() {
+    ASSERT_TRUE(pose_sub_->wait_for_publishers(1, 30s)) << "no pose publisher matched";
+    ASSERT_TRUE(cmd_pub_->wait_for_subscribers(1, 30s)) << "no command subscriber matched";
+    ASSERT_TRUE(wait_until([&] { return poses_.size() >= 10; }, 10s)) << "no poses arrive";
+  }
+
+  int domain_ = 0;
+  std::filesystem::path dir_;
+  std::unique_ptr<NodeProcess> node_;
+  std::unique_ptr<transport::Participant> participant_;
+  std::unique_ptr<transport::Subscriber<msg::PoseStamped>> pose_sub_;
+  std::unique_ptr<transport::Subscriber<msg::VehicleStatus>> status_sub_;
+  std::unique_ptr<transport::Publisher<msg::VelocityCommand>> cmd_pub_;
+  PoseLog poses_;
+  StatusLog status_;
+  std::atomic<bool> sending_{false};
+  std::thread sender_;
+};
+
+// Tests that poses arrive at 100 Hz, commands move the vehicle, the failsafe holds then
+// lands when they stop, and a NaN command is counted and survived.
+TEST_P(VehicleLinkIntegrationTest, PoseRateCommandsFailsafeAndBadCommands) {
+  wait_for_node();
+
+  // 1. Pose rate over a 2 s window (wall clock of this process).
+  const auto w0 = Clock::now();
+  const auto w1 = w0 + 2s;
+  ASSERT_TRUE(wait_until([&] { return Clock::now() >= w1 + 50ms; }, 5s));
+  const double rate_hz = static_cast<double>(poses_.count_between(w0, w1)) / 2.0;
+  std::cout << "[measured] pose rate " << rate_hz << " Hz (" << transport::to_string(GetParam())
+            << " subscriber)\n";
+  EXPECT_GT(rate_hz, 95.0);
+  EXPECT_LT(rate_hz, 105.0);
+
+  // 2. Commands move the vehicle.
+  const double x0 = poses_.last().x_m;
+  start_sending(0.5, 0.0);
+  EXPECT_TRUE(wait_until([&] { return poses_.last().x_m > x0 + 0.5; }, 5s))
+      << "x stayed at " << poses_.last().x_m << " from " << x0;
+  EXPECT_TRUE(wait_until(
+      [&] { return status_.get().mode == static_cast<std::uint8_t>(msg::VehicleMode::kFlying); },
+      2s));
+
+  // 3. Stop: hold after 0.5 s, land after 3 s, landed.
+  const auto t_stop = stop_sending();
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const auto s = status_.get();
+        return s.failsafe_active && s.mode == static_cast<std::uint8_t>(msg::VehicleMode::kHold);
+      },
+      3s))
+      << "no failsafe hold; last status: " << status_.get().message;
+  const double hold_after_s = std::chrono::duration<double>(Clock::now() - t_stop).count();
+  std::cout << "[measured] hold seen " << hold_after_s << " s after the last command\n";
+  EXPECT_GT(hold_after_s, 0.4);
+  EXPECT_LT(hold_after_s, 1.0);
+  ASSERT_TRUE(wait_until(
+      [&] { return status_.get().mode == static_cast<std::uint8_t>(msg::VehicleMode::kLanding); },
+      5s));
+  const double land_after_s = std::chrono::duration<double>(Clock::now() - t_stop).count();
+  std::cout << "[measured] landing seen " << land_after_s << " s after the last command\n";
+  EXPECT_GT(land_after_s, 2.9);
+  EXPECT_LT(land_after_s, 3.5);
+  EXPECT_TRUE(wait_until(
+      [&] { return status_.get().mode == static_cast<std::uint8_t>(msg::VehicleMode::kLanded); },
+      10s));
+  EXPECT_LT(poses_.last().z_m, 0.2);
+
+  // 4. A NaN command is counted and survived.
+  const std::uint32_t rejected_before = status_.get().rejected_commands;
+  msg::VelocityCommand bad;
+  bad.vx_mps = std::numeric_limits<double>::quiet_NaN();
+  cmd_pub_->publish(bad);
+  EXPECT_TRUE(
+      wait_until([&] { return status_.get().rejected_commands >= rejected_before + 1; }, 5s));
+  const std::size_t n = poses_.size();
+  EXPECT_TRUE(wait_until([&] { return poses_.size() >= n + 50; }, 5s)) << "poses stopped";
+  EXPECT_TRUE(node_->alive());
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, VehicleLinkIntegrationTest,
+                         ::testing::Values(transport::Vendor::kCycloneDds,
+                                           transport::Vendor::kFastDds),
+                         [](const ::testing::TestParamInfo<transport::Vendor>& p) {
+                           return std::string(transport::to_string(p.param));
+                         });
+
+}  // namespace
+}  // namespace dvpf
