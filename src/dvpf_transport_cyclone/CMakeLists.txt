@@ -10,6 +10,9 @@ find_package(CycloneDDS REQUIRED)
 add_library(dvpf_transport_cyclone SHARED src/participant.cpp src/convert.cpp)
 add_library(dvpf_transport_cyclone::dvpf_transport_cyclone ALIAS dvpf_transport_cyclone)
 dvpf_project_target(dvpf_transport_cyclone)
+# Installed libraries find their dependencies in other colcon install prefixes without
+# LD_LIBRARY_PATH.
+set_target_properties(dvpf_transport_cyclone PROPERTIES INSTALL_RPATH_USE_LINK_PATH TRUE)
 target_include_directories(dvpf_transport_cyclone PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(dvpf_transport_cyclone

@@ -11,6 +11,9 @@ find_package(dvpf_transport_fastdds REQUIRED)
 add_library(dvpf_transport_dds SHARED src/factory.cpp)
 add_library(dvpf_transport_dds::dvpf_transport_dds ALIAS dvpf_transport_dds)
 dvpf_project_target(dvpf_transport_dds)
+# Installed libraries find their dependencies in other colcon install prefixes without
+# LD_LIBRARY_PATH.
+set_target_properties(dvpf_transport_dds PROPERTIES INSTALL_RPATH_USE_LINK_PATH TRUE)
 target_include_directories(dvpf_transport_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(dvpf_transport_dds

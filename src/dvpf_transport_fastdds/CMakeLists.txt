@@ -11,6 +11,9 @@ find_package(fastrtps REQUIRED)
 add_library(dvpf_transport_fastdds SHARED src/participant.cpp src/convert.cpp)
 add_library(dvpf_transport_fastdds::dvpf_transport_fastdds ALIAS dvpf_transport_fastdds)
 dvpf_project_target(dvpf_transport_fastdds)
+# Installed libraries find their dependencies in other colcon install prefixes without
+# LD_LIBRARY_PATH.
+set_target_properties(dvpf_transport_fastdds PROPERTIES INSTALL_RPATH_USE_LINK_PATH TRUE)
 target_include_directories(dvpf_transport_fastdds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(dvpf_transport_fastdds
