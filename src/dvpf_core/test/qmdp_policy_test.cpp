@@ -139,6 +139,19 @@ TEST_F(QmdpPolicyTest, SpeedModelShrinksToGlobalMean) {
   EXPECT_THROW(SpeedModel(big, 0.0), std::invalid_argument);
 }
 
+// Tests that the nearest-cell belief is the corner with the largest membership.
+TEST_F(QmdpPolicyTest, NearestCellBeliefPicksLargestMembership) {
+  const State4 s(0.32, 0.18, 0.04, 0.1);
+  const SparseBelief b = nearest_cell_belief(lattice_, s);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b.prob[0], 1.0);
+  const Coord4 c = lattice_.coord(b.index[0]);
+  EXPECT_EQ(c[0], 3);
+  EXPECT_EQ(c[1], 2);
+  EXPECT_EQ(c[2], 0);
+  EXPECT_EQ(c[3], 2);  // yaw points at -pi + k pi / 2: 0.1 rad is nearest to k = 2
+}
+
 // Tests that the field rejects mismatched inputs.
 TEST_F(QmdpPolicyTest, FieldRejectsBadInputs) {
   std::vector<float> q = constant_q(0);

@@ -113,6 +113,7 @@ TEST_F(RewardLearnerTest, CircleDvpfBeatsVanillaQmdp) {
   dvpf_learner.add_demonstrations(demos);
   dvpf_learner.train();
   options.target = RewardTrainOptions::Target::kOneHot;
+  options.belief = RewardTrainOptions::BeliefSource::kNearestCell;  // discrete states
   RewardLearner vanilla_learner(lattice_, model_, basis_, options);
   vanilla_learner.add_demonstrations(demos);
   vanilla_learner.train();
@@ -130,6 +131,13 @@ TEST_F(RewardLearnerTest, CircleDvpfBeatsVanillaQmdp) {
   table.vanilla = evaluate_policy(lattice_, vanilla, plant, demos, ro);
   std::printf("%s", format_table2(table, "synthetic circle").c_str());
   EXPECT_EQ(table.dvpf.rollouts, 3u);
+  // The symmetric metric also requires covering the demonstrated path.
+  ro.deviation = DeviationMetric::kSymmetric;
+  const double dvpf_sym = evaluate_policy(lattice_, dvpf, plant, demos, ro).deviation;
+  const double vanilla_sym = evaluate_policy(lattice_, vanilla, plant, demos, ro).deviation;
+  std::printf("symmetric deviation: dvpf %.4f vanilla %.4f\n", dvpf_sym, vanilla_sym);
+  EXPECT_LT(dvpf_sym, 0.03);
+  EXPECT_LT(dvpf_sym, vanilla_sym);
   EXPECT_LT(table.dvpf.deviation, 0.03);
   EXPECT_LT(table.dvpf.deviation, table.vanilla.deviation);
   EXPECT_LT(table.dvpf.max_accel, table.vanilla.max_accel);

@@ -52,6 +52,21 @@ Beta one_hot(int action) {
   return b;
 }
 
+SparseBelief nearest_cell_belief(const Lattice& lattice, const State4& s) {
+  const Memberships m = lattice.memberships(s);
+  int best = 0;
+  for (int i = 1; i < Memberships::kCorners; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const auto ub = static_cast<std::size_t>(best);
+    if (m.weight[ui] > m.weight[ub] || (m.weight[ui] == m.weight[ub] && m.index[ui] < m.index[ub]))
+      best = i;
+  }
+  SparseBelief b;
+  b.index.push_back(m.index[static_cast<std::size_t>(best)]);
+  b.prob.push_back(1.0);
+  return b;
+}
+
 SpeedModel::SpeedModel(const Lattice& lattice, double prior_weight)
     : lattice_(lattice),
       prior_weight_(prior_weight),
@@ -205,6 +220,10 @@ Velocity4 VectorPolicyField::command(const SparseBelief& belief) const {
 }
 
 Velocity4 VectorPolicyField::command(const State4& observed) {
+  if (kind_ == PolicyKind::kVanilla && options_.vanilla_nearest_cell) {
+    return command_from_values(
+        belief_q(q_, lattice_.size(), nearest_cell_belief(lattice_, observed)), observed);
+  }
   return command_from_values(belief_values(observed), observed);
 }
 

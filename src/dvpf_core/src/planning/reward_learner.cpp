@@ -104,6 +104,8 @@ void RewardLearner::add_demonstrations(std::span<const Demonstration> demos) {
         RewardSample s;
         if (filter) {
           s.belief = truncate(bf->belief(), options_.belief_min_prob);
+        } else if (options_.belief == RewardTrainOptions::BeliefSource::kNearestCell) {
+          s.belief = nearest_cell_belief(lattice_, d.state[t]);
         } else {
           s.belief = SparseBelief::from_memberships(lattice_.memberships(d.state[t]));
         }

@@ -31,6 +31,10 @@ Beta softmax(const ActionValues& q, double temperature);
 /// The one-hot membership of action j.
 Beta one_hot(int action);
 
+/// The discrete-state belief of the vanilla QMDP-RCNN: all mass on the corner with the largest
+/// membership of s (the nearest lattice point; lowest index on ties).
+SparseBelief nearest_cell_belief(const Lattice& lattice, const State4& s);
+
 /// Demonstrated speed near a state: the scaled L1 speed |a_s|_1 of ActionBasis (one unit = one
 /// lattice cell per filter step on every axis with ActionScale::from_lattice), so that
 /// ActionBasis::velocity(beta, speed) reproduces a demonstrated velocity from its beta.
@@ -90,9 +94,10 @@ enum class PolicyKind {
   /// command = ActionBasis::velocity(d / |d|_1, speed(s)); |d|_1 below min_direction_l1
   /// (no preferred direction) gives zero velocity.
   kDvpf,
-  /// Vanilla QMDP-RCNN: argmax_a Q(b, a) and the unit basis velocity e_a at the nominal
-  /// speed PolicyOptions::vanilla_scaled_speed (default 1: the ActionScale nominal speed, one
-  /// lattice cell per step with ActionScale::from_lattice, i.e. the discrete planner's move).
+  /// Vanilla QMDP-RCNN (discrete states and actions): b = nearest_cell_belief(s) (unless
+  /// PolicyOptions::vanilla_nearest_cell is false), argmax_a Q(b, a) and the unit basis
+  /// velocity e_a at the nominal speed PolicyOptions::vanilla_scaled_speed (default 1: the
+  /// ActionScale nominal speed, one lattice cell per step with ActionScale::from_lattice).
   kVanilla,
 };
 
@@ -102,6 +107,9 @@ struct PolicyOptions {
   /// Scaled L1 speed of the vanilla command; <= 0 uses the speed model's global mean (the
   /// demonstrations' mean speed) instead of the nominal speed.
   double vanilla_scaled_speed = 1.0;
+  /// Vanilla only: the belief of a state is its nearest lattice cell (discrete states, as in
+  /// the paper's baseline); false uses the multilinear memberships like DVPF.
+  bool vanilla_nearest_cell = true;
 };
 
 /// A vector policy field over the continuous state space, from Q values on the lattice.
@@ -125,7 +133,8 @@ class VectorPolicyField : public VelocityPolicy {
   Eigen::Vector4d field(const State4& s) const;
   /// The command for a belief (e.g. from a BeliefFilter); speed from the belief's mean state.
   Velocity4 command(const SparseBelief& belief) const;
-  /// The command at a continuous state (its memberships as the belief).
+  /// The command at a continuous state: its memberships as the belief (DVPF), or its nearest
+  /// cell (vanilla with vanilla_nearest_cell).
   Velocity4 command(const State4& observed) override;
 
  private:

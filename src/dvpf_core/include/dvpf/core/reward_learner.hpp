@@ -38,8 +38,10 @@ struct RewardTrainOptions {
   /// Teacher forcing: kMemberships uses b_t = memberships(o_t) (the paper's ground-truth
   /// belief); kFilter runs the BeliefFilter along each demonstration (predict with the blended
   /// kernel of beta_{t-1}, correct with o_t) and uses its corrected belief, truncated to cells
-  /// with p >= belief_min_prob and renormalised. Both are computed once (T is frozen).
-  enum class BeliefSource { kMemberships, kFilter };
+  /// with p >= belief_min_prob and renormalised. kNearestCell puts all mass on the nearest
+  /// lattice cell of o_t (discrete states: the vanilla QMDP-RCNN). All are computed once (T is
+  /// frozen).
+  enum class BeliefSource { kMemberships, kFilter, kNearestCell };
 
   Target target = Target::kSoft;
   Optimizer optimizer = Optimizer::kAdam;
