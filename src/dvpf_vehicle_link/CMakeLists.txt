@@ -55,6 +55,9 @@ add_executable(dvpf_vehicle_link src/main.cpp)
 dvpf_project_target(dvpf_vehicle_link)
 target_link_libraries(dvpf_vehicle_link PRIVATE dvpf_vehicle_link_node dvpf_io::dvpf_io
   dvpf_transport_dds::dvpf_transport_dds)
+# DT_RPATH (not RUNPATH) so that the libraries' own dependencies (e.g. the vendor backends
+# behind dvpf_transport_dds, installed without an RPATH) resolve without LD_LIBRARY_PATH.
+target_link_options(dvpf_vehicle_link PRIVATE -Wl,--disable-new-dtags)
 
 include(CTest)
 if(BUILD_TESTING)
