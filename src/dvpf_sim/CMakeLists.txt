@@ -33,6 +33,9 @@ target_include_directories(dvpf_sim PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_include_directories(dvpf_sim SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_link_libraries(dvpf_sim PUBLIC Eigen3::Eigen ${PCL_LIBRARIES} PRIVATE yaml-cpp)
+# The library is built with -march=${DVPF_MARCH}; pin Eigen's static alignment so fixed-size
+# Eigen members (Vector4d, Quaterniond) have the same layout in consumers built without it.
+target_compile_definitions(dvpf_sim PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 
 add_executable(dvpf_sim_main apps/dvpf_sim_main.cpp)
 set_target_properties(dvpf_sim_main PROPERTIES OUTPUT_NAME dvpf_sim)

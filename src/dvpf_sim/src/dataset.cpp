@@ -18,6 +18,8 @@ namespace dvpf::sim {
 namespace {
 
 constexpr int kMaxAttempts = 40;
+// Seeds written to the manifest stay below 2^53 so any YAML/JSON reader holds them exactly.
+constexpr std::uint64_t kSeedMask = (std::uint64_t{1} << 53) - 1;
 
 std::string indexed(const char* prefix, int i, const char* ext) {
   char buf[64];
@@ -84,6 +86,8 @@ void DatasetOptions::validate() const {
 std::string manifest_yaml(const DatasetOptions& o, const DatasetSummary& s) {
   std::ostringstream os;
   os << "# DVPF simulated demonstration set (dvpf_sim dataset)\n";
+  os << "# seed: per-file simulator seed (world, wind, noise, mocap); min_clearance_m: -1 when\n"
+        "# the world has no obstacles; steps: CSV rows (mocap dropouts leave gaps in t)\n";
   os << "format: dvpf_sim_dataset/1\n";
   os << "seed: " << o.seed << "\n";
   os << "small: " << (o.small ? "true" : "false") << "\n";
@@ -128,7 +132,8 @@ DatasetSummary generate_dataset(const DatasetOptions& options_in,
     bool ok = false;
     for (int attempt = 0; attempt < kMaxAttempts && !ok; ++attempt) {
       if (stopped()) break;
-      const std::uint64_t seed = detail::mix_seed(item_seed, static_cast<std::uint64_t>(attempt));
+      const std::uint64_t seed =
+          detail::mix_seed(item_seed, static_cast<std::uint64_t>(attempt)) & kSeedMask;
       World world = generate_world(o.world_generator, seed);
       world.name = indexed("goal", i, "");
       GoalExpertParams gp;
@@ -189,7 +194,8 @@ DatasetSummary generate_dataset(const DatasetOptions& options_in,
 
   // Circle flights: first half horizontal, second half vertical; odd indices with fans.
   for (int i = 0; i < o.circle_flights; ++i) {
-    const std::uint64_t seed = detail::mix_seed(o.seed, 5000 + static_cast<std::uint64_t>(i));
+    const std::uint64_t seed =
+        detail::mix_seed(o.seed, 5000 + static_cast<std::uint64_t>(i)) & kSeedMask;
     std::mt19937_64 rng(seed);
     const bool vertical = o.circle_flights == 1 ? false : i >= o.circle_flights / 2;
     const bool fans = (i % 2) == 1;
