@@ -28,3 +28,7 @@ training:
   lr_decay: 0.93
   seed: 1
   init_stddev: 0.1
+  # Steps with translational speed < min_speed_mps and |yaw rate| < min_yaw_rate_radps are
+  # not trained on (resting on the floor: the executed "velocity" is sensor noise). 0 keeps all.
+  min_speed_mps: 0.05
+  min_yaw_rate_radps: 0.05

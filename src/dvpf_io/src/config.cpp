@@ -125,7 +125,7 @@ class Parser {
       const std::string p = "training";
       expect_map(tr, p,
                  {"optimizer", "epochs", "batch_size", "learning_rate", "lr_decay", "seed",
-                  "init_stddev"});
+                  "init_stddev", "min_speed_mps", "min_yaw_rate_radps"});
       core::TransitionTrainOptions& o = c.training;
       if (tr["optimizer"]) {
         std::string s;
@@ -144,6 +144,13 @@ class Parser {
       read(tr, p, "lr_decay", o.lr_decay);
       read(tr, p, "seed", o.seed);
       read(tr, p, "init_stddev", o.init_stddev);
+      read(tr, p, "min_speed_mps", c.min_speed_mps);
+      read(tr, p, "min_yaw_rate_radps", c.min_yaw_rate_radps);
+      if (!(c.min_speed_mps >= 0.0))
+        fail(tr["min_speed_mps"], p + ".min_speed_mps", "must be >= 0");
+      if (!(c.min_yaw_rate_radps >= 0.0)) {
+        fail(tr["min_yaw_rate_radps"], p + ".min_yaw_rate_radps", "must be >= 0");
+      }
       if (o.epochs < 0) fail(tr["epochs"], p + ".epochs", "must be >= 0");
       if (o.batch_size < 1) fail(tr["batch_size"], p + ".batch_size", "must be >= 1");
       if (!(o.learning_rate > 0.0)) fail(tr["learning_rate"], p + ".learning_rate", "must be > 0");
@@ -217,7 +224,9 @@ std::string to_yaml(const DvpfConfig& c) {
       << "  learning_rate: " << o.learning_rate << "\n"
       << "  lr_decay: " << o.lr_decay << "\n"
       << "  seed: " << o.seed << "\n"
-      << "  init_stddev: " << o.init_stddev << "\n";
+      << "  init_stddev: " << o.init_stddev << "\n"
+      << "  min_speed_mps: " << c.min_speed_mps << "\n"
+      << "  min_yaw_rate_radps: " << c.min_yaw_rate_radps << "\n";
   return out.str();
 }
 

@@ -88,6 +88,15 @@ int run_transition(std::span<const std::string> args) {
   if (result.clamped_states > 0) {
     io::log_warn(result.clamped_states, " observed states lay outside the lattice (clamped)");
   }
+  if (io::log_enabled(io::LogLevel::kDebug)) {
+    for (int j = 0; j < core::kNumActions; ++j) {
+      const Eigen::Vector4d off = result.model.transition.expected_offset_cells(j);
+      io::log_debug("kernel ", core::kActionNames[static_cast<std::size_t>(j)],
+                    ": expected offset (dx, dy, dz, dyaw) = (", off[0], ", ", off[1], ", ", off[2],
+                    ", ", off[3], ") cells, centre tap ",
+                    result.model.transition.kernel(j)[core::kCentreTap]);
+    }
+  }
   throw_if_stopped();
 
   io::save_dynamics_model(out_path, result.model);

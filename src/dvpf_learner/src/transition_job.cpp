@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "dvpf/core/action_basis.hpp"
 #include "dvpf/core/lattice.hpp"
@@ -29,14 +30,28 @@ TransitionJobResult learn_transitions(
   r.model.dt_s = config.dt_s;
   r.model.scale = core::ActionScale::from_lattice(lattice, config.dt_s);
   const core::ActionBasis basis(r.model.scale);
-  const core::SampleSet set = core::make_transition_samples(lattice, basis, demos);
-  if (set.samples.empty()) {
-    throw std::invalid_argument("no training samples: every demonstration is shorter than 2 steps");
+  // Samples per demonstration, so each can be matched with its action and near-zero actions
+  // dropped (see DvpfConfig::min_speed_mps).
+  std::vector<core::TransitionSample> samples;
+  for (const core::Demonstration& d : demos) {
+    const core::SampleSet one = core::make_transition_samples(lattice, basis, {&d, 1});
+    r.clamped_states += one.clamped_states;
+    for (std::size_t t = 0; t < one.samples.size(); ++t) {
+      const core::Velocity4& a = d.action[t];
+      if (a.head<3>().norm() < config.min_speed_mps && std::abs(a[3]) < config.min_yaw_rate_radps) {
+        ++r.skipped_samples;
+        continue;
+      }
+      samples.push_back(one.samples[t]);
+    }
   }
-  r.training_samples = set.samples.size();
-  r.clamped_states = set.clamped_states;
+  if (samples.empty()) {
+    throw std::invalid_argument(
+        "no training samples: demonstrations shorter than 2 steps or all actions near zero");
+  }
+  r.training_samples = samples.size();
   r.final_loss = std::numeric_limits<double>::quiet_NaN();
-  r.model.transition = core::train_transition_model(lattice, set.samples, config.training,
+  r.model.transition = core::train_transition_model(lattice, samples, config.training,
                                                     [&](const core::TransitionEpochReport& e) {
                                                       r.final_loss = e.mean_loss;
                                                       if (progress) progress(e);
@@ -107,6 +122,7 @@ void write_metrics_json(std::ostream& out, const TransitionJobResult& r,
   }
   j.end_object();
   j.key("training_samples").value(static_cast<std::uint64_t>(r.training_samples));
+  j.key("skipped_samples").value(static_cast<std::uint64_t>(r.skipped_samples));
   j.key("clamped_states").value(static_cast<std::uint64_t>(r.clamped_states));
   j.key("final_loss").value(r.final_loss);
   j.key("dt_s").value(config.dt_s);

@@ -23,6 +23,8 @@
 //     lr_decay: 0.93              # learning rate multiplied by this after every epoch
 //     seed: 1
 //     init_stddev: 0.1
+//     min_speed_mps: 0.05         # skip near-zero actions (both below): see DvpfConfig
+//     min_yaw_rate_radps: 0.05
 #pragma once
 
 #include <filesystem>
@@ -50,6 +52,12 @@ struct DvpfConfig {
   double observation_sigma_fraction = 0.5;
   CommandSampling command_sampling = CommandSampling::kZeroOrderHold;
   core::TransitionTrainOptions training;
+  /// Training skips steps whose action is near zero: translational speed below
+  /// min_speed_mps AND |yaw rate| below min_yaw_rate_radps. Such steps (the vehicle resting on
+  /// the floor, executed "velocity" = sensor noise) have no meaningful direction, and their
+  /// L1-normalised noise would teach every kernel "this action does not move". 0 keeps all.
+  double min_speed_mps = 0.05;
+  double min_yaw_rate_radps = 0.05;
 
   CsvImportOptions csv_options() const { return {dt_s, command_sampling}; }
 };

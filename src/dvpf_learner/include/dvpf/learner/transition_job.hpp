@@ -20,12 +20,14 @@ struct TransitionJobResult {
   core::DynamicsModel model;
   core::Table1 table1;               ///< evaluated on the training demonstrations
   std::size_t training_samples = 0;  ///< teacher-forced (o_t, a_t, o_t+1) pairs
+  std::size_t skipped_samples = 0;   ///< near-zero actions not trained on
   std::size_t clamped_states = 0;    ///< observations outside the lattice (clamped)
   double final_loss = 0.0;           ///< mean loss of the last epoch (NaN with 0 epochs)
 };
 
 /// Trains on `demos` (already resampled to config.dt_s) with config.lattice and
-/// config.training, then evaluates Table 1 on the same demonstrations (as the paper does).
+/// config.training (skipping near-zero actions, see io::DvpfConfig::min_speed_mps), then
+/// evaluates Table 1 on the same demonstrations (as the paper does).
 /// `progress` is called after every epoch; it may throw to abort (e.g. io::StopRequested).
 /// Throws std::invalid_argument when a demonstration's dt_s differs from config.dt_s or no
 /// training sample can be built.
@@ -41,7 +43,7 @@ std::string format_table1(const core::Table1& table);
 ///   {"table1": {"+x": c, ..., "-yaw": c, "all": c},   (null for an action with no samples)
 ///    "samples": n,                                     (samples scored in Table 1)
 ///    "counts": {"+x": n, ...},                         (per dominant action)
-///    "training_samples": n, "clamped_states": n, "final_loss": x,
+///    "training_samples": n, "skipped_samples": n, "clamped_states": n, "final_loss": x,
 ///    "lattice": {...}, "dt_s": x, "epochs": n}
 void write_metrics_json(std::ostream& out, const TransitionJobResult& result,
                         const io::DvpfConfig& config);
