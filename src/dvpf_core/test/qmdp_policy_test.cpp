@@ -95,6 +95,24 @@ TEST_F(QmdpPolicyTest, DvpfCommandHasFieldDirectionAndModelSpeed) {
   EXPECT_NEAR((vb - v).norm(), 0.0, 1e-9);
 }
 
+// Tests that without normalisation the command shrinks with the field's L1 norm.
+TEST_F(QmdpPolicyTest, UnnormalisedDirectionScalesWithFieldNorm) {
+  std::vector<float> q(kNumActions * lattice_.size(), 0.0f);
+  // +x preferred over -x by log 3: y(+x) = 3 y(-x); the rest far below.
+  for (std::size_t s = 0; s < lattice_.size(); ++s) {
+    for (int a = 2; a < kNumActions; ++a)
+      q[static_cast<std::size_t>(a) * lattice_.size() + s] = -40.0f;
+    q[s] = static_cast<float>(std::log(3.0));
+  }
+  PolicyOptions o;
+  o.normalise_direction = false;
+  VectorPolicyField field(lattice_, basis_, q, uniform_speed(0.8), PolicyKind::kDvpf, o);
+  const Velocity4 v = field.command(State4(0.2, 0.2, 0.1, 0.0));
+  EXPECT_NEAR(v[0] / basis_.scale().vx_mps, 0.8 * 0.5, 1e-6);  // |d|_1 = 0.75 - 0.25
+  VectorPolicyField normalised(lattice_, basis_, q, uniform_speed(0.8), PolicyKind::kDvpf);
+  EXPECT_NEAR(normalised.command(State4(0.2, 0.2, 0.1, 0.0))[0] / basis_.scale().vx_mps, 0.8, 1e-6);
+}
+
 // Tests that a field with no preferred direction commands zero velocity.
 TEST_F(QmdpPolicyTest, UniformFieldCommandsZero) {
   std::vector<float> q(kNumActions * lattice_.size(), 0.0f);

@@ -209,7 +209,7 @@ Velocity4 VectorPolicyField::command_from_values(const ActionValues& values,
   // Memberships of the unit-L1 direction d / |d|_1 (positive parts to +e_j, negative to -e_j).
   Beta dir{};
   for (int axis = 0; axis < 4; ++axis) {
-    const double c = d[axis] / l1;
+    const double c = options_.normalise_direction ? d[axis] / l1 : d[axis];
     dir[static_cast<std::size_t>(2 * axis + (c >= 0.0 ? 0 : 1))] = std::abs(c);
   }
   return basis_.velocity(dir, speed);

@@ -91,8 +91,8 @@ class VelocityPolicy {
 /// How a field turns Q values into a command.
 enum class PolicyKind {
   /// DVPF: y = softmax(Q(b) / temperature), direction d = sum_j y_j e_j (scaled axes),
-  /// command = ActionBasis::velocity(d / |d|_1, speed(s)); |d|_1 below min_direction_l1
-  /// (no preferred direction) gives zero velocity.
+  /// command = ActionBasis::velocity(d / |d|_1, speed(s)) (or d * speed(s) without
+  /// normalise_direction); |d|_1 below min_direction_l1 (no preferred direction) gives zero.
   kDvpf,
   /// Vanilla QMDP-RCNN (discrete states and actions): b = nearest_cell_belief(s) (unless
   /// PolicyOptions::vanilla_nearest_cell is false), argmax_a Q(b, a) and the unit basis
@@ -104,6 +104,9 @@ enum class PolicyKind {
 struct PolicyOptions {
   double temperature = 1.0;
   double min_direction_l1 = 1e-3;
+  /// DVPF only: true commands d / |d|_1 at the model speed; false commands d itself at the
+  /// model speed (slower where the field is uncertain, |d|_1 < 1).
+  bool normalise_direction = true;
   /// Scaled L1 speed of the vanilla command; <= 0 uses the speed model's global mean (the
   /// demonstrations' mean speed) instead of the nominal speed.
   double vanilla_scaled_speed = 1.0;
