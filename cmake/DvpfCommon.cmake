@@ -19,6 +19,17 @@ function(dvpf_project_target target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                                            -Wold-style-cast -Wcast-align -Woverloaded-virtual
                                            -Wnull-dereference -Wdouble-promotion -Werror)
+  # One Eigen ABI for every DVPF target and its consumers, whatever -march each was built
+  # with: with AVX-512 Eigen would otherwise align fixed-size types to 64 bytes in some
+  # translation units and 16 in others, and objects shared between them would be corrupt.
+  get_target_property(_type ${target} TYPE)
+  if(_type STREQUAL "INTERFACE_LIBRARY")
+    target_compile_definitions(${target} INTERFACE EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+  elseif(_type MATCHES "LIBRARY")
+    target_compile_definitions(${target} PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+  else()
+    target_compile_definitions(${target} PRIVATE EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+  endif()
   if(DVPF_MARCH)
     # GCC 12 reports false "maybe-uninitialized" positives inside its own AVX-512 intrinsic
     # headers (the `__m256d __Y = __Y;` idiom) once Eigen is inlined with -march=native.
