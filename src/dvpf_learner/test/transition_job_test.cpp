@@ -42,6 +42,7 @@ TEST(TransitionJobTest, LearnsCircleDynamics) {
   EXPECT_EQ(epochs_seen, 8);
   EXPECT_EQ(r.training_samples, 400u);
   EXPECT_EQ(r.clamped_states, 0u);
+  EXPECT_EQ(r.skipped_samples, 0u);
   EXPECT_TRUE(std::isfinite(r.final_loss));
   EXPECT_EQ(r.model.lattice, c.lattice);
   EXPECT_EQ(r.model.dt_s, c.dt_s);
@@ -51,6 +52,19 @@ TEST(TransitionJobTest, LearnsCircleDynamics) {
         << core::kActionNames[static_cast<std::size_t>(j)];
   }
   EXPECT_GT(r.table1.all, 0.95);
+}
+
+// Tests that steps with a near-zero action (resting) are not trained on.
+TEST(TransitionJobTest, SkipsNearZeroActions) {
+  core::Demonstration d = circle(0.0625, 0.0);
+  for (int k = 0; k < 50; ++k) {  // 50 resting steps at the end
+    d.state.push_back(d.state.back() + core::State4(1e-4, 0, 0, 0));
+    d.action.push_back(d.executed_velocity(d.action.size()));
+  }
+  const std::vector<core::Demonstration> demos = {d};
+  const TransitionJobResult r = learn_transitions(demos, small_config());
+  EXPECT_EQ(r.skipped_samples, 50u);
+  EXPECT_EQ(r.training_samples, 400u);
 }
 
 // Tests that demonstrations resampled with another step are rejected.
