@@ -1,4 +1,6 @@
 // dvpf_launch FILE.yaml: starts the nodes of a launch file and supervises them (launcher.hpp).
+#include <signal.h>
+
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -88,6 +90,8 @@ int run(int argc, char** argv) {
     return 0;
   }
   io::install_stop_handlers();
+  // A closed stdout (e.g. `| head`) must not kill the launcher and orphan its nodes.
+  ::signal(SIGPIPE, SIG_IGN);
   return dl::run(launch, executables, stop_timeout_s);
 }
 

@@ -110,11 +110,13 @@ int run(int argc, char** argv) {
   io::log_info("stopped by signal ", io::stop_signal(), ": sim ", s.sim_time_ns * 1e-9,
                " s in wall ", s.wall_time_ns * 1e-9, " s (real-time factor ", s.real_time_factor,
                ", longest step ", s.max_step_wall_ms, " ms, lagging steps ", s.lagging_steps,
-               "); poses ", s.poses_published, ", statuses ", s.statuses_published, ", clouds ",
-               s.clouds_published, ", commands ", s.commands_accepted, " accepted / ",
-               s.commands_rejected, " rejected / ", s.commands_ignored, " ignored / ",
-               s.commands_dropped, " dropped, publish failures ", s.publish_failures,
-               ", backend errors ", s.backend_errors);
+               ", longest cloud render ", s.max_cloud_render_ms, " ms / publish ",
+               s.max_cloud_publish_ms, " ms); poses ", s.poses_published, ", statuses ",
+               s.statuses_published, ", clouds ", s.clouds_published, ", commands ",
+               s.commands_accepted, " accepted / ", s.commands_rejected, " rejected / ",
+               s.commands_ignored, " ignored / ", s.commands_dropped,
+               " dropped, command deadlines missed ", s.command_deadlines_missed,
+               ", publish failures ", s.publish_failures, ", backend errors ", s.backend_errors);
   return 0;
 }
 

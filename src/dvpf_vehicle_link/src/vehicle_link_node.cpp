@@ -165,12 +165,14 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
   publish_poses();
   const std::int64_t t = backend_->time_ns();
   if (changed || (period_ns(params_.status_rate_hz) > 0 && t >= next_status_ns_)) {
-    publish_status(changed);
+    publish_status();
   }
   if (period_ns(params_.heartbeat_rate_hz) > 0 && t >= next_heartbeat_ns_) publish_heartbeat();
   if (cloud_pub_ && t >= next_cloud_ns_) publish_cloud();
 
+  const std::uint64_t deadlines = command_sub_->stats().deadline_missed;
   std::lock_guard lock(stats_mutex_);
+  stats_.command_deadlines_missed = deadlines;
   stats_.commands_received = received;
   stats_.commands_dropped = dropped;
   stats_.commands_accepted = watchdog_.accepted_commands();
@@ -255,7 +257,7 @@ msg::VehicleStatus VehicleLinkNode::make_status() const {
   return m;
 }
 
-void VehicleLinkNode::publish_status(bool /*force*/) {
+void VehicleLinkNode::publish_status() {
   const bool ok = status_pub_->publish(make_status());
   next_status_ns_ = backend_->time_ns() + period_ns(params_.status_rate_hz);
   std::lock_guard lock(stats_mutex_);
@@ -292,16 +294,23 @@ void VehicleLinkNode::publish_heartbeat() {
 }
 
 void VehicleLinkNode::publish_cloud() {
+  using Clock = std::chrono::steady_clock;
   next_cloud_ns_ = backend_->time_ns() + period_ns(params_.camera_rate_hz);
   bool ok = false;
+  double render_ms = 0.0;
+  double publish_ms = 0.0;
   try {
+    const auto t0 = Clock::now();
     if (!backend_->camera_cloud(cloud_)) return;
+    const auto t1 = Clock::now();
     msg::PointCloud m;
     m.header.stamp_ns = stamp(cloud_.t_ns);
     m.header.frame_id = cloud_.frame_id;
     m.xyz_m = cloud_.xyz_m;
     m.rgb = cloud_.rgb;
     ok = cloud_pub_->publish(m);
+    render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    publish_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   } catch (const std::exception& e) {
     std::lock_guard lock(stats_mutex_);
     ++stats_.backend_errors;
@@ -310,6 +319,8 @@ void VehicleLinkNode::publish_cloud() {
   }
   std::lock_guard lock(stats_mutex_);
   (ok ? stats_.clouds_published : stats_.publish_failures) += 1;
+  stats_.max_cloud_render_ms = std::max(stats_.max_cloud_render_ms, render_ms);
+  stats_.max_cloud_publish_ms = std::max(stats_.max_cloud_publish_ms, publish_ms);
 }
 
 NodeStats VehicleLinkNode::stats() const {

@@ -33,15 +33,18 @@ struct NodeStats {
   std::uint64_t clouds_published = 0;
   std::uint64_t commands_received = 0;
   std::uint64_t commands_accepted = 0;
-  std::uint64_t commands_rejected = 0;  ///< by the watchdog (NaN/Inf, limits)
-  std::uint64_t commands_ignored = 0;   ///< valid, during a failsafe landing
-  std::uint64_t commands_dropped = 0;   ///< queue overflow (more than 64 between two steps)
-  std::uint64_t backend_errors = 0;     ///< exceptions from the backend, caught and logged
-  std::uint64_t lagging_steps = 0;      ///< steps where the loop fell behind real time
-  std::int64_t sim_time_ns = 0;         ///< backend time
-  std::int64_t wall_time_ns = 0;        ///< wall time the vehicle thread ran
-  double real_time_factor = 0.0;        ///< sim time / wall time of the vehicle thread
-  double max_step_wall_ms = 0.0;        ///< longest advance() call
+  std::uint64_t commands_rejected = 0;         ///< by the watchdog (NaN/Inf, limits)
+  std::uint64_t commands_ignored = 0;          ///< valid, during a failsafe landing
+  std::uint64_t commands_dropped = 0;          ///< queue overflow (more than 64 between two steps)
+  std::uint64_t command_deadlines_missed = 0;  ///< command QoS deadline missed (no sender)
+  std::uint64_t backend_errors = 0;            ///< exceptions from the backend, caught and logged
+  std::uint64_t lagging_steps = 0;             ///< steps where the loop fell behind real time
+  std::int64_t sim_time_ns = 0;                ///< backend time
+  std::int64_t wall_time_ns = 0;               ///< wall time the vehicle thread ran
+  double real_time_factor = 0.0;               ///< sim time / wall time of the vehicle thread
+  double max_step_wall_ms = 0.0;               ///< longest advance() call
+  double max_cloud_render_ms = 0.0;            ///< longest camera render (vehicle thread)
+  double max_cloud_publish_ms = 0.0;           ///< longest cloud publish (vehicle thread)
   FailsafeState failsafe = FailsafeState::kWaiting;
 };
 
@@ -74,7 +77,7 @@ class VehicleLinkNode {
  private:
   void apply(const Setpoint& sp);
   void publish_poses();
-  void publish_status(bool force);
+  void publish_status();
   void publish_heartbeat();
   void publish_cloud();
   msg::VehicleStatus make_status() const;
