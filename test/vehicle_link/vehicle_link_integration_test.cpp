@@ -99,6 +99,7 @@ struct PoseLog {
   std::mutex mutex;
   std::vector<msg::PoseStamped> poses;
   std::vector<Clock::time_point> arrivals;
+  std::vector<double> age_ms;  ///< receipt wall time - stamp (stamp = sample's simulated wall time)
   std::size_t size() {
     std::lock_guard lock(mutex);
     return poses.size();
@@ -113,6 +114,20 @@ struct PoseLog {
     return static_cast<std::size_t>(std::count_if(arrivals.begin(), arrivals.end(),
                                                   [&](auto t) { return t >= from && t < to; }));
   }
+};
+
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+struct CountLog {
+  std::mutex mutex;
+  std::size_t count = 0;
+  std::size_t last_size = 0;
+  std::uint64_t last_counter = 0;
+  std::string last_name;
 };
 
 struct StatusLog {
@@ -136,7 +151,8 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
     std::ofstream(params) << "mocap: {dropout_probability: 0.0}\n"
                              "failsafe: {hold_after_s: 0.5, land_after_s: 3.0}\n"
                              "limits: {max_speed_xy_mps: 2.0, max_speed_z_mps: 1.0}\n"
-                             "rates: {status_hz: 20, heartbeat_hz: 2}\n";
+                             "rates: {status_hz: 20, heartbeat_hz: 2, camera_hz: 2}\n"
+                             "camera: {width_px: 160, height_px: 120}\n";
     node_ = std::make_unique<NodeProcess>(
         std::vector<std::string>{DVPF_VEHICLE_LINK_EXE, "--dds", "cyclonedds", "--domain-id",
                                  std::to_string(domain_), "--params", params.string()},
@@ -150,6 +166,7 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
            std::lock_guard lock(poses_.mutex);
            poses_.poses.push_back(m);
            poses_.arrivals.push_back(Clock::now());
+           poses_.age_ms.push_back(1e-6 * static_cast<double>(wall_ns() - m.header.stamp_ns));
          },
          true,
          {}});
@@ -162,6 +179,25 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
          },
          true,
          {}});
+    cloud_sub_ =
+        participant_->create_subscriber<msg::PointCloud>(topics::kCameraCloud, topics::cloud_qos(),
+                                                         {[this](const msg::PointCloud& m) {
+                                                            std::lock_guard lock(clouds_.mutex);
+                                                            ++clouds_.count;
+                                                            clouds_.last_size = m.xyz_m.size() / 3;
+                                                          },
+                                                          true,
+                                                          {}});
+    heartbeat_sub_ =
+        participant_->create_subscriber<msg::Heartbeat>(topics::kHeartbeat, topics::heartbeat_qos(),
+                                                        {[this](const msg::Heartbeat& m) {
+                                                           std::lock_guard lock(heartbeats_.mutex);
+                                                           ++heartbeats_.count;
+                                                           heartbeats_.last_counter = m.counter;
+                                                           heartbeats_.last_name = m.node_name;
+                                                         },
+                                                         true,
+                                                         {}});
     cmd_pub_ = participant_->create_publisher<msg::VelocityCommand>(topics::kVelocityCommand,
                                                                     topics::command_qos());
   }
@@ -175,6 +211,8 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
     cmd_pub_.reset();
     pose_sub_.reset();
     status_sub_.reset();
+    cloud_sub_.reset();
+    heartbeat_sub_.reset();
     participant_.reset();
     std::filesystem::remove_all(dir_);
   }
@@ -213,6 +251,10 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
   std::unique_ptr<NodeProcess> node_;
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Subscriber<msg::PoseStamped>> pose_sub_;
+  std::unique_ptr<transport::Subscriber<msg::PointCloud>> cloud_sub_;
+  std::unique_ptr<transport::Subscriber<msg::Heartbeat>> heartbeat_sub_;
+  CountLog clouds_;
+  CountLog heartbeats_;
   std::unique_ptr<transport::Subscriber<msg::VehicleStatus>> status_sub_;
   std::unique_ptr<transport::Publisher<msg::VelocityCommand>> cmd_pub_;
   PoseLog poses_;
@@ -281,6 +323,32 @@ TEST_P(VehicleLinkIntegrationTest, PoseRateCommandsFailsafeAndBadCommands) {
   const std::size_t n = poses_.size();
   EXPECT_TRUE(wait_until([&] { return poses_.size() >= n + 50; }, 5s)) << "poses stopped";
   EXPECT_TRUE(node_->alive());
+
+  // 5. Heartbeats, camera clouds (about 230 kB each), pose age at receipt.
+  {
+    std::lock_guard lock(heartbeats_.mutex);
+    EXPECT_GE(heartbeats_.count, 5U);
+    EXPECT_EQ(heartbeats_.last_name, "vehicle_link");
+    EXPECT_GE(heartbeats_.last_counter, heartbeats_.count);
+  }
+  {
+    std::lock_guard lock(clouds_.mutex);
+    std::cout << "[measured] " << clouds_.count << " camera clouds of " << clouds_.last_size
+              << " points\n";
+    EXPECT_GE(clouds_.count, 5U);
+    EXPECT_GT(clouds_.last_size, 1000U);
+  }
+  {
+    std::lock_guard lock(poses_.mutex);
+    std::vector<double> age = poses_.age_ms;
+    std::sort(age.begin(), age.end());
+    ASSERT_FALSE(age.empty());
+    const double median = age[age.size() / 2];
+    const double p99 = age[std::min(age.size() - 1, age.size() * 99 / 100)];
+    std::cout << "[measured] pose age at receipt (stamp to callback): median " << median
+              << " ms, p99 " << p99 << " ms over " << age.size() << " poses\n";
+    EXPECT_LT(median, 20.0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, VehicleLinkIntegrationTest,

@@ -86,12 +86,9 @@ int run(int argc, char** argv) {
 
   io::install_stop_handlers();
   auto participant = dvpf::transport::make_participant(popts);
-  const auto stamp_offset_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                   std::chrono::system_clock::now().time_since_epoch())
-                                   .count();
   vl::VehicleLinkNode node(params, std::make_unique<vl::SimBackend>(backend_config(params)),
-                           *participant, stamp_offset_ns);
-  node.start();
+                           *participant);
+  node.start(/*wall_clock_stamps=*/true);
   io::log_info("running (time scale ", params.time_scale, ", step ", params.step_period_s * 1e3,
                " ms, camera ", params.camera_rate_hz, " Hz); Ctrl-C to stop");
   auto next_report = std::chrono::steady_clock::now() + std::chrono::seconds(10);

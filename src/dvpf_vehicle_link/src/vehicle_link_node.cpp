@@ -328,13 +328,13 @@ NodeStats VehicleLinkNode::stats() const {
   return stats_;
 }
 
-void VehicleLinkNode::start() {
+void VehicleLinkNode::start(bool wall_clock_stamps) {
   if (thread_.joinable()) return;
   {
     std::lock_guard lock(run_mutex_);
     stop_ = false;
   }
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this, wall_clock_stamps] { run(wall_clock_stamps); });
 }
 
 void VehicleLinkNode::stop() {
@@ -346,12 +346,19 @@ void VehicleLinkNode::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
-void VehicleLinkNode::run() {
+void VehicleLinkNode::run(bool wall_clock_stamps) {
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::nanoseconds(
       static_cast<std::int64_t>(std::llround(params_.step_period_s * 1e9)));
   const auto t0 = Clock::now();
   const std::int64_t sim0 = backend_->time_ns();
+  if (wall_clock_stamps) {
+    // Only this thread reads stamp_offset_ns_ from now on (advance() runs here).
+    stamp_offset_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                           std::chrono::system_clock::now().time_since_epoch())
+                           .count() -
+                       sim0;
+  }
   std::int64_t wall_done_ns = 0;  // wall time already turned into sim time
   auto next = t0;
   for (;;) {

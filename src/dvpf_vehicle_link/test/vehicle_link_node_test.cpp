@@ -33,6 +33,7 @@ class VehicleLinkNodeTest : public ::testing::Test {
   void make_node() {
     SimBackendConfig c;
     c.simulator.start_hovering = params_.start == StartMode::kHovering;
+    c.simulator.controller.max_speed_z_mps = params_.watchdog.max_speed_z_mps;
     c.simulator.initial_p_W_m = Eigen::Vector3d(0.0, 0.0, 1.0);
     c.simulator.mocap = params_.mocap;
     if (params_.camera_rate_hz > 0.0) c.camera = params_.camera;
@@ -185,6 +186,43 @@ TEST_F(VehicleLinkNodeTest, RealTimeThreadKeepsPaceAndStops) {
   EXPECT_GT(s.real_time_factor, 1.5);
   EXPECT_LT(s.real_time_factor, 2.2);
   EXPECT_GT(s.poses_published, 95U);
+}
+
+// Tests that a ground start idles on the floor and a climb command lifts off.
+TEST_F(VehicleLinkNodeTest, GroundStartIdlesUntilACommandLiftsOff) {
+  params_.start = StartMode::kGround;
+  make_node();
+  run_ms(1000);
+  ASSERT_FALSE(status_log_.empty());
+  EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kIdle));
+  EXPECT_FALSE(status_log_.back().armed);
+  EXPECT_LT(pose_log_.back().z_m, 0.2);
+  const msg::VelocityCommand up = command(0.0, 0.0, 0.5);
+  run_ms(2000, &up);
+  EXPECT_TRUE(status_log_.back().armed);
+  EXPECT_GT(pose_log_.back().z_m, 0.5);
+}
+
+// Tests that a takeoff start climbs to the takeoff altitude and reports armed.
+TEST_F(VehicleLinkNodeTest, TakeoffStartClimbsAndHolds) {
+  params_.start = StartMode::kTakeoff;
+  make_node();
+  run_ms(200);
+  ASSERT_FALSE(status_log_.empty());
+  EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kArmed));
+  run_ms(5000);
+  EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kHold));
+  EXPECT_NEAR(pose_log_.back().z_m, 1.0, 0.15);
+}
+
+// Tests that stamps are backend time plus the given offset when stepped by hand.
+TEST_F(VehicleLinkNodeTest, StampsAreBackendTimePlusTheOffset) {
+  make_node();
+  run_ms(100);
+  ASSERT_FALSE(pose_log_.empty());
+  EXPECT_EQ(pose_log_.front().header.stamp_ns % (10 * kMs), 0);  // 100 Hz slots from t = 0
+  EXPECT_LE(pose_log_.back().header.stamp_ns, 100 * kMs);
+  EXPECT_EQ(status_log_.back().header.stamp_ns % kStep, 0);
 }
 
 }  // namespace

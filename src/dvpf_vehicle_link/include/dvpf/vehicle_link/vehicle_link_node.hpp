@@ -51,9 +51,9 @@ struct NodeStats {
 class VehicleLinkNode {
  public:
   /// Creates the publishers and the command subscriber on `participant` (which must outlive
-  /// the node) and applies the start mode to `backend`. `stamp_offset_ns` is added to backend
-  /// times to make message stamps (system clock at start in the executable, 0 in tests).
-  /// Throws TransportError, or std::invalid_argument for invalid params.
+  /// the node) and applies the start mode to `backend`. Message stamps are backend times plus
+  /// `stamp_offset_ns` (0 in tests), or anchored to the system clock when the vehicle thread
+  /// starts (see start()). Throws TransportError, or std::invalid_argument for invalid params.
   VehicleLinkNode(const VehicleLinkParams& params, std::unique_ptr<VehicleBackend> backend,
                   transport::Participant& participant, std::int64_t stamp_offset_ns = 0);
   ~VehicleLinkNode();
@@ -67,8 +67,10 @@ class VehicleLinkNode {
 
   /// Starts the vehicle thread: advance() every params.step_period_s of wall time, by the wall
   /// time elapsed times params.time_scale (at most 50 ms of wall time per step; beyond that the
-  /// simulation lags and `lagging_steps` counts it).
-  void start();
+  /// simulation lags and `lagging_steps` counts it). With `wall_clock_stamps`, stamps become
+  /// system-clock time at the thread's start + backend time elapsed since (so at time scale 1
+  /// a pose stamp is the wall time of the sample).
+  void start(bool wall_clock_stamps = true);
   /// Stops and joins the vehicle thread (idempotent; also done by the destructor).
   void stop();
 
@@ -83,7 +85,7 @@ class VehicleLinkNode {
   msg::VehicleStatus make_status() const;
   std::int64_t stamp(std::int64_t t_ns) const { return stamp_offset_ns_ + t_ns; }
   void on_command(const msg::VelocityCommand& m);
-  void run();
+  void run(bool wall_clock_stamps);
 
   VehicleLinkParams params_;
   std::unique_ptr<VehicleBackend> backend_;
