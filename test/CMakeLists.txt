@@ -15,4 +15,9 @@ if(BUILD_TESTING)
   dvpf_add_gtest(dvpf_cross_vendor_test
     SOURCES cross_vendor/cross_vendor_test.cpp
     LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport)
+  # Closed loop (vehicle link + belief tracker + planner processes): closed_loop/, domains 150-154.
+  find_package(dvpf_vehicle_link QUIET)
+  find_package(dvpf_estimator QUIET)
+  find_package(dvpf_planner QUIET)
+  include(closed_loop/closed_loop_tests.cmake)
 endif()

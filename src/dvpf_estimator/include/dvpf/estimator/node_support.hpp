@@ -1,0 +1,141 @@
+// What every DVPF node executable of dvpf_estimator and dvpf_planner shares: the common
+// command line (--help, --params, --dds, --domain-id, --log-level), a YAML parameter reader
+// that names the offending key, the heartbeat publisher and the wall clock.
+//
+// Provisional home (dvpf_io holds no transport code): the planner links this library too.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include <yaml-cpp/yaml.h>
+
+#include "dvpf/io/args.hpp"
+#include "dvpf/msg/messages.hpp"
+#include "dvpf/transport/options.hpp"
+#include "dvpf/transport/participant.hpp"
+
+namespace dvpf::estimator {
+
+/// Nanoseconds of CLOCK_REALTIME (the stamp clock of every DVPF topic, see topics.hpp).
+std::int64_t system_now_ns();
+
+/// Error in a parameter file: "<source>: <key path>: <problem>".
+class ParamsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parameters every node has (YAML keys `node_name`, `frame_id`, `heartbeat_hz`, `dds`).
+struct CommonParams {
+  std::string node_name;
+  std::string frame_id = "world";
+  double heartbeat_hz = 1.0;
+  std::string vendor = "cyclonedds";
+  int domain_id = 0;
+  static CommonParams named(std::string name) {
+    CommonParams p;
+    p.node_name = std::move(name);
+    return p;
+  }
+  /// Throws ParamsError naming the field.
+  void validate() const;
+};
+
+/// Reads typed values from a YAML mapping, rejecting unknown keys and wrong types with the key
+/// path named (e.g. "planner.yaml: expert.radius_m: expected a number, got 'big'").
+class YamlReader {
+ public:
+  explicit YamlReader(std::string source) : source_(std::move(source)) {}
+  /// Parses text; an empty document gives a null node. Throws ParamsError on a syntax error.
+  YAML::Node load(const std::string& text) const;
+  [[noreturn]] void fail(const std::string& path, const std::string& problem) const;
+  void check_keys(const YAML::Node& map, const std::string& path,
+                  const std::set<std::string>& allowed) const;
+  static std::string join(const std::string& path, const std::string& key);
+  void get(const YAML::Node& map, const std::string& path, const char* key, double* out) const;
+  void get(const YAML::Node& map, const std::string& path, const char* key, int* out) const;
+  void get(const YAML::Node& map, const std::string& path, const char* key,
+           std::uint64_t* out) const;
+  void get(const YAML::Node& map, const std::string& path, const char* key, bool* out) const;
+  void get(const YAML::Node& map, const std::string& path, const char* key, std::string* out) const;
+  /// The keys of CommonParams at the top level of `root` (add them to check_keys' list).
+  static std::set<std::string> common_keys();
+  void get_common(const YAML::Node& root, CommonParams* out) const;
+  const std::string& source() const { return source_; }
+
+ private:
+  template <class T>
+  void get_scalar(const YAML::Node& map, const std::string& path, const char* key, T* out,
+                  const char* expected) const;
+  std::string source_;
+};
+
+/// Reads a whole text file. Throws ParamsError naming the file.
+std::string read_text_file(const std::filesystem::path& path);
+/// read_text_file, or "" for an empty path.
+std::string read_text_file_or_empty(const std::filesystem::path& path);
+/// A path from a parameter file: absolute as is, relative to `base_dir`, empty stays empty.
+std::filesystem::path resolve_path(const std::string& value, const std::filesystem::path& base_dir);
+/// The CommonParams as YAML lines.
+std::string common_to_yaml(const CommonParams& p);
+
+/// The parsed common command line of a node.
+struct NodeCommandLine {
+  std::string params_file;  ///< empty: defaults only
+  bool print_params = false;
+  int argc = 0;
+  const char* const* argv = nullptr;
+  /// Vendor, domain and name from (in rising priority) `common`, DVPF_DDS / DVPF_DOMAIN_ID,
+  /// and --dds / --domain-id. Also writes the result back into `common`.
+  transport::ParticipantOptions participant_options(CommonParams& common) const;
+};
+
+/// The main() of a node executable: adds --params, --dds, --domain-id, --print-params and
+/// --log-level (plus `extra_options`), handles --help, installs the SIGINT/SIGTERM handlers and
+/// maps exceptions to exit codes (usage error 2, any other error 1). `body` returns the status.
+int node_main(const std::string& program, const std::string& description, int argc,
+              const char* const* argv, const std::function<int(const NodeCommandLine&)>& body,
+              const std::function<void(io::ArgParser&)>& extra_options = {});
+
+/// Blocks until SIGINT / SIGTERM (dvpf::io::stop_requested), calling `periodic` about every
+/// `period` (e.g. for debug counters).
+void wait_for_stop(std::chrono::milliseconds period = std::chrono::milliseconds(1000),
+                   const std::function<void()>& periodic = {});
+
+/// Publishes msg::Heartbeat on topics::kHeartbeat from its own thread at `rate_hz` (0: off).
+/// `health` is asked for each beat (health and detail).
+class HeartbeatPublisher {
+ public:
+  using HealthFn = std::function<std::pair<msg::Health, std::string>()>;
+  HeartbeatPublisher(transport::Participant& participant, std::string node_name, double rate_hz,
+                     HealthFn health);
+  ~HeartbeatPublisher();
+  HeartbeatPublisher(const HeartbeatPublisher&) = delete;
+  HeartbeatPublisher& operator=(const HeartbeatPublisher&) = delete;
+  std::uint64_t published() const { return counter_.load(); }
+
+ private:
+  void run(std::chrono::nanoseconds period);
+  std::unique_ptr<transport::Publisher<msg::Heartbeat>> pub_;
+  std::string node_name_;
+  HealthFn health_;
+  std::atomic<std::uint64_t> counter_{0};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace dvpf::estimator

@@ -1,0 +1,247 @@
+#include "dvpf/estimator/node_support.hpp"
+
+#include <cmath>
+#include <exception>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <vector>
+
+#include "dvpf/io/log.hpp"
+#include "dvpf/io/stop_signal.hpp"
+#include "dvpf/vehicle_link/topics.hpp"
+
+namespace dvpf::estimator {
+
+std::int64_t system_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+void CommonParams::validate() const {
+  if (node_name.empty()) throw ParamsError("node_name: must not be empty");
+  if (!(heartbeat_hz >= 0.0 && heartbeat_hz <= 100.0)) {
+    throw ParamsError("heartbeat_hz = " + std::to_string(heartbeat_hz) + ": must be in [0, 100]");
+  }
+  if (domain_id < 0 || domain_id > 232) {
+    throw ParamsError("dds.domain_id = " + std::to_string(domain_id) + ": must be in [0, 232]");
+  }
+  try {
+    (void)transport::parse_vendor(vendor);
+  } catch (const std::exception& e) {
+    throw ParamsError(std::string("dds.vendor: ") + e.what());
+  }
+}
+
+YAML::Node YamlReader::load(const std::string& text) const {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ParamsError(source_ + ": YAML syntax error: " + e.what());
+  }
+}
+
+void YamlReader::fail(const std::string& path, const std::string& problem) const {
+  throw ParamsError(source_ + ": " + path + ": " + problem);
+}
+
+void YamlReader::check_keys(const YAML::Node& map, const std::string& path,
+                            const std::set<std::string>& allowed) const {
+  if (!map.IsMap()) fail(path.empty() ? "<document>" : path, "expected a mapping");
+  for (const auto& kv : map) {
+    const std::string key = kv.first.as<std::string>();
+    if (!allowed.contains(key)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(join(path, key), "unknown key (known: " + list + ")");
+    }
+  }
+}
+
+std::string YamlReader::join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+template <class T>
+void YamlReader::get_scalar(const YAML::Node& map, const std::string& path, const char* key, T* out,
+                            const char* expected) const {
+  const YAML::Node n = map[key];
+  if (!n) return;
+  if (!n.IsScalar()) fail(join(path, key), std::string("expected ") + expected);
+  try {
+    *out = n.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(join(path, key), std::string("expected ") + expected + ", got '" + n.Scalar() + "'");
+  }
+}
+
+void YamlReader::get(const YAML::Node& map, const std::string& path, const char* key,
+                     double* out) const {
+  get_scalar(map, path, key, out, "a number");
+  if (!std::isfinite(*out)) fail(join(path, key), "must be finite");
+}
+void YamlReader::get(const YAML::Node& map, const std::string& path, const char* key,
+                     int* out) const {
+  get_scalar(map, path, key, out, "an integer");
+}
+void YamlReader::get(const YAML::Node& map, const std::string& path, const char* key,
+                     std::uint64_t* out) const {
+  get_scalar(map, path, key, out, "a non-negative integer");
+}
+void YamlReader::get(const YAML::Node& map, const std::string& path, const char* key,
+                     bool* out) const {
+  get_scalar(map, path, key, out, "true or false");
+}
+void YamlReader::get(const YAML::Node& map, const std::string& path, const char* key,
+                     std::string* out) const {
+  get_scalar(map, path, key, out, "a string");
+}
+
+std::set<std::string> YamlReader::common_keys() {
+  return {"node_name", "frame_id", "heartbeat_hz", "dds"};
+}
+
+void YamlReader::get_common(const YAML::Node& root, CommonParams* out) const {
+  get(root, "", "node_name", &out->node_name);
+  get(root, "", "frame_id", &out->frame_id);
+  get(root, "", "heartbeat_hz", &out->heartbeat_hz);
+  if (const YAML::Node n = root["dds"]) {
+    check_keys(n, "dds", {"vendor", "domain_id"});
+    get(n, "dds", "vendor", &out->vendor);
+    get(n, "dds", "domain_id", &out->domain_id);
+  }
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw ParamsError(path.string() + ": cannot open the file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string read_text_file_or_empty(const std::filesystem::path& path) {
+  return path.empty() ? std::string() : read_text_file(path);
+}
+
+std::filesystem::path resolve_path(const std::string& value,
+                                   const std::filesystem::path& base_dir) {
+  if (value.empty()) return {};
+  const std::filesystem::path p(value);
+  return p.is_absolute() ? p : base_dir / p;
+}
+
+std::string common_to_yaml(const CommonParams& p) {
+  std::ostringstream o;
+  o << "node_name: " << p.node_name << "\n"
+    << "frame_id: " << p.frame_id << "\n"
+    << "heartbeat_hz: " << p.heartbeat_hz << "\n"
+    << "dds: {vendor: " << p.vendor << ", domain_id: " << p.domain_id << "}\n";
+  return o.str();
+}
+
+transport::ParticipantOptions NodeCommandLine::participant_options(CommonParams& common) const {
+  transport::ParticipantOptions defaults;
+  defaults.vendor = transport::parse_vendor(common.vendor);
+  defaults.domain_id = common.domain_id;
+  defaults.name = common.node_name;
+  const transport::ParticipantOptions o = transport::participant_options_from(argc, argv, defaults);
+  common.vendor = transport::to_string(o.vendor);
+  common.domain_id = o.domain_id;
+  return o;
+}
+
+int node_main(const std::string& program, const std::string& description, int argc,
+              const char* const* argv, const std::function<int(const NodeCommandLine&)>& body,
+              const std::function<void(io::ArgParser&)>& extra_options) {
+  try {
+    NodeCommandLine cl;
+    cl.argc = argc;
+    cl.argv = argv;
+    std::string dds;
+    int domain_id = -1;
+    io::ArgParser parser(program, description);
+    parser.option("--params", "FILE.yaml", "parameter file (defaults in share/<package>/config)",
+                  &cl.params_file);
+    parser.option("--dds", "VENDOR",
+                  "cyclonedds | fastdds | inprocess (default: env DVPF_DDS, then the params "
+                  "file's dds.vendor, then cyclonedds)",
+                  &dds);
+    parser.option("--domain-id", "N",
+                  "DDS domain id (default: env DVPF_DOMAIN_ID, then dds.domain_id, then 0)",
+                  &domain_id);
+    parser.flag("--print-params", "print the effective parameters as YAML and exit",
+                &cl.print_params);
+    io::add_log_level_option(parser);
+    if (extra_options) extra_options(parser);
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    if (!parser.parse(args)) {
+      std::cout << parser.help();
+      return 0;
+    }
+    io::install_stop_handlers();
+    return body(cl);
+  } catch (const io::UsageError& e) {
+    std::cerr << program << ": " << e.what() << "\nTry '" << program << " --help'.\n";
+    return 2;
+  } catch (const std::exception& e) {
+    io::log_error(program, ": ", e.what());
+    return 1;
+  }
+}
+
+void wait_for_stop(std::chrono::milliseconds period, const std::function<void()>& periodic) {
+  auto next = std::chrono::steady_clock::now() + period;
+  while (!io::stop_requested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (periodic && std::chrono::steady_clock::now() >= next) {
+      next += period;
+      periodic();
+    }
+  }
+}
+
+HeartbeatPublisher::HeartbeatPublisher(transport::Participant& participant, std::string node_name,
+                                       double rate_hz, HealthFn health)
+    : node_name_(std::move(node_name)), health_(std::move(health)) {
+  if (!(rate_hz > 0.0)) return;
+  pub_ = participant.create_publisher<msg::Heartbeat>(topics::kHeartbeat, topics::heartbeat_qos());
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate_hz));
+  thread_ = std::thread([this, period] { run(period); });
+}
+
+HeartbeatPublisher::~HeartbeatPublisher() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void HeartbeatPublisher::run(std::chrono::nanoseconds period) {
+  auto next = std::chrono::steady_clock::now();
+  std::unique_lock lock(mutex_);
+  while (!stop_) {
+    lock.unlock();
+    msg::Heartbeat hb;
+    hb.header.stamp_ns = system_now_ns();
+    hb.node_name = node_name_;
+    hb.counter = counter_.load() + 1;
+    try {
+      auto [health, detail] = health_ ? health_() : std::pair{msg::Health::kOk, std::string()};
+      hb.health = static_cast<std::uint8_t>(health);
+      hb.detail = std::move(detail);
+    } catch (const std::exception& e) {
+      hb.health = static_cast<std::uint8_t>(msg::Health::kError);
+      hb.detail = std::string("health check threw: ") + e.what();
+    }
+    if (pub_->publish(hb)) counter_.store(hb.counter);
+    next += period;
+    lock.lock();
+    cv_.wait_until(lock, next, [this] { return stop_; });
+  }
+}
+
+}  // namespace dvpf::estimator

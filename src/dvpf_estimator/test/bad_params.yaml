@@ -1,0 +1,1 @@
+tracker: {gate_sigma: lots}

@@ -1,0 +1,43 @@
+// Parameters of dvpf_planner, read from YAML (`--params FILE`); every key optional (defaults
+// below and in config/planner.yaml), unknown keys and wrong types rejected with the key path.
+//
+//   node_name: planner, frame_id: world, heartbeat_hz: 1.0, dds: {vendor, domain_id}
+//   mode: dvpf                # dvpf | vanilla | expert
+//   input: auto               # belief | pose | auto (belief for dvpf/vanilla, pose for expert)
+//   control_rate_hz: 50.0     # at most this many commands per second; faster inputs skipped
+//   demo_file: ""             # expert: write the flown demonstration (CSV) here
+//   policy: {temperature: 1.0, min_direction_l1: 0.001, vanilla_scaled_speed: 1.0,
+//            dt_s: 0.0625, speed_prior_weight: 1.0, fallback_scaled_speed: 1.0}
+//   expert: {plane: horizontal, center_m: [-0.1, -0.1, 0.77], radius_m: 1.75, speed_mps: 1.4,
+//            laps: 2, clockwise: true, yaw: tangent, fixed_yaw_rad: 0.0, climb_speed_mps: 0.5,
+//            position_gain_1ps: 1.5, lookahead_s: 0.2, yaw_gain_1ps: 2.0, max_speed_mps: 2.0,
+//            skip_takeoff: true, land_at_end: true}
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "dvpf/estimator/node_support.hpp"
+#include "dvpf/planner/planner.hpp"
+
+namespace dvpf::planner {
+
+enum class PlannerInput { kBelief, kPose };
+
+struct PlannerParams {
+  estimator::CommonParams common = estimator::CommonParams::named("planner");
+  PlannerOptions planner;
+  PlannerInput input = PlannerInput::kBelief;
+  double control_rate_hz = 50.0;
+  std::filesystem::path demo_file;
+};
+
+/// Throws estimator::ParamsError.
+PlannerParams parse_planner_params(std::string_view yaml, const std::string& source,
+                                   const std::filesystem::path& base_dir);
+/// "" = defaults.
+PlannerParams load_planner_params(const std::filesystem::path& path);
+std::string to_yaml(const PlannerParams& p);
+
+}  // namespace dvpf::planner

@@ -1,0 +1,59 @@
+// The content of msg::PolicyField as DVPF uses it (agreed layout, version 1):
+//
+//   values[cell * values_per_cell + k], cell = the flat 4D lattice index (core::Lattice layout)
+//   k = 0..7 : Q(cell, a_k) of the basis actions +x, -x, +y, -y, +z, -z, +yaw, -yaw
+//   k = 8    : speed-model weight[cell]          (core::SpeedModel::weight)       } only when
+//   k = 9    : speed-model weighted_speed[cell]  (core::SpeedModel::weighted_speed) }
+//   values_per_cell = 10
+//
+// values_per_cell = 8 (Q only) is accepted too: the speed is then a constant scaled speed of
+// the planner's options. The speed model's global mean is sum(weighted_speed) / sum(weight)
+// (SpeedModel::fit adds memberships summing to 1 per step); its prior weight, the filter step
+// dt_s and the action scale (ActionScale::from_lattice(lattice, dt_s)) are not in the message:
+// they are planner parameters and must match the learner's.
+//
+// Pure functions (no transport). The core keeps Q action-major (a * cells + s); the message
+// is cell-major, so encode/decode transpose.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+#include "dvpf/core/lattice.hpp"
+#include "dvpf/core/qmdp_policy.hpp"
+#include "dvpf/msg/messages.hpp"
+
+namespace dvpf::planner {
+
+inline constexpr std::uint32_t kValuesPerCellQOnly = 8;
+inline constexpr std::uint32_t kValuesPerCellWithSpeed = 10;
+
+/// A field message that does not follow the layout above (the message names the problem).
+class PolicyFieldError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+struct DecodedPolicyField {
+  core::LatticeSpec lattice;
+  std::uint64_t version = 0;
+  std::vector<float> q;  ///< action-major, 8 * cells
+  /// Empty when the message had no speed model (values_per_cell = 8).
+  std::vector<double> speed_weight;
+  std::vector<double> speed_weighted;
+  bool has_speed_model() const { return !speed_weight.empty(); }
+};
+
+/// Throws PolicyFieldError on a bad lattice, values_per_cell other than 8 or 10, a size
+/// mismatch, non-finite values, or negative speed-model entries.
+DecodedPolicyField decode_policy_field(const msg::PolicyField& m);
+
+/// The message of a field: q action-major (8 * cells); `speed` may be null (Q only).
+/// Throws PolicyFieldError on a size mismatch or a speed model on another lattice.
+msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<const float> q,
+                                     const core::SpeedModel* speed, std::uint64_t version,
+                                     const msg::Header& header = {});
+
+}  // namespace dvpf::planner

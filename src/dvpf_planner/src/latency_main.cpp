@@ -1,0 +1,87 @@
+// dvpf_command_latency: measures pose -> velocity-command latency of a running system.
+//
+// Subscribes the vehicle pose and the velocity command in one process; the planner stamps each
+// command with the stamp of the pose it was computed from (through the belief tracker's
+// belief), so latency = (command received) - (that pose received), both on this process's
+// steady clock. This is the path vehicle link -> belief tracker -> planner -> command topic,
+// minus the pose's own hop to this probe (one loopback hop, about the ddsperf one-way time).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+
+#include "dvpf/estimator/node_support.hpp"
+#include "dvpf/io/log.hpp"
+#include "dvpf/io/stop_signal.hpp"
+#include "dvpf/planner/latency.hpp"
+#include "dvpf/transport/factory.hpp"
+#include "dvpf/vehicle_link/topics.hpp"
+
+namespace est = dvpf::estimator;
+namespace pl = dvpf::planner;
+
+namespace {
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  double duration_s = 10.0;
+  double warmup_s = 1.0;
+  return est::node_main(
+      "dvpf_command_latency",
+      "Measures the pose -> velocity-command latency of a running vehicle link, belief tracker "
+      "and planner (commands carry the stamp of their pose) and prints median / p90 / p99.",
+      argc, argv,
+      [&](const est::NodeCommandLine& cl) {
+        est::CommonParams common = est::CommonParams::named("command_latency");
+        const auto popts = cl.participant_options(common);
+        auto participant = dvpf::transport::make_participant(popts);
+        std::mutex mutex;
+        pl::LatencyMatcher matcher;
+        const std::int64_t start_ns = steady_ns();
+        const auto warm = static_cast<std::int64_t>(warmup_s * 1e9);
+        std::uint64_t poses = 0;
+        {
+          dvpf::transport::SubscriberOptions<dvpf::msg::PoseStamped> po;
+          po.on_message = [&](const dvpf::msg::PoseStamped& m) {
+            const std::int64_t now = steady_ns();
+            std::lock_guard lock(mutex);
+            ++poses;
+            if (now - start_ns >= warm) matcher.on_pose(m.header.stamp_ns, now);
+          };
+          dvpf::transport::SubscriberOptions<dvpf::msg::VelocityCommand> co;
+          co.on_message = [&](const dvpf::msg::VelocityCommand& m) {
+            const std::int64_t now = steady_ns();
+            std::lock_guard lock(mutex);
+            matcher.on_command(m.header.stamp_ns, now);
+          };
+          auto pose_sub = participant->create_subscriber<dvpf::msg::PoseStamped>(
+              dvpf::topics::kPose, dvpf::topics::pose_qos(), po);
+          auto cmd_sub = participant->create_subscriber<dvpf::msg::VelocityCommand>(
+              dvpf::topics::kVelocityCommand, dvpf::topics::command_qos(), co);
+          const auto end = std::chrono::steady_clock::now() +
+                           std::chrono::nanoseconds(static_cast<std::int64_t>(duration_s * 1e9));
+          while (!dvpf::io::stop_requested() && std::chrono::steady_clock::now() < end) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+          }
+        }
+        std::lock_guard lock(mutex);
+        const pl::LatencySummary s = pl::summarize_latencies(matcher.latencies_us());
+        std::printf(
+            "pose->command latency (%s, domain %d): samples %zu, median %.1f us, p90 %.1f us, "
+            "p99 %.1f us, min %.1f us, max %.1f us; poses %llu, unmatched commands %llu\n",
+            participant->vendor().c_str(), participant->domain_id(), s.samples, s.median_us,
+            s.p90_us, s.p99_us, s.min_us, s.max_us, static_cast<unsigned long long>(poses),
+            static_cast<unsigned long long>(matcher.unmatched()));
+        return s.samples > 0 ? 0 : 3;
+      },
+      [&](dvpf::io::ArgParser& parser) {
+        parser.option("--duration-s", "S", "measurement time (default 10)", &duration_s);
+        parser.option("--warmup-s", "S", "ignore poses of the first S seconds (default 1)",
+                      &warmup_s);
+      });
+}

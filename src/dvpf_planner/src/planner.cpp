@@ -1,0 +1,144 @@
+#include "dvpf/planner/planner.hpp"
+
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "dvpf/core/action_basis.hpp"
+#include "dvpf/estimator/conversions.hpp"
+
+namespace dvpf::planner {
+namespace {
+
+void require(bool ok, const std::string& field, double value, const char* rule) {
+  if (!ok) throw std::invalid_argument(field + " = " + std::to_string(value) + ": must be " + rule);
+}
+
+}  // namespace
+
+PlannerMode parse_mode(const std::string& name) {
+  if (name == "dvpf") return PlannerMode::kDvpf;
+  if (name == "vanilla") return PlannerMode::kVanilla;
+  if (name == "expert") return PlannerMode::kExpert;
+  throw std::invalid_argument("mode '" + name + "' is not one of dvpf, vanilla, expert");
+}
+
+const char* to_string(PlannerMode mode) {
+  switch (mode) {
+    case PlannerMode::kDvpf:
+      return "dvpf";
+    case PlannerMode::kVanilla:
+      return "vanilla";
+    case PlannerMode::kExpert:
+      return "expert";
+  }
+  return "dvpf";
+}
+
+void PlannerOptions::validate() const {
+  require(std::isfinite(temperature) && temperature > 0.0, "temperature", temperature, "> 0");
+  require(std::isfinite(min_direction_l1) && min_direction_l1 >= 0.0, "min_direction_l1",
+          min_direction_l1, ">= 0");
+  require(std::isfinite(vanilla_scaled_speed), "vanilla_scaled_speed", vanilla_scaled_speed,
+          "finite");
+  require(std::isfinite(dt_s) && dt_s > 0.0, "dt_s", dt_s, "> 0");
+  require(std::isfinite(speed_prior_weight) && speed_prior_weight > 0.0, "speed_prior_weight",
+          speed_prior_weight, "> 0");
+  require(std::isfinite(fallback_scaled_speed) && fallback_scaled_speed >= 0.0,
+          "fallback_scaled_speed", fallback_scaled_speed, ">= 0");
+}
+
+Planner::Planner(const PlannerOptions& options) : options_(options) {
+  options_.validate();
+  if (options_.mode == PlannerMode::kExpert) {
+    // Validates the expert options now; the real expert starts with the first input's yaw.
+    (void)CircleExpert(options_.expert, 0.0);
+  }
+}
+
+Planner::~Planner() = default;
+Planner::Planner(Planner&&) noexcept = default;
+Planner& Planner::operator=(Planner&&) noexcept = default;
+
+void Planner::set_policy_field(const DecodedPolicyField& f) {
+  try {
+    auto lattice = std::make_unique<core::Lattice>(f.lattice);
+    const core::ActionBasis basis(core::ActionScale::from_lattice(*lattice, options_.dt_s));
+    core::SpeedModel speed(*lattice, options_.speed_prior_weight);
+    if (f.has_speed_model()) {
+      const double w = std::accumulate(f.speed_weight.begin(), f.speed_weight.end(), 0.0);
+      const double ws = std::accumulate(f.speed_weighted.begin(), f.speed_weighted.end(), 0.0);
+      speed = core::SpeedModel::from_parts(*lattice, f.speed_weight, f.speed_weighted,
+                                           w > 0.0 ? ws / w : 0.0, options_.speed_prior_weight);
+    } else {
+      // A constant speed: no local data, global mean = the fallback speed.
+      speed =
+          core::SpeedModel::from_parts(*lattice, std::vector<double>(lattice->size(), 0.0),
+                                       std::vector<double>(lattice->size(), 0.0),
+                                       options_.fallback_scaled_speed, options_.speed_prior_weight);
+    }
+    core::PolicyOptions po;
+    po.temperature = options_.temperature;
+    po.min_direction_l1 = options_.min_direction_l1;
+    po.vanilla_scaled_speed = options_.vanilla_scaled_speed;
+    auto field = std::make_unique<core::VectorPolicyField>(*lattice, basis, f.q, std::move(speed),
+                                                           options_.mode == PlannerMode::kVanilla
+                                                               ? core::PolicyKind::kVanilla
+                                                               : core::PolicyKind::kDvpf,
+                                                           po);
+    field_ = std::move(field);
+    field_lattice_ = std::move(lattice);
+    field_version_ = f.version;
+    ++counters_.fields_accepted;
+  } catch (const std::invalid_argument&) {
+    ++counters_.fields_rejected;
+    throw;
+  }
+}
+
+std::optional<core::Velocity4> Planner::expert(std::int64_t t_ns, const core::State4& s) {
+  if (!expert_) {
+    expert_ = std::make_unique<CircleExpert>(options_.expert, s[3]);
+    expert_t0_ns_ = t_ns;
+  }
+  const double t_s = static_cast<double>(t_ns - *expert_t0_ns_) * 1e-9;
+  last_expert_ = expert_->command(t_s, {s[0], s[1], s[2], s[3]});
+  const auto& v = last_expert_->velocity;
+  ++counters_.decisions;
+  return core::Velocity4(v[0], v[1], v[2], v[3]);
+}
+
+std::optional<core::Velocity4> Planner::decide_state(std::int64_t t_ns, const core::State4& s) {
+  if (!s.allFinite()) {
+    ++counters_.bad_inputs;
+    return std::nullopt;
+  }
+  if (options_.mode == PlannerMode::kExpert) return expert(t_ns, s);
+  if (!field_) {
+    ++counters_.waiting_for_field;
+    return std::nullopt;
+  }
+  ++counters_.decisions;
+  return field_->command(s);
+}
+
+std::optional<core::Velocity4> Planner::decide_belief(std::int64_t t_ns,
+                                                      const msg::SparseBelief& b) {
+  const core::State4 mean(b.mean_x_m, b.mean_y_m, b.mean_z_m, b.mean_yaw_rad);
+  if (!mean.allFinite()) {
+    ++counters_.bad_inputs;
+    return std::nullopt;
+  }
+  if (options_.mode != PlannerMode::kDvpf || !field_) return decide_state(t_ns, mean);
+  core::SparseBelief belief;
+  try {
+    belief = estimator::to_core_belief(b, *field_lattice_);
+  } catch (const estimator::ConversionError&) {
+    ++counters_.belief_fallbacks;
+    return decide_state(t_ns, mean);
+  }
+  ++counters_.decisions;
+  return field_->command(belief);
+}
+
+}  // namespace dvpf::planner

@@ -1,0 +1,166 @@
+#include "dvpf/planner/planner_node.hpp"
+
+#include <cmath>
+#include <exception>
+
+#include "dvpf/estimator/conversions.hpp"
+#include "dvpf/io/log.hpp"
+#include "dvpf/vehicle_link/topics.hpp"
+
+namespace dvpf::planner {
+namespace {
+constexpr std::uint64_t kLogFirst = 20;
+constexpr std::uint64_t kLogEvery = 100;
+}  // namespace
+
+PlannerNode::PlannerNode(const PlannerParams& params, transport::Participant& participant)
+    : params_(params),
+      // 10% slack so inputs at exactly the control rate are never skipped for jitter.
+      min_period_ns_(static_cast<std::int64_t>(0.9e9 / params.control_rate_hz)),
+      planner_(params.planner) {
+  if (params_.planner.mode == PlannerMode::kExpert && !params_.demo_file.empty()) {
+    recorder_ = std::make_unique<DemoRecorder>(params_.demo_file);
+  }
+  command_pub_ = participant.create_publisher<msg::VelocityCommand>(topics::kVelocityCommand,
+                                                                    topics::command_qos());
+  if (params_.planner.mode != PlannerMode::kExpert) {
+    transport::SubscriberOptions<msg::PolicyField> fo;
+    fo.on_message = [this](const msg::PolicyField& m) { on_field(m); };
+    fo.on_rejected = [this](const std::string& p) { on_rejected(topics::kPolicyField, p); };
+    field_sub_ = participant.create_subscriber<msg::PolicyField>(topics::kPolicyField,
+                                                                 topics::model_qos(), fo);
+  }
+  if (params_.input == PlannerInput::kBelief) {
+    transport::SubscriberOptions<msg::SparseBelief> bo;
+    bo.on_message = [this](const msg::SparseBelief& m) { on_belief(m); };
+    bo.on_rejected = [this](const std::string& p) { on_rejected(topics::kBelief, p); };
+    belief_sub_ =
+        participant.create_subscriber<msg::SparseBelief>(topics::kBelief, topics::pose_qos(), bo);
+  } else {
+    transport::SubscriberOptions<msg::PoseStamped> po;
+    po.on_message = [this](const msg::PoseStamped& m) { on_pose(m); };
+    po.on_rejected = [this](const std::string& p) { on_rejected(topics::kPose, p); };
+    pose_sub_ =
+        participant.create_subscriber<msg::PoseStamped>(topics::kPose, topics::pose_qos(), po);
+  }
+}
+
+PlannerNode::~PlannerNode() {
+  pose_sub_.reset();
+  belief_sub_.reset();
+  field_sub_.reset();
+}
+
+PlannerNodeStats PlannerNode::stats() const {
+  std::lock_guard lock(mutex_);
+  PlannerNodeStats s = stats_;
+  s.planner = planner_.counters();
+  s.field_version = planner_.field_version();
+  if (const auto& e = planner_.last_expert_command()) {
+    s.expert_in_laps = e->in_laps;
+    s.expert_done = e->done;
+  }
+  if (recorder_) s.demo_rows = recorder_->rows();
+  return s;
+}
+
+void PlannerNode::on_rejected(const std::string& topic, const std::string& problem) {
+  std::lock_guard lock(mutex_);
+  if (topic == topics::kPolicyField) {
+    ++stats_.fields_received;
+    ++stats_.fields_rejected;
+  } else {
+    ++stats_.inputs_received;
+    ++stats_.inputs_rejected;
+  }
+  stats_.last_problem = topic + ": " + problem;
+  if (++logged_ <= kLogFirst || logged_ % kLogEvery == 0) {
+    io::log_warn("rejected a message on ", topic, " (", logged_, " so far): ", problem);
+  }
+}
+
+void PlannerNode::on_field(const msg::PolicyField& m) {
+  DecodedPolicyField f;
+  try {
+    f = decode_policy_field(m);
+  } catch (const std::exception& e) {
+    on_rejected(topics::kPolicyField, e.what());
+    return;
+  }
+  std::lock_guard lock(mutex_);
+  ++stats_.fields_received;
+  try {
+    planner_.set_policy_field(f);
+  } catch (const std::exception& e) {
+    ++stats_.fields_rejected;
+    stats_.last_problem = std::string("policy field: ") + e.what();
+    io::log_warn("rejected policy field version ", m.version, ": ", e.what());
+    return;
+  }
+  io::log_info("policy field version ", m.version, " in use (", m.values_per_cell,
+               " values per cell, ", m.values.size(), " values)");
+}
+
+bool PlannerNode::throttled(std::int64_t t_ns) {
+  if (last_command_ns_ && t_ns > *last_command_ns_ && t_ns - *last_command_ns_ < min_period_ns_) {
+    ++stats_.inputs_throttled;
+    return true;
+  }
+  return false;
+}
+
+void PlannerNode::on_belief(const msg::SparseBelief& m) {
+  msg::VelocityCommand cmd;
+  {
+    std::lock_guard lock(mutex_);
+    ++stats_.inputs_received;
+    if (throttled(m.header.stamp_ns)) return;
+    const auto v = planner_.decide_belief(m.header.stamp_ns, m);
+    const core::State4 mean(m.mean_x_m, m.mean_y_m, m.mean_z_m, m.mean_yaw_rad);
+    decide(m.header.stamp_ns, mean, v);
+    if (!v) return;
+    cmd.header.stamp_ns = m.header.stamp_ns;
+    cmd.header.frame_id = params_.common.frame_id;
+    cmd.vx_mps = (*v)[0];
+    cmd.vy_mps = (*v)[1];
+    cmd.vz_mps = (*v)[2];
+    cmd.yaw_rate_radps = (*v)[3];
+  }
+  const bool ok = command_pub_->publish(cmd);
+  std::lock_guard lock(mutex_);
+  ++(ok ? stats_.commands_published : stats_.publish_failures);
+}
+
+void PlannerNode::on_pose(const msg::PoseStamped& m) {
+  msg::VelocityCommand cmd;
+  {
+    std::lock_guard lock(mutex_);
+    ++stats_.inputs_received;
+    if (throttled(m.header.stamp_ns)) return;
+    const core::State4 s = estimator::to_state(m);
+    const auto v = planner_.decide_state(m.header.stamp_ns, s);
+    decide(m.header.stamp_ns, s, v);
+    if (!v) return;
+    cmd.header.stamp_ns = m.header.stamp_ns;
+    cmd.header.frame_id = params_.common.frame_id;
+    cmd.vx_mps = (*v)[0];
+    cmd.vy_mps = (*v)[1];
+    cmd.vz_mps = (*v)[2];
+    cmd.yaw_rate_radps = (*v)[3];
+  }
+  const bool ok = command_pub_->publish(cmd);
+  std::lock_guard lock(mutex_);
+  ++(ok ? stats_.commands_published : stats_.publish_failures);
+}
+
+// Under mutex_: bookkeeping of one decision (rate limit, demonstration row).
+void PlannerNode::decide(std::int64_t t_ns, const core::State4& observed,
+                         const std::optional<core::Velocity4>& command) {
+  if (!command) return;
+  last_command_ns_ = t_ns;
+  if (recorder_ && !(planner_.last_expert_command() && planner_.last_expert_command()->done)) {
+    recorder_->add(t_ns, observed, *command);
+  }
+}
+
+}  // namespace dvpf::planner

@@ -1,0 +1,90 @@
+#include "dvpf/planner/policy_field_codec.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "dvpf/core/action_basis.hpp"
+#include "dvpf/estimator/conversions.hpp"
+
+namespace dvpf::planner {
+
+DecodedPolicyField decode_policy_field(const msg::PolicyField& m) {
+  DecodedPolicyField d;
+  d.lattice = estimator::to_core(m.lattice);
+  d.version = m.version;
+  std::size_t cells = 0;
+  try {
+    cells = core::Lattice(d.lattice).size();
+  } catch (const std::invalid_argument& e) {
+    throw PolicyFieldError(std::string("PolicyField lattice: ") + e.what());
+  }
+  const std::uint32_t vpc = m.values_per_cell;
+  if (vpc != kValuesPerCellQOnly && vpc != kValuesPerCellWithSpeed) {
+    throw PolicyFieldError("PolicyField.values_per_cell = " + std::to_string(vpc) +
+                           ": must be 8 (Q) or 10 (Q + speed model)");
+  }
+  if (m.values.size() != cells * vpc) {
+    throw PolicyFieldError("PolicyField.values.size() = " + std::to_string(m.values.size()) +
+                           " but the lattice needs " + std::to_string(cells * vpc));
+  }
+  d.q.resize(cells * core::kNumActions);
+  if (vpc == kValuesPerCellWithSpeed) {
+    d.speed_weight.resize(cells);
+    d.speed_weighted.resize(cells);
+  }
+  for (std::size_t s = 0; s < cells; ++s) {
+    const float* v = m.values.data() + s * vpc;
+    for (std::size_t a = 0; a < static_cast<std::size_t>(core::kNumActions); ++a) {
+      if (!std::isfinite(v[a])) {
+        throw PolicyFieldError("PolicyField Q of cell " + std::to_string(s) + " action " +
+                               std::to_string(a) + " is not finite");
+      }
+      d.q[a * cells + s] = v[a];
+    }
+    if (vpc == kValuesPerCellWithSpeed) {
+      const double w = static_cast<double>(v[8]);
+      const double ws = static_cast<double>(v[9]);
+      if (!(std::isfinite(w) && w >= 0.0 && std::isfinite(ws) && ws >= 0.0)) {
+        throw PolicyFieldError("PolicyField speed model of cell " + std::to_string(s) +
+                               " is negative or not finite (" + std::to_string(w) + ", " +
+                               std::to_string(ws) + ")");
+      }
+      d.speed_weight[s] = w;
+      d.speed_weighted[s] = ws;
+    }
+  }
+  return d;
+}
+
+msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<const float> q,
+                                     const core::SpeedModel* speed, std::uint64_t version,
+                                     const msg::Header& header) {
+  const std::size_t cells = lattice.size();
+  if (q.size() != cells * core::kNumActions) {
+    throw PolicyFieldError("encode_policy_field: q has " + std::to_string(q.size()) +
+                           " values, the lattice needs " +
+                           std::to_string(cells * core::kNumActions));
+  }
+  if (speed != nullptr && !(speed->lattice().spec() == lattice.spec())) {
+    throw PolicyFieldError("encode_policy_field: the speed model is on another lattice");
+  }
+  msg::PolicyField m;
+  m.header = header;
+  m.lattice = estimator::to_msg(lattice.spec());
+  m.version = version;
+  m.values_per_cell = speed != nullptr ? kValuesPerCellWithSpeed : kValuesPerCellQOnly;
+  m.values.resize(cells * m.values_per_cell);
+  for (std::size_t s = 0; s < cells; ++s) {
+    float* v = m.values.data() + s * m.values_per_cell;
+    for (std::size_t a = 0; a < static_cast<std::size_t>(core::kNumActions); ++a) {
+      v[a] = q[a * cells + s];
+    }
+    if (speed != nullptr) {
+      v[8] = static_cast<float>(speed->weight()[s]);
+      v[9] = static_cast<float>(speed->weighted_speed()[s]);
+    }
+  }
+  return m;
+}
+
+}  // namespace dvpf::planner

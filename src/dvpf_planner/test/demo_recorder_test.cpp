@@ -1,0 +1,38 @@
+#include "dvpf/planner/demo_recorder.hpp"
+
+#include <unistd.h>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "dvpf/io/demonstration_csv.hpp"
+
+namespace dvpf::planner {
+namespace {
+
+// Tests that the recorded file is a demonstration CSV that dvpf_io reads back exactly.
+TEST(DemoRecorderTest, WritesReadableDemonstrationCsv) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("dvpf_demo_" + std::to_string(getpid())) / "circle.csv";
+  {
+    DemoRecorder r(path);
+    for (int k = 0; k < 10; ++k) {
+      r.add(1'000'000'000 + k * 10'000'000, {0.1 * k, 0.2, 1.0, 3.0 + 0.1 * k},
+            {1.0, 0.0, 0.0, 0.5});
+    }
+    EXPECT_FALSE(r.add(1'000'000'000, {0, 0, 0, 0}, {0, 0, 0, 0}));  // time not increasing
+    EXPECT_EQ(r.rows(), 10U);
+    EXPECT_EQ(r.skipped(), 1U);
+  }
+  const io::RawTrajectory raw = io::read_demonstration_csv(path);
+  ASSERT_EQ(raw.t_s.size(), 10U);
+  EXPECT_DOUBLE_EQ(raw.t_s[0], 0.0);
+  EXPECT_NEAR(raw.t_s[9], 0.09, 1e-9);
+  EXPECT_NEAR(raw.state[9][0], 0.9, 1e-12);
+  EXPECT_TRUE(raw.has_command());
+  EXPECT_DOUBLE_EQ(raw.command[3][3], 0.5);
+  std::filesystem::remove_all(path.parent_path());
+}
+
+}  // namespace
+}  // namespace dvpf::planner

@@ -1,0 +1,124 @@
+#include "dvpf/planner/planner_node.hpp"
+
+#include <unistd.h>
+#include <filesystem>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "dvpf/estimator/conversions.hpp"
+#include "dvpf/io/demonstration_csv.hpp"
+#include "dvpf/transport/inprocess.hpp"
+#include "dvpf/vehicle_link/topics.hpp"
+#include "test_fields.hpp"
+
+namespace dvpf::planner {
+namespace {
+
+class PlannerNodeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    participant_ = transport::make_inprocess_participant(9);
+    cmd_sub_ = participant_->create_subscriber<msg::VelocityCommand>(topics::kVelocityCommand,
+                                                                     transport::Qos::sensor(1000));
+    pose_pub_ = participant_->create_publisher<msg::PoseStamped>(topics::kPose, topics::pose_qos());
+    belief_pub_ =
+        participant_->create_publisher<msg::SparseBelief>(topics::kBelief, topics::pose_qos());
+    field_pub_ =
+        participant_->create_publisher<msg::PolicyField>(topics::kPolicyField, topics::model_qos());
+  }
+  void TearDown() override {
+    node_.reset();
+    cmd_sub_.reset();
+    pose_pub_.reset();
+    belief_pub_.reset();
+    field_pub_.reset();
+  }
+  std::vector<msg::VelocityCommand> commands() {
+    std::vector<msg::VelocityCommand> out;
+    while (auto c = cmd_sub_->take()) out.push_back(*c);
+    return out;
+  }
+  void publish_pose(std::int64_t t_ns, double x) {
+    msg::PoseStamped p;
+    p.header.stamp_ns = t_ns;
+    p.x_m = x;
+    p.z_m = 1.0;
+    pose_pub_->publish(p);
+  }
+
+  std::unique_ptr<transport::Participant> participant_;
+  std::unique_ptr<transport::Subscriber<msg::VelocityCommand>> cmd_sub_;
+  std::unique_ptr<transport::Publisher<msg::PoseStamped>> pose_pub_;
+  std::unique_ptr<transport::Publisher<msg::SparseBelief>> belief_pub_;
+  std::unique_ptr<transport::Publisher<msg::PolicyField>> field_pub_;
+  std::unique_ptr<PlannerNode> node_;
+};
+
+// Tests that expert mode commands at most control_rate_hz, stamps each command with its
+// pose's stamp, and records the demonstration.
+TEST_F(PlannerNodeTest, ExpertCommandsCarryThePoseStampAndAreRecorded) {
+  PlannerParams p;
+  p.planner.mode = PlannerMode::kExpert;
+  p.input = PlannerInput::kPose;
+  p.control_rate_hz = 50.0;
+  p.demo_file = std::filesystem::temp_directory_path() /
+                ("dvpf_planner_node_" + std::to_string(getpid())) / "demo.csv";
+  node_ = std::make_unique<PlannerNode>(p, *participant_);
+  for (int k = 0; k < 100; ++k) publish_pose(k * 10'000'000LL, 0.0);  // 1 s at 100 Hz
+  const auto c = commands();
+  EXPECT_EQ(c.size(), 50U);  // every other pose
+  EXPECT_EQ(c[1].header.stamp_ns, 20'000'000);
+  const PlannerNodeStats s = node_->stats();
+  EXPECT_EQ(s.inputs_throttled, 50U);
+  EXPECT_EQ(s.commands_published, 50U);
+  EXPECT_EQ(s.demo_rows, 50U);
+  node_.reset();
+  const io::RawTrajectory raw = io::read_demonstration_csv(p.demo_file);
+  EXPECT_EQ(raw.t_s.size(), 50U);
+  std::filesystem::remove_all(p.demo_file.parent_path());
+}
+
+// Tests that dvpf mode waits for the latched field, then commands from beliefs, and that an
+// inconsistent belief (sizes) and a field outside the layout are counted and survived.
+TEST_F(PlannerNodeTest, DvpfUsesTheFieldAndSurvivesBadMessages) {
+  PlannerParams p;
+  node_ = std::make_unique<PlannerNode>(p, *participant_);
+  const core::LatticeSpec spec = testing::small_spec();
+  const core::Lattice l(spec);
+  const auto belief = [&](std::int64_t t_ns) {
+    const core::State4 s(0.0, 0.0, 1.0, 0.0);
+    msg::Header h;
+    h.stamp_ns = t_ns;
+    return estimator::to_msg(core::SparseBelief::from_memberships(l.memberships(s)), l, s, h);
+  };
+  belief_pub_->publish(belief(0));
+  EXPECT_TRUE(commands().empty());
+  EXPECT_EQ(node_->stats().planner.waiting_for_field, 1U);
+
+  msg::PolicyField bad;
+  bad.lattice = estimator::to_msg(spec);
+  bad.values_per_cell = 3;
+  bad.values.assign(l.size() * 3, 0.0F);
+  field_pub_->publish(bad);
+  EXPECT_EQ(node_->stats().fields_rejected, 1U);
+
+  const DecodedPolicyField f = testing::prefer_action(spec, static_cast<int>(core::Action::kPosY));
+  field_pub_->publish(encode_policy_field(l, f.q, nullptr, 5));
+  EXPECT_EQ(node_->stats().field_version, 5U);
+
+  msg::SparseBelief inconsistent = belief(100'000'000);
+  inconsistent.probabilities.pop_back();  // sizes differ: rejected by the transport
+  belief_pub_->publish(inconsistent);
+  belief_pub_->publish(belief(200'000'000));
+  const auto c = commands();
+  ASSERT_EQ(c.size(), 1U);
+  EXPECT_EQ(c[0].header.stamp_ns, 200'000'000);
+  EXPECT_GT(c[0].vy_mps, 0.0);
+  const PlannerNodeStats s = node_->stats();
+  EXPECT_EQ(s.inputs_rejected, 1U);
+  EXPECT_NE(s.last_problem.find("SparseBelief"), std::string::npos) << s.last_problem;
+}
+
+}  // namespace
+}  // namespace dvpf::planner

@@ -1,0 +1,116 @@
+#include "dvpf/planner/planner.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "dvpf/estimator/conversions.hpp"
+#include "test_fields.hpp"
+
+namespace dvpf::planner {
+namespace {
+
+using testing::prefer_action;
+using testing::small_spec;
+
+constexpr double kTol = 1e-9;
+
+msg::SparseBelief belief_at(const core::LatticeSpec& spec, const core::State4& s) {
+  const core::Lattice l(spec);
+  const core::SparseBelief b = core::SparseBelief::from_memberships(l.memberships(s));
+  return estimator::to_msg(b, l, s, {});
+}
+
+// Tests that dvpf mode waits (counted) until a field is installed.
+TEST(PlannerTest, DvpfWaitsForAField) {
+  Planner p(PlannerOptions{});
+  EXPECT_FALSE(p.decide_state(0, {0.0, 0.0, 1.0, 0.0}).has_value());
+  EXPECT_FALSE(p.decide_belief(0, belief_at(small_spec(), {0.0, 0.0, 1.0, 0.0})).has_value());
+  EXPECT_EQ(p.counters().waiting_for_field, 2U);
+}
+
+// Tests that a field preferring +x gives a command mostly along +x, over the belief (QMDP).
+TEST(PlannerTest, DvpfFollowsTheFieldOverTheBelief) {
+  PlannerOptions o;
+  o.temperature = 0.05;  // nearly one-hot
+  o.fallback_scaled_speed = 1.0;
+  Planner p(o);
+  p.set_policy_field(prefer_action(small_spec(), static_cast<int>(core::Action::kPosX)));
+  const auto v = p.decide_belief(0, belief_at(small_spec(), {0.3, -0.2, 1.0, 0.4}));
+  ASSERT_TRUE(v.has_value());
+  const double cell_speed = 0.5 / o.dt_s;  // one 0.5 m cell per step
+  EXPECT_NEAR((*v)[0], cell_speed, 1e-3 * cell_speed);
+  EXPECT_NEAR((*v)[1], 0.0, 1e-3 * cell_speed);
+  EXPECT_EQ(p.counters().decisions, 1U);
+}
+
+// Tests that vanilla mode gives the unit basis velocity at the nominal speed.
+TEST(PlannerTest, VanillaGivesUnitBasisVelocity) {
+  PlannerOptions o;
+  o.mode = PlannerMode::kVanilla;
+  Planner p(o);
+  p.set_policy_field(prefer_action(small_spec(), static_cast<int>(core::Action::kNegZ)));
+  const auto v = p.decide_belief(0, belief_at(small_spec(), {0.0, 0.0, 1.2, 0.0}));
+  ASSERT_TRUE(v.has_value());
+  EXPECT_NEAR((*v)[0], 0.0, kTol);
+  EXPECT_NEAR((*v)[2], -0.5 / o.dt_s, kTol);
+  EXPECT_NEAR((*v)[3], 0.0, kTol);
+}
+
+// Tests that a belief on another lattice falls back to its mean state (counted).
+TEST(PlannerTest, BeliefOnAnotherLatticeFallsBackToItsMean) {
+  Planner p(PlannerOptions{});
+  p.set_policy_field(prefer_action(small_spec(), 0));
+  core::LatticeSpec other = small_spec();
+  other.x.bins = 5;
+  EXPECT_TRUE(p.decide_belief(0, belief_at(other, {0.0, 0.0, 1.0, 0.0})).has_value());
+  EXPECT_EQ(p.counters().belief_fallbacks, 1U);
+}
+
+// Tests that non-finite inputs give no command (counted) and bad fields are refused.
+TEST(PlannerTest, RejectsBadInputsAndFields) {
+  Planner p(PlannerOptions{});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  p.set_policy_field(prefer_action(small_spec(), 0));
+  EXPECT_FALSE(p.decide_state(0, {nan, 0.0, 1.0, 0.0}).has_value());
+  msg::SparseBelief b = belief_at(small_spec(), {0.0, 0.0, 1.0, 0.0});
+  b.mean_x_m = nan;
+  EXPECT_FALSE(p.decide_belief(0, b).has_value());
+  EXPECT_EQ(p.counters().bad_inputs, 2U);
+  DecodedPolicyField bad = prefer_action(small_spec(), 0);
+  bad.q.pop_back();
+  EXPECT_THROW(p.set_policy_field(bad), std::invalid_argument);
+  EXPECT_EQ(p.counters().fields_rejected, 1U);
+  EXPECT_TRUE(p.has_policy_field());  // the previous field is kept
+}
+
+// Tests that expert mode starts at its first input and commands towards the circle start.
+TEST(PlannerTest, ExpertStartsAtTheFirstInput) {
+  PlannerOptions o;
+  o.mode = PlannerMode::kExpert;
+  Planner p(o);
+  const auto v = p.decide_state(5'000'000'000, {0.0, 0.0, 1.0, 0.0});
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(p.expert_start_ns(), 5'000'000'000);
+  // The start reference is the centre (-0.1, -0.1, 0.77): the command points there.
+  EXPECT_LT((*v)[0], 0.0);
+  EXPECT_LT((*v)[2], 0.0);
+  EXPECT_THROW(parse_mode("fly"), std::invalid_argument);
+  EXPECT_EQ(parse_mode("vanilla"), PlannerMode::kVanilla);
+}
+
+// Tests that bad options are refused with the field named.
+TEST(PlannerTest, RejectsBadOptions) {
+  PlannerOptions o;
+  o.temperature = 0.0;
+  try {
+    Planner p(o);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("temperature"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace dvpf::planner

@@ -1,0 +1,33 @@
+// Small lattices and hand-made fields for the planner tests.
+#pragma once
+
+#include <vector>
+
+#include "dvpf/core/action_basis.hpp"
+#include "dvpf/core/lattice.hpp"
+#include "dvpf/planner/policy_field_codec.hpp"
+
+namespace dvpf::planner::testing {
+
+inline core::LatticeSpec small_spec() {
+  core::LatticeSpec s;
+  s.x = {-2.0, 2.0, 9};  // 0.5 m cells
+  s.y = {-2.0, 2.0, 9};
+  s.z = {0.0, 2.0, 5};
+  s.yaw_bins = 4;
+  return s;
+}
+
+/// Q = 1 for action `best` and 0 for the others, in every cell.
+inline DecodedPolicyField prefer_action(const core::LatticeSpec& spec, int best) {
+  const core::Lattice l(spec);
+  DecodedPolicyField f;
+  f.lattice = spec;
+  f.version = 1;
+  f.q.assign(l.size() * core::kNumActions, 0.0F);
+  for (std::size_t s = 0; s < l.size(); ++s)
+    f.q[static_cast<std::size_t>(best) * l.size() + s] = 1.0F;
+  return f;
+}
+
+}  // namespace dvpf::planner::testing

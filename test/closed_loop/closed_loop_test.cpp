@@ -1,0 +1,358 @@
+// Closed loop on loopback: dvpf_vehicle_link (simulator) + dvpf_belief_tracker + dvpf_planner
+// as processes on their own DDS domain (Cyclone DDS); this process watches the topics.
+//
+// The fixture starts and stops node processes (start_vehicle_link / start_tracker /
+// start_planner / start_node), records poses, estimates, commands and heartbeats, and prints
+// every node's log when a test fails. Later steps (learner service, learned field, failsafe on
+// a killed planner) add tests on domains 153-154 with the same fixture.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <regex>
+#include <unordered_map>
+
+#include <gtest/gtest.h>
+
+#include "dvpf/io/demonstration_csv.hpp"
+#include "dvpf/planner/circle_expert.hpp"
+#include "dvpf/planner/latency.hpp"
+#include "dvpf/transport/factory.hpp"
+#include "dvpf/vehicle_link/topics.hpp"
+#include "node_process.hpp"
+
+namespace dvpf {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::Clock;
+using testing::NodeProcess;
+using testing::wait_until;
+
+/// What the test process saw on the system's topics.
+struct Recorder {
+  std::mutex mutex;
+  std::unordered_map<std::int64_t, msg::PoseStamped> pose_by_stamp;
+  std::vector<msg::PoseStamped> poses;
+  std::vector<msg::Odometry> estimates;
+  std::vector<msg::VelocityCommand> commands;
+  std::map<std::string, msg::Heartbeat> heartbeats;
+  template <class F>
+  auto with(F f) {
+    std::lock_guard lock(mutex);
+    return f();
+  }
+};
+
+// A circle that fits the default lattice and a short test: centre at the vehicle's start.
+constexpr const char* kExpertYaml =
+    "expert: {center_m: [0.0, 0.0, 1.0], radius_m: 0.8, speed_mps: 1.0, laps: 1,"
+    " land_at_end: false}\n";
+
+planner::CircleExpertOptions test_circle() {
+  planner::CircleExpertOptions o;
+  o.center_m = {0.0, 0.0, 1.0};
+  o.radius_m = 0.8;
+  o.speed_mps = 1.0;
+  o.laps = 1;
+  o.land_at_end = false;
+  return o;
+}
+
+class ClosedLoopTest : public ::testing::Test {
+ protected:
+  void start_system(int domain) {
+    domain_ = domain;
+    dir_ = std::filesystem::temp_directory_path() /
+           ("dvpf_closed_loop_" + std::to_string(getpid()) + "_" + std::to_string(domain));
+    std::filesystem::create_directories(dir_);
+    participant_ = transport::make_participant(
+        transport::ParticipantOptions{transport::Vendor::kCycloneDds, domain_, "closed_loop_test"});
+    transport::SubscriberOptions<msg::PoseStamped> po;
+    po.on_message = [this](const msg::PoseStamped& m) {
+      rec_.with([&] {
+        rec_.poses.push_back(m);
+        rec_.pose_by_stamp[m.header.stamp_ns] = m;
+      });
+    };
+    pose_sub_ =
+        participant_->create_subscriber<msg::PoseStamped>(topics::kPose, topics::pose_qos(), po);
+    transport::SubscriberOptions<msg::Odometry> eo;
+    eo.on_message = [this](const msg::Odometry& m) {
+      rec_.with([&] { rec_.estimates.push_back(m); });
+    };
+    estimate_sub_ =
+        participant_->create_subscriber<msg::Odometry>(topics::kEstimate, topics::pose_qos(), eo);
+    transport::SubscriberOptions<msg::VelocityCommand> co;
+    co.on_message = [this](const msg::VelocityCommand& m) {
+      rec_.with([&] { rec_.commands.push_back(m); });
+    };
+    // Keep-last 1 like the vehicle link; best effort would also do for watching.
+    command_sub_ = participant_->create_subscriber<msg::VelocityCommand>(topics::kVelocityCommand,
+                                                                         topics::command_qos(), co);
+    transport::SubscriberOptions<msg::Heartbeat> ho;
+    ho.on_message = [this](const msg::Heartbeat& m) {
+      rec_.with([&] { rec_.heartbeats[m.node_name] = m; });
+    };
+    heartbeat_sub_ = participant_->create_subscriber<msg::Heartbeat>(topics::kHeartbeat,
+                                                                     topics::heartbeat_qos(), ho);
+  }
+
+  /// Starts `exe` with a params file holding `yaml` (on this test's domain, Cyclone DDS).
+  NodeProcess& start_node(const std::string& name, const std::string& exe, const std::string& yaml,
+                          const std::vector<std::string>& extra_args = {}) {
+    const auto params = dir_ / (name + ".yaml");
+    std::ofstream(params) << "node_name: " << name << "\nheartbeat_hz: 5.0\n" << yaml;
+    std::vector<std::string> args{
+        exe,        "--dds",        "cyclonedds", "--domain-id", std::to_string(domain_),
+        "--params", params.string()};
+    args.insert(args.end(), extra_args.begin(), extra_args.end());
+    nodes_.push_back(std::make_unique<NodeProcess>(name, args, dir_ / (name + ".log")));
+    return *nodes_.back();
+  }
+  NodeProcess& start_vehicle_link(const std::string& yaml = "") {
+    // The vehicle link's parameter file has no heartbeat_hz key: its own schema.
+    const auto params = dir_ / "vehicle_link.yaml";
+    std::ofstream(params) << "node_name: vehicle_link\nmocap: {dropout_probability: 0.0}\n"
+                             "rates: {status_hz: 10, heartbeat_hz: 5}\n"
+                          << yaml;
+    nodes_.push_back(std::make_unique<NodeProcess>(
+        "vehicle_link",
+        std::vector<std::string>{DVPF_VEHICLE_LINK_EXE, "--dds", "cyclonedds", "--domain-id",
+                                 std::to_string(domain_), "--params", params.string()},
+        dir_ / "vehicle_link.log"));
+    return *nodes_.back();
+  }
+  NodeProcess& start_tracker(const std::string& yaml = "") {
+    return start_node("belief_tracker", DVPF_BELIEF_TRACKER_EXE, yaml);
+  }
+  NodeProcess& start_planner(const std::string& yaml) {
+    return start_node("planner", DVPF_PLANNER_EXE, yaml);
+  }
+
+  /// Waits until every started node sent a heartbeat.
+  void wait_for_heartbeats() {
+    for (const auto& n : nodes_) {
+      ASSERT_TRUE(wait_until(
+          [&] { return rec_.with([&] { return rec_.heartbeats.contains(n->name()); }); }, 30s))
+          << "no heartbeat from " << n->name();
+    }
+  }
+  std::size_t command_count() {
+    return rec_.with([&] { return rec_.commands.size(); });
+  }
+
+  /// SIGINT to every node (last started first); each must exit 0 and log its counters.
+  void stop_all() {
+    for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
+      const int status = (*it)->stop(15s);
+      EXPECT_EQ(status, 0) << (*it)->name() << " did not exit cleanly on SIGINT";
+      EXPECT_NE((*it)->log().find("stopped by signal"), std::string::npos)
+          << (*it)->name() << " logged no counters at exit";
+    }
+  }
+  NodeProcess* node(const std::string& name) {
+    for (auto& n : nodes_) {
+      if (n->name() == name) return n.get();
+    }
+    return nullptr;
+  }
+
+  void TearDown() override {
+    for (auto& n : nodes_) {
+      if (n->alive()) n->stop(10s);
+    }
+    if (HasFailure()) {
+      for (auto& n : nodes_) std::cerr << "---- " << n->name() << " log ----\n" << n->log() << "\n";
+    }
+    pose_sub_.reset();
+    estimate_sub_.reset();
+    command_sub_.reset();
+    heartbeat_sub_.reset();
+    extra_pose_pub_.reset();
+    extra_belief_pub_.reset();
+    extra_model_pub_.reset();
+    participant_.reset();
+    nodes_.clear();
+    if (!HasFailure()) std::filesystem::remove_all(dir_);
+  }
+
+  int domain_ = 0;
+  std::filesystem::path dir_;
+  std::vector<std::unique_ptr<NodeProcess>> nodes_;
+  std::unique_ptr<transport::Participant> participant_;
+  std::unique_ptr<transport::Subscriber<msg::PoseStamped>> pose_sub_;
+  std::unique_ptr<transport::Subscriber<msg::Odometry>> estimate_sub_;
+  std::unique_ptr<transport::Subscriber<msg::VelocityCommand>> command_sub_;
+  std::unique_ptr<transport::Subscriber<msg::Heartbeat>> heartbeat_sub_;
+  std::unique_ptr<transport::Publisher<msg::PoseStamped>> extra_pose_pub_;
+  std::unique_ptr<transport::Publisher<msg::SparseBelief>> extra_belief_pub_;
+  std::unique_ptr<transport::Publisher<msg::TransitionModel>> extra_model_pub_;
+  Recorder rec_;
+};
+
+/// Flight time (s since the expert's start) at which the laps end.
+double laps_end_s(const planner::CircleExpert& e) {
+  double last = 0.0;
+  for (double t = 0.0; t < e.duration_s(); t += 0.01) {
+    if (e.command(t, {0.0, 0.0, 1.0, 0.0}).in_laps) last = t;
+  }
+  return last;
+}
+
+// Tests that the planner in expert mode flies the circle through the vehicle link, that the
+// belief tracker's estimate follows the vehicle, and that the flown demonstration is written.
+TEST_F(ClosedLoopTest, ExpertFliesCircleAndEstimateFollowsVehicle) {
+  start_system(150);
+  start_vehicle_link();
+  start_tracker();
+  const auto demo = dir_ / "demo" / "circle.csv";
+  start_planner(std::string("mode: expert\ninput: pose\ndemo_file: \"") + demo.string() + "\"\n" +
+                kExpertYaml);
+  wait_for_heartbeats();
+  ASSERT_TRUE(wait_until([&] { return command_count() > 0; }, 20s)) << "no commands";
+  const std::int64_t t0_ns = rec_.with([&] { return rec_.commands.front().header.stamp_ns; });
+  const planner::CircleExpert expert(test_circle(), 0.0);
+  const double t_end_s = laps_end_s(expert);
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return rec_.with([&] {
+          return static_cast<double>(rec_.commands.back().header.stamp_ns - t0_ns) * 1e-9 >
+                 t_end_s + 0.5;
+        });
+      },
+      std::chrono::seconds(static_cast<int>(t_end_s) + 30)))
+      << "the flight did not reach the end of the laps";
+
+  // 1. The vehicle follows the circle during the laps (flight time from the expert's start).
+  double worst_m = 0.0, sum_m = 0.0;
+  std::size_t in_laps = 0;
+  rec_.with([&] {
+    for (const auto& p : rec_.poses) {
+      const double t = static_cast<double>(p.header.stamp_ns - t0_ns) * 1e-9;
+      if (t < 0.0 || !expert.command(t, {p.x_m, p.y_m, p.z_m, p.yaw_rad}).in_laps) continue;
+      const double d = expert.distance_to_circle_m({p.x_m, p.y_m, p.z_m});
+      worst_m = std::max(worst_m, d);
+      sum_m += d;
+      ++in_laps;
+    }
+  });
+  ASSERT_GT(in_laps, 200U) << "too few poses during the laps";
+  std::cout << "[measured] distance to the circle during the laps: mean " << sum_m / in_laps
+            << " m, max " << worst_m << " m over " << in_laps << " poses\n";
+  constexpr double kCircleMaxM = 0.25;  // real quadrotor dynamics, 0.8 m circle at 1 m/s
+  EXPECT_LT(worst_m, kCircleMaxM);
+
+  // 2. The estimate (belief mean) follows the pose it was computed with (same stamp).
+  std::vector<double> err_m;
+  double worst_yaw = 0.0;
+  rec_.with([&] {
+    for (const auto& e : rec_.estimates) {
+      const auto it = rec_.pose_by_stamp.find(e.header.stamp_ns);
+      if (it == rec_.pose_by_stamp.end()) continue;
+      const auto& p = it->second;
+      err_m.push_back(std::sqrt((e.x_m - p.x_m) * (e.x_m - p.x_m) +
+                                (e.y_m - p.y_m) * (e.y_m - p.y_m) +
+                                (e.z_m - p.z_m) * (e.z_m - p.z_m)));
+      worst_yaw = std::max(worst_yaw, std::abs(std::remainder(e.yaw_rad - p.yaw_rad, 2.0 * M_PI)));
+    }
+  });
+  ASSERT_GT(err_m.size(), 100U) << "too few estimates matched to poses";
+  const planner::LatencySummary s = planner::summarize_latencies(err_m);  // same percentiles
+  std::cout << "[measured] estimate - pose position error: median " << s.median_us << " m, p99 "
+            << s.p99_us << " m, max " << s.max_us << " m; yaw max " << worst_yaw << " rad over "
+            << s.samples << " estimates\n";
+  // Bounds: the default lattice has 0.15 m x/y and 0.10 m z cells, 22.5 deg yaw bins.
+  constexpr double kEstimateMedianM = 0.05;
+  constexpr double kEstimateMaxM = 0.15;
+  constexpr double kEstimateYawMaxRad = 0.2;
+  EXPECT_LT(s.median_us, kEstimateMedianM);
+  EXPECT_LT(s.max_us, kEstimateMaxM);
+  EXPECT_LT(worst_yaw, kEstimateYawMaxRad);
+
+  stop_all();
+  // 3. The demonstration the expert flew is a readable CSV.
+  const io::RawTrajectory raw = io::read_demonstration_csv(demo);
+  EXPECT_GT(raw.t_s.size(), 300U);
+  EXPECT_TRUE(raw.has_command());
+}
+
+// Tests that the loop driven by beliefs (vehicle link -> belief tracker -> planner -> vehicle
+// link) survives NaN poses, inconsistent beliefs and an unusable transition model, counting
+// them, and measures the pose -> command latency of that path.
+TEST_F(ClosedLoopTest, BeliefDrivenLoopSurvivesBadMessagesAndReportsLatency) {
+  start_system(151);
+  start_vehicle_link();
+  start_tracker();
+  start_planner(std::string("mode: expert\ninput: belief\n") + kExpertYaml);
+  wait_for_heartbeats();
+  ASSERT_TRUE(wait_until([&] { return command_count() > 20; }, 20s)) << "no commands";
+
+  // Latency while the loop runs undisturbed (5 s).
+  const auto latency_log = dir_ / "latency.log";
+  {
+    NodeProcess probe("command_latency",
+                      {DVPF_COMMAND_LATENCY_EXE, "--dds", "cyclonedds", "--domain-id",
+                       std::to_string(domain_), "--duration-s", "5"},
+                      latency_log);
+    ASSERT_TRUE(wait_until([&] { return !probe.alive(); }, 30s));
+    const std::string out = probe.log();
+    std::cout << "[measured] " << out;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(out, m, std::regex("samples (\\d+), median ([0-9.]+) us")))
+        << out;
+    EXPECT_GT(std::stoi(m[1]), 40);        // 16 Hz beliefs for 4 s
+    EXPECT_LT(std::stod(m[2]), 20'000.0);  // loose: a loaded 2-core machine
+  }
+
+  // Bad messages from a rogue participant on the same domain.
+  extra_pose_pub_ =
+      participant_->create_publisher<msg::PoseStamped>(topics::kPose, topics::pose_qos());
+  extra_belief_pub_ =
+      participant_->create_publisher<msg::SparseBelief>(topics::kBelief, topics::pose_qos());
+  extra_model_pub_ = participant_->create_publisher<msg::TransitionModel>(topics::kTransitionModel,
+                                                                          topics::model_qos());
+  ASSERT_TRUE(extra_pose_pub_->wait_for_subscribers(2, 10s));  // tracker + this test
+  ASSERT_TRUE(extra_belief_pub_->wait_for_subscribers(1, 10s));
+  ASSERT_TRUE(extra_model_pub_->wait_for_subscribers(1, 10s));
+  msg::TransitionModel bad_model;
+  bad_model.lattice = {-2.5, 2.5, 34, -2.5, 2.5, 34, 0.0, 2.0, 21, 16};
+  bad_model.dt_s = 0.0625;
+  bad_model.version = 99;
+  bad_model.kernels.fill(0.5);  // kernels sum to 40.5: not distributions
+  extra_model_pub_->publish(bad_model);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k < 20; ++k) {
+    msg::PoseStamped p;
+    p.header.stamp_ns = 1;
+    p.x_m = nan;
+    extra_pose_pub_->publish(p);
+    msg::SparseBelief b;
+    b.lattice = bad_model.lattice;
+    b.indices = {1, 2, 3};
+    b.probabilities = {0.5, 0.5};  // inconsistent sizes
+    extra_belief_pub_->publish(b);
+    std::this_thread::sleep_for(5ms);  // pacing of the injected stream (not a wait)
+  }
+  const std::size_t before = command_count();
+  EXPECT_TRUE(wait_until([&] { return command_count() > before + 16; }, 5s))
+      << "commands stopped after the bad messages";
+  for (auto& n : nodes_) EXPECT_TRUE(n->alive()) << n->name() << " died";
+
+  stop_all();
+  std::smatch m;
+  const std::string tracker_log = node("belief_tracker")->log();
+  ASSERT_TRUE(std::regex_search(tracker_log, m, std::regex("poses \\d+ \\(rejected (\\d+)\\)")))
+      << tracker_log;
+  EXPECT_GE(std::stoi(m[1]), 1) << "NaN poses not counted";
+  ASSERT_TRUE(std::regex_search(tracker_log, m, std::regex("models (\\d+) \\(rejected (\\d+)\\)")));
+  EXPECT_EQ(std::stoi(m[2]), 1) << "the bad model was not counted";
+  const std::string planner_log = node("planner")->log();
+  ASSERT_TRUE(std::regex_search(planner_log, m, std::regex("inputs \\d+ \\(rejected (\\d+)")))
+      << planner_log;
+  EXPECT_GE(std::stoi(m[1]), 1) << "inconsistent beliefs not counted";
+}
+
+}  // namespace
+}  // namespace dvpf

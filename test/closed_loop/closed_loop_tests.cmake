@@ -1,0 +1,25 @@
+# Closed-loop integration tests (test/closed_loop): vehicle link (simulator) + belief tracker +
+# planner as processes on loopback, each test on its own DDS domain (taken: 150-154).
+#
+#   include(closed_loop/closed_loop_tests.cmake)   # after find_package of the node packages
+#
+# Skipped (with a message) when a node package was not found.
+include_guard(GLOBAL)
+set(_DVPF_CL_DIR ${CMAKE_CURRENT_LIST_DIR})
+
+if(NOT dvpf_vehicle_link_FOUND OR NOT dvpf_estimator_FOUND OR NOT dvpf_planner_FOUND)
+  message(STATUS "closed_loop tests skipped: dvpf_vehicle_link, dvpf_estimator or dvpf_planner not found")
+  return()
+endif()
+
+find_program(DVPF_VEHICLE_LINK_EXE dvpf_vehicle_link
+  HINTS ${dvpf_vehicle_link_DIR}/../../../bin NO_DEFAULT_PATH REQUIRED)
+dvpf_add_gtest(dvpf_closed_loop_test
+  SOURCES ${_DVPF_CL_DIR}/closed_loop_test.cpp
+  LIBS dvpf_planner::node dvpf_vehicle_link::topics
+       dvpf_transport_dds::dvpf_transport_dds)
+target_compile_definitions(dvpf_closed_loop_test PRIVATE
+  DVPF_VEHICLE_LINK_EXE="${DVPF_VEHICLE_LINK_EXE}"
+  DVPF_BELIEF_TRACKER_EXE="${dvpf_estimator_BELIEF_TRACKER_EXECUTABLE}"
+  DVPF_PLANNER_EXE="${dvpf_planner_EXECUTABLE}"
+  DVPF_COMMAND_LATENCY_EXE="${dvpf_planner_LATENCY_EXECUTABLE}")

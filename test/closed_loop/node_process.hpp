@@ -1,0 +1,100 @@
+// Test helpers for integration tests that run DVPF nodes as child processes: a node process
+// with its own log file, and condition waits with timeouts (never bare sleeps).
+#pragma once
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace dvpf::testing {
+
+using Clock = std::chrono::steady_clock;
+
+/// Polls `pred` every 5 ms until it holds or `timeout` passes; returns its last value.
+inline bool wait_until(const std::function<bool()>& pred, Clock::duration timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (!pred()) {
+    if (Clock::now() >= deadline) return pred();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+/// A node executable as a child process; stdout and stderr go to `log`. Killed (SIGKILL) by
+/// the destructor if still running.
+class NodeProcess {
+ public:
+  NodeProcess(std::string name, const std::vector<std::string>& args,
+              const std::filesystem::path& log)
+      : name_(std::move(name)), log_(log) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      std::vector<char*> argv;
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  ~NodeProcess() {
+    if (pid_ > 0 && !exited_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  NodeProcess(const NodeProcess&) = delete;
+  NodeProcess& operator=(const NodeProcess&) = delete;
+
+  const std::string& name() const { return name_; }
+  pid_t pid() const { return pid_; }
+  bool alive() {
+    if (exited_) return false;
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      exited_ = true;
+      status_ = status;
+    }
+    return !exited_;
+  }
+  /// Sends `signal` (SIGINT by default), then waits; returns the exit status (128 + signal
+  /// when killed by a signal, -1 when it did not exit within `timeout`).
+  int stop(Clock::duration timeout, int signal = SIGINT) {
+    if (alive()) kill(pid_, signal);
+    if (!wait_until([&] { return !alive(); }, timeout)) return -1;
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
+  }
+  /// SIGKILL without cleanup (a crashed node).
+  void kill_hard() {
+    if (alive()) kill(pid_, SIGKILL);
+    wait_until([&] { return !alive(); }, std::chrono::seconds(5));
+  }
+  std::string log() const {
+    std::ifstream in(log_);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+ private:
+  std::string name_;
+  std::filesystem::path log_;
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  int status_ = 0;
+};
+
+}  // namespace dvpf::testing
