@@ -74,9 +74,11 @@ if(BUILD_TESTING)
   add_test(NAME dvpf_vehicle_link_default_params
     COMMAND dvpf_vehicle_link --params ${CMAKE_CURRENT_SOURCE_DIR}/config/vehicle_link.yaml
             --print-params)
-  # Integration test over real DDS (test/vehicle_link in the workspace's test/ folder).
+  # Integration test over real DDS (test/vehicle_link in the workspace's test/ folder). Turn
+  # this off once the dvpf_integration_tests package runs it (both would use domains 41, 42).
+  option(DVPF_VEHICLE_LINK_INTEGRATION_TESTS "Build test/vehicle_link from this package" ON)
   set(_vl_it ${CMAKE_CURRENT_SOURCE_DIR}/../../test/vehicle_link/vehicle_link_tests.cmake)
-  if(EXISTS ${_vl_it})
+  if(DVPF_VEHICLE_LINK_INTEGRATION_TESTS AND EXISTS ${_vl_it})
     include(${_vl_it})
     dvpf_vehicle_link_integration_tests(NODE_EXECUTABLE $<TARGET_FILE:dvpf_vehicle_link>
       LIBS dvpf_vehicle_link_topics dvpf_transport_dds::dvpf_transport_dds)
