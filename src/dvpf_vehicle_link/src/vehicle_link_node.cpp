@@ -86,6 +86,19 @@ void VehicleLinkNode::on_command(const msg::VelocityCommand& m) {
   inbox_.push_back({m.vx_mps, m.vy_mps, m.vz_mps, m.yaw_rate_radps});
 }
 
+void VehicleLinkNode::backend_error(const char* what, const char* detail) {
+  std::uint64_t n = 0;
+  {
+    std::lock_guard lock(stats_mutex_);
+    n = ++stats_.backend_errors;
+  }
+  // A backend that fails every step would flood the log at the loop rate.
+  if (n <= 10 || n % 1000 == 0) {
+    io::log_error(what, detail, " (", n, " backend errors so far",
+                  n == 10 ? "; logging every 1000th from now on)" : ")");
+  }
+}
+
 void VehicleLinkNode::apply(const Setpoint& sp) {
   try {
     switch (sp.kind) {
@@ -104,9 +117,7 @@ void VehicleLinkNode::apply(const Setpoint& sp) {
     }
     applied_ = sp.kind;
   } catch (const std::exception& e) {
-    std::lock_guard lock(stats_mutex_);
-    ++stats_.backend_errors;
-    io::log_error("backend refused the set point: ", e.what());
+    backend_error("backend refused the set point: ", e.what());
   }
 }
 
@@ -155,9 +166,7 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
     try {
       backend_->step(dt_ns);
     } catch (const std::exception& e) {
-      std::lock_guard lock(stats_mutex_);
-      ++stats_.backend_errors;
-      io::log_error("backend step failed: ", e.what());
+      backend_error("backend step failed: ", e.what());
     }
   }
 
@@ -278,13 +287,15 @@ void VehicleLinkNode::publish_heartbeat() {
          << ", commands " << s.commands_accepted << " accepted / " << rejected << " rejected, rtf "
          << s.real_time_factor;
   msg::Health h = msg::Health::kOk;
-  if (b.collided || s.backend_errors > 0) {
+  if (b.collided || s.backend_errors != backend_errors_at_last_heartbeat_) {
     h = msg::Health::kError;
   } else if (watchdog_.failsafe_active() || rejected != rejected_at_last_heartbeat_ ||
-             s.lagging_steps > 0) {
+             s.lagging_steps != lagging_at_last_heartbeat_) {
     h = msg::Health::kWarn;
   }
   rejected_at_last_heartbeat_ = rejected;
+  backend_errors_at_last_heartbeat_ = s.backend_errors;
+  lagging_at_last_heartbeat_ = s.lagging_steps;
   m.health = static_cast<std::uint8_t>(h);
   m.detail = detail.str();
   const bool ok = heartbeat_pub_->publish(m);
@@ -312,9 +323,7 @@ void VehicleLinkNode::publish_cloud() {
     render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
     publish_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   } catch (const std::exception& e) {
-    std::lock_guard lock(stats_mutex_);
-    ++stats_.backend_errors;
-    io::log_error("camera render failed: ", e.what());
+    backend_error("camera render failed: ", e.what());
     return;
   }
   std::lock_guard lock(stats_mutex_);

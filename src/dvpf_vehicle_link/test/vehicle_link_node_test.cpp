@@ -225,5 +225,72 @@ TEST_F(VehicleLinkNodeTest, StampsAreBackendTimePlusTheOffset) {
   EXPECT_EQ(status_log_.back().header.stamp_ns % kStep, 0);
 }
 
+// A backend that records calls and fails on request (the interface is narrow enough to fake).
+class FakeBackend final : public VehicleBackend {
+ public:
+  struct Log {
+    std::vector<BackendMode> modes;
+    std::vector<Command> commands;
+    bool fail_step = false;
+  };
+  explicit FakeBackend(Log* log) : log_(log) {}
+  void set_mode(BackendMode m) override {
+    log_->modes.push_back(m);
+    mode_ = m;
+  }
+  void set_velocity_command(const Command& c) override { log_->commands.push_back(c); }
+  void step(std::int64_t dt_ns) override {
+    t_ns_ += dt_ns;
+    if (log_->fail_step) throw std::runtime_error("link lost");
+  }
+  std::int64_t time_ns() const override { return t_ns_; }
+  std::vector<PoseSample> take_pose_samples() override { return {}; }
+  BackendStatus status() const override {
+    BackendStatus s;
+    s.t_ns = t_ns_;
+    s.mode = mode_;
+    s.armed = true;
+    s.landed = false;
+    return s;
+  }
+  bool camera_cloud(CloudFrame&) override { return false; }
+
+ private:
+  Log* log_;
+  std::int64_t t_ns_ = 0;
+  BackendMode mode_ = BackendMode::kHold;
+};
+
+// Tests that set points reach the backend once per change, and that a failing backend is
+// counted and reported as an error in the heartbeat without stopping the node.
+TEST_F(VehicleLinkNodeTest, DrivesTheBackendAndSurvivesItsFailures) {
+  FakeBackend::Log log;
+  auto sub = participant_->create_subscriber<msg::Heartbeat>(
+      topics::kHeartbeat, topics::heartbeat_qos(),
+      {[this](const msg::Heartbeat& m) { heartbeat_log_.push_back(m); }, true, {}});
+  commands_ = participant_->create_publisher<msg::VelocityCommand>(topics::kVelocityCommand,
+                                                                   topics::command_qos());
+  node_ = std::make_unique<VehicleLinkNode>(params_, std::make_unique<FakeBackend>(&log),
+                                            *participant_);
+  const msg::VelocityCommand fwd = command(0.3);
+  run_ms(1000, &fwd);
+  run_ms(4000);
+  EXPECT_EQ(log.modes, (std::vector<BackendMode>{BackendMode::kVelocity, BackendMode::kHold,
+                                                 BackendMode::kLand}));
+  EXPECT_GE(log.commands.size(), 400U);  // every step while tracking
+  EXPECT_EQ(log.commands.front(), (Command{0.3, 0.0, 0.0, 0.0}));
+  ASSERT_FALSE(heartbeat_log_.empty());
+  EXPECT_EQ(heartbeat_log_.back().health, static_cast<std::uint8_t>(msg::Health::kWarn));
+
+  log.fail_step = true;
+  run_ms(2000);
+  EXPECT_EQ(node_->stats().backend_errors, 1000U);  // one per 2 ms step
+  EXPECT_EQ(heartbeat_log_.back().health, static_cast<std::uint8_t>(msg::Health::kError));
+  log.fail_step = false;
+  run_ms(2000);
+  EXPECT_EQ(node_->stats().backend_errors, 1000U);
+  EXPECT_EQ(heartbeat_log_.back().health, static_cast<std::uint8_t>(msg::Health::kWarn));
+}
+
 }  // namespace
 }  // namespace dvpf::vehicle_link

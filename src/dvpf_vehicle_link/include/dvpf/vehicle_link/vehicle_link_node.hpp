@@ -78,6 +78,7 @@ class VehicleLinkNode {
 
  private:
   void apply(const Setpoint& sp);
+  void backend_error(const char* what, const char* detail);
   void publish_poses();
   void publish_status();
   void publish_heartbeat();
@@ -113,6 +114,8 @@ class VehicleLinkNode {
   std::uint64_t heartbeat_counter_ = 0;
   std::uint64_t rejected_logged_ = 0;
   std::uint64_t rejected_at_last_heartbeat_ = 0;
+  std::uint64_t backend_errors_at_last_heartbeat_ = 0;
+  std::uint64_t lagging_at_last_heartbeat_ = 0;
   CloudFrame cloud_;
 
   mutable std::mutex stats_mutex_;
