@@ -143,6 +143,24 @@ TEST_F(RewardLearnerTest, CircleDvpfBeatsVanillaQmdp) {
   EXPECT_LT(table.dvpf.max_accel, table.vanilla.max_accel);
 }
 
+// Tests that weight decay bounds the learned reward.
+TEST_F(RewardLearnerTest, RewardDecayShrinksRewards) {
+  const std::vector<Demonstration> demos{circle_demo(1.0)};
+  double max_abs[2] = {0.0, 0.0};
+  for (int run = 0; run < 2; ++run) {
+    RewardTrainOptions options;
+    options.epochs = 4;
+    options.chunk_steps = 32;
+    options.reward_decay = run == 0 ? 0.0 : 2.0;
+    RewardLearner learner(lattice_, model_, basis_, options);
+    learner.add_demonstrations(demos);
+    learner.train();
+    for (float r : learner.planner().reward())
+      max_abs[run] = std::max(max_abs[run], static_cast<double>(std::abs(r)));
+  }
+  EXPECT_LT(max_abs[1], max_abs[0]);
+}
+
 // Tests that the vanilla target is the one-hot of the dominant action and hover steps are skipped.
 TEST_F(RewardLearnerTest, OneHotTargetsAndHoverSkipping) {
   Demonstration d = circle_demo(0.25);
@@ -187,6 +205,9 @@ TEST_F(RewardLearnerTest, FilterBeliefsAndBadOptions) {
   EXPECT_THROW(make(bad), std::invalid_argument);
   bad = {};
   bad.chunk_steps = 0;
+  EXPECT_THROW(make(bad), std::invalid_argument);
+  bad = {};
+  bad.reward_decay = -0.1;
   EXPECT_THROW(make(bad), std::invalid_argument);
   bad = {};
   bad.vi.gamma = 1.5;

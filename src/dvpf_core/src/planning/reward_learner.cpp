@@ -25,6 +25,8 @@ void validate(const RewardTrainOptions& o) {
   if (!(o.adam_beta1 >= 0.0 && o.adam_beta1 < 1.0)) fail("adam_beta1", o.adam_beta1, "in [0, 1)");
   if (!(o.adam_beta2 >= 0.0 && o.adam_beta2 < 1.0)) fail("adam_beta2", o.adam_beta2, "in [0, 1)");
   if (!(o.epsilon > 0.0)) fail("epsilon", o.epsilon, "> 0");
+  if (!(o.reward_decay >= 0.0) || !std::isfinite(o.reward_decay))
+    fail("reward_decay", o.reward_decay, "finite and >= 0");
   if (o.epochs < 0) fail("epochs", o.epochs, ">= 0");
   if (o.chunk_steps == 0) fail("chunk_steps", 0.0, ">= 1");
   if (!(o.min_scaled_l1 >= 0.0)) fail("min_scaled_l1", o.min_scaled_l1, ">= 0");
@@ -168,6 +170,9 @@ double RewardLearner::step(const RewardSample& sample) {
           delta = -adam_lr * m / (std::sqrt(v) + eps);
           break;
         }
+      }
+      if (options_.reward_decay > 0.0) {
+        delta -= lr * options_.reward_decay * static_cast<double>(vi_.reward()[k]);
       }
       vi_.add_reward(s, a, static_cast<float>(delta));
     }

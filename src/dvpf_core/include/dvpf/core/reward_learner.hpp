@@ -52,6 +52,10 @@ struct RewardTrainOptions {
   double adam_beta1 = 0.9;
   double adam_beta2 = 0.999;
   double epsilon = 1e-8;
+  /// Decoupled weight decay (as AdamW): every entry a step touches also moves by
+  /// -learning_rate * reward_decay * R(s, a). Bounds |R| and so the "reward farms" where a
+  /// self-looping action accumulates R / (1 - gamma) in V. 0: none.
+  double reward_decay = 0.0;
   int epochs = 20;
   /// Delayed feedback: each demonstration is split into consecutive "trajectories" of at most
   /// chunk_steps steps; one VI sweep runs after each. A 15,000-step demonstration at 128 steps
