@@ -207,6 +207,15 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
     if (sender_.joinable()) sender_.join();
     const int status = node_->interrupt(10s);
     EXPECT_EQ(status, 0) << "the node did not exit cleanly on SIGINT";
+    {
+      std::istringstream lines(node_->log());
+      for (std::string line; std::getline(lines, line);) {
+        if (line.find("command arrival -> backend") != std::string::npos ||
+            line.find("real-time factor") != std::string::npos) {
+          std::cout << "[measured] node: " << line << "\n";
+        }
+      }
+    }
     if (HasFailure()) std::cerr << "---- node log ----\n" << node_->log() << "------------\n";
     cmd_pub_.reset();
     pose_sub_.reset();

@@ -104,6 +104,11 @@ int run(int argc, char** argv) {
   }
   node.stop();
   const vl::NodeStats s = node.stats();
+  if (s.command_apply_samples > 0) {
+    io::log_info("command arrival -> backend: median ", s.command_apply_median_us, " us, p99 ",
+                 s.command_apply_p99_us, " us over ", s.command_apply_samples,
+                 " commands (50 us bins)");
+  }
   io::log_info("stopped by signal ", io::stop_signal(), ": sim ", s.sim_time_ns * 1e-9,
                " s in wall ", s.wall_time_ns * 1e-9, " s (real-time factor ", s.real_time_factor,
                ", longest step ", s.max_step_wall_ms, " ms, lagging steps ", s.lagging_steps,

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "dvpf/io/log.hpp"
 #include "dvpf/vehicle_link/topics.hpp"
@@ -16,6 +17,12 @@ constexpr std::int64_t kMaxStepWallNs = 50'000'000;  // 50 ms
 
 std::int64_t period_ns(double rate_hz) {
   return rate_hz > 0.0 ? static_cast<std::int64_t>(std::llround(1e9 / rate_hz)) : 0;
+}
+
+std::int64_t steady_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 std::string describe(const Command& c) {
@@ -77,13 +84,21 @@ VehicleLinkNode::~VehicleLinkNode() {
 }
 
 void VehicleLinkNode::on_command(const msg::VelocityCommand& m) {
-  std::lock_guard lock(inbox_mutex_);
-  ++received_;
-  if (inbox_.size() >= kInboxCapacity) {
-    inbox_.pop_front();
-    ++dropped_;
+  {
+    std::lock_guard lock(inbox_mutex_);
+    ++received_;
+    if (inbox_.size() >= kInboxCapacity) {
+      inbox_.pop_front();
+      ++dropped_;
+    }
+    inbox_.push_back({{m.vx_mps, m.vy_mps, m.vz_mps, m.yaw_rate_radps}, steady_now_ns()});
   }
-  inbox_.push_back({m.vx_mps, m.vy_mps, m.vz_mps, m.yaw_rate_radps});
+  // Wake the vehicle thread: the command is applied now, not at the next loop period.
+  {
+    std::lock_guard lock(run_mutex_);
+    command_pending_ = true;
+  }
+  run_cv_.notify_one();
 }
 
 void VehicleLinkNode::backend_error(const char* what, const char* detail) {
@@ -123,7 +138,7 @@ void VehicleLinkNode::apply(const Setpoint& sp) {
 
 void VehicleLinkNode::advance(std::int64_t dt_ns) {
   // 1. Commands -> watchdog (at the current backend time).
-  std::deque<Command> commands;
+  std::deque<Queued> commands;
   std::uint64_t received = 0;
   std::uint64_t dropped = 0;
   {
@@ -133,9 +148,13 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
     dropped = dropped_;
   }
   const std::int64_t now_ns = backend_->time_ns();
-  for (const Command& c : commands) {
+  std::vector<std::int64_t> accepted_at_ns;
+  for (const Queued& q : commands) {
+    const Command& c = q.command;
     const CommandVerdict v = watchdog_.on_command(c, now_ns);
-    if (v != CommandVerdict::kAccepted) {
+    if (v == CommandVerdict::kAccepted) {
+      accepted_at_ns.push_back(q.received_steady_ns);
+    } else {
       const std::uint64_t n = watchdog_.rejected_commands();
       if (n <= kRejectionsLoggedInFull || n % 100 == 0) {
         io::log_warn("rejected velocity command ", describe(c), ": ", to_string(v), " (", n,
@@ -160,6 +179,14 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
     }
   }
   apply(sp);
+  if (!accepted_at_ns.empty()) {
+    const std::int64_t applied_ns = steady_now_ns();
+    std::lock_guard lock(stats_mutex_);
+    for (std::int64_t t : accepted_at_ns) {
+      const std::int64_t bin = std::clamp<std::int64_t>((applied_ns - t) / 50'000, 0, kLatencyBins);
+      ++apply_latency_bins_[static_cast<std::size_t>(bin)];
+    }
+  }
 
   // 3. Step the backend.
   if (dt_ns > 0) {
@@ -334,7 +361,25 @@ void VehicleLinkNode::publish_cloud() {
 
 NodeStats VehicleLinkNode::stats() const {
   std::lock_guard lock(stats_mutex_);
-  return stats_;
+  NodeStats s = stats_;
+  std::uint64_t total = 0;
+  for (std::uint64_t n : apply_latency_bins_) total += n;
+  s.command_apply_samples = total;
+  if (total > 0) {
+    // Upper edge of the bin holding the q-quantile.
+    const auto quantile_us = [&](double q) {
+      const auto rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(total)));
+      std::uint64_t seen = 0;
+      for (std::size_t b = 0; b < apply_latency_bins_.size(); ++b) {
+        seen += apply_latency_bins_[b];
+        if (seen >= std::max<std::uint64_t>(rank, 1)) return 50.0 * static_cast<double>(b + 1);
+      }
+      return 50.0 * static_cast<double>(apply_latency_bins_.size());
+    };
+    s.command_apply_median_us = quantile_us(0.5);
+    s.command_apply_p99_us = quantile_us(0.99);
+  }
+  return s;
 }
 
 void VehicleLinkNode::start(bool wall_clock_stamps) {
@@ -369,15 +414,19 @@ void VehicleLinkNode::run(bool wall_clock_stamps) {
                        sim0;
   }
   std::int64_t wall_done_ns = 0;  // wall time already turned into sim time
-  auto next = t0;
+  auto next = t0 + period;
   for (;;) {
-    next += period;
     {
       std::unique_lock lock(run_mutex_);
-      if (run_cv_.wait_until(lock, next, [this] { return stop_; })) break;
+      run_cv_.wait_until(lock, next, [this] { return stop_ || command_pending_; });
+      if (stop_) break;
+      command_pending_ = false;  // woken early by a command: a short step applies it now
     }
     const auto now = Clock::now();
-    if (now - next > 4 * period) next = now;  // do not burst after a stall
+    if (now >= next) {
+      next += period;
+      if (now - next > 4 * period) next = now + period;  // do not burst after a stall
+    }
     const std::int64_t wall_ns =
         std::chrono::duration_cast<std::chrono::nanoseconds>(now - t0).count();
     std::int64_t wall_step_ns = wall_ns - wall_done_ns;

@@ -111,6 +111,7 @@ TEST_F(VehicleLinkNodeTest, TracksCommandsThenHoldsThenLandsWhenTheyStop) {
   EXPECT_GT(pose_log_.back().x_m, 0.6);
   EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kFlying));
   EXPECT_EQ(node_->stats().failsafe, FailsafeState::kTracking);
+  EXPECT_GE(node_->stats().command_apply_samples, 99U);  // every accepted command is timed
 
   status_log_.clear();
   run_ms(600);  // > 0.5 s without commands

@@ -7,6 +7,7 @@
 // the node's vehicle thread started by start(), which paces the backend in (scaled) real time.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -45,6 +46,11 @@ struct NodeStats {
   double max_step_wall_ms = 0.0;               ///< longest advance() call
   double max_cloud_render_ms = 0.0;            ///< longest camera render (vehicle thread)
   double max_cloud_publish_ms = 0.0;           ///< longest cloud publish (vehicle thread)
+  /// Wall time from a command's arrival (middleware callback) to its hand-over to the backend,
+  /// over every accepted command: median and p99 (50 us resolution; 0 when none yet).
+  double command_apply_median_us = 0.0;
+  double command_apply_p99_us = 0.0;
+  std::uint64_t command_apply_samples = 0;
   FailsafeState failsafe = FailsafeState::kWaiting;
 };
 
@@ -65,9 +71,10 @@ class VehicleLinkNode {
   /// a backend error (logs and counts). Not thread-safe: one caller at a time.
   void advance(std::int64_t dt_ns);
 
-  /// Starts the vehicle thread: advance() every params.step_period_s of wall time, by the wall
-  /// time elapsed times params.time_scale (at most 50 ms of wall time per step; beyond that the
-  /// simulation lags and `lagging_steps` counts it). With `wall_clock_stamps`, stamps become
+  /// Starts the vehicle thread: advance() every params.step_period_s of wall time, and at once
+  /// when a command arrives (so it reaches the backend without waiting for the period), by the
+  /// wall time elapsed times params.time_scale (at most 50 ms of wall time per step; beyond that
+  /// the simulation lags and `lagging_steps` counts it). With `wall_clock_stamps`, stamps become
   /// system-clock time at the thread's start + backend time elapsed since (so at time scale 1
   /// a pose stamp is the wall time of the sample).
   void start(bool wall_clock_stamps = true);
@@ -101,7 +108,11 @@ class VehicleLinkNode {
 
   // Command mailbox (middleware thread -> vehicle thread).
   std::mutex inbox_mutex_;
-  std::deque<Command> inbox_;
+  struct Queued {
+    Command command;
+    std::int64_t received_steady_ns = 0;
+  };
+  std::deque<Queued> inbox_;
   std::uint64_t received_ = 0;
   std::uint64_t dropped_ = 0;
 
@@ -120,11 +131,14 @@ class VehicleLinkNode {
 
   mutable std::mutex stats_mutex_;
   NodeStats stats_;
+  static constexpr int kLatencyBins = 1000;  // 50 us each; one more for overflow
+  std::array<std::uint64_t, kLatencyBins + 1> apply_latency_bins_{};
 
   std::thread thread_;
   std::mutex run_mutex_;
   std::condition_variable run_cv_;
   bool stop_ = false;
+  bool command_pending_ = false;  // a command arrived: step early
 };
 
 }  // namespace dvpf::vehicle_link
