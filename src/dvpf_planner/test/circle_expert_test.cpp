@@ -7,13 +7,14 @@
 namespace dvpf::planner {
 namespace {
 
-// Tests that a kinematic vehicle (position += command * dt) flown by the expert stays within
-// 5 cm of the circle during the laps and that the flight ends done.
+// Tests that a kinematic vehicle (position += command * dt, no lag, so no lookahead) flown by
+// the expert stays within 2 cm of the circle during the laps and that the flight ends done.
 TEST(CircleExpertTest, KinematicVehicleFollowsTheCircle) {
   CircleExpertOptions o;
   o.radius_m = 1.0;
   o.speed_mps = 1.0;
   o.laps = 1;
+  o.lookahead_s = 0.0;
   const CircleExpert e(o, 0.0);
   std::array<double, 4> s{0.0, 0.0, 1.0, 0.0};
   constexpr double kDt = 0.01;
@@ -30,7 +31,7 @@ TEST(CircleExpertTest, KinematicVehicleFollowsTheCircle) {
     }
   }
   EXPECT_TRUE(saw_laps);
-  EXPECT_LT(worst_in_laps, 0.05);
+  EXPECT_LT(worst_in_laps, 0.02);
   EXPECT_TRUE(c.done);
 }
 
