@@ -5,10 +5,22 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 
 #include "dvpf/core/belief_filter.hpp"
 
 namespace dvpf::core {
+
+TransitionSample TransitionSample::make(const Lattice& lattice, const State4& from,
+                                        const Beta& beta, const State4& to) {
+  TransitionSample s;
+  s.from = SparseBelief::from_memberships(lattice.memberships(from));
+  s.beta = beta;
+  s.to = SparseBelief::from_memberships(lattice.memberships(to));
+  const Eigen::Vector4d d = Lattice::difference(lattice.clamp(from), lattice.clamp(to));
+  for (int a = 0; a < 4; ++a) s.displacement_cells[a] = d[a] / lattice.cell(a);
+  return s;
+}
 
 SampleSet make_transition_samples(const Lattice& lattice, const ActionBasis& basis,
                                   std::span<const Demonstration> demos) {
@@ -16,24 +28,41 @@ SampleSet make_transition_samples(const Lattice& lattice, const ActionBasis& bas
   for (const Demonstration& d : demos) {
     d.validate();
     if (d.state.size() < 2) continue;
-    std::vector<SparseBelief> beliefs;
-    beliefs.reserve(d.state.size());
     for (const State4& s : d.state) {
-      const Memberships m = lattice.memberships(s);
-      if (m.clamped) ++set.clamped_states;
-      beliefs.push_back(SparseBelief::from_memberships(m));
+      if (!lattice.contains(s)) ++set.clamped_states;
     }
     for (std::size_t t = 0; t + 1 < d.state.size(); ++t) {
-      set.samples.push_back({beliefs[t], basis.beta(d.action[t]), beliefs[t + 1]});
+      set.samples.push_back(
+          TransitionSample::make(lattice, d.state[t], basis.beta(d.action[t]), d.state[t + 1]));
     }
   }
   return set;
 }
 
-TransitionLoss::TransitionLoss(const Lattice& lattice)
-    : lattice_(lattice), scratch_(lattice.size(), 0.0), flags_(lattice.size(), 0) {
+TransitionLoss::TransitionLoss(const Lattice& lattice, double moment_weight)
+    : lattice_(lattice),
+      moment_weight_(moment_weight),
+      scratch_(lattice.size(), 0.0),
+      flags_(lattice.size(), 0) {
+  if (!(moment_weight >= 0.0) || !std::isfinite(moment_weight)) {
+    throw std::invalid_argument("TransitionLoss: moment_weight must be finite and >= 0");
+  }
   touched_.reserve(4096);
 }
+
+namespace {
+// Offset of tap k from coordinate c after the boundary fold (yaw wraps, so its offset stays).
+inline Eigen::Vector4d folded_offset(const Lattice& l, const Coord4& c, const std::array<int, 4>& o) {
+  Eigen::Vector4d e;
+  for (int a = 0; a < 3; ++a) {
+    const int t = std::clamp(c[static_cast<std::size_t>(a)] + o[static_cast<std::size_t>(a)], 0,
+                             l.bins(a) - 1);
+    e[a] = t - c[static_cast<std::size_t>(a)];
+  }
+  e[3] = o[3];
+  return e;
+}
+}  // namespace
 
 double TransitionLoss::evaluate(const TransitionModel& model, const TransitionSample& sample,
                                 std::array<Kernel, kNumActions>* dkernel) {
@@ -50,16 +79,33 @@ double TransitionLoss::evaluate(const TransitionModel& model, const TransitionSa
   }
   double loss = 0.0;
   for (std::uint32_t t : touched_) loss += scratch_[t] * scratch_[t];
-  if (dkernel != nullptr) {
-    // dL/dK(k) = sum_i b(i) * 2 r(target(i, k)); dL/dT_j(k) = beta_j dL/dK(k).
-    Kernel dk{};
+  // First moment: predicted displacement sum_i b_i sum_k K(k) folded_offset(i, k).
+  Eigen::Vector4d moment_residual = Eigen::Vector4d::Zero();
+  if (moment_weight_ > 0.0) {
+    Eigen::Vector4d predicted = Eigen::Vector4d::Zero();
     for (std::size_t i = 0; i < sample.from.size(); ++i) {
       const Coord4 c = lattice_.coord(sample.from.index[i]);
-      const double p2 = 2.0 * sample.from.prob[i];
+      for (int tap = 0; tap < kKernelTaps; ++tap) {
+        predicted += sample.from.prob[i] * k[static_cast<std::size_t>(tap)] *
+                     folded_offset(lattice_, c, tap_offset(tap));
+      }
+    }
+    moment_residual = predicted - sample.displacement_cells;
+    loss += moment_weight_ * moment_residual.squaredNorm();
+  }
+  if (dkernel != nullptr) {
+    // dL/dK(k) = sum_i b(i) [2 r(target(i, k)) + 2 w (m - d) . folded_offset(i, k)];
+    // dL/dT_j(k) = beta_j dL/dK(k).
+    Kernel dk{};
+    const Eigen::Vector4d m2 = 2.0 * moment_weight_ * moment_residual;
+    for (std::size_t i = 0; i < sample.from.size(); ++i) {
+      const Coord4 c = lattice_.coord(sample.from.index[i]);
+      const double p = sample.from.prob[i];
       for (int tap = 0; tap < kKernelTaps; ++tap) {
         const auto o = tap_offset(tap);
-        dk[static_cast<std::size_t>(tap)] +=
-            p2 * scratch_[lattice_.neighbour(c, o[0], o[1], o[2], o[3])];
+        double g = 2.0 * scratch_[lattice_.neighbour(c, o[0], o[1], o[2], o[3])];
+        if (moment_weight_ > 0.0) g += m2.dot(folded_offset(lattice_, c, o));
+        dk[static_cast<std::size_t>(tap)] += p * g;
       }
     }
     for (std::size_t j = 0; j < kNumActions; ++j) {
@@ -89,7 +135,7 @@ TransitionModel train_transition_model(
   std::mt19937_64 rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
   std::vector<std::size_t> order(samples.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  TransitionLoss loss_fn(lattice);
+  TransitionLoss loss_fn(lattice, options.moment_weight);
   std::array<Kernel, kNumActions> dkernel{};
   std::array<Kernel, kNumActions> dlogit{};
   std::array<Kernel, kNumActions> m1{};

@@ -14,39 +14,86 @@ using testing::axis_kernels;
 using testing::random_beta;
 using testing::test_spec;
 
-// Tests the analytic gradient of the squared belief loss (through blend and softmax) against
-// central finite differences on the logits.
+// Tests the analytic gradient of the belief loss (through blend and softmax), with and without
+// the first-moment term, against central finite differences on the logits.
 TEST(TransitionLoss, GradientMatchesFiniteDifferences) {
   const Lattice l(test_spec(6, 6, 5, 6));
-  TransitionLoss loss(l);
   std::mt19937_64 rng(9);
   TransitionModel model = TransitionModel::random(4, 0.7);
-  for (int trial = 0; trial < 3; ++trial) {
-    TransitionSample s;
-    // Near an edge on one trial, so the fold is exercised.
-    const State4 from = trial == 0 ? State4(0.02, 0.26, 0.13, 3.0) : State4(0.23, 0.31, 0.2, -1.0);
-    s.from = SparseBelief::from_memberships(l.memberships(from));
-    s.beta = random_beta(rng);
-    s.to = SparseBelief::from_memberships(l.memberships(from + State4(0.07, -0.04, 0.02, 0.3)));
-    std::array<Kernel, kNumActions> dk{};
-    loss.evaluate(model, s, &dk);
-    std::array<Kernel, kNumActions> dlogit{};
-    model.kernel_grad_to_logit_grad(dk, dlogit);
-    constexpr double h = 1e-6;
-    for (int j = 0; j < kNumActions; ++j) {
-      for (int t = 0; t < kKernelTaps; t += 7) {
-        Kernel lp = model.logits(j);
-        Kernel lm = lp;
-        lp[static_cast<std::size_t>(t)] += h;
-        lm[static_cast<std::size_t>(t)] -= h;
-        TransitionModel mp = model, mm = model;
-        mp.set_logits(j, lp);
-        mm.set_logits(j, lm);
-        const double fd = (loss.evaluate(mp, s, nullptr) - loss.evaluate(mm, s, nullptr)) / (2 * h);
-        EXPECT_NEAR(dlogit[static_cast<std::size_t>(j)][static_cast<std::size_t>(t)], fd, 1e-7)
-            << "trial " << trial << " action " << j << " tap " << t;
+  for (const double moment_weight : {0.0, 3.0}) {
+    TransitionLoss loss(l, moment_weight);
+    for (int trial = 0; trial < 3; ++trial) {
+      // Near an edge on one trial, so the fold is exercised.
+      const State4 from =
+          trial == 0 ? State4(0.02, 0.26, 0.13, 3.0) : State4(0.23, 0.31, 0.2, -1.0);
+      const TransitionSample s = TransitionSample::make(
+          l, from, random_beta(rng), from + State4(-0.07, -0.04, 0.02, 0.3));
+      std::array<Kernel, kNumActions> dk{};
+      loss.evaluate(model, s, &dk);
+      std::array<Kernel, kNumActions> dlogit{};
+      model.kernel_grad_to_logit_grad(dk, dlogit);
+      constexpr double h = 1e-6;
+      for (int j = 0; j < kNumActions; ++j) {
+        for (int t = 0; t < kKernelTaps; t += 7) {
+          Kernel lp = model.logits(j);
+          Kernel lm = lp;
+          lp[static_cast<std::size_t>(t)] += h;
+          lm[static_cast<std::size_t>(t)] -= h;
+          TransitionModel mp = model, mm = model;
+          mp.set_logits(j, lp);
+          mm.set_logits(j, lm);
+          const double fd =
+              (loss.evaluate(mp, s, nullptr) - loss.evaluate(mm, s, nullptr)) / (2 * h);
+          EXPECT_NEAR(dlogit[static_cast<std::size_t>(j)][static_cast<std::size_t>(t)], fd, 1e-7)
+              << "weight " << moment_weight << " trial " << trial << " action " << j << " tap "
+              << t;
+        }
       }
     }
+  }
+}
+
+// Tests that the observed displacement of a sample is in cells, clamped and yaw-wrapped.
+TEST(TransitionSample, DisplacementIsInCells) {
+  const Lattice l(test_spec(6, 6, 5, 8));
+  const TransitionSample s = TransitionSample::make(l, State4(0.1, 0.2, 0.1, 3.0), Beta{},
+                                                    State4(0.15, 0.9, 0.1, -3.0));
+  EXPECT_NEAR(s.displacement_cells[0], 0.5, 1e-12);
+  EXPECT_NEAR(s.displacement_cells[1], 3.0, 1e-12);  // clamped at y = 0.5
+  EXPECT_NEAR(s.displacement_cells[3], (kTwoPi - 6.0) / l.cell(3), 1e-12);
+}
+
+// Deterministic sub-cell motion: action j moves its axis by step[j] cells every step.
+std::vector<TransitionSample> deterministic_samples(const Lattice& l, const Eigen::Vector4d& step,
+                                                    int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.3, 0.8), uz(0.2, 0.5), uyaw(-kPi, kPi);
+  std::vector<TransitionSample> samples;
+  for (int i = 0; i < n; ++i) {
+    const State4 s(u(rng), u(rng), uz(rng), uyaw(rng));
+    const int j = static_cast<int>(rng() % kNumActions);
+    Beta beta{};
+    beta[static_cast<std::size_t>(j)] = 1.0;
+    State4 next = s;
+    next[action_axis(j)] += action_sign(j) * step[action_axis(j)] * l.cell(action_axis(j));
+    samples.push_back(TransitionSample::make(l, s, beta, next));
+  }
+  return samples;
+}
+
+// Tests that with the first-moment term the learned kernels reproduce deterministic sub-cell
+// steps within 0.1 cell on every axis.
+TEST(TrainTransitionModel, MomentTermLearnsSubCellSteps) {
+  const Lattice l(test_spec(12, 12, 8, 8));
+  const Eigen::Vector4d step(0.6, 0.45, 0.15, 0.3);
+  const auto samples = deterministic_samples(l, step, 3000, 5);
+  TransitionTrainOptions opt;
+  opt.epochs = 15;
+  const TransitionModel learned = train_transition_model(l, samples, opt);
+  for (int j = 0; j < kNumActions; ++j) {
+    const int a = action_axis(j);
+    EXPECT_NEAR(learned.expected_offset_cells(j)[a], action_sign(j) * step[a], 0.1)
+        << kActionNames[static_cast<std::size_t>(j)];
   }
 }
 
@@ -87,8 +134,7 @@ TEST(TrainTransitionModel, RecoversKnownKernels) {
     const auto o = tap_offset(tap);
     State4 next = s;
     for (int a = 0; a < 4; ++a) next[a] += o[static_cast<std::size_t>(a)] * l.cell(a);
-    samples.push_back({SparseBelief::from_memberships(l.memberships(s)), beta,
-                       SparseBelief::from_memberships(l.memberships(next))});
+    samples.push_back(TransitionSample::make(l, s, beta, next));
   }
   (void)basis;
   TransitionTrainOptions opt;
@@ -115,8 +161,7 @@ TEST(TrainTransitionModel, IsDeterministicBySeed) {
   std::mt19937_64 rng(1);
   for (int n = 0; n < 50; ++n) {
     const State4 s(0.2 + 0.001 * n, 0.25, 0.15, 0.1);
-    samples.push_back({SparseBelief::from_memberships(l.memberships(s)), random_beta(rng),
-                       SparseBelief::from_memberships(l.memberships(s + State4(0.05, 0, 0, 0)))});
+    samples.push_back(TransitionSample::make(l, s, random_beta(rng), s + State4(0.05, 0, 0, 0)));
   }
   TransitionTrainOptions opt;
   opt.epochs = 2;

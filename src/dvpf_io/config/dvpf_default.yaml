@@ -28,6 +28,9 @@ training:
   lr_decay: 0.93
   seed: 1
   init_stddev: 0.1
+  # Weight of the first-moment term of the loss (core::TransitionLoss): matches the predicted
+  # mean displacement to the observed one. 0 is the paper's squared belief loss alone.
+  moment_weight: 5
   # Steps with translational speed < min_speed_mps and |yaw rate| < min_yaw_rate_radps are
   # not trained on (resting on the floor: the executed "velocity" is sensor noise). 0 keeps all.
   min_speed_mps: 0.05

@@ -125,7 +125,7 @@ class Parser {
       const std::string p = "training";
       expect_map(tr, p,
                  {"optimizer", "epochs", "batch_size", "learning_rate", "lr_decay", "seed",
-                  "init_stddev", "min_speed_mps", "min_yaw_rate_radps"});
+                  "init_stddev", "moment_weight", "min_speed_mps", "min_yaw_rate_radps"});
       core::TransitionTrainOptions& o = c.training;
       if (tr["optimizer"]) {
         std::string s;
@@ -144,6 +144,9 @@ class Parser {
       read(tr, p, "lr_decay", o.lr_decay);
       read(tr, p, "seed", o.seed);
       read(tr, p, "init_stddev", o.init_stddev);
+      read(tr, p, "moment_weight", o.moment_weight);
+      if (!(o.moment_weight >= 0.0))
+        fail(tr["moment_weight"], p + ".moment_weight", "must be >= 0");
       read(tr, p, "min_speed_mps", c.min_speed_mps);
       read(tr, p, "min_yaw_rate_radps", c.min_yaw_rate_radps);
       if (!(c.min_speed_mps >= 0.0))
@@ -225,6 +228,7 @@ std::string to_yaml(const DvpfConfig& c) {
       << "  lr_decay: " << o.lr_decay << "\n"
       << "  seed: " << o.seed << "\n"
       << "  init_stddev: " << o.init_stddev << "\n"
+      << "  moment_weight: " << o.moment_weight << "\n"
       << "  min_speed_mps: " << c.min_speed_mps << "\n"
       << "  min_yaw_rate_radps: " << c.min_yaw_rate_radps << "\n";
   return out.str();

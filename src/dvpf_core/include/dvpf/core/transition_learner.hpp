@@ -14,11 +14,17 @@
 
 namespace dvpf::core {
 
-/// One teacher-forced training pair: the belief of o_t, the action mix, the belief of o_{t+1}.
+/// One teacher-forced training pair: the belief of o_t, the action mix, the belief of o_{t+1},
+/// and the observed displacement o_{t+1} - o_t in cells (after clamping; yaw wrapped).
 struct TransitionSample {
   SparseBelief from;
   Beta beta{};
   SparseBelief to;
+  Eigen::Vector4d displacement_cells = Eigen::Vector4d::Zero();
+
+  /// The sample of a step from `from` to `to` under the action mix `beta`.
+  static TransitionSample make(const Lattice& lattice, const State4& from, const Beta& beta,
+                               const State4& to);
 };
 
 /// Builds teacher-forced samples from demonstrations (ground-truth beliefs are the memberships
@@ -30,17 +36,27 @@ struct SampleSet {
 SampleSet make_transition_samples(const Lattice& lattice, const ActionBasis& basis,
                                   std::span<const Demonstration> demos);
 
-/// Squared loss L = sum_s (b'(s) - g(s))^2 between the prediction b' = (sum_j beta_j T_j) * b
-/// and the ground truth g, and its gradient with respect to every kernel tap.
+/// The BP-RCNN training loss and its gradient with respect to every kernel tap:
+///
+///   L = sum_s (b'(s) - g(s))^2  +  moment_weight * |E_b'[s] - E_b[s] - d|^2
+///
+/// with b' = (sum_j beta_j T_j) * b the prediction, g the ground-truth belief and d the
+/// observed displacement in cells. The first term is the paper's squared belief loss. On its
+/// own it is biased for deterministic sub-cell motion (multilinear beliefs of a state moved
+/// by 0.4 cell are not a kernel-shifted copy of the original's), and learns steps that are
+/// far too short, worst on the slowest axis. The second term matches the first moment of the
+/// prediction to the observed motion (memberships are mean preserving, so it is unbiased);
+/// moment_weight = 0 gives the paper's loss.
 class TransitionLoss {
  public:
-  explicit TransitionLoss(const Lattice& lattice);
+  explicit TransitionLoss(const Lattice& lattice, double moment_weight = 0.0);
   /// Returns L; when dkernel is not null, ADDS dL/dT_j(k) into it.
   double evaluate(const TransitionModel& model, const TransitionSample& sample,
                   std::array<Kernel, kNumActions>* dkernel);
 
  private:
   Lattice lattice_;
+  double moment_weight_;
   std::vector<double> scratch_;
   std::vector<std::uint8_t> flags_;
   std::vector<std::uint32_t> touched_;
@@ -56,6 +72,8 @@ struct TransitionTrainOptions {
   double lr_decay = 0.93;
   std::uint64_t seed = 1;         ///< initial logits and sample shuffling
   double init_stddev = 0.1;       ///< random initial logits ~ N(0, init_stddev^2)
+  /// Weight of the first-moment term of TransitionLoss (0: the paper's squared loss only).
+  double moment_weight = 5.0;
 };
 
 struct TransitionEpochReport {
