@@ -114,9 +114,9 @@ int run(int argc, char** argv) {
                ", longest step ", s.max_step_wall_ms, " ms, lagging steps ", s.lagging_steps,
                ", longest cloud render ", s.max_cloud_render_ms, " ms / publish ",
                s.max_cloud_publish_ms, " ms); poses ", s.poses_published, ", statuses ",
-               s.statuses_published, ", clouds ", s.clouds_published, ", commands ",
-               s.commands_accepted, " accepted / ", s.commands_rejected, " rejected / ",
-               s.commands_ignored, " ignored / ", s.commands_dropped,
+               s.statuses_published, ", clouds ", s.clouds_published, " (", s.clouds_skipped,
+               " skipped), commands ", s.commands_accepted, " accepted / ", s.commands_rejected,
+               " rejected / ", s.commands_ignored, " ignored / ", s.commands_dropped,
                " dropped, command deadlines missed ", s.command_deadlines_missed,
                ", publish failures ", s.publish_failures, ", backend errors ", s.backend_errors);
   return 0;

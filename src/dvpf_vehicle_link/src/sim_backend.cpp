@@ -120,23 +120,31 @@ BackendStatus SimBackend::status() const {
   return b;
 }
 
-bool SimBackend::camera_cloud(CloudFrame& out) {
-  if (!camera_) return false;
-  const Eigen::Vector3d p = sim_->true_state().p_W_m;
-  camera_->render(sim_->world(), p, config_.vehicle_radius_m,
-                  config_.simulator.seed * 1'000'003ULL + frames_++, cloud_);
-  out.t_ns = sim_->time_ns();
-  out.frame_id = camera_->params().express_in_world ? "world" : "camera_optical";
-  out.xyz_m.clear();
-  out.rgb.clear();
-  out.xyz_m.reserve(cloud_.size() * 3);
-  out.rgb.reserve(cloud_.size() * 3);
-  for (const auto& pt : cloud_.points) {
-    if (!std::isfinite(pt.x) || !std::isfinite(pt.y) || !std::isfinite(pt.z)) continue;
-    out.xyz_m.insert(out.xyz_m.end(), {pt.x, pt.y, pt.z});
-    out.rgb.insert(out.rgb.end(), {pt.r, pt.g, pt.b});
-  }
-  return true;
+VehicleBackend::CameraJob SimBackend::camera_job() {
+  if (!camera_) return {};
+  // Everything the render needs, captured now; RgbdCamera::render is const and thread-safe on
+  // distinct output clouds, and the world never changes after construction.
+  const sim::RgbdCamera* camera = &*camera_;
+  const sim::World* world = &sim_->world();
+  const Eigen::Vector3d p_W_m = sim_->true_state().p_W_m;
+  const std::int64_t t_ns = sim_->time_ns();
+  const std::uint64_t seed = config_.simulator.seed * 1'000'003ULL + frames_++;
+  const double radius_m = config_.vehicle_radius_m;
+  return [camera, world, p_W_m, t_ns, seed, radius_m](CloudFrame& out) {
+    pcl::PointCloud<pcl::PointXYZRGB> cloud;
+    camera->render(*world, p_W_m, radius_m, seed, cloud);
+    out.t_ns = t_ns;
+    out.frame_id = camera->params().express_in_world ? "world" : "camera_optical";
+    out.xyz_m.clear();
+    out.rgb.clear();
+    out.xyz_m.reserve(cloud.size() * 3);
+    out.rgb.reserve(cloud.size() * 3);
+    for (const auto& pt : cloud.points) {
+      if (!std::isfinite(pt.x) || !std::isfinite(pt.y) || !std::isfinite(pt.z)) continue;
+      out.xyz_m.insert(out.xyz_m.end(), {pt.x, pt.y, pt.z});
+      out.rgb.insert(out.rgb.end(), {pt.r, pt.g, pt.b});
+    }
+  };
 }
 
 }  // namespace dvpf::vehicle_link

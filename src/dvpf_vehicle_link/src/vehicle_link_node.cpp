@@ -332,20 +332,47 @@ void VehicleLinkNode::publish_heartbeat() {
 }
 
 void VehicleLinkNode::publish_cloud() {
-  using Clock = std::chrono::steady_clock;
   next_cloud_ns_ = backend_->time_ns() + period_ns(params_.camera_rate_hz);
+  CameraWork work;
+  try {
+    work.job = backend_->camera_job();
+  } catch (const std::exception& e) {
+    backend_error("camera snapshot failed: ", e.what());
+    return;
+  }
+  if (!work.job) return;
+  work.stamp_ns = stamp(backend_->time_ns());
+  if (!camera_thread_.joinable()) {
+    render_and_publish(work);  // stepped by hand (tests): deterministic, inline
+    return;
+  }
+  bool replaced = false;
+  {
+    std::lock_guard lock(camera_mutex_);
+    replaced = camera_work_.has_value();
+    camera_work_ = std::move(work);
+  }
+  camera_cv_.notify_one();
+  if (replaced) {
+    std::lock_guard lock(stats_mutex_);
+    ++stats_.clouds_skipped;
+  }
+}
+
+void VehicleLinkNode::render_and_publish(CameraWork& work) {
+  using Clock = std::chrono::steady_clock;
   bool ok = false;
   double render_ms = 0.0;
   double publish_ms = 0.0;
   try {
     const auto t0 = Clock::now();
-    if (!backend_->camera_cloud(cloud_)) return;
+    work.job(camera_frame_);
     const auto t1 = Clock::now();
     msg::PointCloud m;
-    m.header.stamp_ns = stamp(cloud_.t_ns);
-    m.header.frame_id = cloud_.frame_id;
-    m.xyz_m = cloud_.xyz_m;
-    m.rgb = cloud_.rgb;
+    m.header.stamp_ns = work.stamp_ns;
+    m.header.frame_id = camera_frame_.frame_id;
+    m.xyz_m = camera_frame_.xyz_m;
+    m.rgb = camera_frame_.rgb;
     ok = cloud_pub_->publish(m);
     render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
     publish_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
@@ -357,6 +384,20 @@ void VehicleLinkNode::publish_cloud() {
   (ok ? stats_.clouds_published : stats_.publish_failures) += 1;
   stats_.max_cloud_render_ms = std::max(stats_.max_cloud_render_ms, render_ms);
   stats_.max_cloud_publish_ms = std::max(stats_.max_cloud_publish_ms, publish_ms);
+}
+
+void VehicleLinkNode::camera_loop() {
+  for (;;) {
+    CameraWork work;
+    {
+      std::unique_lock lock(camera_mutex_);
+      camera_cv_.wait(lock, [this] { return camera_stop_ || camera_work_.has_value(); });
+      if (camera_stop_) return;
+      work = std::move(*camera_work_);
+      camera_work_.reset();
+    }
+    render_and_publish(work);
+  }
 }
 
 NodeStats VehicleLinkNode::stats() const {
@@ -388,6 +429,13 @@ void VehicleLinkNode::start(bool wall_clock_stamps) {
     std::lock_guard lock(run_mutex_);
     stop_ = false;
   }
+  if (cloud_pub_ && !camera_thread_.joinable()) {
+    {
+      std::lock_guard lock(camera_mutex_);
+      camera_stop_ = false;
+    }
+    camera_thread_ = std::thread([this] { camera_loop(); });
+  }
   thread_ = std::thread([this, wall_clock_stamps] { run(wall_clock_stamps); });
 }
 
@@ -398,6 +446,13 @@ void VehicleLinkNode::stop() {
   }
   run_cv_.notify_all();
   if (thread_.joinable()) thread_.join();
+  {
+    std::lock_guard lock(camera_mutex_);
+    camera_stop_ = true;
+    camera_work_.reset();
+  }
+  camera_cv_.notify_all();
+  if (camera_thread_.joinable()) camera_thread_.join();
 }
 
 void VehicleLinkNode::run(bool wall_clock_stamps) {

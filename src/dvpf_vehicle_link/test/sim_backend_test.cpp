@@ -82,14 +82,18 @@ TEST(SimBackendTest, RefusesNonFiniteCommands) {
 // Tests that the camera renders a finite coloured cloud, and that no camera means false.
 TEST(SimBackendTest, RendersFiniteCameraClouds) {
   SimBackend none(hovering_at(0.0, 0.0, 1.0));
-  CloudFrame f;
-  EXPECT_FALSE(none.camera_cloud(f));
+  EXPECT_FALSE(none.camera_job());
 
   SimBackendConfig c = hovering_at(0.0, 0.0, 1.0);
   c.camera = sim::RgbdCameraParams{};
   c.camera->express_in_world = true;
   SimBackend b(c);
-  ASSERT_TRUE(b.camera_cloud(f));
+  const VehicleBackend::CameraJob job = b.camera_job();
+  ASSERT_TRUE(job);
+  b.step(kSecond);  // the job renders the moment it was made, whatever the backend does since
+  CloudFrame f;
+  job(f);
+  EXPECT_EQ(f.t_ns, 0);
   EXPECT_EQ(f.frame_id, "world");
   ASSERT_GT(f.xyz_m.size(), 300U);
   EXPECT_EQ(f.xyz_m.size() % 3, 0U);

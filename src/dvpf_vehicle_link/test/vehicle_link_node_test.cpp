@@ -226,6 +226,28 @@ TEST_F(VehicleLinkNodeTest, StampsAreBackendTimePlusTheOffset) {
   EXPECT_EQ(status_log_.back().header.stamp_ns % kStep, 0);
 }
 
+// Tests that in real time the camera renders and publishes on its own thread.
+TEST_F(VehicleLinkNodeTest, RealTimeCameraRunsOnItsOwnThread) {
+  params_.camera_rate_hz = 10.0;
+  params_.camera.width_px = 80;
+  params_.camera.height_px = 60;
+  make_node();
+  node_->start();
+  const auto t0 = std::chrono::steady_clock::now();
+  while (node_->stats().clouds_published < 3 &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  node_->stop();  // joins both threads: the logs below are no longer written
+  const NodeStats s = node_->stats();
+  EXPECT_GE(s.clouds_published, 3U);
+  EXPECT_EQ(cloud_log_.size(), s.clouds_published);
+  EXPECT_EQ(s.backend_errors, 0U);
+  ASSERT_FALSE(cloud_log_.empty());
+  EXPECT_GT(cloud_log_.back().xyz_m.size(), 0U);
+  EXPECT_GT(s.max_cloud_render_ms, 0.0);
+}
+
 // A backend that records calls and fails on request (the interface is narrow enough to fake).
 class FakeBackend final : public VehicleBackend {
  public:
@@ -254,7 +276,7 @@ class FakeBackend final : public VehicleBackend {
     s.landed = false;
     return s;
   }
-  bool camera_cloud(CloudFrame&) override { return false; }
+  CameraJob camera_job() override { return {}; }
 
  private:
   Log* log_;

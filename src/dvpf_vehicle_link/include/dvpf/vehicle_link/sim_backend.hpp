@@ -34,7 +34,7 @@ class SimBackend final : public VehicleBackend {
   std::int64_t time_ns() const override { return sim_->time_ns(); }
   std::vector<PoseSample> take_pose_samples() override;
   BackendStatus status() const override;
-  bool camera_cloud(CloudFrame& out) override;
+  CameraJob camera_job() override;
 
   const sim::Simulator& simulator() const { return *sim_; }
 
@@ -42,7 +42,6 @@ class SimBackend final : public VehicleBackend {
   SimBackendConfig config_;
   std::unique_ptr<sim::Simulator> sim_;
   std::optional<sim::RgbdCamera> camera_;
-  pcl::PointCloud<pcl::PointXYZRGB> cloud_;
   std::uint64_t frames_ = 0;
 };
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -63,9 +64,13 @@ class VehicleBackend {
   /// Pose samples produced since the last call, oldest first.
   virtual std::vector<PoseSample> take_pose_samples() = 0;
   virtual BackendStatus status() const = 0;
-  /// Renders or fetches the newest camera cloud into `out`. Returns false when the backend
-  /// has no camera.
-  virtual bool camera_cloud(CloudFrame& out) = 0;
+  /// Renders (or fetches) a camera cloud into the frame it is given.
+  using CameraJob = std::function<void(CloudFrame& out)>;
+  /// A camera frame as of now, as a job that may run later on another thread: it captures
+  /// what it needs (e.g. the vehicle position) and touches no mutable backend state, so the
+  /// caller can render off its control loop. The backend must outlive the job. Empty when the
+  /// backend has no camera.
+  virtual CameraJob camera_job() = 0;
 };
 
 }  // namespace dvpf::vehicle_link

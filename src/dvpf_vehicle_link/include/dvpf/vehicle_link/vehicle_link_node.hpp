@@ -14,6 +14,7 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -44,8 +45,9 @@ struct NodeStats {
   std::int64_t wall_time_ns = 0;               ///< wall time the vehicle thread ran
   double real_time_factor = 0.0;               ///< sim time / wall time of the vehicle thread
   double max_step_wall_ms = 0.0;               ///< longest advance() call
-  double max_cloud_render_ms = 0.0;            ///< longest camera render (vehicle thread)
-  double max_cloud_publish_ms = 0.0;           ///< longest cloud publish (vehicle thread)
+  double max_cloud_render_ms = 0.0;            ///< longest camera render (camera thread)
+  double max_cloud_publish_ms = 0.0;           ///< longest cloud publish (camera thread)
+  std::uint64_t clouds_skipped = 0;  ///< frames replaced before the camera thread took them
   /// Wall time from a command's arrival (middleware callback) to its hand-over to the backend,
   /// over every accepted command: median and p99 (50 us resolution; 0 when none yet).
   double command_apply_median_us = 0.0;
@@ -127,7 +129,19 @@ class VehicleLinkNode {
   std::uint64_t rejected_at_last_heartbeat_ = 0;
   std::uint64_t backend_errors_at_last_heartbeat_ = 0;
   std::uint64_t lagging_at_last_heartbeat_ = 0;
-  CloudFrame cloud_;
+  // Camera: rendered and published on the camera thread while start()ed, inline otherwise.
+  struct CameraWork {
+    VehicleBackend::CameraJob job;
+    std::int64_t stamp_ns = 0;
+  };
+  void render_and_publish(CameraWork& work);
+  void camera_loop();
+  CloudFrame camera_frame_;
+  std::thread camera_thread_;
+  std::mutex camera_mutex_;
+  std::condition_variable camera_cv_;
+  std::optional<CameraWork> camera_work_;
+  bool camera_stop_ = false;
 
   mutable std::mutex stats_mutex_;
   NodeStats stats_;
