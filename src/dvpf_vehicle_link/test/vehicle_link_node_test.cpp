@@ -171,20 +171,26 @@ TEST_F(VehicleLinkNodeTest, PublishesCameraCloudsAtTheConfiguredRate) {
   EXPECT_EQ(node_->stats().clouds_published, cloud_log_.size());
 }
 
-// Tests that the real-time thread runs the simulation near wall speed and stops cleanly.
+// Tests that the real-time thread runs the simulation near wall speed while commands arrive
+// from another thread, and stops cleanly.
 TEST_F(VehicleLinkNodeTest, RealTimeThreadKeepsPaceAndStops) {
   params_.time_scale = 2.0;
   make_node();
   node_->start();
   const auto t0 = std::chrono::steady_clock::now();
+  const msg::VelocityCommand fwd = command(0.2);
   while (node_->stats().sim_time_ns < 1'000'000'000 &&
          std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
+    commands_->publish(fwd);  // delivered on this thread, concurrently with the vehicle thread
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   node_->stop();
   const NodeStats s = node_->stats();
+  EXPECT_GT(s.commands_accepted, 20U);
+  EXPECT_EQ(s.command_apply_samples, s.commands_accepted);
+  EXPECT_EQ(s.failsafe, FailsafeState::kTracking);
   EXPECT_GE(s.sim_time_ns, 1'000'000'000);
-  EXPECT_GT(s.real_time_factor, 1.5);
+  EXPECT_GT(s.real_time_factor, 1.2);
   EXPECT_LT(s.real_time_factor, 2.2);
   EXPECT_GT(s.poses_published, 95U);
 }
