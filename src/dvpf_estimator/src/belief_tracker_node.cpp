@@ -142,7 +142,9 @@ void BeliefTrackerNode::on_pose(const msg::PoseStamped& m) {
     }
     if (!stepped) return;
     msg::Header h;
-    h.stamp_ns = tracker_->belief_time_ns();
+    // The stamp of the pose this step corrected with (belief_time_ns() is on the model's step
+    // grid, up to one pose period earlier); downstream commands carry it on.
+    h.stamp_ns = m.header.stamp_ns;
     h.frame_id = params_.common.frame_id;
     const core::State4 mean = tracker_->mean();
     belief = to_msg(tracker_->belief(), tracker_->lattice(), mean, h);
