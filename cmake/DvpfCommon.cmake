@@ -9,6 +9,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Installed binaries find the other packages' libraries without LD_LIBRARY_PATH.
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 
 # Target CPU for the numerical kernels. "native" is right for the machine that runs the
 # benchmarks and tests; set -DDVPF_MARCH=x86-64-v3 (or empty) when building for another host.
