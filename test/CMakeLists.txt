@@ -15,13 +15,13 @@ if(BUILD_TESTING)
   dvpf_add_gtest(dvpf_cross_vendor_test
     SOURCES cross_vendor/cross_vendor_test.cpp
     LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport)
-  # Closed loop (vehicle link + belief tracker + planner processes): closed_loop/, domains 150-154.
   find_package(dvpf_vehicle_link QUIET)
   # Vehicle link node over DDS (domains 41, 42).
   if(dvpf_vehicle_link_FOUND)
     include(vehicle_link/vehicle_link_tests.cmake)
     dvpf_vehicle_link_integration_tests()
   endif()
+  # Closed loop (vehicle link + belief tracker + planner processes): closed_loop/, domains 150-154.
   find_package(dvpf_estimator QUIET)
   find_package(dvpf_planner QUIET)
   include(closed_loop/closed_loop_tests.cmake)
