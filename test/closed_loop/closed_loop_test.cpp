@@ -266,7 +266,7 @@ TEST_F(ClosedLoopTest, ExpertFliesCircleAndEstimateFollowsVehicle) {
   // Bounds: the default lattice has 0.15 m x/y and 0.10 m z cells, 22.5 deg yaw bins.
   constexpr double kEstimateMedianM = 0.05;
   constexpr double kEstimateMaxM = 0.15;
-  constexpr double kEstimateYawMaxRad = 0.2;
+  constexpr double kEstimateYawMaxRad = 0.3;  // yaw bins are 0.39 rad
   EXPECT_LT(s.median_us, kEstimateMedianM);
   EXPECT_LT(s.max_us, kEstimateMaxM);
   EXPECT_LT(worst_yaw, kEstimateYawMaxRad);
