@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# The DVPF end-to-end demo (run through `./dvpf demo`, which builds and sources install/).
+#
+#   1. simulated demonstrations: dvpf_sim dataset (seeded; goal-directed flights in random
+#      obstacle worlds, a third with control noise; horizontal and vertical circles, half with
+#      fans)
+#   2. Table 1: transition kernels learned per condition (BP-RCNN), cosine of the expected
+#      against the executed velocity; also on the real flights when ../shared is present
+#   3. Table 2: reward learned by QMDP-RCNN IRL on circles, DVPF and vanilla rollouts
+#   4. report: out/report.md (+ the JSON metrics and models beside it)
+#
+# Options: --out DIR (default out), --seed N (default 1), --small (quick dataset).
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+OUT="$ROOT/out"
+SEED=1
+SMALL=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) OUT="$2"; shift 2 ;;
+    --seed) SEED="$2"; shift 2 ;;
+    --small) SMALL=(--small); shift ;;
+    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "demo: unknown option '$1'" >&2; exit 2 ;;
+  esac
+done
+REAL="${DVPF_REAL_FLIGHTS_DIR:-$ROOT/../shared/data/real_flights}"
+
+step() { printf '\n[demo] %s\n' "$*" >&2; }
+
+mkdir -p "$OUT"
+rm -rf "$OUT/dataset" "$OUT/table1" "$OUT/table2"
+mkdir -p "$OUT/table1" "$OUT/table2"
+START=$(date +%s)
+
+step "1/4 simulated demonstrations (seed $SEED)"
+dvpf_sim dataset --seed "$SEED" --out "$OUT/dataset" "${SMALL[@]}"
+
+# Demonstration files of one condition, from the manifest.
+select_demos() {  # kind-regex control_noise fans
+  python3 - "$OUT/dataset/manifest.yaml" "$1" "$2" "$3" <<'EOF'
+import re, sys
+manifest, kind, noise, fans = sys.argv[1:]
+for line in open(manifest):
+    m = re.search(r"file: ([^,]+), kind: ([a-z_]+),.*control_noise: (\w+), fans: (\w+)", line)
+    if m and re.fullmatch(kind, m.group(2)) and (noise == "any" or m.group(3) == noise) \
+            and (fans == "any" or m.group(4) == fans):
+        print(m.group(1))
+EOF
+}
+
+learn_table1() {  # name files...
+  local name="$1"; shift
+  [ $# -gt 0 ] || { echo "demo: no demonstrations for $name" >&2; return 0; }
+  step "   Table 1 / $name: $# demonstrations"
+  dvpf_learn transition --demos "$@" --out "$OUT/table1/$name.dvpf" \
+    --json "$OUT/table1/$name.json" --log-level warn
+}
+
+step "2/4 Table 1: learning transition kernels (BP-RCNN)"
+cd "$OUT/dataset"
+mapfile -t sim_clean < <(select_demos 'goal_directed|circle_horizontal|circle_vertical' false false)
+mapfile -t sim_noise < <(select_demos 'goal_directed' true any)
+mapfile -t sim_fans < <(select_demos 'circle_horizontal|circle_vertical' any true)
+learn_table1 sim_no_noise "${sim_clean[@]}"
+learn_table1 sim_control_noise "${sim_noise[@]}"
+learn_table1 sim_fans "${sim_fans[@]}"
+if compgen -G "$REAL/circle_T[0-9].csv" >/dev/null; then
+  learn_table1 real_no_fans "$REAL"/circle_T[0-9].csv
+else
+  step "   real flights not found at $REAL: skipping the real rows"
+fi
+cd "$ROOT"
+
+step "3/4 Table 2: reward learning (QMDP-RCNN IRL) and rollouts"
+if dvpf_learn --help 2>&1 | grep -q '^ *reward'; then
+  mapfile -t circles < <(cd "$OUT/dataset" && select_demos 'circle_horizontal' false false)
+  table2() {  # name transition-model files...
+    local name="$1" model="$2"; shift 2
+    step "   Table 2 / $name: $# demonstrations"
+    dvpf_learn reward --demos "$@" --transition "$model" --out "$OUT/table2/$name.policy" \
+      --json "$OUT/table2/$name.train.json" --log-level warn
+    dvpf_learn evaluate --policy "$OUT/table2/$name.policy" --demos "$@" \
+      --json "$OUT/table2/$name.json" --log-level warn
+  }
+  (cd "$OUT/dataset" && table2 sim_circles "$OUT/table1/sim_no_noise.dvpf" "${circles[@]}")
+  if [ -f "$OUT/table1/real_no_fans.dvpf" ]; then
+    table2 real_no_fans "$OUT/table1/real_no_fans.dvpf" "$REAL"/circle_T[0-9].csv
+  fi
+else
+  step "   dvpf_learn has no 'reward' subcommand in this build: Table 2 skipped"
+fi
+
+step "4/4 report"
+python3 "$ROOT/scripts/make_report.py" --out "$OUT" --seed "$SEED" \
+  --seconds "$(( $(date +%s) - START ))"
+step "done: $OUT/report.md"
