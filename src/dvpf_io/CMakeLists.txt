@@ -14,6 +14,7 @@ add_library(dvpf_io
   src/config.cpp
   src/section_file.cpp
   src/model_file.cpp
+  src/policy_file.cpp
   src/log.cpp
   src/args.cpp
   src/stop_signal.cpp
@@ -46,7 +47,7 @@ install(FILES package.xml DESTINATION share/dvpf_io)
 option(BUILD_TESTING "Build tests" ON)
 if(BUILD_TESTING)
   enable_testing()
-  set(DVPF_IO_TESTS demonstration_csv config section_file model_file log args stop_signal
+  set(DVPF_IO_TESTS demonstration_csv config section_file model_file policy_file log args stop_signal
     json_writer progress real_flights)
   foreach(t ${DVPF_IO_TESTS})
     dvpf_add_gtest(dvpf_io_${t}_test SOURCES test/${t}_test.cpp LIBS dvpf_io)

@@ -6,13 +6,14 @@ find_package(dvpf_core REQUIRED)
 find_package(dvpf_io REQUIRED)
 
 # The learning jobs as a library (no argument parsing, no files): tests call them directly.
-add_library(dvpf_learner_lib STATIC src/transition_job.cpp)
+add_library(dvpf_learner_lib STATIC src/transition_job.cpp src/reward_job.cpp src/evaluate_job.cpp)
 dvpf_project_target(dvpf_learner_lib)
 target_include_directories(dvpf_learner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(dvpf_learner_lib PUBLIC dvpf_core::dvpf_core dvpf_io::dvpf_io)
 
 # dvpf_learn: one source file per subcommand (src/<name>_command.cpp), registered in main.cpp.
-add_executable(dvpf_learn src/main.cpp src/transition_command.cpp)
+add_executable(dvpf_learn src/main.cpp src/transition_command.cpp src/reward_command.cpp
+  src/evaluate_command.cpp)
 dvpf_project_target(dvpf_learn)
 target_link_libraries(dvpf_learn PRIVATE dvpf_learner_lib)
 install(TARGETS dvpf_learn RUNTIME DESTINATION bin)
@@ -21,14 +22,17 @@ install(FILES package.xml DESTINATION share/dvpf_learner)
 option(BUILD_TESTING "Build tests" ON)
 if(BUILD_TESTING)
   enable_testing()
-  foreach(t transition_job table1_real_flights cli)
+  foreach(t transition_job reward_job table1_real_flights table2_real_flights cli reward_cli)
     dvpf_add_gtest(dvpf_learner_${t}_test SOURCES test/${t}_test.cpp LIBS dvpf_learner_lib)
     target_compile_definitions(dvpf_learner_${t}_test PRIVATE
       DVPF_REAL_FLIGHTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../shared/data/real_flights"
       DVPF_LEARN_EXE="$<TARGET_FILE:dvpf_learn>")
   endforeach()
   add_dependencies(dvpf_learner_cli_test dvpf_learn)
+  add_dependencies(dvpf_learner_reward_cli_test dvpf_learn)
   add_test(NAME dvpf_learn_help COMMAND dvpf_learn transition --help)
+  add_test(NAME dvpf_learn_reward_help COMMAND dvpf_learn reward --help)
+  add_test(NAME dvpf_learn_evaluate_help COMMAND dvpf_learn evaluate --help)
   add_test(NAME dvpf_learn_rejects_unknown_option COMMAND dvpf_learn transition --bogus)
   set_tests_properties(dvpf_learn_rejects_unknown_option PROPERTIES WILL_FAIL TRUE)
 endif()

@@ -6,6 +6,8 @@
 int main(int argc, char** argv) {
   const std::array commands = {
       dvpf::learner::transition_subcommand(),
+      dvpf::learner::reward_subcommand(),
+      dvpf::learner::evaluate_subcommand(),
   };
   return dvpf::io::run_subcommands("dvpf_learn", "Learns DVPF models from demonstrations.",
                                    commands, argc, argv);

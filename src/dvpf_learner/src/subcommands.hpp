@@ -4,11 +4,27 @@
 // dvpf_learn sources in CMakeLists.txt.
 #pragma once
 
+#include <string>
+#include <vector>
+
+#include "dvpf/core/demonstration.hpp"
 #include "dvpf/io/args.hpp"
+#include "dvpf/io/demonstration_csv.hpp"
 
 namespace dvpf::learner {
 
 /// `dvpf_learn transition`: learn transition kernels, print and save Table 1.
 io::Subcommand transition_subcommand();
+/// `dvpf_learn reward`: learn DVPF and vanilla rewards, save a DVPF-POLICY file
+/// (reward_command.cpp).
+io::Subcommand reward_subcommand();
+/// `dvpf_learn evaluate`: roll both policies out, print and save Table 2 (evaluate_command.cpp).
+io::Subcommand evaluate_subcommand();
+
+/// Throws io::StopRequested once SIGINT / SIGTERM arrived (reward_command.cpp).
+void check_stop();
+/// Loads and resamples demonstration CSVs, logging each (reward_command.cpp). Throws IoError.
+std::vector<core::Demonstration> load_demos(const std::vector<std::string>& paths, double dt_s,
+                                            io::CommandSampling sampling);
 
 }  // namespace dvpf::learner

@@ -1,0 +1,42 @@
+// The evaluation job behind `dvpf_learn evaluate` and the learner service's "plan": rolls the
+// DVPF and the vanilla policy of a DVPF-POLICY bundle out from start states near each
+// demonstration's start and measures the paper's Table 2 (trajectory deviation and maximum
+// acceleration, normalised by the lattice diagonal). No argument parsing, no file access.
+#pragma once
+
+#include <ostream>
+#include <span>
+
+#include "dvpf/core/demonstration.hpp"
+#include "dvpf/core/rollout.hpp"
+#include "dvpf/io/policy_file.hpp"
+
+namespace dvpf::learner {
+
+struct EvaluateJobOptions {
+  /// Seeds per demonstration, start noise, length (0: the demonstration's), metric. The step
+  /// is always the policy's dt_s.
+  core::RolloutOptions rollout = default_rollout_options();
+  /// First-order velocity lag of the kinematic plant (0: the command is executed exactly).
+  double plant_lag_s = 0.0;
+  /// Keep the plant inside the lattice's metric box (walls and ground).
+  bool bounded = true;
+
+  /// 5 seeds per demonstration, 0.05 m / 0.05 rad start noise, seed 1, deviation to the path.
+  static core::RolloutOptions default_rollout_options();
+};
+
+/// Table 2 of the bundle's two policies on the kinematic plant; paired start states (the same
+/// for both policies). Throws std::invalid_argument when a demonstration's dt_s differs from
+/// the policy's, or there is no demonstration.
+core::Table2 evaluate_table2(const io::PolicyBundle& policy,
+                             std::span<const core::Demonstration> demos,
+                             const EvaluateJobOptions& options = {});
+
+/// `{"table2": {"dvpf": {"deviation": d, "max_accel": a}, "vanilla": {"deviation": d,
+/// "max_accel": a}}, "rollouts": n, "demonstrations": m, "seeds": s}`: n rollouts per policy
+/// (m demonstrations times s seeds).
+void write_table2_json(std::ostream& out, const core::Table2& table, std::size_t demonstrations,
+                       const EvaluateJobOptions& options);
+
+}  // namespace dvpf::learner

@@ -1,0 +1,71 @@
+// The reward-learning job behind `dvpf_learn reward` and the learner service's "learn reward":
+// QMDP-RCNN inverse RL (the paper's Algorithm 1) of the DVPF policy (soft targets) and of the
+// vanilla QMDP-RCNN baseline (one-hot targets, discrete states) on the same demonstrations and
+// transition model, packed into one io::PolicyBundle (a DVPF-POLICY file). No argument parsing
+// and no file access here, so tests and the service run the job directly.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <ostream>
+#include <span>
+#include <vector>
+
+#include "dvpf/core/demonstration.hpp"
+#include "dvpf/core/qmdp_policy.hpp"
+#include "dvpf/core/reward_learner.hpp"
+#include "dvpf/core/transition_model.hpp"
+#include "dvpf/io/policy_file.hpp"
+
+namespace dvpf::learner {
+
+struct RewardJobOptions {
+  /// Training of both policies. The DVPF run uses it as given (its target and belief source
+  /// included); the vanilla run overrides target = kOneHot and belief = kNearestCell (the
+  /// paper's discrete baseline). train.temperature is also the run-time softmax temperature.
+  core::RewardTrainOptions train = default_train_options();
+  /// Run-time options stored in the policy (policy.temperature is replaced by
+  /// train.temperature, so training and run time agree).
+  core::PolicyOptions policy;
+  /// core::SpeedModel prior weight (fitted on the demonstrations, hover steps left out with
+  /// train.min_scaled_l1).
+  double speed_prior_weight = 1.0;
+
+  /// The defaults of dvpf_learn reward: 20 epochs, gamma 0.95, Adam at 0.05, 128-step chunks,
+  /// teacher-forced memberships, seed 1.
+  static core::RewardTrainOptions default_train_options();
+};
+
+/// Which policy a progress report is about.
+using RewardProgress = std::function<void(core::PolicyKind kind, const core::RewardEpochReport&)>;
+
+struct RewardJobResult {
+  io::PolicyBundle policy;
+  std::vector<core::RewardEpochReport> dvpf_epochs;
+  std::vector<core::RewardEpochReport> vanilla_epochs;
+  double dvpf_final_loss = 0.0;     ///< mean loss over all samples after training
+  double vanilla_final_loss = 0.0;  ///< same for the vanilla policy (its one-hot targets)
+  std::size_t dvpf_samples = 0;     ///< training steps (hover steps skipped)
+  std::size_t vanilla_samples = 0;
+  std::size_t demonstrations = 0;
+};
+
+/// Trains DVPF, then vanilla, on `demos` (resampled to model.dt_s) with `model` frozen.
+/// `progress` is called after every epoch of each; it may throw to abort (e.g.
+/// io::StopRequested). Throws std::invalid_argument when a demonstration's dt_s differs from
+/// model.dt_s (naming both), no demonstration has a usable step, or options are bad.
+RewardJobResult learn_rewards(std::span<const core::Demonstration> demos,
+                              const core::DynamicsModel& model, const RewardJobOptions& options,
+                              const RewardProgress& progress = {});
+
+/// Throws std::invalid_argument when a demonstration's dt_s differs from dt_s.
+void check_demo_steps(std::span<const core::Demonstration> demos, double dt_s);
+
+/// The metrics JSON of the reward job:
+///   {"dvpf": {"final_loss": x, "samples": n, "epoch_loss": [x, ...]},
+///    "vanilla": {...same...}, "demonstrations": n, "epochs": n, "seed": n,
+///    "temperature": x, "gamma": x, "learning_rate": x, "dt_s": x, "lattice": {...}}
+void write_reward_metrics_json(std::ostream& out, const RewardJobResult& result,
+                               const RewardJobOptions& options);
+
+}  // namespace dvpf::learner

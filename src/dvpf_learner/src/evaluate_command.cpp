@@ -1,0 +1,86 @@
+// `dvpf_learn evaluate`: rolls the DVPF and the vanilla policy of a DVPF-POLICY file out from
+// start states near each demonstration's start, prints paper Table 2 and writes it as JSON.
+#include <iostream>
+#include <sstream>
+#include <vector>
+
+#include "dvpf/core/rollout.hpp"
+#include "dvpf/io/args.hpp"
+#include "dvpf/io/atomic_file.hpp"
+#include "dvpf/io/log.hpp"
+#include "dvpf/io/policy_file.hpp"
+#include "dvpf/io/progress.hpp"
+#include "dvpf/learner/evaluate_job.hpp"
+#include "subcommands.hpp"
+
+namespace dvpf::learner {
+namespace {
+
+int run_evaluate(std::span<const std::string> args) {
+  std::vector<std::string> demo_paths;
+  std::string policy_path, json_path, domain = "kinematic point";
+  EvaluateJobOptions options;
+  int seeds = 0;
+  std::uint64_t seed = 0;
+  double noise_m = 0.0, lag_s = 0.0;
+  io::ArgParser p(
+      "dvpf_learn evaluate",
+      "Rolls out the DVPF policy and the vanilla QMDP-RCNN baseline of a DVPF-POLICY\n"
+      "file on a kinematic point plant (bounded by the lattice) from start states near\n"
+      "each demonstration's start (several seeds, the same starts for both), and\n"
+      "prints paper Table 2: trajectory deviation (mean distance of the rollout to\n"
+      "the demonstrated path) and maximum acceleration (per step^2), both divided by\n"
+      "the lattice diagonal.");
+  p.list("--demos", "FILE", "demonstration CSV files (resampled to the policy's dt_s)", &demo_paths)
+      .required();
+  p.option("--policy", "POLICY", "DVPF-POLICY file (dvpf_learn reward)", &policy_path).required();
+  p.option("--json", "METRICS", "Table 2 JSON file to write", &json_path).required();
+  p.option("--seeds", "N", "rollouts per demonstration (default 5)", &seeds);
+  p.option("--seed", "N", "seed of the start-state noise (default 1)", &seed);
+  p.option("--start-noise", "M", "start-state noise stddev on x, y, z in m (default 0.05)",
+           &noise_m);
+  p.option("--lag", "S", "first-order velocity lag of the plant in s (default 0)", &lag_s);
+  p.option("--domain", "NAME", "row label of Table 2 (default 'kinematic point')", &domain);
+  io::add_log_level_option(p);
+  if (!p.parse(args)) {
+    std::cout << p.help();
+    return 0;
+  }
+  if (p.given("--seeds")) {
+    if (seeds < 1) throw io::UsageError("--seeds: must be >= 1");
+    options.rollout.seeds = seeds;
+  }
+  if (p.given("--seed")) options.rollout.seed = seed;
+  if (p.given("--start-noise")) {
+    if (!(noise_m >= 0.0)) throw io::UsageError("--start-noise: must be >= 0");
+    options.rollout.start_noise_m = noise_m;
+  }
+  if (p.given("--lag")) {
+    if (!(lag_s >= 0.0)) throw io::UsageError("--lag: must be >= 0");
+    options.plant_lag_s = lag_s;
+  }
+
+  const io::PolicyBundle policy = io::load_policy(policy_path);
+  io::log_info("policy ", policy_path, ": lattice ",
+               core::Lattice(policy.dynamics.lattice).describe(), ", dt ", policy.dynamics.dt_s,
+               " s, temperature ", policy.options.temperature);
+  const std::vector<core::Demonstration> demos =
+      load_demos(demo_paths, policy.dynamics.dt_s, io::CommandSampling::kZeroOrderHold);
+  const double t0 = io::steady_now_s();
+  const core::Table2 table = evaluate_table2(policy, demos, options);
+  io::log_info(table.dvpf.rollouts, " rollouts per policy in ", io::steady_now_s() - t0, " s");
+  std::ostringstream json;
+  write_table2_json(json, table, demos.size(), options);
+  io::write_file_atomic(json_path, json.str());
+  io::log_info("wrote metrics ", json_path);
+  std::cout << core::format_table2(table, domain);
+  return 0;
+}
+
+}  // namespace
+
+io::Subcommand evaluate_subcommand() {
+  return {"evaluate", "roll out DVPF and vanilla policies, print Table 2", run_evaluate};
+}
+
+}  // namespace dvpf::learner

@@ -1,0 +1,144 @@
+// `dvpf_learn reward`: loads demonstration CSVs and a DVPF-TRANSITION model, learns the DVPF
+// and the vanilla QMDP-RCNN rewards (Algorithm 1), saves both in one DVPF-POLICY file and
+// writes the training metrics JSON.
+#include <iostream>
+#include <sstream>
+#include <vector>
+
+#include "dvpf/io/args.hpp"
+#include "dvpf/io/atomic_file.hpp"
+#include "dvpf/io/config.hpp"
+#include "dvpf/io/demonstration_csv.hpp"
+#include "dvpf/io/io_error.hpp"
+#include "dvpf/io/log.hpp"
+#include "dvpf/io/model_file.hpp"
+#include "dvpf/io/policy_file.hpp"
+#include "dvpf/io/progress.hpp"
+#include "dvpf/io/stop_signal.hpp"
+#include "dvpf/learner/reward_job.hpp"
+#include "subcommands.hpp"
+
+namespace dvpf::learner {
+
+void check_stop() {
+  if (io::stop_requested()) throw io::StopRequested{io::stop_signal()};
+}
+
+std::vector<core::Demonstration> load_demos(const std::vector<std::string>& paths, double dt_s,
+                                            io::CommandSampling sampling) {
+  std::vector<core::Demonstration> demos;
+  for (const std::string& path : paths) {
+    check_stop();
+    demos.push_back(io::load_demonstration_csv(path, {dt_s, sampling}));
+    io::log_info("loaded ", path, ": ", demos.back().steps(), " steps of ", dt_s, " s");
+  }
+  return demos;
+}
+
+namespace {
+
+int run_reward(std::span<const std::string> args) {
+  std::vector<std::string> demo_paths;
+  std::string model_path, out_path, json_path, params_path;
+  RewardJobOptions options;
+  int epochs = 0;
+  std::uint64_t seed = 0;
+  double temperature = 0.0, gamma = 0.0, learning_rate = 0.0;
+  io::ArgParser p("dvpf_learn reward",
+                  "Learns the reward R(s, a) of DVPF (soft targets beta(a_t), continuous field)\n"
+                  "and of the vanilla QMDP-RCNN baseline (one-hot targets, discrete states) by\n"
+                  "QMDP-RCNN backpropagation through value iteration (paper Algorithm 1), with\n"
+                  "the transition model frozen. Saves both policies, the transition model and\n"
+                  "the speed model in one DVPF-POLICY v1 file (see dvpf/io/policy_file.hpp).\n"
+                  "The lattice and dt_s are the transition model's; --params may only repeat\n"
+                  "them (a different lattice or dt_s is an error).");
+  p.list("--demos", "FILE", "demonstration CSV files (resampled to the model's dt_s)", &demo_paths)
+      .required();
+  p.option("--transition", "MODEL", "DVPF-TRANSITION model file (dvpf_learn transition)",
+           &model_path)
+      .required();
+  p.option("--out", "POLICY", "policy file to write (DVPF-POLICY v1)", &out_path).required();
+  p.option("--json", "METRICS", "metrics JSON file to write", &json_path).required();
+  p.option("--params", "YAML",
+           "DVPF config (lattice and dt_s checked against the model; "
+           "demonstrations.command_sampling used)",
+           &params_path);
+  p.option("--epochs", "N", "training epochs of each policy (default 20)", &epochs);
+  p.option("--seed", "N", "seed of the chunk shuffling (default 1)", &seed);
+  p.option("--temperature", "T", "softmax temperature, training and run time (default 1)",
+           &temperature);
+  p.option("--gamma", "G", "discount of value iteration in [0, 1) (default 0.95)", &gamma);
+  p.option("--lr", "RATE", "Adam learning rate (default 0.05)", &learning_rate);
+  io::add_log_level_option(p);
+  if (!p.parse(args)) {
+    std::cout << p.help();
+    return 0;
+  }
+  if (p.given("--epochs")) {
+    if (epochs < 0) throw io::UsageError("--epochs: must be >= 0");
+    options.train.epochs = epochs;
+  }
+  if (p.given("--seed")) options.train.seed = seed;
+  if (p.given("--temperature")) options.train.temperature = temperature;
+  if (p.given("--gamma")) options.train.vi.gamma = gamma;
+  if (p.given("--lr")) options.train.learning_rate = learning_rate;
+
+  const core::DynamicsModel model = io::load_dynamics_model(model_path);
+  io::CommandSampling sampling = io::CommandSampling::kZeroOrderHold;
+  if (!params_path.empty()) {
+    const io::DvpfConfig config = io::load_config(params_path);
+    sampling = config.command_sampling;
+    if (!(config.lattice == model.lattice)) {
+      throw io::IoError({params_path}, "lattice mismatch: the config's lattice " +
+                                           core::Lattice(config.lattice).describe() +
+                                           " differs from the transition model " + model_path +
+                                           "'s " + core::Lattice(model.lattice).describe());
+    }
+    if (config.dt_s != model.dt_s) {
+      std::ostringstream msg;
+      msg << "dt_s mismatch: the config's dt_s " << config.dt_s << " s differs from the "
+          << "transition model " << model_path << "'s " << model.dt_s << " s";
+      throw io::IoError({params_path}, msg.str());
+    }
+  }
+  io::log_info("transition model ", model_path, ": lattice ",
+               core::Lattice(model.lattice).describe(), ", dt ", model.dt_s, " s; ",
+               options.train.epochs, " epochs per policy, seed ", options.train.seed,
+               ", temperature ", options.train.temperature, ", gamma ", options.train.vi.gamma);
+  const std::vector<core::Demonstration> demos = load_demos(demo_paths, model.dt_s, sampling);
+
+  const auto epochs_total = static_cast<std::size_t>(options.train.epochs);
+  io::ProgressLine progress("epoch", 2 * epochs_total);
+  const RewardJobResult result = learn_rewards(
+      demos, model, options, [&](core::PolicyKind kind, const core::RewardEpochReport& e) {
+        const bool dvpf = kind == core::PolicyKind::kDvpf;
+        std::ostringstream detail;
+        detail << (dvpf ? "dvpf" : "vanilla") << " loss " << e.mean_loss << " residual "
+               << e.bellman_residual;
+        progress.update(static_cast<std::size_t>(e.epoch) + (dvpf ? 0 : epochs_total),
+                        detail.str());
+        check_stop();
+      });
+  io::log_info("trained on ", result.dvpf_samples, " steps in ", progress.elapsed_s(),
+               " s: final loss dvpf ", result.dvpf_final_loss, ", vanilla ",
+               result.vanilla_final_loss);
+  check_stop();
+  io::save_policy(out_path, result.policy);
+  io::log_info("wrote policy ", out_path);
+  std::ostringstream json;
+  write_reward_metrics_json(json, result, options);
+  io::write_file_atomic(json_path, json.str());
+  io::log_info("wrote metrics ", json_path);
+  std::cout << "final loss: dvpf " << result.dvpf_final_loss << ", vanilla "
+            << result.vanilla_final_loss << " (" << result.dvpf_samples << " steps)\n";
+  return 0;
+}
+
+}  // namespace
+
+io::Subcommand reward_subcommand() {
+  return {"reward", "learn DVPF and vanilla QMDP-RCNN rewards, save a DVPF-POLICY file",
+          run_reward};
+}
+
+}  // namespace dvpf::learner

@@ -1,0 +1,128 @@
+#include "dvpf/learner/reward_job.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "dvpf/core/action_basis.hpp"
+#include "dvpf/core/lattice.hpp"
+#include "dvpf/io/json_writer.hpp"
+
+namespace dvpf::learner {
+
+core::RewardTrainOptions RewardJobOptions::default_train_options() {
+  core::RewardTrainOptions o;
+  o.target = core::RewardTrainOptions::Target::kSoft;
+  o.belief = core::RewardTrainOptions::BeliefSource::kMemberships;
+  o.epochs = 20;
+  o.vi.gamma = 0.95;
+  return o;
+}
+
+void check_demo_steps(std::span<const core::Demonstration> demos, double dt_s) {
+  for (const core::Demonstration& d : demos) {
+    if (std::abs(d.dt_s - dt_s) > 1e-12 * dt_s) {
+      std::ostringstream msg;
+      msg << "demonstration '" << d.name << "' has dt_s " << d.dt_s << " s, the model " << dt_s
+          << " s: resample it to the model's step";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+}
+
+namespace {
+
+io::PolicyTables tables_of(const core::RewardLearner& learner) {
+  const core::ValueIteration& vi = learner.planner();
+  return {std::vector<float>(vi.reward().begin(), vi.reward().end()),
+          std::vector<float>(vi.q().begin(), vi.q().end()),
+          std::vector<float>(vi.value().begin(), vi.value().end())};
+}
+
+}  // namespace
+
+RewardJobResult learn_rewards(std::span<const core::Demonstration> demos,
+                              const core::DynamicsModel& model, const RewardJobOptions& options,
+                              const RewardProgress& progress) {
+  if (demos.empty()) throw std::invalid_argument("learn_rewards: no demonstrations");
+  check_demo_steps(demos, model.dt_s);
+  const core::Lattice lattice(model.lattice);
+  const core::ActionBasis basis(model.scale);
+
+  RewardJobResult r;
+  r.demonstrations = demos.size();
+  io::PolicyBundle& b = r.policy;
+  b.dynamics = model;
+  b.gamma = options.train.vi.gamma;
+  b.options = options.policy;
+  b.options.temperature = options.train.temperature;
+  const core::SpeedModel speed = core::SpeedModel::fit(
+      lattice, basis, demos, options.speed_prior_weight, options.train.min_scaled_l1);
+  b.speed = io::SpeedModelParts::from(speed);
+
+  const auto train = [&](core::PolicyKind kind, const core::RewardTrainOptions& o,
+                         std::vector<core::RewardEpochReport>& reports, std::size_t& samples,
+                         double& final_loss) {
+    core::RewardLearner learner(lattice, model.transition, basis, o);
+    learner.add_demonstrations(demos);
+    samples = learner.num_samples();
+    if (samples == 0) {
+      throw std::invalid_argument(
+          "learn_rewards: no training step (demonstrations shorter than 2 steps or hovering)");
+    }
+    reports = learner.train([&](const core::RewardEpochReport& e) {
+      if (progress) progress(kind, e);
+    });
+    final_loss = learner.mean_loss();
+    return tables_of(learner);
+  };
+
+  b.dvpf = train(core::PolicyKind::kDvpf, options.train, r.dvpf_epochs, r.dvpf_samples,
+                 r.dvpf_final_loss);
+  core::RewardTrainOptions vanilla = options.train;
+  vanilla.target = core::RewardTrainOptions::Target::kOneHot;
+  vanilla.belief = core::RewardTrainOptions::BeliefSource::kNearestCell;
+  b.vanilla = train(core::PolicyKind::kVanilla, vanilla, r.vanilla_epochs, r.vanilla_samples,
+                    r.vanilla_final_loss);
+  return r;
+}
+
+void write_reward_metrics_json(std::ostream& out, const RewardJobResult& r,
+                               const RewardJobOptions& options) {
+  io::JsonWriter j(out);
+  j.begin_object();
+  const auto policy = [&](const char* name, double final_loss, std::size_t samples,
+                          const std::vector<core::RewardEpochReport>& epochs) {
+    j.key(name).begin_object();
+    j.key("final_loss").value(final_loss);
+    j.key("samples").value(static_cast<std::uint64_t>(samples));
+    j.key("epoch_loss").begin_array();
+    for (const auto& e : epochs) j.value(e.mean_loss);
+    j.end_array();
+    j.end_object();
+  };
+  policy("dvpf", r.dvpf_final_loss, r.dvpf_samples, r.dvpf_epochs);
+  policy("vanilla", r.vanilla_final_loss, r.vanilla_samples, r.vanilla_epochs);
+  j.key("demonstrations").value(static_cast<std::uint64_t>(r.demonstrations));
+  j.key("epochs").value(options.train.epochs);
+  j.key("seed").value(static_cast<std::uint64_t>(options.train.seed));
+  j.key("temperature").value(options.train.temperature);
+  j.key("gamma").value(options.train.vi.gamma);
+  j.key("learning_rate").value(options.train.learning_rate);
+  j.key("dt_s").value(r.policy.dynamics.dt_s);
+  const core::LatticeSpec& l = r.policy.dynamics.lattice;
+  const auto axis = [&](const char* name, const core::AxisSpec& a) {
+    j.key(name).begin_object();
+    j.key("min_m").value(a.min_m).key("max_m").value(a.max_m).key("bins").value(a.bins);
+    j.end_object();
+  };
+  j.key("lattice").begin_object();
+  axis("x", l.x);
+  axis("y", l.y);
+  axis("z", l.z);
+  j.key("yaw_bins").value(l.yaw_bins);
+  j.end_object();
+  j.end_object();
+}
+
+}  // namespace dvpf::learner

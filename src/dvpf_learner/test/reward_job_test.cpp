@@ -1,0 +1,142 @@
+// The reward and evaluation jobs on a synthetic circle (like the real flights, noise free).
+#include <cmath>
+#include <regex>
+#include <sstream>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "dvpf/learner/evaluate_job.hpp"
+#include "dvpf/learner/reward_job.hpp"
+#include "dvpf/learner/transition_job.hpp"
+
+namespace dvpf::learner {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// JSON text without whitespace (the writer pretty-prints).
+std::string compact(const std::string& json) {
+  std::string out;
+  for (char c : json) {
+    if (c != ' ' && c != '\n') out += c;
+  }
+  return out;
+}
+
+// A horizontal circle: radius 1.75 m around the origin, 1.4 m/s, z = 0.75 m, yaw tangent,
+// sampled at 16 Hz; actions are the executed velocities.
+core::Demonstration circle_demo(double laps, double dt_s = 1.0 / 16.0) {
+  core::Demonstration d;
+  d.name = "circle";
+  d.dt_s = dt_s;
+  const double radius = 1.75, omega = 1.4 / radius;
+  const auto steps = static_cast<std::size_t>(laps * 2.0 * kPi / omega / d.dt_s);
+  for (std::size_t t = 0; t <= steps; ++t) {
+    const double phase = omega * d.dt_s * static_cast<double>(t);
+    d.state.emplace_back(radius * std::cos(phase), radius * std::sin(phase), 0.75,
+                         std::remainder(phase + kPi / 2.0, 2.0 * kPi));
+  }
+  for (std::size_t t = 0; t < steps; ++t) d.action.push_back(d.executed_velocity(t));
+  return d;
+}
+
+io::DvpfConfig circle_config() {
+  io::DvpfConfig c;
+  c.lattice.x = {-2.5, 2.5, 21};  // 0.25 m cells
+  c.lattice.y = {-2.5, 2.5, 21};
+  c.lattice.z = {0.25, 1.25, 3};
+  c.lattice.yaw_bins = 8;
+  c.dt_s = 1.0 / 16.0;
+  c.training.epochs = 5;
+  return c;
+}
+
+class RewardJobTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    demos_ = {circle_demo(2.0)};
+    model_ = learn_transitions(demos_, circle_config()).model;
+    options_.train.epochs = 15;
+    options_.train.chunk_steps = 32;
+    options_.train.vi.gamma = 0.9;
+  }
+  std::vector<core::Demonstration> demos_;
+  core::DynamicsModel model_;
+  RewardJobOptions options_;
+};
+
+// Tests that the job trains both policies into one consistent bundle, reports progress for
+// each and is deterministic.
+TEST_F(RewardJobTest, TrainsDvpfAndVanillaIntoOneBundle) {
+  int dvpf_calls = 0, vanilla_calls = 0;
+  const RewardJobResult r = learn_rewards(
+      demos_, model_, options_, [&](core::PolicyKind k, const core::RewardEpochReport&) {
+        ++(k == core::PolicyKind::kDvpf ? dvpf_calls : vanilla_calls);
+      });
+  EXPECT_EQ(dvpf_calls, 15);
+  EXPECT_EQ(vanilla_calls, 15);
+  EXPECT_NO_THROW(r.policy.validate());
+  EXPECT_EQ(r.policy.dynamics.lattice, model_.lattice);
+  EXPECT_EQ(r.policy.dynamics.transition.all_logits(), model_.transition.all_logits());
+  EXPECT_EQ(r.policy.options.temperature, options_.train.temperature);
+  EXPECT_EQ(r.policy.gamma, 0.9);
+  EXPECT_LT(r.dvpf_epochs.back().mean_loss, r.dvpf_epochs.front().mean_loss);
+  EXPECT_LT(r.vanilla_epochs.back().mean_loss, r.vanilla_epochs.front().mean_loss);
+  EXPECT_NE(r.policy.dvpf.q, r.policy.vanilla.q);
+  EXPECT_GT(r.policy.speed.global_mean, 0.0);
+  EXPECT_EQ(learn_rewards(demos_, model_, options_).policy.dvpf.reward, r.policy.dvpf.reward);
+  std::ostringstream json;
+  write_reward_metrics_json(json, r, options_);
+  EXPECT_TRUE(
+      std::regex_search(compact(json.str()), std::regex("\"dvpf\":\\{\"final_loss\":[0-9.e+-]+")))
+      << json.str();
+  EXPECT_NE(compact(json.str()).find("\"epochs\":15"), std::string::npos);
+}
+
+// Tests Table 2 on the synthetic circle: DVPF follows the circle more closely and smoothly than
+// the vanilla baseline, and the JSON has the agreed layout.
+TEST_F(RewardJobTest, EvaluateGivesTable2DvpfBeatsVanilla) {
+  const RewardJobResult r = learn_rewards(demos_, model_, options_);
+  EvaluateJobOptions eo;
+  eo.rollout.seeds = 3;
+  const core::Table2 t = evaluate_table2(r.policy, demos_, eo);
+  std::printf("%s", core::format_table2(t, "synthetic circle").c_str());
+  EXPECT_EQ(t.dvpf.rollouts, 3u);
+  EXPECT_LT(t.dvpf.deviation, 0.03);
+  EXPECT_LT(t.dvpf.deviation, t.vanilla.deviation);
+  EXPECT_LT(t.dvpf.max_accel, t.vanilla.max_accel);
+  std::ostringstream json;
+  write_table2_json(json, t, 1, eo);
+  EXPECT_TRUE(std::regex_search(
+      compact(json.str()),
+      std::regex(
+          "^\\{\"table2\":\\{\"dvpf\":\\{\"deviation\":[0-9.e+-]+,\"max_accel\":[0-9.e+-]+\\},"
+          "\"vanilla\":\\{\"deviation\":[0-9.e+-]+,\"max_accel\":[0-9.e+-]+\\}\\},"
+          "\"rollouts\":3,")))
+      << json.str();
+}
+
+// Tests that demonstrations at another step than the model's are refused with both named.
+TEST_F(RewardJobTest, RejectsDemonstrationsAtAnotherStep) {
+  const std::vector<core::Demonstration> slow{circle_demo(0.5, 0.1)};
+  try {
+    learn_rewards(slow, model_, options_);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_TRUE(
+        std::regex_search(e.what(), std::regex("'circle' has dt_s 0.1 s, the model 0.0625")))
+        << e.what();
+  }
+  const RewardJobResult r = learn_rewards(demos_, model_, [] {
+    RewardJobOptions o;
+    o.train.epochs = 1;
+    return o;
+  }());
+  EXPECT_THROW(evaluate_table2(r.policy, slow), std::invalid_argument);
+  EXPECT_THROW(evaluate_table2(r.policy, {}), std::invalid_argument);
+  EXPECT_THROW(learn_rewards({}, model_, options_), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dvpf::learner
