@@ -4,6 +4,13 @@ include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/DvpfCommon.cmake)
 
 find_package(dvpf_core REQUIRED)
 find_package(dvpf_io REQUIRED)
+find_package(dvpf_transport REQUIRED)
+find_package(dvpf_transport_dds REQUIRED)
+find_package(dvpf_vehicle_link REQUIRED)  # topics.hpp
+find_package(dvpf_estimator REQUIRED)     # node_support (common node main, heartbeat), conversions
+find_package(dvpf_planner REQUIRED)       # policy_field_codec (the agreed PolicyField layout)
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # The learning jobs as a library (no argument parsing, no files): tests call them directly.
 add_library(dvpf_learner_lib STATIC src/transition_job.cpp src/reward_job.cpp src/evaluate_job.cpp)
@@ -16,7 +23,21 @@ add_executable(dvpf_learn src/main.cpp src/transition_command.cpp src/reward_com
   src/evaluate_command.cpp)
 dvpf_project_target(dvpf_learn)
 target_link_libraries(dvpf_learn PRIVATE dvpf_learner_lib)
-install(TARGETS dvpf_learn RUNTIME DESTINATION bin)
+
+# The learner service: the jobs behind DDS topics (no vendor code: the executable links the
+# factory, the unit tests the in-process transport).
+add_library(dvpf_learner_service_lib STATIC src/learner_service.cpp)
+dvpf_project_target(dvpf_learner_service_lib)
+target_link_libraries(dvpf_learner_service_lib PUBLIC dvpf_learner_lib
+  dvpf_estimator::node_support dvpf_estimator::logic dvpf_planner::logic
+  dvpf_vehicle_link::topics dvpf_transport::dvpf_transport)
+add_executable(dvpf_learner_service src/service_main.cpp)
+dvpf_project_target(dvpf_learner_service)
+target_link_libraries(dvpf_learner_service PRIVATE dvpf_learner_service_lib
+  dvpf_transport_dds::dvpf_transport_dds)
+
+install(TARGETS dvpf_learn dvpf_learner_service RUNTIME DESTINATION bin)
+install(DIRECTORY config/ DESTINATION share/dvpf_learner/config)
 install(FILES package.xml DESTINATION share/dvpf_learner)
 
 option(BUILD_TESTING "Build tests" ON)
@@ -30,6 +51,18 @@ if(BUILD_TESTING)
   endforeach()
   add_dependencies(dvpf_learner_cli_test dvpf_learn)
   add_dependencies(dvpf_learner_reward_cli_test dvpf_learn)
+  # Learner service: in-process unit test; DDS test (the executable, Cyclone, domain 171).
+  foreach(t learner_service learner_service_dds)
+    dvpf_add_gtest(dvpf_learner_${t}_test SOURCES test/${t}_test.cpp
+      LIBS dvpf_learner_service_lib dvpf_transport_dds::dvpf_transport_dds)
+    target_compile_definitions(dvpf_learner_${t}_test PRIVATE
+      DVPF_LEARNER_SERVICE_EXE="$<TARGET_FILE:dvpf_learner_service>"
+      DVPF_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    add_dependencies(dvpf_learner_${t}_test dvpf_learner_service)
+  endforeach()
+  add_test(NAME dvpf_learner_service_help COMMAND dvpf_learner_service --help)
+  add_test(NAME dvpf_learner_service_default_params COMMAND dvpf_learner_service
+    --params ${CMAKE_CURRENT_SOURCE_DIR}/config/learner_service.yaml --print-params)
   add_test(NAME dvpf_learn_help COMMAND dvpf_learn transition --help)
   add_test(NAME dvpf_learn_reward_help COMMAND dvpf_learn reward --help)
   add_test(NAME dvpf_learn_evaluate_help COMMAND dvpf_learn evaluate --help)

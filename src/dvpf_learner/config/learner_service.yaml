@@ -1,0 +1,13 @@
+# dvpf_learner_service parameters (see include/dvpf/learner/learner_service.hpp).
+node_name: dvpf_learner_service
+heartbeat_hz: 1.0
+dds: {vendor: cyclonedds, domain_id: 0}
+# DvpfConfig for "learn transition" (lattice, dt_s, training); empty: built-in defaults.
+# Relative paths are relative to this file.
+config: ""
+# Where results go when a request leaves output_dir empty (relative to the working folder).
+output_dir: learner_out
+# Which learned policy's Q the node publishes on dvpf/model/policy_field: dvpf | vanilla.
+publish_field: dvpf
+reward: {epochs: 20, seed: 1, temperature: 1.0, gamma: 0.95, learning_rate: 0.05}
+evaluate: {seeds: 5, seed: 1, start_noise_m: 0.05}

@@ -1,0 +1,488 @@
+#include "dvpf/learner/learner_service.hpp"
+
+#include <chrono>
+#include <exception>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "dvpf/estimator/conversions.hpp"
+#include "dvpf/io/atomic_file.hpp"
+#include "dvpf/io/demonstration_csv.hpp"
+#include "dvpf/io/io_error.hpp"
+#include "dvpf/io/log.hpp"
+#include "dvpf/io/model_file.hpp"
+#include "dvpf/io/stop_signal.hpp"
+#include "dvpf/learner/transition_job.hpp"
+#include "dvpf/planner/policy_field_codec.hpp"
+#include "dvpf/vehicle_link/topics.hpp"
+
+namespace dvpf::learner {
+namespace {
+
+using estimator::ParamsError;
+using estimator::YamlReader;
+
+// A request that cannot be served as asked (kBadRequest).
+class BadRequest : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+core::PolicyKind parse_kind(const std::string& v, const std::string& what) {
+  if (v == "dvpf") return core::PolicyKind::kDvpf;
+  if (v == "vanilla") return core::PolicyKind::kVanilla;
+  throw BadRequest(what + ": expected dvpf or vanilla, got '" + v + "'");
+}
+
+const char* kind_name(core::PolicyKind k) {
+  return k == core::PolicyKind::kDvpf ? "dvpf" : "vanilla";
+}
+
+double steady_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The request's parameters: typed access, unknown keys rejected.
+class RequestParams {
+ public:
+  RequestParams(const std::vector<msg::KeyValue>& kv, std::initializer_list<const char*> allowed) {
+    for (const msg::KeyValue& p : kv) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || p.key == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        throw BadRequest("unknown parameter '" + p.key + "' (this request takes: " + list + ")");
+      }
+      if (values_.count(p.key) != 0) throw BadRequest("parameter '" + p.key + "' given twice");
+      values_[p.key] = p.value;
+    }
+  }
+  const std::string* find(const std::string& key) const {
+    const auto it = values_.find(key);
+    return it == values_.end() ? nullptr : &it->second;
+  }
+  void get(const std::string& key, std::string* out) const {
+    if (const std::string* v = find(key)) *out = *v;
+  }
+  void get(const std::string& key, double* out) const {
+    if (const std::string* v = find(key)) {
+      std::size_t used = 0;
+      double d = 0.0;
+      try {
+        d = std::stod(*v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != v->size() || !std::isfinite(d)) {
+        throw BadRequest("parameter '" + key + "': expected a number, got '" + *v + "'");
+      }
+      *out = d;
+    }
+  }
+  void get(const std::string& key, int* out) const {
+    double d = *out;
+    get(key, &d);
+    if (d != static_cast<double>(static_cast<int>(d))) {
+      throw BadRequest("parameter '" + key + "': expected an integer, got '" + *find(key) + "'");
+    }
+    *out = static_cast<int>(d);
+  }
+  void get(const std::string& key, std::uint64_t* out) const {
+    int v = static_cast<int>(*out);
+    get(key, &v);
+    if (v < 0) throw BadRequest("parameter '" + key + "': must be >= 0");
+    *out = static_cast<std::uint64_t>(v);
+  }
+
+ private:
+  std::map<std::string, std::string> values_;
+};
+
+void add(msg::LearnerReply& r, const std::string& name, double value) {
+  r.metrics.push_back({name, value});
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- parameters
+
+LearnerServiceParams parse_learner_service_params(std::string_view yaml, const std::string& source,
+                                                  const std::filesystem::path& base_dir) {
+  LearnerServiceParams p;
+  const YamlReader r(source);
+  const YAML::Node root = r.load(std::string(yaml));
+  if (!root.IsNull()) {
+    auto keys = YamlReader::common_keys();
+    keys.insert({"config", "output_dir", "publish_field", "reward", "evaluate"});
+    r.check_keys(root, "", keys);
+    r.get_common(root, &p.common);
+    std::string config, out = p.output_dir.string(), field = kind_name(p.publish_field);
+    r.get(root, "", "config", &config);
+    r.get(root, "", "output_dir", &out);
+    r.get(root, "", "publish_field", &field);
+    p.config_file = estimator::resolve_path(config, base_dir);
+    p.output_dir = out;
+    if (field != "dvpf" && field != "vanilla") {
+      r.fail("publish_field", "expected dvpf or vanilla, got '" + field + "'");
+    }
+    p.publish_field = field == "dvpf" ? core::PolicyKind::kDvpf : core::PolicyKind::kVanilla;
+    if (const YAML::Node n = root["reward"]) {
+      r.check_keys(n, "reward", {"epochs", "seed", "temperature", "gamma", "learning_rate"});
+      core::RewardTrainOptions& t = p.reward.train;
+      r.get(n, "reward", "epochs", &t.epochs);
+      r.get(n, "reward", "seed", &t.seed);
+      r.get(n, "reward", "temperature", &t.temperature);
+      r.get(n, "reward", "gamma", &t.vi.gamma);
+      r.get(n, "reward", "learning_rate", &t.learning_rate);
+      if (t.epochs < 0) r.fail("reward.epochs", "must be >= 0");
+      if (!(t.temperature > 0.0)) r.fail("reward.temperature", "must be > 0");
+      if (!(t.vi.gamma >= 0.0 && t.vi.gamma < 1.0)) r.fail("reward.gamma", "must be in [0, 1)");
+      if (!(t.learning_rate > 0.0)) r.fail("reward.learning_rate", "must be > 0");
+    }
+    if (const YAML::Node n = root["evaluate"]) {
+      r.check_keys(n, "evaluate", {"seeds", "seed", "start_noise_m"});
+      core::RolloutOptions& o = p.evaluate.rollout;
+      r.get(n, "evaluate", "seeds", &o.seeds);
+      r.get(n, "evaluate", "seed", &o.seed);
+      r.get(n, "evaluate", "start_noise_m", &o.start_noise_m);
+      if (o.seeds < 1) r.fail("evaluate.seeds", "must be >= 1");
+      if (!(o.start_noise_m >= 0.0)) r.fail("evaluate.start_noise_m", "must be >= 0");
+    }
+  }
+  p.common.validate();
+  if (!p.config_file.empty()) p.config = io::load_config(p.config_file);
+  return p;
+}
+
+LearnerServiceParams load_learner_service_params(const std::filesystem::path& path) {
+  if (path.empty()) return parse_learner_service_params("", "<defaults>", ".");
+  return parse_learner_service_params(estimator::read_text_file(path), path.string(),
+                                      path.parent_path());
+}
+
+std::string to_yaml(const LearnerServiceParams& p) {
+  std::ostringstream s;
+  s.precision(12);
+  const core::RewardTrainOptions& t = p.reward.train;
+  const core::RolloutOptions& e = p.evaluate.rollout;
+  s << estimator::common_to_yaml(p.common) << "config: \"" << p.config_file.string() << "\"\n"
+    << "output_dir: \"" << p.output_dir.string() << "\"\n"
+    << "publish_field: " << kind_name(p.publish_field) << "\n"
+    << "reward: {epochs: " << t.epochs << ", seed: " << t.seed << ", temperature: " << t.temperature
+    << ", gamma: " << t.vi.gamma << ", learning_rate: " << t.learning_rate << "}\n"
+    << "evaluate: {seeds: " << e.seeds << ", seed: " << e.seed
+    << ", start_noise_m: " << e.start_noise_m << "}\n";
+  return s.str();
+}
+
+// ---------------------------------------------------------------- service
+
+struct LearnerService::Job {
+  const msg::LearnerRequest& request;
+  std::filesystem::path output_dir;
+  double start_s = steady_s();
+
+  std::vector<core::Demonstration> load_demos(double dt_s, io::CommandSampling sampling) const {
+    std::vector<core::Demonstration> demos;
+    for (const std::string& f : request.demonstration_files) {
+      if (!std::filesystem::is_regular_file(f)) {
+        throw BadRequest("demonstration file '" + f + "' does not exist");
+      }
+      demos.push_back(io::load_demonstration_csv(f, {dt_s, sampling}));
+    }
+    return demos;
+  }
+  void require_demos() const {
+    if (request.demonstration_files.empty()) {
+      throw BadRequest("this request needs demonstration_files");
+    }
+  }
+  std::filesystem::path out(const char* name) {
+    std::filesystem::create_directories(output_dir);
+    return output_dir / name;
+  }
+};
+
+LearnerService::LearnerService(LearnerServiceParams params, transport::Participant& participant,
+                               std::function<std::int64_t()> now_ns)
+    : params_(std::move(params)), now_ns_(std::move(now_ns)) {
+  server_ = std::make_unique<transport::ServiceServer<msg::LearnerRequest, msg::LearnerReply>>(
+      participant, topics::kLearnerService);
+  progress_pub_ = participant.create_publisher<msg::LearnerProgress>(
+      transport::progress_topic(topics::kLearnerService), transport::Qos::status(64));
+  model_pub_ = participant.create_publisher<msg::TransitionModel>(topics::kTransitionModel,
+                                                                  topics::model_qos());
+  field_pub_ =
+      participant.create_publisher<msg::PolicyField>(topics::kPolicyField, topics::model_qos());
+}
+
+LearnerService::~LearnerService() = default;
+
+LearnerServiceStats LearnerService::stats() const {
+  std::lock_guard lock(mutex_);
+  LearnerServiceStats s = stats_;
+  s.invalid_requests = server_->request_stats().rejected;
+  return s;
+}
+
+void LearnerService::set_stage(const std::string& stage) {
+  std::lock_guard lock(mutex_);
+  stats_.stage = stage;
+}
+
+void LearnerService::progress(const msg::Correlation& c, float fraction, const std::string& stage,
+                              std::uint32_t iteration, double loss) {
+  if (io::stop_requested()) throw io::StopRequested{io::stop_signal()};
+  msg::LearnerProgress p;
+  p.correlation = c;
+  p.header.stamp_ns = now_ns_();
+  p.header.frame_id = params_.common.frame_id;
+  p.fraction = fraction;
+  p.stage = stage;
+  p.iteration = iteration;
+  p.loss = std::isfinite(loss) ? loss : 0.0;
+  progress_pub_->publish(p);
+  std::lock_guard lock(mutex_);
+  ++stats_.progress_published;
+  stats_.stage = stage;
+}
+
+bool LearnerService::serve_one(transport::Duration timeout) {
+  const std::optional<msg::LearnerRequest> r = server_->wait_request(timeout);
+  if (!r) return false;
+  msg::LearnerReply reply = handle(*r);
+  if (!server_->reply(*r, std::move(reply))) io::log_warn("learner: could not publish a reply");
+  return true;
+}
+
+msg::LearnerReply LearnerService::handle(const msg::LearnerRequest& request) {
+  {
+    std::lock_guard lock(mutex_);
+    ++stats_.requests;
+    stats_.busy = true;
+  }
+  msg::LearnerReply reply;
+  reply.correlation = request.correlation;
+  Job job{request, request.output_dir.empty() ? params_.output_dir
+                                              : std::filesystem::path(request.output_dir)};
+  io::log_info("learner: request ", request.correlation.client_id, "#",
+               request.correlation.request_id, " kind ", static_cast<int>(request.kind), " with ",
+               request.demonstration_files.size(), " demonstration files");
+  try {
+    switch (static_cast<msg::LearnerRequestKind>(request.kind)) {
+      case msg::LearnerRequestKind::kLearnTransition:
+        reply = learn_transition(job);
+        break;
+      case msg::LearnerRequestKind::kLearnReward:
+        reply = learn_reward(job);
+        break;
+      case msg::LearnerRequestKind::kPlan:
+        reply = plan(job);
+        break;
+      default:
+        throw BadRequest("unknown request kind " + std::to_string(request.kind) +
+                         " (1 learn transition, 2 learn reward, 3 plan)");
+    }
+    reply.success = true;
+    add(reply, "seconds", steady_s() - job.start_s);
+  } catch (const BadRequest& e) {
+    reply = {};
+    reply.error_code = kBadRequest;
+    reply.error_message = std::string("bad request: ") + e.what();
+  } catch (const io::StopRequested& s) {
+    reply = {};
+    reply.error_code = kInterrupted;
+    reply.error_message = "interrupted by signal " + std::to_string(s.signal);
+  } catch (const std::exception& e) {
+    reply = {};
+    reply.error_code = kJobFailed;
+    reply.error_message = e.what();
+  } catch (...) {
+    reply = {};
+    reply.error_code = kJobFailed;
+    reply.error_message = "unknown error";
+  }
+  reply.correlation = request.correlation;
+  reply.header.stamp_ns = now_ns_();
+  reply.header.frame_id = params_.common.frame_id;
+  std::lock_guard lock(mutex_);
+  stats_.busy = false;
+  if (reply.success) {
+    ++stats_.succeeded;
+    io::log_info("learner: request ", request.correlation.request_id, " done: ", reply.result_path);
+  } else {
+    ++stats_.failed;
+    stats_.last_error = reply.error_message;
+    io::log_warn("learner: request ", request.correlation.request_id,
+                 " failed: ", reply.error_message);
+  }
+  return reply;
+}
+
+msg::LearnerReply LearnerService::learn_transition(Job& job) {
+  const RequestParams rp(job.request.parameters, {"config", "epochs", "seed", "dt_s"});
+  io::DvpfConfig config = params_.config;
+  if (const std::string* c = rp.find("config")) {
+    if (!std::filesystem::is_regular_file(*c))
+      throw BadRequest("config '" + *c + "' does not exist");
+    config = io::load_config(*c);
+  }
+  rp.get("epochs", &config.training.epochs);
+  rp.get("seed", &config.training.seed);
+  rp.get("dt_s", &config.dt_s);
+  if (config.training.epochs < 0) throw BadRequest("parameter 'epochs': must be >= 0");
+  if (!(config.dt_s > 0.0)) throw BadRequest("parameter 'dt_s': must be > 0");
+  job.require_demos();
+  set_stage("transition");
+  const std::vector<core::Demonstration> demos =
+      job.load_demos(config.dt_s, config.command_sampling);
+  const auto epochs = static_cast<float>(std::max(1, config.training.epochs));
+  const TransitionJobResult r =
+      learn_transitions(demos, config, [&](const core::TransitionEpochReport& e) {
+        progress(job.request.correlation, static_cast<float>(e.epoch) / epochs, "transition",
+                 static_cast<std::uint32_t>(e.epoch), e.mean_loss);
+      });
+  const std::filesystem::path model_path = job.out("transition.dvpf");
+  io::save_dynamics_model(model_path, r.model);
+  std::ostringstream json;
+  write_metrics_json(json, r, config);
+  io::write_file_atomic(job.out("transition.json"), json.str());
+  last_model_ = r.model;
+  msg::TransitionModel m = estimator::to_msg(r.model, ++model_version_);
+  m.header.stamp_ns = now_ns_();
+  m.header.frame_id = params_.common.frame_id;
+  model_pub_->publish(m);
+  {
+    std::lock_guard lock(mutex_);
+    ++stats_.models_published;
+  }
+  msg::LearnerReply reply;
+  reply.result_path = model_path.string();
+  if (r.table1.samples > 0) add(reply, "table1_all", r.table1.all);
+  for (std::size_t a = 0; a < core::kNumActions; ++a) {
+    if (r.table1.count[a] > 0) {
+      add(reply, "table1_" + std::string(core::kActionNames[a]), r.table1.cosine[a]);
+    }
+  }
+  add(reply, "training_samples", static_cast<double>(r.training_samples));
+  add(reply, "final_loss", std::isfinite(r.final_loss) ? r.final_loss : 0.0);
+  add(reply, "model_version", static_cast<double>(model_version_));
+  return reply;
+}
+
+msg::LearnerReply LearnerService::learn_reward(Job& job) {
+  const RequestParams rp(job.request.parameters, {"transition", "epochs", "seed", "temperature",
+                                                  "gamma", "learning_rate", "field"});
+  RewardJobOptions options = params_.reward;
+  rp.get("epochs", &options.train.epochs);
+  rp.get("seed", &options.train.seed);
+  rp.get("temperature", &options.train.temperature);
+  rp.get("gamma", &options.train.vi.gamma);
+  rp.get("learning_rate", &options.train.learning_rate);
+  core::PolicyKind field = params_.publish_field;
+  if (const std::string* f = rp.find("field")) field = parse_kind(*f, "parameter 'field'");
+  if (options.train.epochs < 0) throw BadRequest("parameter 'epochs': must be >= 0");
+  core::DynamicsModel model;
+  if (const std::string* t = rp.find("transition")) {
+    if (!std::filesystem::is_regular_file(*t)) {
+      throw BadRequest("transition model '" + *t + "' does not exist");
+    }
+    model = io::load_dynamics_model(*t);
+  } else if (last_model_) {
+    model = *last_model_;
+  } else {
+    throw BadRequest("no transition model: give parameter 'transition' or learn one first");
+  }
+  job.require_demos();
+  set_stage("reward dvpf");
+  const std::vector<core::Demonstration> demos =
+      job.load_demos(model.dt_s, params_.config.command_sampling);
+  const float total = 2.0F * static_cast<float>(std::max(1, options.train.epochs));
+  const RewardJobResult r = learn_rewards(
+      demos, model, options, [&](core::PolicyKind kind, const core::RewardEpochReport& e) {
+        const bool dvpf = kind == core::PolicyKind::kDvpf;
+        const float done = static_cast<float>(e.epoch + (dvpf ? 0 : options.train.epochs));
+        progress(job.request.correlation, done / total, dvpf ? "reward dvpf" : "reward vanilla",
+                 static_cast<std::uint32_t>(e.epoch), e.mean_loss);
+      });
+  const std::filesystem::path policy_path = job.out("policy.dvpf");
+  io::save_policy(policy_path, r.policy);
+  std::ostringstream json;
+  write_reward_metrics_json(json, r, options);
+  io::write_file_atomic(job.out("reward.json"), json.str());
+  last_policy_ = r.policy;
+  publish_field(r.policy, field);
+  msg::LearnerReply reply;
+  reply.result_path = policy_path.string();
+  add(reply, "dvpf_final_loss", r.dvpf_final_loss);
+  add(reply, "vanilla_final_loss", r.vanilla_final_loss);
+  add(reply, "samples", static_cast<double>(r.dvpf_samples));
+  add(reply, "field_version", static_cast<double>(field_version_));
+  return reply;
+}
+
+msg::LearnerReply LearnerService::plan(Job& job) {
+  const RequestParams rp(job.request.parameters, {"policy", "field", "seeds", "seed"});
+  EvaluateJobOptions options = params_.evaluate;
+  rp.get("seeds", &options.rollout.seeds);
+  rp.get("seed", &options.rollout.seed);
+  if (options.rollout.seeds < 1) throw BadRequest("parameter 'seeds': must be >= 1");
+  core::PolicyKind field = params_.publish_field;
+  if (const std::string* f = rp.find("field")) field = parse_kind(*f, "parameter 'field'");
+  std::string policy_path;
+  if (const std::string* p = rp.find("policy")) {
+    if (!std::filesystem::is_regular_file(*p))
+      throw BadRequest("policy '" + *p + "' does not exist");
+    last_policy_ = io::load_policy(*p);
+    policy_path = *p;
+  } else if (!last_policy_) {
+    throw BadRequest("no policy: give parameter 'policy' or learn a reward first");
+  }
+  const io::PolicyBundle& policy = *last_policy_;
+  publish_field(policy, field);
+  msg::LearnerReply reply;
+  reply.result_path = policy_path;
+  add(reply, "field_version", static_cast<double>(field_version_));
+  if (job.request.demonstration_files.empty()) return reply;
+  set_stage("evaluate");
+  const std::vector<core::Demonstration> demos =
+      job.load_demos(policy.dynamics.dt_s, params_.config.command_sampling);
+  progress(job.request.correlation, 0.0F, "evaluate", 0, 0.0);
+  const core::Table2 t = evaluate_table2(policy, demos, options);
+  progress(job.request.correlation, 1.0F, "evaluate", 1, 0.0);
+  std::ostringstream json;
+  write_table2_json(json, t, demos.size(), options);
+  const std::filesystem::path table_path = job.out("table2.json");
+  io::write_file_atomic(table_path, json.str());
+  reply.result_path = table_path.string();
+  add(reply, "dvpf_deviation", t.dvpf.deviation);
+  add(reply, "dvpf_max_accel", t.dvpf.max_accel);
+  add(reply, "vanilla_deviation", t.vanilla.deviation);
+  add(reply, "vanilla_max_accel", t.vanilla.max_accel);
+  add(reply, "rollouts", static_cast<double>(t.dvpf.rollouts));
+  return reply;
+}
+
+void LearnerService::publish_field(const io::PolicyBundle& policy, core::PolicyKind kind) {
+  const core::Lattice lattice(policy.dynamics.lattice);
+  const core::SpeedModel speed = policy.speed_model();
+  msg::Header header;
+  header.stamp_ns = now_ns_();
+  header.frame_id = params_.common.frame_id;
+  const msg::PolicyField m = planner::encode_policy_field(lattice, policy.tables(kind).q, &speed,
+                                                          ++field_version_, header);
+  field_pub_->publish(m);
+  {
+    std::lock_guard lock(mutex_);
+    ++stats_.fields_published;
+  }
+  io::log_info("learner: published the ", kind_name(kind), " policy field version ", field_version_,
+               " (", lattice.describe(), "); planner parameters must match: policy.dt_s ",
+               policy.dynamics.dt_s, ", policy.speed_prior_weight ", policy.speed.prior_weight,
+               ", policy.temperature ", policy.options.temperature);
+}
+
+}  // namespace dvpf::learner

@@ -1,0 +1,127 @@
+// dvpf_learner_service as a process over Cyclone DDS in its own domain (171): a client in this
+// process sends requests, gets replies and progress, the latched field and heartbeats; SIGTERM
+// stops the node cleanly (exit status 0).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "dvpf/learner/learner_service.hpp"
+#include "dvpf/planner/policy_field_codec.hpp"
+#include "dvpf/transport/factory.hpp"
+#include "dvpf/transport/service.hpp"
+#include "dvpf/vehicle_link/topics.hpp"
+
+namespace dvpf::learner {
+namespace {
+
+constexpr int kDomain = 171;
+constexpr double kPi = 3.14159265358979323846;
+
+// Tests the node over DDS: learn transition, learn reward, a bad request, heartbeats, SIGTERM.
+TEST(LearnerServiceDdsTest, ServesRequestsOverCycloneAndExitsOnSigterm) {
+  std::random_device rd;
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("dvpf_svc_dds_" + std::to_string(rd()));
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream csv(dir / "circle.csv");
+    csv << "t,x,y,z,yaw\n";
+    for (int k = 0; k <= 1200; ++k) {
+      const double t = 0.01 * k, phi = 0.8 * t;
+      csv << t << ',' << 1.5 * std::cos(phi) << ',' << 1.5 * std::sin(phi) << ",0.8,"
+          << std::remainder(phi + kPi / 2.0, 2.0 * kPi) << '\n';
+    }
+  }
+  std::ofstream(dir / "small.yaml")
+      << "lattice:\n  x: {min_m: -2.0, max_m: 2.0, bins: 17}\n"
+         "  y: {min_m: -2.0, max_m: 2.0, bins: 17}\n  z: {min_m: 0.4, max_m: 1.2, bins: 3}\n"
+         "  yaw_bins: 8\ntraining: {epochs: 2}\n";
+  std::ofstream(dir / "svc.yaml") << "node_name: learner_dds_test\nheartbeat_hz: 10\n"
+                                     "config: small.yaml\noutput_dir: "
+                                  << (dir / "out").string()
+                                  << "\nreward: {epochs: 2}\nevaluate: {seeds: 1}\n";
+  const std::string exe = DVPF_LEARNER_SERVICE_EXE;
+  const std::string params = (dir / "svc.yaml").string();
+  const std::string log = (dir / "node.log").string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stderr);
+    execl(exe.c_str(), exe.c_str(), "--params", params.c_str(), "--dds", "cyclonedds",
+          "--domain-id", std::to_string(kDomain).c_str(), "--log-level", "info",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  {
+    transport::ParticipantOptions o;
+    o.vendor = transport::Vendor::kCycloneDds;
+    o.domain_id = kDomain;
+    auto participant = transport::make_participant(o);
+    auto heartbeats =
+        participant->create_subscriber<msg::Heartbeat>(topics::kHeartbeat, topics::heartbeat_qos());
+    auto progress = participant->create_subscriber<msg::LearnerProgress>(
+        transport::progress_topic(topics::kLearnerService), transport::Qos::status(64));
+    auto field =
+        participant->create_subscriber<msg::PolicyField>(topics::kPolicyField, topics::model_qos());
+    {
+      transport::ServiceClient<msg::LearnerRequest, msg::LearnerReply> client(
+          *participant, topics::kLearnerService);
+      ASSERT_TRUE(client.wait_for_server(std::chrono::seconds(20)));
+      progress->wait_for_publishers(1, std::chrono::seconds(5));
+      msg::LearnerRequest req;
+      req.kind = static_cast<std::uint8_t>(msg::LearnerRequestKind::kLearnTransition);
+      req.demonstration_files = {(dir / "circle.csv").string()};
+      auto reply = client.call(req, std::chrono::seconds(60));
+      ASSERT_TRUE(reply.has_value());
+      EXPECT_TRUE(reply->success) << reply->error_message;
+      req.kind = static_cast<std::uint8_t>(msg::LearnerRequestKind::kLearnReward);
+      reply = client.call(req, std::chrono::seconds(60));
+      ASSERT_TRUE(reply.has_value());
+      EXPECT_TRUE(reply->success) << reply->error_message;
+      EXPECT_TRUE(std::filesystem::exists(reply->result_path));
+      const auto f = field->wait_take(std::chrono::seconds(10));
+      ASSERT_TRUE(f.has_value());
+      EXPECT_EQ(planner::decode_policy_field(*f).lattice.x.bins, 17);
+      req.kind = 42;
+      reply = client.call(req, std::chrono::seconds(20));
+      ASSERT_TRUE(reply.has_value());
+      EXPECT_FALSE(reply->success);
+      EXPECT_EQ(reply->error_code, kBadRequest);
+      int progress_count = 0;
+      while (progress->take()) ++progress_count;
+      EXPECT_GT(progress_count, 0);
+      const auto hb = heartbeats->wait_take(std::chrono::seconds(5));
+      ASSERT_TRUE(hb.has_value());
+      EXPECT_EQ(hb->node_name, "learner_dds_test");
+    }
+    heartbeats.reset();
+    progress.reset();
+    field.reset();
+  }
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  int status = 0;
+  for (int i = 0; i < 100 && waitpid(pid, &status, WNOHANG) == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (waitpid(pid, &status, WNOHANG) == 0 && !WIFEXITED(status)) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    ADD_FAILURE() << "the node did not exit within 10 s of SIGTERM";
+  }
+  EXPECT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+}
+
+}  // namespace
+}  // namespace dvpf::learner

@@ -1,0 +1,238 @@
+// The learner service on the in-process transport: the three request kinds end to end, the
+// latched model and field, progress, and error replies for bad requests.
+#include "dvpf/learner/learner_service.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "dvpf/estimator/conversions.hpp"
+#include "dvpf/io/policy_file.hpp"
+#include "dvpf/planner/policy_field_codec.hpp"
+#include "dvpf/transport/inprocess.hpp"
+#include "dvpf/transport/service.hpp"
+#include "dvpf/vehicle_link/topics.hpp"
+
+namespace dvpf::learner {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kDomain = 17;  // in-process bus of this test
+
+class LearnerServiceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device rd;
+    dir_ = std::filesystem::temp_directory_path() / ("dvpf_learner_svc_" + std::to_string(rd()));
+    std::filesystem::create_directories(dir_);
+    {
+      std::ofstream csv(dir_ / "circle.csv");
+      csv << "t,x,y,z,yaw\n";
+      for (int k = 0; k <= 1500; ++k) {
+        const double t = 0.01 * k, phi = 0.8 * t;
+        csv << t << ',' << 1.5 * std::cos(phi) << ',' << 1.5 * std::sin(phi) << ",0.8,"
+            << std::remainder(phi + kPi / 2.0, 2.0 * kPi) << '\n';
+      }
+    }
+    std::ofstream(dir_ / "small.yaml")
+        << "lattice:\n  x: {min_m: -2.0, max_m: 2.0, bins: 17}\n"
+           "  y: {min_m: -2.0, max_m: 2.0, bins: 17}\n  z: {min_m: 0.4, max_m: 1.2, bins: 3}\n"
+           "  yaw_bins: 8\ntraining: {epochs: 3}\n";
+    params_ = parse_learner_service_params(
+        "config: small.yaml\nreward: {epochs: 4, gamma: 0.9}\nevaluate: {seeds: 2}\n", "test.yaml",
+        dir_);
+    params_.output_dir = dir_ / "out";
+    participant_ = transport::make_inprocess_participant(kDomain);
+    progress_sub_ = participant_->create_subscriber<msg::LearnerProgress>(
+        transport::progress_topic(topics::kLearnerService), transport::Qos::status(1000));
+    service_ = std::make_unique<LearnerService>(params_, *participant_);
+  }
+  void TearDown() override {
+    service_.reset();
+    progress_sub_.reset();
+    participant_.reset();
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  msg::LearnerRequest request(msg::LearnerRequestKind kind,
+                              std::vector<msg::KeyValue> parameters = {}) {
+    msg::LearnerRequest r;
+    r.correlation = {"test", ++id_};
+    r.kind = static_cast<std::uint8_t>(kind);
+    r.demonstration_files = {(dir_ / "circle.csv").string()};
+    r.parameters = std::move(parameters);
+    return r;
+  }
+  static double metric(const msg::LearnerReply& r, const std::string& name) {
+    for (const msg::Metric& m : r.metrics) {
+      if (m.name == name) return m.value;
+    }
+    ADD_FAILURE() << "no metric " << name;
+    return std::nan("");
+  }
+
+  std::filesystem::path dir_;
+  LearnerServiceParams params_;
+  std::unique_ptr<transport::Participant> participant_;
+  std::unique_ptr<transport::Subscriber<msg::LearnerProgress>> progress_sub_;
+  std::unique_ptr<LearnerService> service_;
+  std::uint64_t id_ = 0;
+};
+
+// Tests transition -> reward -> plan: files written, metrics replied, progress with the
+// request's correlation, the model and the field latched in the planner's layout.
+TEST_F(LearnerServiceTest, LearnsTransitionRewardAndPlans) {
+  const msg::LearnerReply t = service_->handle(request(msg::LearnerRequestKind::kLearnTransition));
+  ASSERT_TRUE(t.success) << t.error_message;
+  EXPECT_EQ(t.correlation.request_id, 1u);
+  EXPECT_EQ(t.result_path, (dir_ / "out" / "transition.dvpf").string());
+  EXPECT_GT(metric(t, "table1_all"), 0.5);
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / "transition.json"));
+  int progress = 0;
+  while (auto p = progress_sub_->take()) {
+    EXPECT_EQ(p->correlation.request_id, 1u);
+    EXPECT_EQ(p->stage, "transition");
+    ++progress;
+  }
+  EXPECT_EQ(progress, 3);
+  // A late joiner still gets the latched model.
+  auto model_sub = participant_->create_subscriber<msg::TransitionModel>(topics::kTransitionModel,
+                                                                         topics::model_qos());
+  const auto model = model_sub->take();
+  ASSERT_TRUE(model.has_value());
+  EXPECT_EQ(model->version, 1u);
+  EXPECT_EQ(model->lattice.x_bins, 17);
+
+  const msg::LearnerReply r = service_->handle(request(msg::LearnerRequestKind::kLearnReward));
+  ASSERT_TRUE(r.success) << r.error_message;
+  EXPECT_GT(metric(r, "dvpf_final_loss"), 0.0);
+  const io::PolicyBundle policy = io::load_policy(r.result_path);
+  auto field_sub =
+      participant_->create_subscriber<msg::PolicyField>(topics::kPolicyField, topics::model_qos());
+  const auto field = field_sub->take();
+  ASSERT_TRUE(field.has_value());
+  const planner::DecodedPolicyField decoded = planner::decode_policy_field(*field);
+  EXPECT_EQ(decoded.lattice, policy.dynamics.lattice);
+  EXPECT_EQ(decoded.q, policy.dvpf.q);
+  ASSERT_TRUE(decoded.has_speed_model());
+  EXPECT_NEAR(decoded.speed_weight[100], policy.speed.weight[100], 1e-6);
+  std::vector<std::string> stages;
+  while (auto p = progress_sub_->take()) stages.push_back(p->stage);
+  ASSERT_EQ(stages.size(), 8u);
+  EXPECT_EQ(stages.front(), "reward dvpf");
+  EXPECT_EQ(stages.back(), "reward vanilla");
+
+  const msg::LearnerReply e =
+      service_->handle(request(msg::LearnerRequestKind::kPlan, {{"field", "vanilla"}}));
+  ASSERT_TRUE(e.success) << e.error_message;
+  EXPECT_EQ(e.result_path, (dir_ / "out" / "table2.json").string());
+  EXPECT_EQ(metric(e, "rollouts"), 2.0);
+  EXPECT_GT(metric(e, "vanilla_deviation"), 0.0);
+  EXPECT_EQ(metric(e, "field_version"), 2.0);
+  const auto vanilla = field_sub->take();
+  ASSERT_TRUE(vanilla.has_value());
+  EXPECT_EQ(planner::decode_policy_field(*vanilla).q, policy.vanilla.q);
+  EXPECT_EQ(service_->stats().succeeded, 3u);
+}
+
+// Tests that bad requests get error replies naming the problem and the node keeps serving.
+TEST_F(LearnerServiceTest, BadRequestsGetErrorReplies) {
+  const auto expect_error = [&](const msg::LearnerRequest& req, std::int32_t code,
+                                const char* regex) {
+    const msg::LearnerReply r = service_->handle(req);
+    EXPECT_FALSE(r.success);
+    EXPECT_EQ(r.error_code, code) << r.error_message;
+    EXPECT_TRUE(std::regex_search(r.error_message, std::regex(regex)))
+        << "got '" << r.error_message << "' for /" << regex << "/";
+    EXPECT_EQ(r.correlation.request_id, req.correlation.request_id);
+  };
+  msg::LearnerRequest unknown = request(msg::LearnerRequestKind::kPlan);
+  unknown.kind = 9;
+  expect_error(unknown, kBadRequest, "unknown request kind 9");
+  expect_error(request(msg::LearnerRequestKind::kLearnReward), kBadRequest,
+               "no transition model: give parameter 'transition'");
+  expect_error(request(msg::LearnerRequestKind::kPlan), kBadRequest, "no policy");
+  expect_error(request(msg::LearnerRequestKind::kLearnTransition, {{"epochs", "many"}}),
+               kBadRequest, "parameter 'epochs': expected a number, got 'many'");
+  expect_error(request(msg::LearnerRequestKind::kLearnTransition, {{"lattice", "x"}}), kBadRequest,
+               "unknown parameter 'lattice'");
+  msg::LearnerRequest no_demos = request(msg::LearnerRequestKind::kLearnTransition);
+  no_demos.demonstration_files.clear();
+  expect_error(no_demos, kBadRequest, "needs demonstration_files");
+  msg::LearnerRequest missing = request(msg::LearnerRequestKind::kLearnTransition);
+  missing.demonstration_files = {"/no/such.csv"};
+  expect_error(missing, kBadRequest, "'/no/such.csv' does not exist");
+  std::ofstream(dir_ / "bad.csv") << "t,x,y,z,yaw\n0,0,0,0,0\n0.1,0,nan,0,0\n";
+  msg::LearnerRequest bad_csv = request(msg::LearnerRequestKind::kLearnTransition);
+  bad_csv.demonstration_files = {(dir_ / "bad.csv").string()};
+  expect_error(bad_csv, kJobFailed, "bad\\.csv:3:3 \\(y\\): non-finite value 'nan'");
+  // A transition model given as the policy, and a corrupt policy file.
+  ASSERT_TRUE(service_->handle(request(msg::LearnerRequestKind::kLearnTransition)).success);
+  const std::string model = (dir_ / "out" / "transition.dvpf").string();
+  expect_error(request(msg::LearnerRequestKind::kPlan, {{"policy", model}}), kJobFailed,
+               "expected a DVPF-POLICY file, found 'DVPF-TRANSITION'");
+  std::ofstream(dir_ / "junk.dvpf") << "not a policy";
+  expect_error(request(msg::LearnerRequestKind::kPlan, {{"policy", (dir_ / "junk.dvpf").string()}}),
+               kJobFailed, "junk\\.dvpf: ");
+  expect_error(request(msg::LearnerRequestKind::kLearnReward, {{"field", "both"}}), kBadRequest,
+               "expected dvpf or vanilla, got 'both'");
+  const LearnerServiceStats s = service_->stats();
+  EXPECT_EQ(s.succeeded, 1u);
+  EXPECT_EQ(s.failed, 11u);
+  EXPECT_FALSE(s.busy);
+}
+
+// Tests the request / reply path through the transport: a ServiceClient call served by
+// serve_one on the node's thread.
+TEST_F(LearnerServiceTest, ServesClientsOverTheTransport) {
+  std::atomic<bool> stop{false};
+  std::thread node([&] {
+    while (!stop) service_->serve_one(std::chrono::milliseconds(20));
+  });
+  transport::ServiceClient<msg::LearnerRequest, msg::LearnerReply> client(*participant_,
+                                                                          topics::kLearnerService);
+  const auto reply =
+      client.call(request(msg::LearnerRequestKind::kLearnTransition), std::chrono::seconds(30));
+  ASSERT_TRUE(reply.has_value());
+  EXPECT_TRUE(reply->success) << reply->error_message;
+  EXPECT_EQ(reply->correlation.client_id, client.client_id());
+  msg::LearnerRequest bad = request(msg::LearnerRequestKind::kPlan);
+  bad.kind = 0;
+  const auto error = client.call(bad, std::chrono::seconds(10));
+  ASSERT_TRUE(error.has_value());
+  EXPECT_EQ(error->error_code, kBadRequest);
+  stop = true;
+  node.join();
+}
+
+// Tests the parameter file: the shipped defaults parse; unknown keys and bad values are named.
+TEST(LearnerServiceParamsTest, ParsesAndRejectsWithKeyNamed) {
+  const LearnerServiceParams p = load_learner_service_params(
+      std::filesystem::path(DVPF_LEARNER_SOURCE_DIR) / "config/learner_service.yaml");
+  EXPECT_EQ(p.common.node_name, "dvpf_learner_service");
+  EXPECT_EQ(p.reward.train.epochs, 20);
+  EXPECT_EQ(p.publish_field, core::PolicyKind::kDvpf);
+  EXPECT_NE(to_yaml(p).find("publish_field: dvpf"), std::string::npos);
+  const auto error = [](const std::string& yaml) {
+    try {
+      parse_learner_service_params(yaml, "p.yaml", ".");
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("bogus: 1\n").find("bogus"), std::string::npos);
+  EXPECT_NE(error("reward: {epochs: -1}\n").find("reward.epochs"), std::string::npos);
+  EXPECT_NE(error("publish_field: both\n").find("publish_field"), std::string::npos);
+  EXPECT_NE(error("evaluate: {seeds: 0}\n").find("evaluate.seeds"), std::string::npos);
+  EXPECT_NE(error("config: /no/such.yaml\n").find("/no/such.yaml"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dvpf::learner
