@@ -23,19 +23,14 @@ const std::filesystem::path kDir = DVPF_REAL_FLIGHTS_DIR;
 constexpr double kMaxDvpfDeviation = 0.05;
 constexpr double kMinDeviationRatio = 4.0;
 
-// The experiment's settings (chosen for < 90 s on a 2-core machine; see the report).
-io::DvpfConfig table2_config() {
-  io::DvpfConfig c;  // the default lattice 34x34x21x16, 16 Hz, 30 transition epochs
-  return c;
-}
-RewardJobOptions table2_reward_options() {
-  RewardJobOptions o;
-  return o;
-}
-EvaluateJobOptions table2_evaluate_options() {
-  EvaluateJobOptions o;
-  return o;
-}
+// The experiment's settings: every default of dvpf_learn (transition: lattice 34x34x21x16 =
+// 388,416 cells, 16 Hz, 30 epochs; reward: 20 epochs per policy, gamma 0.95, temperature 1,
+// Adam 0.05; evaluate: 5 seeds per flight, 0.05 m start noise, kinematic plant bounded by the
+// lattice). About 17 s on the 2-core development machine (transition 2 s, reward 14 s,
+// rollouts 0.3 s).
+io::DvpfConfig table2_config() { return {}; }
+RewardJobOptions table2_reward_options() { return {}; }
+EvaluateJobOptions table2_evaluate_options() { return {}; }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -67,6 +62,13 @@ TEST(Table2RealFlightsTest, DvpfBeatsVanillaOnRealCircles) {
             << reward.dvpf_final_loss << " vanilla " << reward.vanilla_final_loss
             << "\ntime: transition " << t_transition << " s, reward " << t_reward << " s, evaluate "
             << t_total - t_transition - t_reward << " s\n";
+  // The symmetric deviation (also path -> rollout) shows whether the rollouts cover the circle
+  // (a rollout that stays near the start scores well on the to-path metric alone).
+  EvaluateJobOptions symmetric = table2_evaluate_options();
+  symmetric.rollout.deviation = core::DeviationMetric::kSymmetric;
+  const core::Table2 sym = evaluate_table2(reward.policy, demos, symmetric);
+  std::cout << "symmetric deviation: dvpf " << sym.dvpf.deviation << ", vanilla "
+            << sym.vanilla.deviation << "\n";
   EXPECT_EQ(table.dvpf.rollouts,
             5u * static_cast<std::size_t>(table2_evaluate_options().rollout.seeds));
   EXPECT_LE(table.dvpf.deviation, kMaxDvpfDeviation);
