@@ -38,6 +38,7 @@ struct Recorder {
   std::vector<msg::Odometry> estimates;
   std::vector<msg::VelocityCommand> commands;
   std::map<std::string, msg::Heartbeat> heartbeats;
+  std::vector<msg::VehicleStatus> statuses;
   template <class F>
   auto with(F f) {
     std::lock_guard lock(mutex);
@@ -97,6 +98,12 @@ class ClosedLoopTest : public ::testing::Test {
     };
     heartbeat_sub_ = participant_->create_subscriber<msg::Heartbeat>(topics::kHeartbeat,
                                                                      topics::heartbeat_qos(), ho);
+    transport::SubscriberOptions<msg::VehicleStatus> so;
+    so.on_message = [this](const msg::VehicleStatus& m) {
+      rec_.with([&] { rec_.statuses.push_back(m); });
+    };
+    status_sub_ = participant_->create_subscriber<msg::VehicleStatus>(topics::kVehicleStatus,
+                                                                      topics::status_qos(), so);
   }
 
   /// Starts `exe` with a params file holding `yaml` (on this test's domain, Cyclone DDS).
@@ -170,6 +177,7 @@ class ClosedLoopTest : public ::testing::Test {
     estimate_sub_.reset();
     command_sub_.reset();
     heartbeat_sub_.reset();
+    status_sub_.reset();
     extra_pose_pub_.reset();
     extra_belief_pub_.reset();
     extra_model_pub_.reset();
@@ -186,6 +194,7 @@ class ClosedLoopTest : public ::testing::Test {
   std::unique_ptr<transport::Subscriber<msg::Odometry>> estimate_sub_;
   std::unique_ptr<transport::Subscriber<msg::VelocityCommand>> command_sub_;
   std::unique_ptr<transport::Subscriber<msg::Heartbeat>> heartbeat_sub_;
+  std::unique_ptr<transport::Subscriber<msg::VehicleStatus>> status_sub_;
   std::unique_ptr<transport::Publisher<msg::PoseStamped>> extra_pose_pub_;
   std::unique_ptr<transport::Publisher<msg::SparseBelief>> extra_belief_pub_;
   std::unique_ptr<transport::Publisher<msg::TransitionModel>> extra_model_pub_;
@@ -352,6 +361,60 @@ TEST_F(ClosedLoopTest, BeliefDrivenLoopSurvivesBadMessagesAndReportsLatency) {
   ASSERT_TRUE(std::regex_search(planner_log, m, std::regex("inputs \\d+ \\(rejected (\\d+)")))
       << planner_log;
   EXPECT_GE(std::stoi(m[1]), 1) << "inconsistent beliefs not counted";
+}
+
+// Tests the failsafe end to end: when the planner process is killed (SIGKILL: no goodbye),
+// the vehicle link holds position after 0.5 s without commands, then lands after 3 s.
+TEST_F(ClosedLoopTest, FailsafeHoldsThenLandsWhenThePlannerIsKilled) {
+  start_system(153);
+  start_vehicle_link();
+  NodeProcess& planner = start_planner(std::string("mode: expert\ninput: pose\n") + kExpertYaml);
+  wait_for_heartbeats();
+  const auto flying = [&] {
+    return rec_.with([&] {
+      return !rec_.statuses.empty() &&
+             rec_.statuses.back().mode == static_cast<std::uint8_t>(msg::VehicleMode::kFlying);
+    });
+  };
+  ASSERT_TRUE(wait_until(flying, 20s)) << "the vehicle never flew on the planner's commands";
+  ASSERT_TRUE(wait_until([&] { return command_count() > 30; }, 20s));
+
+  planner.kill_hard();
+  const auto killed = Clock::now();
+  const std::size_t seen = rec_.with([&] { return rec_.statuses.size(); });
+  const auto reached = [&](msg::VehicleMode mode) {
+    return [&, mode] {
+      return rec_.with([&] {
+        for (std::size_t i = seen; i < rec_.statuses.size(); ++i) {
+          if (rec_.statuses[i].mode == static_cast<std::uint8_t>(mode)) return true;
+        }
+        return false;
+      });
+    };
+  };
+  ASSERT_TRUE(wait_until(reached(msg::VehicleMode::kHold), 5s)) << "no failsafe hold";
+  const double hold_s = std::chrono::duration<double>(Clock::now() - killed).count();
+  const double z_hold = rec_.with([&] { return rec_.poses.back().z_m; });
+  ASSERT_TRUE(wait_until(reached(msg::VehicleMode::kLanding), 10s)) << "no failsafe landing";
+  const double landing_s = std::chrono::duration<double>(Clock::now() - killed).count();
+  ASSERT_TRUE(wait_until(reached(msg::VehicleMode::kLanded), 30s)) << "never touched down";
+  const double z_landed = rec_.with([&] { return rec_.poses.back().z_m; });
+  std::cout << "[measured] after the planner was killed: hold at " << hold_s << " s, landing at "
+            << landing_s << " s (status seen by this process), z " << z_hold << " m -> "
+            << z_landed << " m\n";
+  // 0.5 s and 3 s after the last command; commands came at the control rate, and status at
+  // 10 Hz adds up to 0.1 s.
+  EXPECT_GT(hold_s, 0.3);
+  EXPECT_LT(hold_s, 1.5);
+  EXPECT_GT(landing_s, 2.5);
+  EXPECT_LT(landing_s, 4.5);
+  EXPECT_GT(z_hold, 0.5);  // it held in the air
+  EXPECT_LT(z_landed, 0.1);
+  rec_.with([&] { EXPECT_TRUE(rec_.statuses.back().failsafe_active); });
+  NodeProcess* link = node("vehicle_link");
+  ASSERT_NE(link, nullptr);
+  EXPECT_TRUE(link->alive());
+  EXPECT_EQ(link->stop(15s), 0);
 }
 
 }  // namespace
