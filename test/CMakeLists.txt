@@ -24,5 +24,6 @@ if(BUILD_TESTING)
   # Closed loop (vehicle link + belief tracker + planner processes): closed_loop/, domains 150-154.
   find_package(dvpf_estimator QUIET)
   find_package(dvpf_planner QUIET)
+  find_package(dvpf_learner QUIET)
   include(closed_loop/closed_loop_tests.cmake)
 endif()

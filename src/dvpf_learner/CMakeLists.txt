@@ -69,3 +69,11 @@ if(BUILD_TESTING)
   add_test(NAME dvpf_learn_rejects_unknown_option COMMAND dvpf_learn transition --bogus)
   set_tests_properties(dvpf_learn_rejects_unknown_option PROPERTIES WILL_FAIL TRUE)
 endif()
+
+# A package config so other packages (the integration tests) can find the executables.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/dvpf_learnerConfig.cmake
+  "get_filename_component(_dvpf_learner_prefix \"\${CMAKE_CURRENT_LIST_DIR}/../../..\" ABSOLUTE)\n"
+  "set(dvpf_learner_LEARN_EXECUTABLE \"\${_dvpf_learner_prefix}/bin/dvpf_learn\")\n"
+  "set(dvpf_learner_SERVICE_EXECUTABLE \"\${_dvpf_learner_prefix}/bin/dvpf_learner_service\")\n")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dvpf_learnerConfig.cmake
+  DESTINATION share/dvpf_learner/cmake)

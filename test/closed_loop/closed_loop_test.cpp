@@ -19,6 +19,7 @@
 #include "dvpf/planner/circle_expert.hpp"
 #include "dvpf/planner/latency.hpp"
 #include "dvpf/transport/factory.hpp"
+#include "dvpf/transport/service.hpp"
 #include "dvpf/vehicle_link/topics.hpp"
 #include "node_process.hpp"
 
@@ -416,6 +417,117 @@ TEST_F(ClosedLoopTest, FailsafeHoldsThenLandsWhenThePlannerIsKilled) {
   EXPECT_TRUE(link->alive());
   EXPECT_EQ(link->stop(15s), 0);
 }
+
+#ifdef DVPF_LEARNER_SERVICE_EXE
+/// Mean and max distance (m, x/y/z) from each point to the polyline through `path`.
+std::pair<double, double> distance_to_path(const std::vector<Eigen::Vector3d>& points,
+                                           const std::vector<Eigen::Vector3d>& path) {
+  double sum = 0.0, worst = 0.0;
+  for (const auto& p : points) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      const Eigen::Vector3d ab = path[i + 1] - path[i];
+      const double len2 = ab.squaredNorm();
+      const double u = len2 > 0.0 ? std::clamp((p - path[i]).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      best = std::min(best, (path[i] + u * ab - p).norm());
+    }
+    sum += best;
+    worst = std::max(worst, best);
+  }
+  return {points.empty() ? 0.0 : sum / static_cast<double>(points.size()), worst};
+}
+
+// Tests the whole loop of the paper on the simulator over DDS: the expert flies a circle and
+// records it, the learner service learns the transition model and the reward from that
+// demonstration and publishes both (latched), the belief tracker takes the new model, and the
+// planner flies the learned vector policy field from the beliefs. The learned flight must stay
+// near the demonstrated path.
+TEST_F(ClosedLoopTest, LearnerTrainsFromTheFlownCircleAndThePlannerFliesTheLearnedField) {
+  start_system(154);
+  // The vehicle holds (and does not land) while the learner trains between the two flights.
+  start_vehicle_link("failsafe: {hold_after_s: 0.5, land_after_s: 600.0}\n");
+  start_tracker();
+  const auto demo = dir_ / "demo" / "circle.csv";
+  NodeProcess& expert =
+      start_node("expert", DVPF_PLANNER_EXE,
+                 std::string("mode: expert\ninput: pose\ndemo_file: \"") + demo.string() + "\"\n" +
+                     kExpertYaml);
+  start_node("learner_service", DVPF_LEARNER_SERVICE_EXE,
+             "output_dir: \"" + (dir_ / "learner").string() +
+                 "\"\nreward: {epochs: 10}\nevaluate: {seeds: 1}\n");
+  wait_for_heartbeats();
+
+  // 1. The expert's demonstration.
+  ASSERT_TRUE(wait_until([&] { return command_count() > 0; }, 20s)) << "no commands";
+  const planner::CircleExpert circle(test_circle(), 0.0);
+  const std::int64_t t0_ns = rec_.with([&] { return rec_.commands.front().header.stamp_ns; });
+  const double t_end_s = laps_end_s(circle);
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return rec_.with([&] {
+          return static_cast<double>(rec_.commands.back().header.stamp_ns - t0_ns) * 1e-9 >
+                 t_end_s + 0.5;
+        });
+      },
+      std::chrono::seconds(static_cast<int>(t_end_s) + 30)));
+  EXPECT_EQ(expert.stop(15s), 0);
+  const io::RawTrajectory raw = io::read_demonstration_csv(demo);
+  ASSERT_GT(raw.t_s.size(), 300U);
+  std::vector<Eigen::Vector3d> path;
+  for (const core::State4& st : raw.state) path.emplace_back(st.head<3>());
+
+  // 2. The learner service learns from it (transition model, then reward) over DDS.
+  {
+    transport::ServiceClient<msg::LearnerRequest, msg::LearnerReply> client(
+        *participant_, topics::kLearnerService);
+    ASSERT_TRUE(client.wait_for_server(20s));
+    msg::LearnerRequest req;
+    req.demonstration_files = {demo.string()};
+    req.kind = static_cast<std::uint8_t>(msg::LearnerRequestKind::kLearnTransition);
+    auto reply = client.call(req, 120s);
+    ASSERT_TRUE(reply.has_value()) << "no reply to learn transition";
+    ASSERT_TRUE(reply->success) << reply->error_message;
+    req.kind = static_cast<std::uint8_t>(msg::LearnerRequestKind::kLearnReward);
+    reply = client.call(req, 300s);
+    ASSERT_TRUE(reply.has_value()) << "no reply to learn reward";
+    ASSERT_TRUE(reply->success) << reply->error_message;
+  }
+
+  // 3. The planner flies the learned field from the tracker's beliefs.
+  const std::size_t poses_before = rec_.with([&] { return rec_.poses.size(); });
+  const std::size_t commands_before = command_count();
+  start_planner("mode: dvpf\ninput: belief\n");
+  ASSERT_TRUE(wait_until([&] { return command_count() > commands_before + 50; }, 60s))
+      << "the planner sent no commands from the learned field";
+  const auto flight_start = Clock::now();
+  ASSERT_TRUE(wait_until([&] { return Clock::now() - flight_start > 12s; }, 20s));
+  std::vector<Eigen::Vector3d> flown;
+  rec_.with([&] {
+    for (std::size_t i = poses_before; i < rec_.poses.size(); ++i) {
+      const auto& p = rec_.poses[i];
+      flown.emplace_back(p.x_m, p.y_m, p.z_m);
+    }
+  });
+  ASSERT_GT(flown.size(), 500U);
+  const auto [mean_m, max_m] = distance_to_path(flown, path);
+  double travelled_m = 0.0;
+  for (std::size_t i = 1; i < flown.size(); ++i) travelled_m += (flown[i] - flown[i - 1]).norm();
+  std::cout << "[measured] learned-field flight: distance to the demonstrated path mean " << mean_m
+            << " m, max " << max_m << " m over " << flown.size() << " poses; travelled "
+            << travelled_m << " m\n";
+  for (auto& n : nodes_) {
+    if (n.get() != &expert) {
+      EXPECT_TRUE(n->alive()) << n->name() << " died";
+    }
+  }
+  // Stated bounds: the learned field keeps the vehicle near the demonstrated circle (0.8 m
+  // radius, 0.15 m cells) and it is a flight, not a hover.
+  EXPECT_LT(mean_m, 0.35);
+  EXPECT_LT(max_m, 1.0);
+  EXPECT_GT(travelled_m, 1.0);
+  stop_all();
+}
+#endif
 
 }  // namespace
 }  // namespace dvpf

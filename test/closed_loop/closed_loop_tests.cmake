@@ -23,3 +23,9 @@ target_compile_definitions(dvpf_closed_loop_test PRIVATE
   DVPF_BELIEF_TRACKER_EXE="${dvpf_estimator_BELIEF_TRACKER_EXECUTABLE}"
   DVPF_PLANNER_EXE="${dvpf_planner_EXECUTABLE}"
   DVPF_COMMAND_LATENCY_EXE="${dvpf_planner_LATENCY_EXECUTABLE}")
+if(dvpf_learner_FOUND)
+  target_compile_definitions(dvpf_closed_loop_test PRIVATE
+    DVPF_LEARNER_SERVICE_EXE="${dvpf_learner_SERVICE_EXECUTABLE}")
+else()
+  message(STATUS "closed_loop: dvpf_learner not found, the learned-field test is skipped")
+endif()
