@@ -73,24 +73,22 @@ else
 fi
 cd "$ROOT"
 
-step "3/4 Table 2: reward learning (QMDP-RCNN IRL) and rollouts"
-if dvpf_learn --help 2>&1 | grep -q '^ *reward'; then
-  mapfile -t circles < <(cd "$OUT/dataset" && select_demos 'circle_horizontal' false false)
-  table2() {  # name transition-model files...
-    local name="$1" model="$2"; shift 2
-    step "   Table 2 / $name: $# demonstrations"
-    dvpf_learn reward --demos "$@" --transition "$model" --out "$OUT/table2/$name.policy" \
-      --json "$OUT/table2/$name.train.json" --log-level warn
-    dvpf_learn evaluate --policy "$OUT/table2/$name.policy" --demos "$@" \
-      --json "$OUT/table2/$name.json" --log-level warn
-  }
-  (cd "$OUT/dataset" && table2 sim_circles "$OUT/table1/sim_no_noise.dvpf" "${circles[@]}")
-  if [ -f "$OUT/table1/real_no_fans.dvpf" ]; then
-    table2 real_no_fans "$OUT/table1/real_no_fans.dvpf" "$REAL"/circle_T[0-9].csv
-  fi
-else
-  step "   dvpf_learn has no 'reward' subcommand in this build: Table 2 skipped"
+step "3/4 Table 2: reward learning (QMDP-RCNN IRL) and rollouts, DVPF beside vanilla"
+table2() {  # name transition-model files...
+  local name="$1" model="$2"; shift 2
+  step "   Table 2 / $name: $# demonstrations"
+  dvpf_learn reward --demos "$@" --transition "$model" --out "$OUT/table2/$name.policy" \
+    --json "$OUT/table2/$name.train.json" --log-level warn
+  dvpf_learn evaluate --policy "$OUT/table2/$name.policy" --demos "$@" \
+    --json "$OUT/table2/$name.json" --log-level warn
+}
+mapfile -t circles < <(cd "$OUT/dataset" && select_demos 'circle_horizontal' false false)
+(cd "$OUT/dataset" && table2 sim_circles "$OUT/table1/sim_no_noise.dvpf" "${circles[@]}")
+if [ -f "$OUT/table1/real_no_fans.dvpf" ]; then
+  table2 real_no_fans "$OUT/table1/real_no_fans.dvpf" "$REAL"/circle_T[0-9].csv
 fi
+# Policy files hold R, Q, V for both policies (about 60 MB each): keep the metrics only.
+rm -f "$OUT"/table2/*.policy
 
 step "4/4 report"
 python3 "$ROOT/scripts/make_report.py" --out "$OUT" --seed "$SEED" \

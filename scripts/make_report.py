@@ -96,7 +96,7 @@ def main():
     lines += ["## Files", "",
               "- `dataset/`: the simulated demonstrations, worlds and manifest",
               "- `table1/*.dvpf`, `table1/*.json`: learned transition models and their metrics",
-              "- `table2/*.policy`, `table2/*.json`: learned policies and rollout metrics", ""]
+              "- `table2/*.json`: rollout metrics (the ~60 MB policy files are deleted)", ""]
     with open(os.path.join(args.out, "report.md"), "w") as f:
         f.write("\n".join(lines))
 
