@@ -37,9 +37,8 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/dvpf_coreConfig.cmake
   "include(CMakeFindDependencyMacro)\nfind_dependency(Eigen3 3.4 NO_MODULE)\nfind_dependency(Threads)\ninclude(\${CMAKE_CURRENT_LIST_DIR}/dvpf_coreTargets.cmake)\n")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dvpf_coreConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dvpf_core)
 
-option(BUILD_TESTING "Build tests" ON)
+include(CTest)
 if(BUILD_TESTING)
-  enable_testing()
   file(GLOB DVPF_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cpp)
   dvpf_add_gtest(dvpf_core_test SOURCES ${DVPF_CORE_TESTS} LIBS dvpf_core)
 

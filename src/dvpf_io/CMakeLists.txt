@@ -44,9 +44,8 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dvpf_ioConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/dvpf_ioConfigVersion.cmake DESTINATION share/dvpf_io/cmake)
 install(FILES package.xml DESTINATION share/dvpf_io)
 
-option(BUILD_TESTING "Build tests" ON)
+include(CTest)
 if(BUILD_TESTING)
-  enable_testing()
   set(DVPF_IO_TESTS demonstration_csv config section_file model_file policy_file log args stop_signal
     json_writer progress real_flights)
   foreach(t ${DVPF_IO_TESTS})
