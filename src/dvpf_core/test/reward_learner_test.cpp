@@ -161,6 +161,56 @@ TEST_F(RewardLearnerTest, RewardDecayShrinksRewards) {
   EXPECT_LT(max_abs[1], max_abs[0]);
 }
 
+// Tests the zero-mean reward invariant: with Adam (per-entry moments, so per-step updates do not
+// sum to zero over the actions) sum_a R(s, a) drifts away from zero; with zero_mean_reward it
+// stays zero in every state, and plain SGD keeps it zero by itself (sum_a dL/dR(s, a) = 0).
+TEST_F(RewardLearnerTest, ZeroMeanRewardKeepsPerStateSumZero) {
+  const std::vector<Demonstration> demos{circle_demo(1.0)};
+  const auto max_state_sum = [&](RewardTrainOptions::Optimizer opt, bool zero_mean) {
+    RewardTrainOptions options;
+    options.optimizer = opt;
+    options.zero_mean_reward = zero_mean;
+    options.epochs = 3;
+    options.chunk_steps = 32;
+    options.final_sweeps = 0;
+    RewardLearner learner(lattice_, model_, basis_, options);
+    learner.add_demonstrations(demos);
+    learner.train();
+    const std::size_t n = lattice_.size();
+    double worst = 0.0, max_abs = 0.0;
+    for (std::size_t s = 0; s < n; ++s) {
+      double sum = 0.0;
+      for (int a = 0; a < kNumActions; ++a) {
+        const double r = learner.planner().reward()[static_cast<std::size_t>(a) * n + s];
+        sum += r;
+        max_abs = std::max(max_abs, std::abs(r));
+      }
+      worst = std::max(worst, std::abs(sum));
+    }
+    EXPECT_GT(max_abs, 0.01);  // something was learned
+    return worst;
+  };
+  using O = RewardTrainOptions::Optimizer;
+  EXPECT_GT(max_state_sum(O::kAdam, false), 0.05);
+  EXPECT_LT(max_state_sum(O::kAdam, true), 1e-4);
+  EXPECT_LT(max_state_sum(O::kRmsProp, true), 1e-4);
+  EXPECT_LT(max_state_sum(O::kSgd, false), 1e-4);
+}
+
+// Tests that min_altitude_m leaves out the steps below it.
+TEST_F(RewardLearnerTest, MinAltitudeSkipsLowSteps) {
+  Demonstration d = circle_demo(0.25);
+  for (std::size_t t = 0; t < 5; ++t) d.state[t].z() = 0.3;
+  RewardTrainOptions options;
+  options.min_altitude_m = 0.5;
+  RewardLearner learner(lattice_, model_, basis_, options);
+  learner.add_demonstrations(std::vector<Demonstration>{d});
+  EXPECT_EQ(learner.num_samples(), d.steps() - 5);
+  RewardTrainOptions bad;
+  bad.min_altitude_m = std::nan("");
+  EXPECT_THROW(RewardLearner(lattice_, model_, basis_, bad), std::invalid_argument);
+}
+
 // Tests that the vanilla target is the one-hot of the dominant action and hover steps are skipped.
 TEST_F(RewardLearnerTest, OneHotTargetsAndHoverSkipping) {
   Demonstration d = circle_demo(0.25);

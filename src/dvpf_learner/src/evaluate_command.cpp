@@ -40,6 +40,20 @@ int run_evaluate(std::span<const std::string> args) {
   p.option("--start-noise", "M", "start-state noise stddev on x, y, z in m (default 0.05)",
            &noise_m);
   p.option("--lag", "S", "first-order velocity lag of the plant in s (default 0)", &lag_s);
+  p.custom("--deviation", "METRIC",
+           "to_path (default: rollout -> demonstrated path), symmetric or time_aligned",
+           [&](const std::string& v) {
+             if (v == "to_path") {
+               options.rollout.deviation = core::DeviationMetric::kToPath;
+             } else if (v == "symmetric") {
+               options.rollout.deviation = core::DeviationMetric::kSymmetric;
+             } else if (v == "time_aligned") {
+               options.rollout.deviation = core::DeviationMetric::kTimeAligned;
+             } else {
+               throw io::UsageError("--deviation: '" + v +
+                                    "': must be to_path, symmetric or time_aligned");
+             }
+           });
   p.option("--domain", "NAME", "row label of Table 2 (default 'kinematic point')", &domain);
   io::add_log_level_option(p);
   if (!p.parse(args)) {

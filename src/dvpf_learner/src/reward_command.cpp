@@ -43,7 +43,9 @@ int run_reward(std::span<const std::string> args) {
   RewardJobOptions options;
   int epochs = 0;
   std::uint64_t seed = 0;
-  double temperature = 0.0, gamma = 0.0, learning_rate = 0.0;
+  double temperature = 0.0, gamma = 0.0, learning_rate = 0.0, reward_decay = 0.0;
+  double min_altitude = 0.0;
+  bool zero_mean = false, no_zero_mean = false;
   io::ArgParser p("dvpf_learn reward",
                   "Learns the reward R(s, a) of DVPF (soft targets beta(a_t), continuous field)\n"
                   "and of the vanilla QMDP-RCNN baseline (one-hot targets, discrete states) by\n"
@@ -68,7 +70,25 @@ int run_reward(std::span<const std::string> args) {
   p.option("--temperature", "T", "softmax temperature, training and run time (default 1)",
            &temperature);
   p.option("--gamma", "G", "discount of value iteration in [0, 1) (default 0.95)", &gamma);
-  p.option("--lr", "RATE", "Adam learning rate (default 0.05)", &learning_rate);
+  p.option("--lr", "RATE", "learning rate of the optimiser (default 0.05)", &learning_rate);
+  p.custom("--optimizer", "NAME", "sgd, rmsprop or adam (default adam)",
+           [&](const std::string& v) {
+             using O = core::RewardTrainOptions::Optimizer;
+             if (v == "sgd") {
+               options.train.optimizer = O::kSgd;
+             } else if (v == "rmsprop") {
+               options.train.optimizer = O::kRmsProp;
+             } else if (v == "adam") {
+               options.train.optimizer = O::kAdam;
+             } else {
+               throw io::UsageError("--optimizer: '" + v + "': must be sgd, rmsprop or adam");
+             }
+           });
+  p.option("--reward-decay", "D", "decoupled weight decay of R (default 0)", &reward_decay);
+  p.flag("--zero-mean-reward", "re-centre R(s, .) to zero mean after every update", &zero_mean);
+  p.flag("--no-zero-mean-reward", "do not re-centre R(s, .)", &no_zero_mean);
+  p.option("--min-altitude", "M", "train only on steps with z >= M (default: all steps)",
+           &min_altitude);
   io::add_log_level_option(p);
   if (!p.parse(args)) {
     std::cout << p.help();
@@ -82,6 +102,10 @@ int run_reward(std::span<const std::string> args) {
   if (p.given("--temperature")) options.train.temperature = temperature;
   if (p.given("--gamma")) options.train.vi.gamma = gamma;
   if (p.given("--lr")) options.train.learning_rate = learning_rate;
+  if (p.given("--reward-decay")) options.train.reward_decay = reward_decay;
+  if (zero_mean) options.train.zero_mean_reward = true;
+  if (no_zero_mean) options.train.zero_mean_reward = false;
+  if (p.given("--min-altitude")) options.train.min_altitude_m = min_altitude;
 
   const core::DynamicsModel model = io::load_dynamics_model(model_path);
   io::CommandSampling sampling = io::CommandSampling::kZeroOrderHold;

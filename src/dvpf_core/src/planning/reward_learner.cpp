@@ -27,6 +27,7 @@ void validate(const RewardTrainOptions& o) {
   if (!(o.epsilon > 0.0)) fail("epsilon", o.epsilon, "> 0");
   if (!(o.reward_decay >= 0.0) || !std::isfinite(o.reward_decay))
     fail("reward_decay", o.reward_decay, "finite and >= 0");
+  if (std::isnan(o.min_altitude_m)) fail("min_altitude_m", o.min_altitude_m, "not NaN");
   if (o.epochs < 0) fail("epochs", o.epochs, ">= 0");
   if (o.chunk_steps == 0) fail("chunk_steps", 0.0, ">= 1");
   if (!(o.min_scaled_l1 >= 0.0)) fail("min_scaled_l1", o.min_scaled_l1, ">= 0");
@@ -102,7 +103,8 @@ void RewardLearner::add_demonstrations(std::span<const Demonstration> demos) {
         bf->predict(model_.blend(basis_.beta(d.action[t - 1])));
         bf->correct(d.state[t]);
       }
-      if (basis_.scaled_l1(d.action[t]) >= options_.min_scaled_l1) {
+      if (basis_.scaled_l1(d.action[t]) >= options_.min_scaled_l1 &&
+          d.state[t].z() >= options_.min_altitude_m) {
         RewardSample s;
         if (filter) {
           s.belief = truncate(bf->belief(), options_.belief_min_prob);
@@ -175,6 +177,13 @@ double RewardLearner::step(const RewardSample& sample) {
         delta -= lr * options_.reward_decay * static_cast<double>(vi_.reward()[k]);
       }
       vi_.add_reward(s, a, static_cast<float>(delta));
+    }
+    if (options_.zero_mean_reward) {
+      double mean = 0.0;
+      for (int a = 0; a < kNumActions; ++a)
+        mean += static_cast<double>(vi_.reward()[static_cast<std::size_t>(a) * cells + s]);
+      mean /= static_cast<double>(kNumActions);
+      for (int a = 0; a < kNumActions; ++a) vi_.add_reward(s, a, static_cast<float>(-mean));
     }
   }
   return loss;

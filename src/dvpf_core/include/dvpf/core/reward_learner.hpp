@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -56,6 +57,17 @@ struct RewardTrainOptions {
   /// -learning_rate * reward_decay * R(s, a). Bounds |R| and so the "reward farms" where a
   /// self-looping action accumulates R / (1 - gamma) in V. 0: none.
   double reward_decay = 0.0;
+  /// Zero-mean reward per state: after every update, each touched state's R(s, .) (and Q(s, .)
+  /// by the same amount) is shifted so that sum_a R(s, a) = 0. The shift does not change the
+  /// softmax at s (the loss of a one-cell belief), but removes the per-state offset that
+  /// per-entry optimiser moments (RMSProp, Adam) add where plain SGD would not (with SGD,
+  /// sum_a dL/dR(s, a) = 0, so R stays zero-mean): heavily visited cells then cannot
+  /// accumulate a positive reward that value iteration turns into a sink
+  /// (V ~ R / (1 - gamma p_stay) through the kernels' stay mass).
+  bool zero_mean_reward = false;
+  /// Steps whose state o_t has z below this (m) are not trained on (take-off and landing on
+  /// the floor, where descending actions fold back onto the bottom layer). -inf: all steps.
+  double min_altitude_m = -std::numeric_limits<double>::infinity();
   int epochs = 20;
   /// Delayed feedback: each demonstration is split into consecutive "trajectories" of at most
   /// chunk_steps steps; one VI sweep runs after each. A 15,000-step demonstration at 128 steps

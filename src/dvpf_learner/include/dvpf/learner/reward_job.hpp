@@ -31,8 +31,11 @@ struct RewardJobOptions {
   /// train.min_scaled_l1).
   double speed_prior_weight = 1.0;
 
-  /// The defaults of dvpf_learn reward: 20 epochs, gamma 0.95, Adam at 0.05, 128-step chunks,
-  /// teacher-forced memberships, seed 1.
+  /// Training steps below this altitude (m) are left out by default: take-off and landing.
+  static constexpr double kDefaultMinAltitudeM = 0.3;
+  /// The defaults of dvpf_learn reward: 20 epochs, gamma 0.95, plain SGD at 0.05 (no per-entry
+  /// moments, so R(s, .) stays zero-mean per state), steps below kDefaultMinAltitudeM left out,
+  /// 128-step chunks, teacher-forced memberships, seed 1.
   static core::RewardTrainOptions default_train_options();
 };
 
