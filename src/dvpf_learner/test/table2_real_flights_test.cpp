@@ -25,8 +25,8 @@ constexpr double kMinDeviationRatio = 4.0;
 
 // The experiment's settings: every default of dvpf_learn (transition: lattice 34x34x21x16 =
 // 388,416 cells, 16 Hz, 30 epochs; reward: 20 epochs per policy, gamma 0.95, temperature 1,
-// plain SGD 0.05, steps below 0.3 m left out; evaluate: 5 seeds per flight, 0.05 m start noise, kinematic plant bounded by the
-// lattice). About 17 s on the 2-core development machine (transition 2 s, reward 14 s,
+// plain SGD 0.05, steps below 0.3 m left out; evaluate: 5 seeds per flight, 0.05 m start
+// noise, kinematic plant bounded by the lattice). About 17 s on the 2-core development machine (transition 2 s, reward 14 s,
 // rollouts 0.3 s).
 io::DvpfConfig table2_config() { return {}; }
 RewardJobOptions table2_reward_options() { return {}; }
