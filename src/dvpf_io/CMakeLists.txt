@@ -19,7 +19,8 @@ add_library(dvpf_io
   src/args.cpp
   src/stop_signal.cpp
   src/json_writer.cpp
-  src/progress.cpp)
+  src/progress.cpp
+  src/yaml_reader.cpp)
 add_library(dvpf_io::dvpf_io ALIAS dvpf_io)
 dvpf_project_target(dvpf_io)
 target_include_directories(dvpf_io PUBLIC
@@ -47,7 +48,7 @@ install(FILES package.xml DESTINATION share/dvpf_io)
 include(CTest)
 if(BUILD_TESTING)
   set(DVPF_IO_TESTS demonstration_csv config section_file model_file policy_file log args stop_signal
-    json_writer progress real_flights)
+    json_writer progress real_flights yaml_reader)
   foreach(t ${DVPF_IO_TESTS})
     dvpf_add_gtest(dvpf_io_${t}_test SOURCES test/${t}_test.cpp LIBS dvpf_io)
     # Paths relative to this source tree (never an absolute machine path in git).
@@ -55,4 +56,6 @@ if(BUILD_TESTING)
       DVPF_IO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       DVPF_REAL_FLIGHTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../shared/data/real_flights")
   endforeach()
+  # yaml_reader.hpp includes yaml-cpp (dvpf_io links it privately).
+  target_link_libraries(dvpf_io_yaml_reader_test PRIVATE yaml-cpp)
 endif()

@@ -34,68 +34,26 @@ void CommonParams::validate() const {
   }
 }
 
-YAML::Node YamlReader::load(const std::string& text) const {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ParamsError(source_ + ": YAML syntax error: " + e.what());
-  }
-}
-
-void YamlReader::fail(const std::string& path, const std::string& problem) const {
-  throw ParamsError(source_ + ": " + path + ": " + problem);
-}
-
-void YamlReader::check_keys(const YAML::Node& map, const std::string& path,
-                            const std::set<std::string>& allowed) const {
-  if (!map.IsMap()) fail(path.empty() ? "<document>" : path, "expected a mapping");
-  for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>();
-    if (!allowed.contains(key)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(join(path, key), "unknown key (known: " + list + ")");
-    }
-  }
-}
-
-std::string YamlReader::join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-template <class T>
-void YamlReader::get_scalar(const YAML::Node& map, const std::string& path, const char* key, T* out,
-                            const char* expected) const {
-  const YAML::Node n = map[key];
-  if (!n) return;
-  if (!n.IsScalar()) fail(join(path, key), std::string("expected ") + expected);
-  try {
-    *out = n.as<T>();
-  } catch (const YAML::Exception&) {
-    fail(join(path, key), std::string("expected ") + expected + ", got '" + n.Scalar() + "'");
-  }
-}
-
 void YamlReader::get(const YAML::Node& map, const std::string& path, const char* key,
                      double* out) const {
-  get_scalar(map, path, key, out, "a number");
+  io::YamlReader::get(map, path, key, out);
   if (!std::isfinite(*out)) fail(join(path, key), "must be finite");
 }
 void YamlReader::get(const YAML::Node& map, const std::string& path, const char* key,
                      int* out) const {
-  get_scalar(map, path, key, out, "an integer");
+  io::YamlReader::get(map, path, key, out);
 }
 void YamlReader::get(const YAML::Node& map, const std::string& path, const char* key,
                      std::uint64_t* out) const {
-  get_scalar(map, path, key, out, "a non-negative integer");
+  io::YamlReader::get(map, path, key, out);
 }
 void YamlReader::get(const YAML::Node& map, const std::string& path, const char* key,
                      bool* out) const {
-  get_scalar(map, path, key, out, "true or false");
+  io::YamlReader::get(map, path, key, out);
 }
 void YamlReader::get(const YAML::Node& map, const std::string& path, const char* key,
                      std::string* out) const {
-  get_scalar(map, path, key, out, "a string");
+  io::YamlReader::get(map, path, key, out);
 }
 
 std::set<std::string> YamlReader::common_keys() {

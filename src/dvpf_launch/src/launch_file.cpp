@@ -12,52 +12,27 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "dvpf/io/yaml_reader.hpp"
+
 namespace dvpf::launch {
 namespace {
 
 namespace fs = std::filesystem;
 
-class Reader {
+// The shared reader (messages "<source>: <path>: <problem>", thrown as LaunchError) plus the
+// value kinds of a launch file.
+class Reader : public io::YamlReader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
-    throw LaunchError(source_ + ": " + path + ": " + problem);
-  }
-
-  void check_keys(const YAML::Node& map, const std::string& path,
-                  const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) fail(path.empty() ? "<document>" : path, "expected a mapping");
-    for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
-      if (!allowed.contains(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(join(path, key), "unknown key (known: " + list + ")");
-      }
-    }
-  }
-
-  static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
+  explicit Reader(std::string source)
+      : io::YamlReader(std::move(source), io::throw_as<LaunchError>,
+                       io::NonScalarText::kNotAScalar) {}
 
   std::string string(const YAML::Node& n, const std::string& path) const {
     if (!n.IsScalar()) fail(path, "expected a string");
     return n.Scalar();
   }
-  template <class T>
-  T number(const YAML::Node& n, const std::string& path, const char* what) const {
-    try {
-      if (!n.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "");
-      return n.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(path, std::string("expected ") + what + ", got '" +
-                     (n.IsScalar() ? n.Scalar() : std::string("<not a scalar>")) + "'");
-    }
-  }
   bool boolean(const YAML::Node& n, const std::string& path) const {
-    return number<bool>(n, path, "true or false");
+    return value<bool>(n, path, "true or false");
   }
   std::vector<std::string> strings(const YAML::Node& n, const std::string& path) const {
     if (!n.IsSequence()) fail(path, "expected a list of strings");
@@ -79,7 +54,7 @@ class Reader {
     return out;
   }
   int domain(const YAML::Node& n, const std::string& path) const {
-    const int d = number<int>(n, path, "an integer");
+    const int d = value<int>(n, path, "an integer");
     if (d < 0 || d > 232) fail(path, std::to_string(d) + " is not in [0, 232]");
     return d;
   }
@@ -90,9 +65,6 @@ class Reader {
     if (!kKnown.contains(v)) fail(path, "'" + v + "' is not one of cyclonedds, fastdds, inprocess");
     return v;
   }
-
- private:
-  std::string source_;
 };
 
 bool is_executable_file(const fs::path& p) {
@@ -114,12 +86,7 @@ void split_into(const char* value, std::vector<fs::path>& out) {
 LaunchFile parse_launch_file(std::string_view yaml, const fs::path& source,
                              const fs::path& base_dir) {
   Reader r(source.string());
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw LaunchError(source.string() + ": YAML syntax error: " + e.what());
-  }
+  const YAML::Node root = r.load(std::string(yaml));
   LaunchFile f;
   f.source = source;
   f.base_dir = base_dir;
@@ -128,7 +95,7 @@ LaunchFile parse_launch_file(std::string_view yaml, const fs::path& source,
   if (root["dds"]) f.dds = r.vendor(root["dds"], "dds");
   if (root["domain_id"]) f.domain_id = r.domain(root["domain_id"], "domain_id");
   if (root["stop_timeout_s"]) {
-    f.stop_timeout_s = r.number<double>(root["stop_timeout_s"], "stop_timeout_s", "a number");
+    f.stop_timeout_s = r.value<double>(root["stop_timeout_s"], "stop_timeout_s", "a number");
     if (!std::isfinite(f.stop_timeout_s) || f.stop_timeout_s < 0.0 || f.stop_timeout_s > 600.0) {
       r.fail("stop_timeout_s", "must be in [0, 600]");
     }
@@ -166,12 +133,12 @@ LaunchFile parse_launch_file(std::string_view yaml, const fs::path& source,
     if (n["domain_id"]) s.domain_id = r.domain(n["domain_id"], path + ".domain_id");
     if (n["respawn"]) s.respawn = r.boolean(n["respawn"], path + ".respawn");
     if (n["respawn_limit"]) {
-      s.respawn_limit = r.number<int>(n["respawn_limit"], path + ".respawn_limit", "an integer");
+      s.respawn_limit = r.value<int>(n["respawn_limit"], path + ".respawn_limit", "an integer");
       if (s.respawn_limit < 0) r.fail(path + ".respawn_limit", "must be >= 0");
     }
     if (n["respawn_delay_s"]) {
       s.respawn_delay_s =
-          r.number<double>(n["respawn_delay_s"], path + ".respawn_delay_s", "a number");
+          r.value<double>(n["respawn_delay_s"], path + ".respawn_delay_s", "a number");
       if (!std::isfinite(s.respawn_delay_s) || s.respawn_delay_s < 0.0 ||
           s.respawn_delay_s > 600.0) {
         r.fail(path + ".respawn_delay_s", "must be in [0, 600]");

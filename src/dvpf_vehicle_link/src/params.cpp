@@ -8,48 +8,17 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "dvpf/io/yaml_reader.hpp"
+
 namespace dvpf::vehicle_link {
 namespace {
 
-class Reader {
+// The shared reader (messages "<source>: <path>: <problem>", thrown as ParamsError) plus the
+// [x, y, z] vectors of the camera.
+class Reader : public io::YamlReader {
  public:
-  Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
-    throw ParamsError(source_ + ": " + path + ": " + problem);
-  }
-
-  void check_keys(const YAML::Node& map, const std::string& path,
-                  const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) fail(path.empty() ? "<document>" : path, "expected a mapping");
-    for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
-      if (!allowed.contains(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(join(path, key), "unknown key (known: " + list + ")");
-      }
-    }
-  }
-
-  static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
-  template <class T>
-  void get(const YAML::Node& map, const std::string& path, const char* key, T* out) const {
-    const YAML::Node n = map[key];
-    if (!n) return;
-    try {
-      if (!n.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "not a scalar");
-      *out = n.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(join(path, key), "expected " + type_name<T>() + ", got '" + text(n) + "'");
-    }
-    if constexpr (std::is_floating_point_v<T>) {
-      if (!std::isfinite(*out)) fail(join(path, key), "must be finite");
-    }
-  }
+  explicit Reader(std::string source)
+      : io::YamlReader(std::move(source), io::throw_as<ParamsError>, io::NonScalarText::kKind) {}
 
   void get_vec3(const YAML::Node& map, const std::string& path, const char* key,
                 Eigen::Vector3d* out) const {
@@ -65,25 +34,6 @@ class Reader {
       if (!std::isfinite((*out)[i])) fail(join(path, key), "must be finite");
     }
   }
-
- private:
-  template <class T>
-  static std::string type_name() {
-    if constexpr (std::is_same_v<T, bool>)
-      return "true or false";
-    else if constexpr (std::is_floating_point_v<T>)
-      return "a number";
-    else if constexpr (std::is_integral_v<T>)
-      return "an integer";
-    else
-      return "a string";
-  }
-  static std::string text(const YAML::Node& n) {
-    if (n.IsScalar()) return n.Scalar();
-    return n.IsSequence() ? "<sequence>" : "<mapping>";
-  }
-
-  std::string source_;
 };
 
 void require(bool ok, const std::string& field, double value, const char* rule) {
@@ -132,12 +82,7 @@ void VehicleLinkParams::validate() const {
 VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
                                const std::filesystem::path& base_dir, VehicleLinkParams p) {
   Reader r(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw ParamsError(source + ": YAML syntax error: " + e.what());
-  }
+  const YAML::Node root = r.load(std::string(yaml));
   if (root.IsNull()) return p;  // empty file: defaults
   r.check_keys(
       root, "",
@@ -152,7 +97,7 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
                    : std::filesystem::path(world).is_absolute() ? std::filesystem::path(world)
                                                                 : base_dir / world;
   }
-  r.get(root, "", "seed", &p.seed);
+  r.get(root, "", "seed", &p.seed, "an integer");
   if (const YAML::Node n = root["initial_pose"]) {
     r.check_keys(n, "initial_pose", {"x_m", "y_m", "z_m", "yaw_rad"});
     r.get(n, "initial_pose", "x_m", &p.initial_x_m);

@@ -22,6 +22,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "dvpf/io/args.hpp"
+#include "dvpf/io/yaml_reader.hpp"
 #include "dvpf/msg/messages.hpp"
 #include "dvpf/transport/options.hpp"
 #include "dvpf/transport/participant.hpp"
@@ -54,16 +55,13 @@ struct CommonParams {
 };
 
 /// Reads typed values from a YAML mapping, rejecting unknown keys and wrong types with the key
-/// path named (e.g. "planner.yaml: expert.radius_m: expected a number, got 'big'").
-class YamlReader {
+/// path named (e.g. "planner.yaml: expert.radius_m: expected a number, got 'big'"): the shared
+/// io::YamlReader throwing ParamsError, plus the CommonParams keys.
+class YamlReader : public io::YamlReader {
  public:
-  explicit YamlReader(std::string source) : source_(std::move(source)) {}
-  /// Parses text; an empty document gives a null node. Throws ParamsError on a syntax error.
-  YAML::Node load(const std::string& text) const;
-  [[noreturn]] void fail(const std::string& path, const std::string& problem) const;
-  void check_keys(const YAML::Node& map, const std::string& path,
-                  const std::set<std::string>& allowed) const;
-  static std::string join(const std::string& path, const std::string& key);
+  explicit YamlReader(std::string source)
+      : io::YamlReader(std::move(source), io::throw_as<ParamsError>) {}
+  /// A double must be finite (also a default that is left when the key is absent).
   void get(const YAML::Node& map, const std::string& path, const char* key, double* out) const;
   void get(const YAML::Node& map, const std::string& path, const char* key, int* out) const;
   void get(const YAML::Node& map, const std::string& path, const char* key,
@@ -73,13 +71,6 @@ class YamlReader {
   /// The keys of CommonParams at the top level of `root` (add them to check_keys' list).
   static std::set<std::string> common_keys();
   void get_common(const YAML::Node& root, CommonParams* out) const;
-  const std::string& source() const { return source_; }
-
- private:
-  template <class T>
-  void get_scalar(const YAML::Node& map, const std::string& path, const char* key, T* out,
-                  const char* expected) const;
-  std::string source_;
 };
 
 /// Reads a whole text file. Throws ParamsError naming the file.
