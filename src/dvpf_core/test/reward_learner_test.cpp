@@ -209,6 +209,21 @@ TEST_F(RewardLearnerTest, MinAltitudeSkipsLowSteps) {
   RewardTrainOptions bad;
   bad.min_altitude_m = std::nan("");
   EXPECT_THROW(RewardLearner(lattice_, model_, basis_, bad), std::invalid_argument);
+  bad = {};
+  bad.cruise_band_m = -0.1;
+  EXPECT_THROW(RewardLearner(lattice_, model_, basis_, bad), std::invalid_argument);
+}
+
+// Tests that cruise_band_m keeps only the steps near each demonstration's own highest z.
+TEST_F(RewardLearnerTest, CruiseBandIsPerDemonstration) {
+  Demonstration low = circle_demo(0.25), high = circle_demo(0.25);
+  for (std::size_t t = 0; t < low.state.size(); ++t) low.state[t].z() = 0.4;
+  for (std::size_t t = 0; t < 5; ++t) high.state[t].z() = 0.55;  // climb: 0.2 below the top
+  RewardTrainOptions options;
+  options.cruise_band_m = 0.1;
+  RewardLearner learner(lattice_, model_, basis_, options);
+  learner.add_demonstrations(std::vector<Demonstration>{low, high});
+  EXPECT_EQ(learner.num_samples(), low.steps() + high.steps() - 5);
 }
 
 // Tests that the vanilla target is the one-hot of the dominant action and hover steps are skipped.

@@ -2,6 +2,7 @@
 // and the vanilla QMDP-RCNN rewards (Algorithm 1), saves both in one DVPF-POLICY file and
 // writes the training metrics JSON.
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -44,7 +45,7 @@ int run_reward(std::span<const std::string> args) {
   int epochs = 0;
   std::uint64_t seed = 0;
   double temperature = 0.0, gamma = 0.0, learning_rate = 0.0, reward_decay = 0.0;
-  double min_altitude = 0.0;
+  double min_altitude = 0.0, cruise_band = 0.0;
   bool zero_mean = false, no_zero_mean = false;
   io::ArgParser p("dvpf_learn reward",
                   "Learns the reward R(s, a) of DVPF (soft targets beta(a_t), continuous field)\n"
@@ -89,6 +90,10 @@ int run_reward(std::span<const std::string> args) {
   p.flag("--no-zero-mean-reward", "do not re-centre R(s, .)", &no_zero_mean);
   p.option("--min-altitude", "M", "train only on steps with z >= M (default: all steps)",
            &min_altitude);
+  p.option("--cruise-band", "M",
+           "train only on steps within M below each demonstration's highest z "
+           "(default: all steps; a negative M: all steps)",
+           &cruise_band);
   io::add_log_level_option(p);
   if (!p.parse(args)) {
     std::cout << p.help();
@@ -106,6 +111,10 @@ int run_reward(std::span<const std::string> args) {
   if (zero_mean) options.train.zero_mean_reward = true;
   if (no_zero_mean) options.train.zero_mean_reward = false;
   if (p.given("--min-altitude")) options.train.min_altitude_m = min_altitude;
+  if (p.given("--cruise-band")) {
+    options.train.cruise_band_m =
+        cruise_band < 0.0 ? std::numeric_limits<double>::infinity() : cruise_band;
+  }
 
   const core::DynamicsModel model = io::load_dynamics_model(model_path);
   io::CommandSampling sampling = io::CommandSampling::kZeroOrderHold;

@@ -16,16 +16,6 @@ core::RewardTrainOptions RewardJobOptions::default_train_options() {
   o.belief = core::RewardTrainOptions::BeliefSource::kMemberships;
   o.epochs = 20;
   o.vi.gamma = 0.95;
-  // Plain SGD keeps sum_a R(s, a) = 0 in every state (the cross-entropy gradient sums to zero
-  // over the actions); Adam's per-entry moments do not, and on the real circles the positive
-  // per-state offsets of heavily visited cells became sinks of V that every rollout converged
-  // to. 20 epochs at 0.05: on the real circles both 40 epochs and lr 0.07 or 0.1 bring the
-  // sink back (symmetric deviation 0.042 instead of 0.024).
-  o.optimizer = core::RewardTrainOptions::Optimizer::kSgd;
-  o.learning_rate = 0.05;
-  // Take-off and landing on the floor are left out (descending actions fold back onto the
-  // bottom layer: self-loops that make sinks); the rollouts still start on the floor.
-  o.min_altitude_m = kDefaultMinAltitudeM;
   return o;
 }
 

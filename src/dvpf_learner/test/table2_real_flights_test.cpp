@@ -25,11 +25,20 @@ constexpr double kMinDeviationRatio = 4.0;
 
 // The experiment's settings: every default of dvpf_learn (transition: lattice 34x34x21x16 =
 // 388,416 cells, 16 Hz, 30 epochs; reward: 20 epochs per policy, gamma 0.95, temperature 1,
-// plain SGD 0.05, steps below 0.3 m left out; evaluate: 5 seeds per flight, 0.05 m start
-// noise, kinematic plant bounded by the lattice). About 17 s on the 2-core development machine (transition 2 s, reward 14 s,
-// rollouts 0.3 s).
+// lr 0.05; evaluate: 5 seeds per flight, 0.05 m start noise, kinematic plant bounded by the
+// lattice), except the reward's optimiser and step selection below. About 12 s on the 2-core
+// development machine (transition 2 s, reward 8 s, rollouts 0.3 s).
 io::DvpfConfig table2_config() { return {}; }
-RewardJobOptions table2_reward_options() { return {}; }
+// Reward: the defaults except plain SGD (R(s, .) stays zero-mean per state; with Adam every
+// rollout converged to one sink) and cruise steps only (z >= 0.3 m and within 0.15 m of each
+// flight's highest z; the landing descent made a sink at the landing spot).
+RewardJobOptions table2_reward_options() {
+  RewardJobOptions o;
+  o.train.optimizer = core::RewardTrainOptions::Optimizer::kSgd;
+  o.train.min_altitude_m = 0.3;
+  o.train.cruise_band_m = 0.15;
+  return o;
+}
 EvaluateJobOptions table2_evaluate_options() { return {}; }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {

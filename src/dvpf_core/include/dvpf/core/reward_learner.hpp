@@ -68,6 +68,10 @@ struct RewardTrainOptions {
   /// Steps whose state o_t has z below this (m) are not trained on (take-off and landing on
   /// the floor, where descending actions fold back onto the bottom layer). -inf: all steps.
   double min_altitude_m = -std::numeric_limits<double>::infinity();
+  /// Cruise phase only: steps of a demonstration whose z is below that demonstration's highest
+  /// z minus cruise_band_m are not trained on (take-off, landing and the climb and descent
+  /// between floor and cruise altitude). +inf: all steps. Applies with min_altitude_m.
+  double cruise_band_m = std::numeric_limits<double>::infinity();
   int epochs = 20;
   /// Delayed feedback: each demonstration is split into consecutive "trajectories" of at most
   /// chunk_steps steps; one VI sweep runs after each. A 15,000-step demonstration at 128 steps

@@ -31,11 +31,9 @@ struct RewardJobOptions {
   /// train.min_scaled_l1).
   double speed_prior_weight = 1.0;
 
-  /// Training steps below this altitude (m) are left out by default: take-off and landing.
-  static constexpr double kDefaultMinAltitudeM = 0.3;
-  /// The defaults of dvpf_learn reward: 20 epochs, gamma 0.95, plain SGD at 0.05 (no per-entry
-  /// moments, so R(s, .) stays zero-mean per state), steps below kDefaultMinAltitudeM left out,
-  /// 128-step chunks, teacher-forced memberships, seed 1.
+  /// The defaults of dvpf_learn reward: 20 epochs, gamma 0.95, Adam at 0.05, 128-step chunks,
+  /// teacher-forced memberships, every step, seed 1. (The real-circle Table 2 experiment uses
+  /// plain SGD and cruise steps only: see table2_real_flights_test.cpp.)
   static core::RewardTrainOptions default_train_options();
 };
 
