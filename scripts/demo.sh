@@ -74,18 +74,22 @@ fi
 cd "$ROOT"
 
 step "3/4 Table 2: reward learning (QMDP-RCNN IRL) and rollouts, DVPF beside vanilla"
-table2() {  # name transition-model files...
-  local name="$1" model="$2"; shift 2
+table2() {  # name transition-model reward-options files...
+  local name="$1" model="$2" opts="$3"; shift 3
   step "   Table 2 / $name: $# demonstrations"
+  # shellcheck disable=SC2086
   dvpf_learn reward --demos "$@" --transition "$model" --out "$OUT/table2/$name.policy" \
-    --json "$OUT/table2/$name.train.json" --log-level warn
+    --json "$OUT/table2/$name.train.json" --log-level warn $opts
   dvpf_learn evaluate --policy "$OUT/table2/$name.policy" --demos "$@" \
     --json "$OUT/table2/$name.json" --log-level warn
 }
 mapfile -t circles < <(cd "$OUT/dataset" && select_demos 'circle_horizontal' false false)
-(cd "$OUT/dataset" && table2 sim_circles "$OUT/table1/sim_no_noise.dvpf" "${circles[@]}")
+(cd "$OUT/dataset" && table2 sim_circles "$OUT/table1/sim_no_noise.dvpf" "" "${circles[@]}")
 if [ -f "$OUT/table1/real_no_fans.dvpf" ]; then
-  table2 real_no_fans "$OUT/table1/real_no_fans.dvpf" "$REAL"/circle_T[0-9].csv
+  # The recipe of the real-flight Table 2 test: plain SGD (R stays zero-mean per state) and
+  # cruise steps only (take-off and landing make value sinks on the floor).
+  table2 real_no_fans "$OUT/table1/real_no_fans.dvpf" \
+    "--optimizer sgd --min-altitude 0.3 --cruise-band 0.15" "$REAL"/circle_T[0-9].csv
 fi
 # Policy files hold R, Q, V for both policies (about 60 MB each): keep the metrics only.
 rm -f "$OUT"/table2/*.policy

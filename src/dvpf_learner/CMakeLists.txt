@@ -40,9 +40,8 @@ install(TARGETS dvpf_learn dvpf_learner_service RUNTIME DESTINATION bin)
 install(DIRECTORY config/ DESTINATION share/dvpf_learner/config)
 install(FILES package.xml DESTINATION share/dvpf_learner)
 
-option(BUILD_TESTING "Build tests" ON)
+include(CTest)
 if(BUILD_TESTING)
-  enable_testing()
   foreach(t transition_job reward_job table1_real_flights table2_real_flights cli reward_cli)
     dvpf_add_gtest(dvpf_learner_${t}_test SOURCES test/${t}_test.cpp LIBS dvpf_learner_lib)
     target_compile_definitions(dvpf_learner_${t}_test PRIVATE
