@@ -401,8 +401,8 @@ TEST_F(ClosedLoopTest, FailsafeHoldsThenLandsWhenThePlannerIsKilled) {
   ASSERT_TRUE(wait_until(reached(msg::VehicleMode::kLanded), 30s)) << "never touched down";
   const double z_landed = rec_.with([&] { return rec_.poses.back().z_m; });
   std::cout << "[measured] after the planner was killed: hold at " << hold_s << " s, landing at "
-            << landing_s << " s (status seen by this process), z " << z_hold << " m -> "
-            << z_landed << " m\n";
+            << landing_s << " s (status seen by this process), z " << z_hold << " m -> " << z_landed
+            << " m\n";
   // 0.5 s and 3 s after the last command; commands came at the control rate, and status at
   // 10 Hz adds up to 0.1 s.
   EXPECT_GT(hold_s, 0.3);
@@ -448,10 +448,9 @@ TEST_F(ClosedLoopTest, LearnerTrainsFromTheFlownCircleAndThePlannerFliesTheLearn
   start_vehicle_link("failsafe: {hold_after_s: 0.5, land_after_s: 600.0}\n");
   start_tracker();
   const auto demo = dir_ / "demo" / "circle.csv";
-  NodeProcess& expert =
-      start_node("expert", DVPF_PLANNER_EXE,
-                 std::string("mode: expert\ninput: pose\ndemo_file: \"") + demo.string() + "\"\n" +
-                     kExpertYaml);
+  NodeProcess& expert = start_node("expert", DVPF_PLANNER_EXE,
+                                   std::string("mode: expert\ninput: pose\ndemo_file: \"") +
+                                       demo.string() + "\"\n" + kExpertYaml);
   start_node("learner_service", DVPF_LEARNER_SERVICE_EXE,
              "output_dir: \"" + (dir_ / "learner").string() +
                  "\"\nreward: {epochs: 10}\nevaluate: {seeds: 1}\n");

@@ -50,8 +50,8 @@ Beta ActionBasis::beta(const Velocity4& v) const {
   for (int a = 0; a < 4; ++a) {
     if (!std::isfinite(v[a])) {
       std::ostringstream err;
-      err << "ActionBasis::beta: velocity component " << a << " is not finite (velocity = "
-          << v.transpose() << ")";
+      err << "ActionBasis::beta: velocity component " << a
+          << " is not finite (velocity = " << v.transpose() << ")";
       throw std::invalid_argument(err.str());
     }
   }
@@ -69,8 +69,8 @@ Beta ActionBasis::beta(const Velocity4& v) const {
 Velocity4 ActionBasis::velocity(const Beta& beta, double scaled_l1) const {
   Velocity4 v;
   for (int a = 0; a < 4; ++a) {
-    v[a] = scaled_l1 * (beta[static_cast<std::size_t>(2 * a)] -
-                        beta[static_cast<std::size_t>(2 * a + 1)]) *
+    v[a] = scaled_l1 *
+           (beta[static_cast<std::size_t>(2 * a)] - beta[static_cast<std::size_t>(2 * a + 1)]) *
            scale_.axis(a);
   }
   return v;

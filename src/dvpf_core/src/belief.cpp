@@ -60,8 +60,7 @@ void SparseBelief::to_dense(std::span<double> dense) const {
   for (std::size_t i = 0; i < index.size(); ++i) {
     if (index[i] >= dense.size()) {
       throw std::out_of_range("SparseBelief::to_dense: index " + std::to_string(index[i]) +
-                              " outside a lattice of " + std::to_string(dense.size()) +
-                              " cells");
+                              " outside a lattice of " + std::to_string(dense.size()) + " cells");
     }
     dense[index[i]] += prob[i];
   }
@@ -99,8 +98,9 @@ State4 mean_state(const Lattice& lattice, const SparseBelief& b) {
 }
 
 State4 mean_state(const Lattice& lattice, std::span<const double> dense) {
-  return mean_impl(lattice, dense.size(),
-                   [&](std::size_t i) { return std::pair<std::size_t, double>{i, dense[i]}; });
+  return mean_impl(lattice, dense.size(), [&](std::size_t i) {
+    return std::pair<std::size_t, double>{i, dense[i]};
+  });
 }
 
 }  // namespace dvpf::core

@@ -187,8 +187,8 @@ void predict_sparse_into(const Lattice& lattice, const Kernel& kernel, const Spa
     }
     if (interior) {
       for (int k = 0; k < taps; ++k) {
-        const std::size_t t = static_cast<std::size_t>(
-            static_cast<std::ptrdiff_t>(idx) + flat[static_cast<std::size_t>(k)]);
+        const std::size_t t = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(idx) +
+                                                       flat[static_cast<std::size_t>(k)]);
         scratch[t] += weights[static_cast<std::size_t>(k)] * p;
         mark(t);
       }
@@ -217,7 +217,8 @@ BeliefFilter::BeliefFilter(const Lattice& lattice, const Options& options)
   belief_.prob.reserve(4096);
   log_lik_.reserve(4096);
   for (int a = 0; a < 4; ++a) {
-    axis_delta_[static_cast<std::size_t>(a)].assign(static_cast<std::size_t>(lattice_.bins(a)), 0.0);
+    axis_delta_[static_cast<std::size_t>(a)].assign(static_cast<std::size_t>(lattice_.bins(a)),
+                                                    0.0);
   }
 }
 
@@ -230,9 +231,8 @@ void BeliefFilter::reset(const State4& state) {
 
 void BeliefFilter::reset(const SparseBelief& b) {
   if (b.index.size() != b.prob.size()) {
-    throw std::invalid_argument("belief has " + std::to_string(b.index.size()) +
-                                " indices but " + std::to_string(b.prob.size()) +
-                                " probabilities");
+    throw std::invalid_argument("belief has " + std::to_string(b.index.size()) + " indices but " +
+                                std::to_string(b.prob.size()) + " probabilities");
   }
   double mass = 0.0;
   for (std::size_t i = 0; i < b.size(); ++i) {

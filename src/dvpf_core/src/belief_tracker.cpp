@@ -15,10 +15,7 @@ BeliefFilter BeliefTracker::make_filter(const DynamicsModel& model, const Option
 }
 
 BeliefTracker::BeliefTracker(const DynamicsModel& model, const Options& options)
-    : model_(model),
-      options_(options),
-      basis_(model.scale),
-      filter_(make_filter(model, options)) {
+    : model_(model), options_(options), basis_(model.scale), filter_(make_filter(model, options)) {
   if (!(model.dt_s > 0.0) || !std::isfinite(model.dt_s)) {
     throw std::invalid_argument("BeliefTracker: model dt_s must be finite and > 0");
   }
@@ -66,8 +63,8 @@ bool BeliefTracker::on_pose(std::int64_t t_ns, const State4& pose) {
   const auto dt_ns = static_cast<std::int64_t>(std::llround(model_.dt_s * 1e9));
   const std::int64_t steps = (t_ns - last_step_ns_) / dt_ns;
   if (steps < 1) return false;
-  const bool fresh = last_command_ns_.has_value() &&
-                     t_ns - *last_command_ns_ <= options_.command_timeout_ns;
+  const bool fresh =
+      last_command_ns_.has_value() && t_ns - *last_command_ns_ <= options_.command_timeout_ns;
   const Velocity4 action = fresh ? command_ : Velocity4::Zero();
   const Kernel kernel = model_.transition.blend(basis_.beta(action));
   // A gap of several model steps is predicted step by step (bounded by max_gap_ns).

@@ -15,8 +15,8 @@ void Demonstration::validate() const {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
     err << "demonstration '" << name << "': dt_s must be finite and > 0 (got " << dt_s << ")";
   } else if (!state.empty() && state.size() != action.size() + 1) {
-    err << "demonstration '" << name << "': " << state.size() << " states need "
-        << state.size() - 1 << " actions, got " << action.size();
+    err << "demonstration '" << name << "': " << state.size() << " states need " << state.size() - 1
+        << " actions, got " << action.size();
   } else if (state.empty() && !action.empty()) {
     err << "demonstration '" << name << "': actions without states";
   } else {

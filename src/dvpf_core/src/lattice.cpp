@@ -111,8 +111,8 @@ Memberships Lattice::memberships(const State4& s) const {
   for (int a = 0; a < 4; ++a) {
     if (!std::isfinite(s[a])) {
       std::ostringstream err;
-      err << "memberships: state component " << a << " is not finite (state = "
-          << s.transpose() << ")";
+      err << "memberships: state component " << a << " is not finite (state = " << s.transpose()
+          << ")";
       throw std::invalid_argument(err.str());
     }
   }
@@ -168,11 +168,10 @@ Eigen::Vector4d Lattice::difference(const State4& a, const State4& b) {
 
 std::string Lattice::describe() const {
   std::ostringstream os;
-  os << n_[0] << "x" << n_[1] << "x" << n_[2] << "x" << n_[3] << " (" << size_
-     << " cells; x [" << spec_.x.min_m << ", " << spec_.x.max_m << "] m, y [" << spec_.y.min_m
-     << ", " << spec_.y.max_m << "] m, z [" << spec_.z.min_m << ", " << spec_.z.max_m
-     << "] m, cells " << cell_[0] << " x " << cell_[1] << " x " << cell_[2] << " m, yaw "
-     << cell_[3] << " rad)";
+  os << n_[0] << "x" << n_[1] << "x" << n_[2] << "x" << n_[3] << " (" << size_ << " cells; x ["
+     << spec_.x.min_m << ", " << spec_.x.max_m << "] m, y [" << spec_.y.min_m << ", "
+     << spec_.y.max_m << "] m, z [" << spec_.z.min_m << ", " << spec_.z.max_m << "] m, cells "
+     << cell_[0] << " x " << cell_[1] << " x " << cell_[2] << " m, yaw " << cell_[3] << " rad)";
   return os.str();
 }
 

@@ -52,7 +52,8 @@ TransitionLoss::TransitionLoss(const Lattice& lattice, double moment_weight)
 
 namespace {
 // Offset of tap k from coordinate c after the boundary fold (yaw wraps, so its offset stays).
-inline Eigen::Vector4d folded_offset(const Lattice& l, const Coord4& c, const std::array<int, 4>& o) {
+inline Eigen::Vector4d folded_offset(const Lattice& l, const Coord4& c,
+                                     const std::array<int, 4>& o) {
   Eigen::Vector4d e;
   for (int a = 0; a < 3; ++a) {
     const int t = std::clamp(c[static_cast<std::size_t>(a)] + o[static_cast<std::size_t>(a)], 0,

@@ -64,8 +64,8 @@ void TransitionModel::set_logits(int action, const Kernel& logits) {
   for (int t = 0; t < kKernelTaps; ++t) {
     if (!std::isfinite(logits[static_cast<std::size_t>(t)])) {
       std::ostringstream err;
-      err << "transition logits of " << kActionNames[static_cast<std::size_t>(action)]
-          << " tap " << t << " are not finite";
+      err << "transition logits of " << kActionNames[static_cast<std::size_t>(action)] << " tap "
+          << t << " are not finite";
       throw std::invalid_argument(err.str());
     }
   }

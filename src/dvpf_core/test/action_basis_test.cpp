@@ -25,8 +25,8 @@ TEST(ActionBasis, BetaOfMixedVelocity) {
 // Tests that velocity(beta, |a|_1) inverts beta(a).
 TEST(ActionBasis, InverseMapRecoversTheVelocity) {
   const ActionBasis basis({1.5, 1.5, 0.7, 1.2});
-  for (const Velocity4& v : {Velocity4(0.3, -1.2, 0.4, -0.9), Velocity4(-2, 0, 0, 0),
-                             Velocity4(0, 0, 0, 3)}) {
+  for (const Velocity4& v :
+       {Velocity4(0.3, -1.2, 0.4, -0.9), Velocity4(-2, 0, 0, 0), Velocity4(0, 0, 0, 3)}) {
     const Velocity4 back = basis.velocity(basis.beta(v), basis.scaled_l1(v));
     EXPECT_LT((back - v).norm(), 1e-12);
   }

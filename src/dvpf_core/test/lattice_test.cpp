@@ -79,8 +79,7 @@ TEST(Lattice, IndexLayoutIsXInnermost) {
 TEST(Lattice, MembershipsReproduceTheState) {
   const Lattice l(small_spec());
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> ux(-1.0, 1.0), uy(0.0, 2.0), uz(0.0, 1.0),
-      uyaw(-4.0, 4.0);
+  std::uniform_real_distribution<double> ux(-1.0, 1.0), uy(0.0, 2.0), uz(0.0, 1.0), uyaw(-4.0, 4.0);
   for (int n = 0; n < 2000; ++n) {
     const State4 s(ux(rng), uy(rng), uz(rng), uyaw(rng));
     const Memberships m = l.memberships(s);
@@ -107,7 +106,8 @@ TEST(Lattice, LatticePointsHaveUnitMembership) {
     const Memberships m = l.memberships(l.point(i));
     double w_at_i = 0.0;
     for (int c = 0; c < Memberships::kCorners; ++c) {
-      if (m.index[static_cast<std::size_t>(c)] == i) w_at_i += m.weight[static_cast<std::size_t>(c)];
+      if (m.index[static_cast<std::size_t>(c)] == i)
+        w_at_i += m.weight[static_cast<std::size_t>(c)];
     }
     EXPECT_NEAR(w_at_i, 1.0, 1e-12) << "cell " << i;
   }

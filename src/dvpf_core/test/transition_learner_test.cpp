@@ -26,8 +26,8 @@ TEST(TransitionLoss, GradientMatchesFiniteDifferences) {
       // Near an edge on one trial, so the fold is exercised.
       const State4 from =
           trial == 0 ? State4(0.02, 0.26, 0.13, 3.0) : State4(0.23, 0.31, 0.2, -1.0);
-      const TransitionSample s = TransitionSample::make(
-          l, from, random_beta(rng), from + State4(-0.07, -0.04, 0.02, 0.3));
+      const TransitionSample s =
+          TransitionSample::make(l, from, random_beta(rng), from + State4(-0.07, -0.04, 0.02, 0.3));
       std::array<Kernel, kNumActions> dk{};
       loss.evaluate(model, s, &dk);
       std::array<Kernel, kNumActions> dlogit{};
@@ -56,8 +56,8 @@ TEST(TransitionLoss, GradientMatchesFiniteDifferences) {
 // Tests that the observed displacement of a sample is in cells, clamped and yaw-wrapped.
 TEST(TransitionSample, DisplacementIsInCells) {
   const Lattice l(test_spec(6, 6, 5, 8));
-  const TransitionSample s = TransitionSample::make(l, State4(0.1, 0.2, 0.1, 3.0), Beta{},
-                                                    State4(0.15, 0.9, 0.1, -3.0));
+  const TransitionSample s =
+      TransitionSample::make(l, State4(0.1, 0.2, 0.1, 3.0), Beta{}, State4(0.15, 0.9, 0.1, -3.0));
   EXPECT_NEAR(s.displacement_cells[0], 0.5, 1e-12);
   EXPECT_NEAR(s.displacement_cells[1], 3.0, 1e-12);  // clamped at y = 0.5
   EXPECT_NEAR(s.displacement_cells[3], (kTwoPi - 6.0) / l.cell(3), 1e-12);
@@ -149,7 +149,8 @@ TEST(TrainTransitionModel, RecoversKnownKernels) {
     const Eigen::Vector4d want = truth.expected_offset_cells(j);
     const Eigen::Vector4d got = learned.expected_offset_cells(j);
     for (int a = 0; a < 4; ++a) {
-      EXPECT_NEAR(got[a], want[a], 0.1) << kActionNames[static_cast<std::size_t>(j)] << " axis " << a;
+      EXPECT_NEAR(got[a], want[a], 0.1)
+          << kActionNames[static_cast<std::size_t>(j)] << " axis " << a;
     }
   }
 }

@@ -36,7 +36,7 @@ void predict_dense(const Lattice& lattice, const Kernel& kernel, std::span<const
 
 /// Result of a correction step.
 struct CorrectionResult {
-  bool reinitialised = false;  ///< the observation fell outside the gate of the prediction
+  bool reinitialised = false;    ///< the observation fell outside the gate of the prediction
   double min_mahalanobis = 0.0;  ///< distance of the closest predicted cell with mass
 };
 

@@ -114,7 +114,8 @@ class Lattice {
     const auto clampi = [](int v, int n) { return v < 0 ? 0 : (v >= n ? n - 1 : v); };
     int yaw = c[3] + dyaw;
     yaw = yaw < 0 ? yaw + n_[3] : (yaw >= n_[3] ? yaw - n_[3] : yaw);
-    return index({clampi(c[0] + dx, n_[0]), clampi(c[1] + dy, n_[1]), clampi(c[2] + dz, n_[2]), yaw});
+    return index(
+        {clampi(c[0] + dx, n_[0]), clampi(c[1] + dy, n_[1]), clampi(c[2] + dz, n_[2]), yaw});
   }
 
   /// Difference b - a on the state manifold (yaw difference wrapped onto [-pi, pi)).

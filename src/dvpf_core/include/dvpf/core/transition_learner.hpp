@@ -70,8 +70,8 @@ struct TransitionTrainOptions {
   double learning_rate = 0.05;
   /// Learning rate multiplied by this after every epoch (exponential schedule).
   double lr_decay = 0.93;
-  std::uint64_t seed = 1;         ///< initial logits and sample shuffling
-  double init_stddev = 0.1;       ///< random initial logits ~ N(0, init_stddev^2)
+  std::uint64_t seed = 1;    ///< initial logits and sample shuffling
+  double init_stddev = 0.1;  ///< random initial logits ~ N(0, init_stddev^2)
   /// Weight of the first-moment term of TransitionLoss (0: the paper's squared loss only).
   double moment_weight = 5.0;
 };
