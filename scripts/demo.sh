@@ -82,6 +82,9 @@ table2() {  # name transition-model reward-options files...
     --json "$OUT/table2/$name.train.json" --log-level warn $opts
   dvpf_learn evaluate --policy "$OUT/table2/$name.policy" --demos "$@" \
     --json "$OUT/table2/$name.json" --log-level warn
+  # The one-sided deviation rewards a policy that stalls on the path; report the two-way one.
+  dvpf_learn evaluate --policy "$OUT/table2/$name.policy" --demos "$@" --deviation symmetric \
+    --json "$OUT/table2/$name.symmetric.json" --log-level warn >/dev/null
 }
 mapfile -t circles < <(cd "$OUT/dataset" && select_demos 'circle_horizontal' false false)
 (cd "$OUT/dataset" && table2 sim_circles "$OUT/table1/sim_no_noise.dvpf" "" "${circles[@]}")

@@ -78,7 +78,8 @@ def main():
               "Trajectory deviation (mean distance of rollout points to the demonstrated path) "
               "and maximum acceleration, both normalised by the lattice diagonal.", "",
               "| condition | DVPF deviation | DVPF max accel | vanilla deviation | "
-              "vanilla max accel | rollouts |", "|---|---|---|---|---|---|"]
+              "vanilla max accel | rollouts | symmetric deviation DVPF / vanilla |",
+              "|---|---|---|---|---|---|---|"]
     have_table2 = False
     for key, name in TABLE2_ROWS:
         m = load(os.path.join(args.out, "table2", key + ".json"))
@@ -86,11 +87,20 @@ def main():
             continue
         have_table2 = True
         d, v = m["table2"]["dvpf"], m["table2"]["vanilla"]
+        sym = load(os.path.join(args.out, "table2", key + ".symmetric.json"))
+        sym_text = "–" if sym is None else (fmt(sym["table2"]["dvpf"]["deviation"]) + " / " +
+                                            fmt(sym["table2"]["vanilla"]["deviation"]))
         lines.append(f"| {name} | **{fmt(d['deviation'])}** | {fmt(d['max_accel'])} | "
-                     f"{fmt(v['deviation'])} | {fmt(v['max_accel'])} | {m.get('rollouts', '?')} |")
+                     f"{fmt(v['deviation'])} | {fmt(v['max_accel'])} | {m.get('rollouts', '?')} | "
+                     f"{sym_text} |")
     if not have_table2:
-        lines.append("| (Table 2 not run in this build) | | | | | |")
-    lines += ["", "The paper (real quadrotor, no fans): DVPF deviation 0.0440, max accel 0.0319; "
+        lines.append("| (Table 2 not run in this build) | | | | | | |")
+    lines += ["", "Deviation: mean distance from each rollout point to the demonstrated path "
+              "(the issue's definition; it rewards a policy that stalls on the path). Symmetric: "
+              "the mean of that and of the distance from each demonstrated point to the rollout, "
+              "so the whole path must be covered. Real flights: reward learned with plain SGD on "
+              "cruise steps (see README, Known gaps).", "",
+              "The paper (real quadrotor, no fans): DVPF deviation 0.0440, max accel 0.0319; "
               "vanilla 0.2375, 0.1828.", ""]
 
     lines += ["## Files", "",
