@@ -1,6 +1,7 @@
 #include "dvpf/core/belief.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -13,35 +14,31 @@ double SparseBelief::mass() const {
 }
 
 SparseBelief SparseBelief::from_memberships(const Memberships& m) {
+  SparseBelief b;
+  b.assign_memberships(m);
+  return b;
+}
+
+void SparseBelief::assign_memberships(const Memberships& m) {
   std::array<std::pair<std::uint32_t, double>, Memberships::kCorners> cells{};
   for (int i = 0; i < Memberships::kCorners; ++i) {
     cells[static_cast<std::size_t>(i)] = {m.index[static_cast<std::size_t>(i)],
                                           m.weight[static_cast<std::size_t>(i)]};
   }
   std::sort(cells.begin(), cells.end());
-  SparseBelief b;
-  b.index.reserve(Memberships::kCorners);
-  b.prob.reserve(Memberships::kCorners);
+  clear();
+  index.reserve(Memberships::kCorners);
+  prob.reserve(Memberships::kCorners);
+  // Corners merge when the state lies on a lattice plane or the yaw axis wraps onto itself;
+  // exact zeros (states on lattice planes) are dropped so the support holds only mass.
   for (const auto& [idx, w] : cells) {
-    if (!b.index.empty() && b.index.back() == idx) {
-      b.prob.back() += w;
-    } else {
-      b.index.push_back(idx);
-      b.prob.push_back(w);
+    if (!index.empty() && index.back() == idx) {
+      prob.back() += w;
+    } else if (w > 0.0) {
+      index.push_back(idx);
+      prob.push_back(w);
     }
   }
-  // Drop exact zeros (states on lattice planes) so the support holds only mass.
-  std::size_t out = 0;
-  for (std::size_t i = 0; i < b.index.size(); ++i) {
-    if (b.prob[i] > 0.0) {
-      b.index[out] = b.index[i];
-      b.prob[out] = b.prob[i];
-      ++out;
-    }
-  }
-  b.index.resize(out);
-  b.prob.resize(out);
-  return b;
 }
 
 SparseBelief SparseBelief::from_dense(std::span<const double> dense, double threshold) {

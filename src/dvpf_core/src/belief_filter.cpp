@@ -224,9 +224,7 @@ BeliefFilter::BeliefFilter(const Lattice& lattice, const Options& options)
 
 void BeliefFilter::reset(const State4& state) {
   // Reuses the support vectors (no allocation once they have grown).
-  const SparseBelief b = SparseBelief::from_memberships(lattice_.memberships(state));
-  belief_.index.assign(b.index.begin(), b.index.end());
-  belief_.prob.assign(b.prob.begin(), b.prob.end());
+  belief_.assign_memberships(lattice_.memberships(state));
 }
 
 void BeliefFilter::reset(const SparseBelief& b) {

@@ -24,6 +24,8 @@ struct SparseBelief {
   double mass() const;
   /// The belief of a continuous state: its multilinear memberships (16 corners, merged).
   static SparseBelief from_memberships(const Memberships& m);
+  /// The same in place, reusing this belief's storage (no allocation once it holds 16 cells).
+  void assign_memberships(const Memberships& m);
   /// Dense -> sparse, keeping cells with p > threshold (no renormalisation).
   static SparseBelief from_dense(std::span<const double> dense, double threshold = 0.0);
   /// Writes this belief into a dense array of lattice size (zeroing it first).
