@@ -15,13 +15,13 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/node_process.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/planner/circle_expert.hpp"
 #include "dvpf/planner/latency.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
 #include "dvpf/vehicle_link/topics.hpp"
-#include "node_process.hpp"
 
 namespace dvpf {
 namespace {

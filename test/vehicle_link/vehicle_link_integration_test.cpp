@@ -25,6 +25,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/node_process.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/vehicle_link/topics.hpp"
 
@@ -32,68 +33,9 @@ namespace dvpf {
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
-
-// Polls `pred` every 5 ms until it holds or `timeout` passes.
-bool wait_until(const std::function<bool()>& pred, Clock::duration timeout) {
-  const auto deadline = Clock::now() + timeout;
-  while (!pred()) {
-    if (Clock::now() >= deadline) return pred();
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
-
-// The node as a child process; output goes to a log file.
-class NodeProcess {
- public:
-  NodeProcess(const std::vector<std::string>& args, const std::filesystem::path& log) : log_(log) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(fd, 1);
-      dup2(fd, 2);
-      std::vector<char*> argv;
-      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-  }
-  ~NodeProcess() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  bool alive() {
-    if (exited_) return false;
-    int status = 0;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
-      exited_ = true;
-      status_ = status;
-    }
-    return !exited_;
-  }
-  /// SIGINT, then waits; returns the exit status (-1 when it had to be killed).
-  int interrupt(Clock::duration timeout) {
-    if (alive()) kill(pid_, SIGINT);
-    if (!wait_until([&] { return !alive(); }, timeout)) return -1;
-    return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
-  }
-  std::string log() const {
-    std::ifstream in(log_);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-
- private:
-  std::filesystem::path log_;
-  pid_t pid_ = -1;
-  bool exited_ = false;
-  int status_ = 0;
-};
+using testing::Clock;
+using testing::NodeProcess;
+using testing::wait_until;
 
 struct PoseLog {
   std::mutex mutex;
@@ -154,6 +96,7 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
                              "rates: {status_hz: 20, heartbeat_hz: 2, camera_hz: 2}\n"
                              "camera: {width_px: 160, height_px: 120}\n";
     node_ = std::make_unique<NodeProcess>(
+        "vehicle_link",
         std::vector<std::string>{DVPF_VEHICLE_LINK_EXE, "--dds", "cyclonedds", "--domain-id",
                                  std::to_string(domain_), "--params", params.string()},
         dir_ / "node.log");
@@ -205,7 +148,7 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
   void TearDown() override {
     sending_ = false;
     if (sender_.joinable()) sender_.join();
-    const int status = node_->interrupt(10s);
+    const int status = node_->stop(10s);
     EXPECT_EQ(status, 0) << "the node did not exit cleanly on SIGINT";
     {
       std::istringstream lines(node_->log());
