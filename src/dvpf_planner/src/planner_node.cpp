@@ -110,44 +110,40 @@ bool PlannerNode::throttled(std::int64_t t_ns) {
 }
 
 void PlannerNode::on_belief(const msg::SparseBelief& m) {
-  msg::VelocityCommand cmd;
+  std::optional<core::Velocity4> v;
   {
     std::lock_guard lock(mutex_);
     ++stats_.inputs_received;
     if (throttled(m.header.stamp_ns)) return;
-    const auto v = planner_.decide_belief(m.header.stamp_ns, m);
+    v = planner_.decide_belief(m.header.stamp_ns, m);
     const core::State4 mean(m.mean_x_m, m.mean_y_m, m.mean_z_m, m.mean_yaw_rad);
     decide(m.header.stamp_ns, mean, v);
-    if (!v) return;
-    cmd.header.stamp_ns = m.header.stamp_ns;
-    cmd.header.frame_id = params_.common.frame_id;
-    cmd.vx_mps = (*v)[0];
-    cmd.vy_mps = (*v)[1];
-    cmd.vz_mps = (*v)[2];
-    cmd.yaw_rate_radps = (*v)[3];
   }
-  const bool ok = command_pub_->publish(cmd);
-  std::lock_guard lock(mutex_);
-  ++(ok ? stats_.commands_published : stats_.publish_failures);
+  if (v) publish_command(m.header.stamp_ns, *v);
 }
 
 void PlannerNode::on_pose(const msg::PoseStamped& m) {
-  msg::VelocityCommand cmd;
+  std::optional<core::Velocity4> v;
   {
     std::lock_guard lock(mutex_);
     ++stats_.inputs_received;
     if (throttled(m.header.stamp_ns)) return;
     const core::State4 s = estimator::to_state(m);
-    const auto v = planner_.decide_state(m.header.stamp_ns, s);
+    v = planner_.decide_state(m.header.stamp_ns, s);
     decide(m.header.stamp_ns, s, v);
-    if (!v) return;
-    cmd.header.stamp_ns = m.header.stamp_ns;
-    cmd.header.frame_id = params_.common.frame_id;
-    cmd.vx_mps = (*v)[0];
-    cmd.vy_mps = (*v)[1];
-    cmd.vz_mps = (*v)[2];
-    cmd.yaw_rate_radps = (*v)[3];
   }
+  if (v) publish_command(m.header.stamp_ns, *v);
+}
+
+// Outside mutex_: the command carries the stamp of the input it was computed from.
+void PlannerNode::publish_command(std::int64_t stamp_ns, const core::Velocity4& v) {
+  msg::VelocityCommand cmd;
+  cmd.header.stamp_ns = stamp_ns;
+  cmd.header.frame_id = params_.common.frame_id;
+  cmd.vx_mps = v[0];
+  cmd.vy_mps = v[1];
+  cmd.vz_mps = v[2];
+  cmd.yaw_rate_radps = v[3];
   const bool ok = command_pub_->publish(cmd);
   std::lock_guard lock(mutex_);
   ++(ok ? stats_.commands_published : stats_.publish_failures);

@@ -59,6 +59,7 @@ class PlannerNode {
   void on_rejected(const std::string& topic, const std::string& problem);
 
  private:
+  void publish_command(std::int64_t stamp_ns, const core::Velocity4& v);
   void decide(std::int64_t t_ns, const core::State4& observed,
               const std::optional<core::Velocity4>& command);
   bool throttled(std::int64_t t_ns);
