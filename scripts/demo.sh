@@ -81,18 +81,17 @@ table2() {  # name transition-model reward-options files...
   dvpf_learn reward --demos "$@" --transition "$model" --out "$OUT/table2/$name.policy" \
     --json "$OUT/table2/$name.train.json" --log-level warn $opts
   dvpf_learn evaluate --policy "$OUT/table2/$name.policy" --demos "$@" \
-    --json "$OUT/table2/$name.json" --log-level warn
-  # The one-sided deviation rewards a policy that stalls on the path; report the two-way one.
-  dvpf_learn evaluate --policy "$OUT/table2/$name.policy" --demos "$@" --deviation symmetric \
-    --json "$OUT/table2/$name.symmetric.json" --log-level warn >/dev/null
+    --json "$OUT/table2/$name.json" --rollouts-csv "$OUT/table2/$name.rollouts.csv" \
+    --log-level warn
 }
 mapfile -t circles < <(cd "$OUT/dataset" && select_demos 'circle_horizontal' false false)
 (cd "$OUT/dataset" && table2 sim_circles "$OUT/table1/sim_no_noise.dvpf" "" "${circles[@]}")
 if [ -f "$OUT/table1/real_no_fans.dvpf" ]; then
-  # The recipe of the real-flight Table 2 test: plain SGD (R stays zero-mean per state) and
-  # cruise steps only (take-off and landing make value sinks on the floor).
-  table2 real_no_fans "$OUT/table1/real_no_fans.dvpf" \
-    "--optimizer sgd --min-altitude 0.3 --cruise-band 0.15" "$REAL"/circle_T[0-9].csv
+  # The dvpf_learn reward defaults (moving steps only), and the cruise phase only as in
+  # table2_real_flights_test's second case.
+  table2 real_no_fans "$OUT/table1/real_no_fans.dvpf" "" "$REAL"/circle_T[0-9].csv
+  table2 real_no_fans_cruise "$OUT/table1/real_no_fans.dvpf" "--cruise-band 0.15" \
+    "$REAL"/circle_T[0-9].csv
 fi
 # Policy files hold R, Q, V for both policies (about 60 MB each): keep the metrics only.
 rm -f "$OUT"/table2/*.policy

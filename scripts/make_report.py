@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Writes OUT/report.md from the metrics JSON files the demo produced (standard library only)."""
 import argparse
+import csv
 import datetime
 import json
 import os
@@ -22,6 +23,7 @@ TABLE1_ROWS = [
 TABLE2_ROWS = [
     ("sim_circles", "Simulated circles"),
     ("real_no_fans", "Real quadrotor, no fans"),
+    ("real_no_fans_cruise", "Real quadrotor, no fans, cruise phase"),
 ]
 
 
@@ -37,6 +39,81 @@ def load(path):
 
 def fmt(v):
     return "–" if v is None else f"{v:.4f}"
+
+
+COLOURS = {"demonstration": "#222222", "dvpf": "#1f77b4", "vanilla": "#d62728"}
+
+
+def load_rollouts(path):
+    """{(policy, demo, seed): [(x, y, z), ...]} from a `dvpf_learn evaluate --rollouts-csv`."""
+    tracks = {}
+    try:
+        with open(path, newline="") as f:
+            for row in csv.DictReader(f):
+                key = (row["policy"], int(row["demo"]), int(row["seed"]))
+                tracks.setdefault(key, []).append(
+                    (float(row["x"]), float(row["y"]), float(row["z"])))
+    except FileNotFoundError:
+        return None
+    except (KeyError, ValueError) as e:
+        sys.exit(f"make_report: {path}: malformed rollouts CSV: {e}")
+    return tracks
+
+
+def polyline(points, colour, width, opacity):
+    pts = " ".join(f"{x:.1f},{y:.1f}" for x, y in points)
+    return (f'<polyline points="{pts}" fill="none" stroke="{colour}" '
+            f'stroke-width="{width}" stroke-opacity="{opacity}"/>')
+
+
+def write_rollout_figure(tracks, title, path):
+    """Top view (x, y) and altitude over time of every demonstration and of the first rollout
+    (seed 0) of each policy from each demonstration's start, as a standalone SVG."""
+    shown = {k: v for k, v in tracks.items() if k[2] == 0}
+    xs = [p[0] for t in shown.values() for p in t]
+    ys = [p[1] for t in shown.values() for p in t]
+    zs = [p[2] for t in shown.values() for p in t]
+    if not xs:
+        return False
+    size, pad = 360, 30
+    span = max(max(xs) - min(xs), max(ys) - min(ys), 1e-6)
+    cx, cy = (max(xs) + min(xs)) / 2, (max(ys) + min(ys)) / 2
+
+    def top(p):
+        return (pad + (p[0] - cx) / span * size + size / 2,
+                pad + size / 2 - (p[1] - cy) / span * size)
+
+    longest = max(len(t) for t in shown.values())
+    z_max = max(max(zs), 1e-6)
+    w2, x2 = 420, 2 * pad + size + 20
+
+    def side(i, p):
+        return (x2 + i / max(longest - 1, 1) * w2, pad + size - p[2] / z_max * size)
+
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{x2 + w2 + pad}" '
+           f'height="{size + 2 * pad + 30}" font-family="sans-serif" font-size="12">',
+           '<rect width="100%" height="100%" fill="white"/>',
+           f'<text x="{pad}" y="18">{title}: top view (x, y)</text>',
+           f'<text x="{x2}" y="18">altitude z over steps (0 .. {z_max:.2f} m)</text>',
+           f'<rect x="{pad}" y="{pad}" width="{size}" height="{size}" fill="none" stroke="#ccc"/>',
+           f'<rect x="{x2}" y="{pad}" width="{w2}" height="{size}" fill="none" stroke="#ccc"/>']
+    for policy, width, opacity in (("demonstration", 2.5, 0.35), ("vanilla", 1.2, 0.8),
+                                   ("dvpf", 1.2, 0.9)):
+        for (p, _, _), t in sorted(shown.items()):
+            if p != policy:
+                continue
+            out.append(polyline([top(q) for q in t], COLOURS[p], width, opacity))
+            out.append(polyline([side(i, q) for i, q in enumerate(t)], COLOURS[p], width, opacity))
+    legend_y = size + 2 * pad + 15
+    for i, (name, colour) in enumerate(COLOURS.items()):
+        out.append(f'<rect x="{pad + i * 150}" y="{legend_y - 9}" width="14" height="4" '
+                   f'fill="{colour}"/><text x="{pad + i * 150 + 20}" y="{legend_y}">{name}</text>')
+    out.append(f'<text x="{x2}" y="{legend_y}">seed 0 of every start; '
+               f'{span:.2f} m across the top view</text>')
+    out.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n")
+    return True
 
 
 def main():
@@ -78,7 +155,7 @@ def main():
               "Trajectory deviation (mean distance of rollout points to the demonstrated path) "
               "and maximum acceleration, both normalised by the lattice diagonal.", "",
               "| condition | DVPF deviation | DVPF max accel | vanilla deviation | "
-              "vanilla max accel | rollouts | symmetric deviation DVPF / vanilla |",
+              "vanilla max accel | rollouts | coverage DVPF / vanilla |",
               "|---|---|---|---|---|---|---|"]
     have_table2 = False
     for key, name in TABLE2_ROWS:
@@ -87,26 +164,38 @@ def main():
             continue
         have_table2 = True
         d, v = m["table2"]["dvpf"], m["table2"]["vanilla"]
-        sym = load(os.path.join(args.out, "table2", key + ".symmetric.json"))
-        sym_text = "–" if sym is None else (fmt(sym["table2"]["dvpf"]["deviation"]) + " / " +
-                                            fmt(sym["table2"]["vanilla"]["deviation"]))
+        cov = m.get("coverage")
+        cov_text = "–" if cov is None else f"{fmt(cov['dvpf'])} / {fmt(cov['vanilla'])}"
         lines.append(f"| {name} | **{fmt(d['deviation'])}** | {fmt(d['max_accel'])} | "
                      f"{fmt(v['deviation'])} | {fmt(v['max_accel'])} | {m.get('rollouts', '?')} | "
-                     f"{sym_text} |")
+                     f"{cov_text} |")
     if not have_table2:
         lines.append("| (Table 2 not run in this build) | | | | | | |")
+    figures = []
+    for key, name in TABLE2_ROWS:
+        tracks = load_rollouts(os.path.join(args.out, "table2", key + ".rollouts.csv"))
+        if tracks and write_rollout_figure(tracks, name,
+                                           os.path.join(args.out, "table2", key + ".svg")):
+            figures.append(f"![{name}: demonstrations and rollouts](table2/{key}.svg)")
+    if figures:
+        lines += ["", "Rollouts (black: demonstrations; blue: DVPF; red: vanilla; the first "
+                  "rollout from each demonstration's start):", ""] + figures
     lines += ["", "Deviation: mean distance from each rollout point to the demonstrated path "
-              "(the issue's definition; it rewards a policy that stalls on the path). Symmetric: "
-              "the mean of that and of the distance from each demonstrated point to the rollout, "
-              "so the whole path must be covered. Real flights: reward learned with plain SGD on "
-              "cruise steps (see README, Known gaps).", "",
+              "(the issue's definition; it rewards a policy that stalls on the path). Coverage: "
+              "mean distance from each demonstrated point to the rollout (small only when the "
+              "rollout flies the whole path). Rewards learned with the `dvpf_learn reward` "
+              "defaults (plain SGD, gamma 0.9, moving steps only: net speed >= 0.2 m/s over 1 s, "
+              "z >= 0.3 m); the cruise row also keeps only steps within 0.15 m of each flight's "
+              "highest z.", "",
               "The paper (real quadrotor, no fans): DVPF deviation 0.0440, max accel 0.0319; "
               "vanilla 0.2375, 0.1828.", ""]
 
     lines += ["## Files", "",
               "- `dataset/`: the simulated demonstrations, worlds and manifest",
               "- `table1/*.dvpf`, `table1/*.json`: learned transition models and their metrics",
-              "- `table2/*.json`: rollout metrics (the ~60 MB policy files are deleted)", ""]
+              "- `table2/*.json`: rollout metrics (the ~60 MB policy files are deleted)",
+              "- `table2/*.rollouts.csv`, `table2/*.svg`: every rollout and the demonstrated "
+              "paths, and the figures above", ""]
     with open(os.path.join(args.out, "report.md"), "w") as f:
         f.write("\n".join(lines))
 

@@ -148,7 +148,8 @@ TEST_F(QmdpPolicyTest, SpeedModelShrinksToGlobalMean) {
   }
   d.action[150] = Velocity4::Zero();
   const std::vector<Demonstration> demos{d};
-  const SpeedModel m = SpeedModel::fit(big, basis, demos, 1.0, 0.01);
+  const SpeedModel m =
+      SpeedModel::fit(big, basis, demos, 1.0, StepSelection{.min_scaled_l1 = 0.01});
   EXPECT_NEAR(m.global_mean(), (100 * 0.2 + 98 * 0.8) / 198.0, 1e-9);
   EXPECT_NEAR(m.scaled_speed(State4(0.2, 0.1, 0.1, 0.0)), 0.2, 0.01);
   EXPECT_NEAR(m.scaled_speed(State4(1.5, 0.1, 0.1, 0.0)), 0.8, 0.01);

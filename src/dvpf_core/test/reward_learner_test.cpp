@@ -202,15 +202,15 @@ TEST_F(RewardLearnerTest, MinAltitudeSkipsLowSteps) {
   Demonstration d = circle_demo(0.25);
   for (std::size_t t = 0; t < 5; ++t) d.state[t].z() = 0.3;
   RewardTrainOptions options;
-  options.min_altitude_m = 0.5;
+  options.steps.min_altitude_m = 0.5;
   RewardLearner learner(lattice_, model_, basis_, options);
   learner.add_demonstrations(std::vector<Demonstration>{d});
   EXPECT_EQ(learner.num_samples(), d.steps() - 5);
   RewardTrainOptions bad;
-  bad.min_altitude_m = std::nan("");
+  bad.steps.min_altitude_m = std::nan("");
   EXPECT_THROW(RewardLearner(lattice_, model_, basis_, bad), std::invalid_argument);
   bad = {};
-  bad.cruise_band_m = -0.1;
+  bad.steps.cruise_band_m = -0.1;
   EXPECT_THROW(RewardLearner(lattice_, model_, basis_, bad), std::invalid_argument);
 }
 
@@ -220,7 +220,7 @@ TEST_F(RewardLearnerTest, CruiseBandIsPerDemonstration) {
   for (std::size_t t = 0; t < low.state.size(); ++t) low.state[t].z() = 0.4;
   for (std::size_t t = 0; t < 5; ++t) high.state[t].z() = 0.55;  // climb: 0.2 below the top
   RewardTrainOptions options;
-  options.cruise_band_m = 0.1;
+  options.steps.cruise_band_m = 0.1;
   RewardLearner learner(lattice_, model_, basis_, options);
   learner.add_demonstrations(std::vector<Demonstration>{low, high});
   EXPECT_EQ(learner.num_samples(), low.steps() + high.steps() - 5);

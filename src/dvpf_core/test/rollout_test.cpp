@@ -112,5 +112,37 @@ TEST_F(RolloutTest, EvaluatePolicyAveragesOverSeeds) {
   EXPECT_THROW(evaluate_policy(lattice_, follow, plant, demos, o), std::invalid_argument);
 }
 
+// Tests that a rollout that stalls at the start scores well on the to-path deviation but not on
+// coverage (path -> rollout), that the symmetric metric is their mean, and that the observer
+// sees every rollout with its demonstration and seed.
+TEST_F(RolloutTest, CoverageExposesAStalledRollout) {
+  Demonstration d;
+  d.dt_s = 0.1;
+  for (int t = 0; t <= 10; ++t) d.state.emplace_back(0.1 + 0.08 * t, 0.5, 0.5, 0.0);
+  for (int t = 0; t < 10; ++t) d.action.push_back(d.executed_velocity(static_cast<std::size_t>(t)));
+  const std::vector<Demonstration> demos{d};
+  ConstantPolicy stall(Velocity4::Zero());
+  KinematicPlant plant;
+  RolloutOptions o;
+  o.seeds = 2;
+  o.start_noise_m = 0.0;
+  o.start_noise_yaw_rad = 0.0;
+  std::vector<std::pair<std::size_t, int>> seen;
+  const PolicyMetrics m =
+      evaluate_policy(lattice_, stall, plant, demos, o,
+                      [&](std::size_t demo, int seed, std::span<const State4> states) {
+                        EXPECT_EQ(states.size(), d.state.size());
+                        seen.emplace_back(demo, seed);
+                      });
+  EXPECT_NEAR(m.deviation, 0.0, kTol);  // it never left the path's first point
+  // The path's points are 0, 0.08, ..., 0.8 m from the start: mean 0.4 m.
+  EXPECT_NEAR(m.coverage, 0.4 / std::sqrt(3.0), 1e-9);
+  EXPECT_EQ(seen, (std::vector<std::pair<std::size_t, int>>{{0, 0}, {0, 1}}));
+  o.deviation = DeviationMetric::kSymmetric;
+  const PolicyMetrics sym = evaluate_policy(lattice_, stall, plant, demos, o);
+  EXPECT_NEAR(sym.deviation, 0.5 * (m.deviation + m.coverage), 1e-12);
+  EXPECT_NEAR(sym.coverage, m.coverage, 1e-12);
+}
+
 }  // namespace
 }  // namespace dvpf::core

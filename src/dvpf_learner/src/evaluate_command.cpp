@@ -18,7 +18,7 @@ namespace {
 
 int run_evaluate(std::span<const std::string> args) {
   std::vector<std::string> demo_paths;
-  std::string policy_path, json_path, domain = "kinematic point";
+  std::string policy_path, json_path, rollouts_path, domain = "kinematic point";
   EvaluateJobOptions options;
   int seeds = 0;
   std::uint64_t seed = 0;
@@ -35,6 +35,10 @@ int run_evaluate(std::span<const std::string> args) {
       .required();
   p.option("--policy", "POLICY", "DVPF-POLICY file (dvpf_learn reward)", &policy_path).required();
   p.option("--json", "METRICS", "Table 2 JSON file to write", &json_path).required();
+  p.option("--rollouts-csv", "FILE",
+           "also write every rollout and the demonstrated paths as CSV "
+           "(policy,demo,seed,t,x,y,z,yaw; policy dvpf, vanilla or demonstration)",
+           &rollouts_path);
   p.option("--seeds", "N", "rollouts per demonstration (default 5)", &seeds);
   p.option("--seed", "N", "seed of the start-state noise (default 1)", &seed);
   p.option("--start-noise", "M", "start-state noise stddev on x, y, z in m (default 0.05)",
@@ -81,12 +85,27 @@ int run_evaluate(std::span<const std::string> args) {
   const std::vector<core::Demonstration> demos =
       load_demos(demo_paths, policy.dynamics.dt_s, io::CommandSampling::kZeroOrderHold);
   const double t0 = io::steady_now_s();
-  const core::Table2 table = evaluate_table2(policy, demos, options);
+  std::ostringstream rollouts;
+  Table2RolloutObserver observer;
+  if (!rollouts_path.empty()) {
+    write_rollout_csv_header(rollouts);
+    observer = [&rollouts](core::PolicyKind kind, std::size_t demo, int seed_index,
+                           std::span<const core::State4> states) {
+      write_rollout_csv_rows(rollouts, policy_kind_name(kind), demo, seed_index, states);
+    };
+    for (std::size_t i = 0; i < demos.size(); ++i)
+      write_rollout_csv_rows(rollouts, "demonstration", i, 0, demos[i].state);
+  }
+  const core::Table2 table = evaluate_table2(policy, demos, options, observer);
   io::log_info(table.dvpf.rollouts, " rollouts per policy in ", io::steady_now_s() - t0, " s");
   std::ostringstream json;
   write_table2_json(json, table, demos.size(), options);
   io::write_file_atomic(json_path, json.str());
   io::log_info("wrote metrics ", json_path);
+  if (!rollouts_path.empty()) {
+    io::write_file_atomic(rollouts_path, rollouts.str());
+    io::log_info("wrote rollouts ", rollouts_path);
+  }
   std::cout << core::format_table2(table, domain);
   return 0;
 }

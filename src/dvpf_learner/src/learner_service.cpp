@@ -36,10 +36,6 @@ core::PolicyKind parse_kind(const std::string& v, const std::string& what) {
   throw BadRequest(what + ": expected dvpf or vanilla, got '" + v + "'");
 }
 
-const char* kind_name(core::PolicyKind k) {
-  return k == core::PolicyKind::kDvpf ? "dvpf" : "vanilla";
-}
-
 double steady_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -119,7 +115,8 @@ LearnerServiceParams parse_learner_service_params(std::string_view yaml, const s
     keys.insert({"config", "output_dir", "publish_field", "reward", "evaluate"});
     r.check_keys(root, "", keys);
     r.get_common(root, &p.common);
-    std::string config, out = p.output_dir.string(), field = kind_name(p.publish_field);
+    std::string config, out = p.output_dir.string(),
+                        field = std::string(policy_kind_name(p.publish_field));
     r.get(root, "", "config", &config);
     r.get(root, "", "output_dir", &out);
     r.get(root, "", "publish_field", &field);
@@ -130,13 +127,18 @@ LearnerServiceParams parse_learner_service_params(std::string_view yaml, const s
     }
     p.publish_field = field == "dvpf" ? core::PolicyKind::kDvpf : core::PolicyKind::kVanilla;
     if (const YAML::Node n = root["reward"]) {
-      r.check_keys(n, "reward", {"epochs", "seed", "temperature", "gamma", "learning_rate"});
+      r.check_keys(n, "reward",
+                   {"epochs", "seed", "temperature", "gamma", "learning_rate", "min_speed_mps",
+                    "min_altitude_m"});
       core::RewardTrainOptions& t = p.reward.train;
       r.get(n, "reward", "epochs", &t.epochs);
       r.get(n, "reward", "seed", &t.seed);
       r.get(n, "reward", "temperature", &t.temperature);
       r.get(n, "reward", "gamma", &t.vi.gamma);
       r.get(n, "reward", "learning_rate", &t.learning_rate);
+      r.get(n, "reward", "min_speed_mps", &t.steps.min_window_speed_mps);
+      r.get(n, "reward", "min_altitude_m", &t.steps.min_altitude_m);
+      if (!(t.steps.min_window_speed_mps >= 0.0)) r.fail("reward.min_speed_mps", "must be >= 0");
       if (t.epochs < 0) r.fail("reward.epochs", "must be >= 0");
       if (!(t.temperature > 0.0)) r.fail("reward.temperature", "must be > 0");
       if (!(t.vi.gamma >= 0.0 && t.vi.gamma < 1.0)) r.fail("reward.gamma", "must be in [0, 1)");
@@ -170,9 +172,11 @@ std::string to_yaml(const LearnerServiceParams& p) {
   const core::RolloutOptions& e = p.evaluate.rollout;
   s << estimator::common_to_yaml(p.common) << "config: \"" << p.config_file.string() << "\"\n"
     << "output_dir: \"" << p.output_dir.string() << "\"\n"
-    << "publish_field: " << kind_name(p.publish_field) << "\n"
+    << "publish_field: " << policy_kind_name(p.publish_field) << "\n"
     << "reward: {epochs: " << t.epochs << ", seed: " << t.seed << ", temperature: " << t.temperature
-    << ", gamma: " << t.vi.gamma << ", learning_rate: " << t.learning_rate << "}\n"
+    << ", gamma: " << t.vi.gamma << ", learning_rate: " << t.learning_rate
+    << ", min_speed_mps: " << t.steps.min_window_speed_mps
+    << ", min_altitude_m: " << t.steps.min_altitude_m << "}\n"
     << "evaluate: {seeds: " << e.seeds << ", seed: " << e.seed
     << ", start_noise_m: " << e.start_noise_m << "}\n";
   return s.str();
@@ -374,14 +378,18 @@ msg::LearnerReply LearnerService::learn_transition(Job& job) {
 }
 
 msg::LearnerReply LearnerService::learn_reward(Job& job) {
-  const RequestParams rp(job.request.parameters, {"transition", "epochs", "seed", "temperature",
-                                                  "gamma", "learning_rate", "field"});
+  const RequestParams rp(job.request.parameters,
+                         {"transition", "epochs", "seed", "temperature", "gamma", "learning_rate",
+                          "min_speed_mps", "min_altitude_m", "field"});
   RewardJobOptions options = params_.reward;
   rp.get("epochs", &options.train.epochs);
   rp.get("seed", &options.train.seed);
   rp.get("temperature", &options.train.temperature);
   rp.get("gamma", &options.train.vi.gamma);
   rp.get("learning_rate", &options.train.learning_rate);
+  rp.get("min_speed_mps", &options.train.steps.min_window_speed_mps);
+  rp.get("min_altitude_m", &options.train.steps.min_altitude_m);
+  options.train.steps.validate();
   core::PolicyKind field = params_.publish_field;
   if (const std::string* f = rp.find("field")) field = parse_kind(*f, "parameter 'field'");
   if (options.train.epochs < 0) throw BadRequest("parameter 'epochs': must be >= 0");
@@ -479,10 +487,11 @@ void LearnerService::publish_field(const io::PolicyBundle& policy, core::PolicyK
     std::lock_guard lock(mutex_);
     ++stats_.fields_published;
   }
-  io::log_info("learner: published the ", kind_name(kind), " policy field version ", field_version_,
-               " (", lattice.describe(), "); planner parameters must match: policy.dt_s ",
-               policy.dynamics.dt_s, ", policy.speed_prior_weight ", policy.speed.prior_weight,
-               ", policy.temperature ", policy.options.temperature);
+  io::log_info("learner: published the ", policy_kind_name(kind), " policy field version ",
+               field_version_, " (", lattice.describe(),
+               "); planner parameters must match: policy.dt_s ", policy.dynamics.dt_s,
+               ", policy.speed_prior_weight ", policy.speed.prior_weight, ", policy.temperature ",
+               policy.options.temperature);
 }
 
 }  // namespace dvpf::learner

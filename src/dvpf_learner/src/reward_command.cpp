@@ -45,7 +45,7 @@ int run_reward(std::span<const std::string> args) {
   int epochs = 0;
   std::uint64_t seed = 0;
   double temperature = 0.0, gamma = 0.0, learning_rate = 0.0, reward_decay = 0.0;
-  double min_altitude = 0.0, cruise_band = 0.0;
+  double min_altitude = 0.0, cruise_band = 0.0, min_speed = 0.0, speed_window = 0.0;
   bool zero_mean = false, no_zero_mean = false;
   io::ArgParser p("dvpf_learn reward",
                   "Learns the reward R(s, a) of DVPF (soft targets beta(a_t), continuous field)\n"
@@ -70,34 +70,47 @@ int run_reward(std::span<const std::string> args) {
   p.option("--seed", "N", "seed of the chunk shuffling (default 1)", &seed);
   p.option("--temperature", "T", "softmax temperature, training and run time (default 1)",
            &temperature);
-  p.option("--gamma", "G", "discount of value iteration in [0, 1) (default 0.95)", &gamma);
+  p.option("--gamma", "G", "discount of value iteration in [0, 1) (default 0.9)", &gamma);
   p.option("--lr", "RATE", "learning rate of the optimiser (default 0.05)", &learning_rate);
-  p.custom("--optimizer", "NAME", "sgd, rmsprop or adam (default adam)",
-           [&](const std::string& v) {
-             using O = core::RewardTrainOptions::Optimizer;
-             if (v == "sgd") {
-               options.train.optimizer = O::kSgd;
-             } else if (v == "rmsprop") {
-               options.train.optimizer = O::kRmsProp;
-             } else if (v == "adam") {
-               options.train.optimizer = O::kAdam;
-             } else {
-               throw io::UsageError("--optimizer: '" + v + "': must be sgd, rmsprop or adam");
-             }
-           });
+  p.custom("--optimizer", "NAME", "sgd, rmsprop or adam (default sgd)", [&](const std::string& v) {
+    using O = core::RewardTrainOptions::Optimizer;
+    if (v == "sgd") {
+      options.train.optimizer = O::kSgd;
+    } else if (v == "rmsprop") {
+      options.train.optimizer = O::kRmsProp;
+    } else if (v == "adam") {
+      options.train.optimizer = O::kAdam;
+    } else {
+      throw io::UsageError("--optimizer: '" + v + "': must be sgd, rmsprop or adam");
+    }
+  });
   p.option("--reward-decay", "D", "decoupled weight decay of R (default 0)", &reward_decay);
   p.flag("--zero-mean-reward", "re-centre R(s, .) to zero mean after every update", &zero_mean);
   p.flag("--no-zero-mean-reward", "do not re-centre R(s, .)", &no_zero_mean);
-  p.option("--min-altitude", "M", "train only on steps with z >= M (default: all steps)",
+  p.option("--min-altitude", "M",
+           "train only on steps with z >= M (default 0.3; below the floor, e.g. -1: all steps)",
            &min_altitude);
   p.option("--cruise-band", "M",
            "train only on steps within M below each demonstration's highest z "
            "(default: all steps; a negative M: all steps)",
            &cruise_band);
+  p.option("--min-speed", "MPS",
+           "train only on steps whose net speed over the speed window is >= MPS "
+           "(leaves out hovers; default 0.2; 0: all steps)",
+           &min_speed);
+  p.option("--speed-window", "S", "window of --min-speed in s (default 1)", &speed_window);
   io::add_log_level_option(p);
   if (!p.parse(args)) {
     std::cout << p.help();
     return 0;
+  }
+  if (p.given("--min-speed")) {
+    if (!(min_speed >= 0.0)) throw io::UsageError("--min-speed: must be >= 0");
+    options.train.steps.min_window_speed_mps = min_speed;
+  }
+  if (p.given("--speed-window")) {
+    if (!(speed_window >= 0.0)) throw io::UsageError("--speed-window: must be >= 0");
+    options.train.steps.speed_window_s = speed_window;
   }
   if (p.given("--epochs")) {
     if (epochs < 0) throw io::UsageError("--epochs: must be >= 0");
@@ -110,9 +123,9 @@ int run_reward(std::span<const std::string> args) {
   if (p.given("--reward-decay")) options.train.reward_decay = reward_decay;
   if (zero_mean) options.train.zero_mean_reward = true;
   if (no_zero_mean) options.train.zero_mean_reward = false;
-  if (p.given("--min-altitude")) options.train.min_altitude_m = min_altitude;
+  if (p.given("--min-altitude")) options.train.steps.min_altitude_m = min_altitude;
   if (p.given("--cruise-band")) {
-    options.train.cruise_band_m =
+    options.train.steps.cruise_band_m =
         cruise_band < 0.0 ? std::numeric_limits<double>::infinity() : cruise_band;
   }
 

@@ -15,7 +15,19 @@ core::RewardTrainOptions RewardJobOptions::default_train_options() {
   o.target = core::RewardTrainOptions::Target::kSoft;
   o.belief = core::RewardTrainOptions::BeliefSource::kMemberships;
   o.epochs = 20;
-  o.vi.gamma = 0.95;
+  // Plain SGD: sum_a dL/dR(s, a) = 0 for every step, so R(s, .) stays zero-mean per state and
+  // no cell accumulates a positive offset (with Adam's per-entry moments it does, and value
+  // iteration turns it into a sink that every rollout converges to).
+  o.optimizer = core::RewardTrainOptions::Optimizer::kSgd;
+  // gamma 0.9: value still pulls a rollout back onto the demonstrated path from ~10 cells,
+  // while a strongly rewarded cell with a slow (high self-transition) action gains less
+  // (V ~ R / (1 - gamma p_stay)). On the real circles 0.95 settles within one lap.
+  o.vi.gamma = 0.9;
+  // Stationary policies from moving steps only: hovers (net speed < 0.2 m/s over 1 s) and
+  // steps within 0.3 m of the floor teach fixed points (see core::StepSelection).
+  o.steps.min_window_speed_mps = 0.2;
+  o.steps.speed_window_s = 1.0;
+  o.steps.min_altitude_m = 0.3;
   return o;
 }
 
@@ -56,8 +68,8 @@ RewardJobResult learn_rewards(std::span<const core::Demonstration> demos,
   b.gamma = options.train.vi.gamma;
   b.options = options.policy;
   b.options.temperature = options.train.temperature;
-  const core::SpeedModel speed = core::SpeedModel::fit(
-      lattice, basis, demos, options.speed_prior_weight, options.train.min_scaled_l1);
+  const core::SpeedModel speed =
+      core::SpeedModel::fit(lattice, basis, demos, options.speed_prior_weight, options.train.steps);
   b.speed = io::SpeedModelParts::from(speed);
 
   const auto train = [&](core::PolicyKind kind, const core::RewardTrainOptions& o,

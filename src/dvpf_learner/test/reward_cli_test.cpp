@@ -6,8 +6,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <regex>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -98,9 +100,9 @@ TEST_F(RewardCliTest, RewardThenEvaluateWritesPolicyAndTable2) {
   EXPECT_TRUE(
       std::regex_search(compact(file("r.json")), std::regex("\"vanilla\":\\{\"final_loss\":")));
 
-  ASSERT_EQ(
-      run("evaluate --policy " + d_ + "/p.dvpf " + demos() + " --json " + d_ + "/e.json --seeds 2"),
-      0)
+  ASSERT_EQ(run("evaluate --policy " + d_ + "/p.dvpf " + demos() + " --json " + d_ +
+                "/e.json --seeds 2 --rollouts-csv " + d_ + "/rollouts.csv"),
+            0)
       << file("stderr.txt");
   const std::string out = file("stdout.txt");
   EXPECT_NE(out.find("Deep Vector Policy Fields"), std::string::npos) << out;
@@ -114,6 +116,20 @@ TEST_F(RewardCliTest, RewardThenEvaluateWritesPolicyAndTable2) {
           "\"rollouts\":4,")))
       << j;
   EXPECT_LT(std::stod(m[1]), std::stod(m[3])) << j;
+  EXPECT_TRUE(std::regex_search(
+      j, std::regex("\"coverage\":\\{\"dvpf\":[0-9.e+-]+,\"vanilla\":[0-9.e+-]+\\}")))
+      << j;
+  // The rollouts file: a header, then rows of both policies' rollouts and the demonstrations.
+  std::istringstream csv(file("rollouts.csv"));
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line, "policy,demo,seed,t,x,y,z,yaw");
+  std::map<std::string, std::size_t> rows;
+  while (std::getline(csv, line)) ++rows[line.substr(0, line.find(','))];
+  EXPECT_EQ(rows.size(), 3u);
+  EXPECT_GT(rows["demonstration"], 0u);
+  EXPECT_EQ(rows["dvpf"], rows["vanilla"]);
+  EXPECT_EQ(rows["dvpf"], 2 * rows["demonstration"]);  // 2 seeds, rollouts as long as the demos
 }
 
 // Tests the mismatch and wrong-file errors: a config lattice other than the model's, a policy

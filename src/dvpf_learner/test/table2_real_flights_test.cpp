@@ -24,19 +24,18 @@ constexpr double kMaxDvpfDeviation = 0.05;
 constexpr double kMinDeviationRatio = 4.0;
 
 // The experiment's settings: every default of dvpf_learn (transition: lattice 34x34x21x16 =
-// 388,416 cells, 16 Hz, 30 epochs; reward: 20 epochs per policy, gamma 0.95, temperature 1,
-// lr 0.05; evaluate: 5 seeds per flight, 0.05 m start noise, kinematic plant bounded by the
-// lattice), except the reward's optimiser and step selection below. About 12 s on the 2-core
-// development machine (transition 2 s, reward 8 s, rollouts 0.3 s).
+// 388,416 cells, 16 Hz, 30 epochs; reward: 20 epochs per policy, plain SGD at 0.05, gamma 0.9,
+// temperature 1, moving steps only (net speed >= 0.2 m/s over 1 s, z >= 0.3 m); evaluate: 5
+// seeds per flight, 0.05 m start noise, kinematic plant bounded by the lattice). About 15 s on
+// the 2-core development machine.
 io::DvpfConfig table2_config() { return {}; }
-// Reward: the defaults except plain SGD (R(s, .) stays zero-mean per state; with Adam every
-// rollout converged to one sink) and cruise steps only (z >= 0.3 m and within 0.15 m of each
-// flight's highest z; the landing descent made a sink at the landing spot).
-RewardJobOptions table2_reward_options() {
+RewardJobOptions table2_reward_options() { return {}; }
+// The paper's protocol on these flights also needs the cruise phase only (steps within 0.15 m
+// of each flight's highest z): the take-off climb, the hover before the circle and the landing
+// are where the vanilla baseline stalls on the path, which the to-path deviation rewards.
+RewardJobOptions cruise_reward_options() {
   RewardJobOptions o;
-  o.train.optimizer = core::RewardTrainOptions::Optimizer::kSgd;
-  o.train.min_altitude_m = 0.3;
-  o.train.cruise_band_m = 0.15;
+  o.train.steps.cruise_band_m = 0.15;
   return o;
 }
 EvaluateJobOptions table2_evaluate_options() { return {}; }
@@ -45,44 +44,79 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Tests that DVPF reproduces the real circles within the Table 2 targets and beats vanilla.
-TEST(Table2RealFlightsTest, DvpfBeatsVanillaOnRealCircles) {
-  if (!std::filesystem::is_directory(kDir)) {
-    GTEST_SKIP() << "real flights not found at " << kDir.string()
-                 << " (../shared/data/real_flights next to the repository); skipping";
-  }
-  const io::DvpfConfig config = table2_config();
+struct RealFlights {
   std::vector<core::Demonstration> demos;
-  for (int i = 0; i <= 4; ++i) {
-    demos.push_back(io::load_demonstration_csv(kDir / ("circle_T" + std::to_string(i) + ".csv"),
-                                               config.csv_options()));
-  }
+  TransitionJobResult transition;
+};
+
+const RealFlights& real_flights() {
+  static const RealFlights flights = [] {
+    RealFlights f;
+    const io::DvpfConfig config = table2_config();
+    for (int i = 0; i <= 4; ++i) {
+      f.demos.push_back(io::load_demonstration_csv(kDir / ("circle_T" + std::to_string(i) + ".csv"),
+                                                   config.csv_options()));
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    f.transition = learn_transitions(f.demos, config);
+    std::cout << "transition kernels in " << seconds_since(t0) << " s; Table 1 all "
+              << f.transition.table1.all << "\n";
+    return f;
+  }();
+  return flights;
+}
+
+struct Table2Run {
+  core::Table2 table;
+  RewardJobResult reward;
+};
+
+Table2Run run_table2(const RewardJobOptions& reward_options, const std::string& label) {
+  const RealFlights& f = real_flights();
   const auto t0 = std::chrono::steady_clock::now();
-  const TransitionJobResult transition = learn_transitions(demos, config);
-  const double t_transition = seconds_since(t0);
-  const RewardJobOptions reward_options = table2_reward_options();
-  const RewardJobResult reward = learn_rewards(demos, transition.model, reward_options);
-  const double t_reward = seconds_since(t0) - t_transition;
-  const core::Table2 table = evaluate_table2(reward.policy, demos, table2_evaluate_options());
-  const double t_total = seconds_since(t0);
-  std::cout << core::format_table2(table, "real circles T0-T4") << "lattice "
-            << core::Lattice(config.lattice).describe() << ", " << table.dvpf.rollouts
-            << " rollouts per policy; Table 1 all " << transition.table1.all << "; final loss dvpf "
-            << reward.dvpf_final_loss << " vanilla " << reward.vanilla_final_loss
-            << "\ntime: transition " << t_transition << " s, reward " << t_reward << " s, evaluate "
-            << t_total - t_transition - t_reward << " s\n";
-  // The symmetric deviation (also path -> rollout) shows whether the rollouts cover the circle
-  // (a rollout that stays near the start scores well on the to-path metric alone).
-  EvaluateJobOptions symmetric = table2_evaluate_options();
-  symmetric.rollout.deviation = core::DeviationMetric::kSymmetric;
-  const core::Table2 sym = evaluate_table2(reward.policy, demos, symmetric);
-  std::cout << "symmetric deviation: dvpf " << sym.dvpf.deviation << ", vanilla "
-            << sym.vanilla.deviation << "\n";
-  EXPECT_EQ(table.dvpf.rollouts,
+  Table2Run run;
+  run.reward = learn_rewards(f.demos, f.transition.model, reward_options);
+  const double t_reward = seconds_since(t0);
+  run.table = evaluate_table2(run.reward.policy, f.demos, table2_evaluate_options());
+  std::cout << core::format_table2(run.table, label) << "coverage (path -> rollout): dvpf "
+            << run.table.dvpf.coverage << ", vanilla " << run.table.vanilla.coverage << "; "
+            << run.table.dvpf.rollouts << " rollouts per policy; final loss dvpf "
+            << run.reward.dvpf_final_loss << " vanilla " << run.reward.vanilla_final_loss
+            << "\ntime: reward " << t_reward << " s, evaluate " << seconds_since(t0) - t_reward
+            << " s\n";
+  return run;
+}
+
+#define DVPF_SKIP_WITHOUT_REAL_FLIGHTS()                                               \
+  if (!std::filesystem::is_directory(kDir)) {                                          \
+    GTEST_SKIP() << "real flights not found at " << kDir.string()                      \
+                 << " (../shared/data/real_flights next to the repository); skipping"; \
+  }
+
+// Tests that with every default DVPF flies the demonstrated circles (the rollouts cover the
+// path: path -> rollout distance), within the deviation target, smoother than vanilla, which
+// covers far less of the path.
+TEST(Table2RealFlightsTest, DefaultsFlyTheCircle) {
+  DVPF_SKIP_WITHOUT_REAL_FLIGHTS();
+  const Table2Run run = run_table2(table2_reward_options(), "real circles T0-T4");
+  const core::Table2& t = run.table;
+  EXPECT_EQ(t.dvpf.rollouts,
             5u * static_cast<std::size_t>(table2_evaluate_options().rollout.seeds));
-  EXPECT_LE(table.dvpf.deviation, kMaxDvpfDeviation);
-  EXPECT_LE(kMinDeviationRatio * table.dvpf.deviation, table.vanilla.deviation);
-  EXPECT_LT(table.dvpf.max_accel, table.vanilla.max_accel);
+  EXPECT_LE(t.dvpf.deviation, kMaxDvpfDeviation);
+  EXPECT_LT(t.dvpf.max_accel, t.vanilla.max_accel);
+  EXPECT_LE(kMinDeviationRatio * t.dvpf.coverage, t.vanilla.coverage);
+}
+
+// Tests the Table 2 targets under the paper's protocol (to-path deviation), training on
+// the cruise phase.
+TEST(Table2RealFlightsTest, CruiseDvpfBeatsVanillaOnRealCircles) {
+  DVPF_SKIP_WITHOUT_REAL_FLIGHTS();
+  const Table2Run run = run_table2(cruise_reward_options(), "real circles T0-T4, cruise");
+  const core::Table2& t = run.table;
+  EXPECT_LE(t.dvpf.deviation, kMaxDvpfDeviation);
+  EXPECT_LE(kMinDeviationRatio * t.dvpf.deviation, t.vanilla.deviation);
+  EXPECT_LT(t.dvpf.max_accel, t.vanilla.max_accel);
+  EXPECT_LE(kMinDeviationRatio * t.dvpf.coverage, t.vanilla.coverage);
 }
 
 }  // namespace

@@ -81,15 +81,17 @@ SpeedModel::SpeedModel(const Lattice& lattice, double prior_weight)
 
 SpeedModel SpeedModel::fit(const Lattice& lattice, const ActionBasis& basis,
                            std::span<const Demonstration> demos, double prior_weight,
-                           double min_scaled_l1) {
+                           const StepSelection& selection) {
+  selection.validate();
   SpeedModel m(lattice, prior_weight);
   double sum = 0.0;
   std::size_t count = 0;
   for (const Demonstration& d : demos) {
     d.validate();
+    const std::vector<bool> selected = select_steps(d, basis, selection);
     for (std::size_t t = 0; t < d.steps(); ++t) {
+      if (!selected[t]) continue;
       const double speed = basis.scaled_l1(d.action[t]);
-      if (speed < min_scaled_l1) continue;
       const Memberships mb = lattice.memberships(d.state[t]);
       for (int i = 0; i < Memberships::kCorners; ++i) {
         const std::size_t c = mb.index[static_cast<std::size_t>(i)];

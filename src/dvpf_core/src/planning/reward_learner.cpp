@@ -28,14 +28,12 @@ void validate(const RewardTrainOptions& o) {
   if (!(o.epsilon > 0.0)) fail("epsilon", o.epsilon, "> 0");
   if (!(o.reward_decay >= 0.0) || !std::isfinite(o.reward_decay))
     fail("reward_decay", o.reward_decay, "finite and >= 0");
-  if (!(o.cruise_band_m >= 0.0)) fail("cruise_band_m", o.cruise_band_m, ">= 0");
-  if (std::isnan(o.min_altitude_m)) fail("min_altitude_m", o.min_altitude_m, "not NaN");
   if (o.epochs < 0) fail("epochs", o.epochs, ">= 0");
   if (o.chunk_steps == 0) fail("chunk_steps", 0.0, ">= 1");
-  if (!(o.min_scaled_l1 >= 0.0)) fail("min_scaled_l1", o.min_scaled_l1, ">= 0");
   if (o.final_sweeps < 0) fail("final_sweeps", o.final_sweeps, ">= 0");
   if (!(o.belief_min_prob >= 0.0 && o.belief_min_prob < 1.0))
     fail("belief_min_prob", o.belief_min_prob, "in [0, 1)");
+  o.steps.validate();
 }
 
 SparseBelief truncate(const SparseBelief& b, double min_prob) {
@@ -99,20 +97,14 @@ void RewardLearner::add_demonstrations(std::span<const Demonstration> demos) {
       bf = std::make_unique<BeliefFilter>(lattice_, options_.filter);
       bf->reset(d.state[0]);
     }
-    double min_z = options_.min_altitude_m;
-    if (std::isfinite(options_.cruise_band_m) && d.steps() > 0) {
-      double top = -std::numeric_limits<double>::infinity();
-      for (std::size_t t = 0; t < d.steps(); ++t) top = std::max(top, d.state[t].z());
-      min_z = std::max(min_z, top - options_.cruise_band_m);
-    }
+    const std::vector<bool> selected = select_steps(d, basis_, options_.steps);
     for (std::size_t t = 0; t < d.steps(); ++t) {
       const Beta beta = basis_.beta(d.action[t]);
       if (filter && t > 0) {
         bf->predict(model_.blend(basis_.beta(d.action[t - 1])));
         bf->correct(d.state[t]);
       }
-      if (basis_.scaled_l1(d.action[t]) >= options_.min_scaled_l1 &&
-          d.state[t].z() >= min_z) {
+      if (selected[t]) {
         RewardSample s;
         if (filter) {
           s.belief = truncate(bf->belief(), options_.belief_min_prob);

@@ -126,14 +126,16 @@ double max_acceleration(const Lattice& lattice, std::span<const State4> rollout_
 }
 
 PolicyMetrics evaluate_policy(const Lattice& lattice, VelocityPolicy& policy, Plant& plant,
-                              std::span<const Demonstration> demos, const RolloutOptions& options) {
+                              std::span<const Demonstration> demos, const RolloutOptions& options,
+                              const RolloutObserver& observer) {
   if (options.seeds < 1) throw std::invalid_argument("evaluate_policy: seeds must be >= 1");
   if (!(options.start_noise_m >= 0.0) || !(options.start_noise_yaw_rad >= 0.0))
     throw std::invalid_argument("evaluate_policy: start noise must be >= 0");
   PolicyMetrics m;
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
-  for (const Demonstration& d : demos) {
+  for (std::size_t di = 0; di < demos.size(); ++di) {
+    const Demonstration& d = demos[di];
     d.validate();
     if (d.state.empty()) continue;
     const std::size_t steps = options.steps > 0 ? options.steps : d.steps();
@@ -143,13 +145,14 @@ PolicyMetrics evaluate_policy(const Lattice& lattice, VelocityPolicy& policy, Pl
       for (int i = 0; i < 3; ++i) start[i] += options.start_noise_m * normal(rng);
       start[3] = wrap_angle(start[3] + options.start_noise_yaw_rad * normal(rng));
       const std::vector<State4> states = rollout(policy, plant, start, steps, dt);
+      const double coverage = trajectory_deviation(lattice, d.state, states);
+      m.coverage += coverage;
       switch (options.deviation) {
         case DeviationMetric::kToPath:
           m.deviation += trajectory_deviation(lattice, states, d.state);
           break;
         case DeviationMetric::kSymmetric:
-          m.deviation += 0.5 * (trajectory_deviation(lattice, states, d.state) +
-                                trajectory_deviation(lattice, d.state, states));
+          m.deviation += 0.5 * (trajectory_deviation(lattice, states, d.state) + coverage);
           break;
         case DeviationMetric::kTimeAligned:
           m.deviation += time_aligned_deviation(lattice, states, d.state);
@@ -157,11 +160,13 @@ PolicyMetrics evaluate_policy(const Lattice& lattice, VelocityPolicy& policy, Pl
       }
       m.max_accel += max_acceleration(lattice, states);
       ++m.rollouts;
+      if (observer) observer(di, k, states);
     }
   }
   if (m.rollouts > 0) {
     m.deviation /= static_cast<double>(m.rollouts);
     m.max_accel /= static_cast<double>(m.rollouts);
+    m.coverage /= static_cast<double>(m.rollouts);
   }
   return m;
 }

@@ -13,6 +13,7 @@
 #include "dvpf/core/belief.hpp"
 #include "dvpf/core/demonstration.hpp"
 #include "dvpf/core/lattice.hpp"
+#include "dvpf/core/step_selection.hpp"
 
 namespace dvpf::core {
 
@@ -50,12 +51,12 @@ class SpeedModel {
   /// An empty model (global mean 0) on a lattice.
   explicit SpeedModel(const Lattice& lattice, double prior_weight = 1.0);
 
-  /// Throws std::invalid_argument on a bad demonstration or prior_weight <= 0.
-  /// Steps slower than min_scaled_l1 (hover, sensor noise at rest) are left out, as in
-  /// RewardTrainOptions::min_scaled_l1; use the same value for both.
+  /// Throws std::invalid_argument on a bad demonstration, a bad selection or
+  /// prior_weight <= 0. Only the selected steps count (hover and rest are left out); use the
+  /// selection the reward was learned with (RewardTrainOptions::steps).
   static SpeedModel fit(const Lattice& lattice, const ActionBasis& basis,
                         std::span<const Demonstration> demos, double prior_weight = 1.0,
-                        double min_scaled_l1 = 0.0);
+                        const StepSelection& selection = {});
   /// From stored parts (policy files). Throws std::invalid_argument on size mismatch,
   /// negative or non-finite entries, or prior_weight <= 0.
   static SpeedModel from_parts(const Lattice& lattice, std::vector<double> weight,

@@ -14,6 +14,7 @@
 #include "dvpf/core/demonstration.hpp"
 #include "dvpf/core/lattice.hpp"
 #include "dvpf/core/qmdp_policy.hpp"
+#include "dvpf/core/step_selection.hpp"
 #include "dvpf/core/transition_model.hpp"
 #include "dvpf/core/value_iteration.hpp"
 
@@ -65,13 +66,9 @@ struct RewardTrainOptions {
   /// accumulate a positive reward that value iteration turns into a sink
   /// (V ~ R / (1 - gamma p_stay) through the kernels' stay mass).
   bool zero_mean_reward = false;
-  /// Steps whose state o_t has z below this (m) are not trained on (take-off and landing on
-  /// the floor, where descending actions fold back onto the bottom layer). -inf: all steps.
-  double min_altitude_m = -std::numeric_limits<double>::infinity();
-  /// Cruise phase only: steps of a demonstration whose z is below that demonstration's highest
-  /// z minus cruise_band_m are not trained on (take-off, landing and the climb and descent
-  /// between floor and cruise altitude). +inf: all steps. Applies with min_altitude_m.
-  double cruise_band_m = std::numeric_limits<double>::infinity();
+  /// The demonstration steps trained on (moving, above the floor, optionally the cruise phase
+  /// only); see StepSelection. Defaults: every step with a nonzero action.
+  StepSelection steps;
   int epochs = 20;
   /// Delayed feedback: each demonstration is split into consecutive "trajectories" of at most
   /// chunk_steps steps; one VI sweep runs after each. A 15,000-step demonstration at 128 steps
@@ -79,8 +76,6 @@ struct RewardTrainOptions {
   std::size_t chunk_steps = 128;
   bool shuffle_chunks = true;  ///< chunk order reshuffled every epoch (seeded)
   std::uint64_t seed = 1;
-  /// Steps whose action has scaled L1 speed below this (hover) are skipped: no direction.
-  double min_scaled_l1 = 1e-3;
   /// After the last epoch, ValueIteration::solve(final_sweeps) propagates the reward
   /// (0: none). Uses vi.tolerance.
   int final_sweeps = 200;

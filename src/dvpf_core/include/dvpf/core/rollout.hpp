@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -96,18 +97,29 @@ struct RolloutOptions {
   DeviationMetric deviation = DeviationMetric::kToPath;
 };
 
-/// Averages over rollouts: deviation is the mean of trajectory_deviation; max_accel the mean of
-/// each rollout's max_acceleration.
+/// Averages over rollouts: deviation is the mean of the chosen DeviationMetric; max_accel the
+/// mean of each rollout's max_acceleration; coverage the mean of trajectory_deviation(path,
+/// rollout), i.e. how far the demonstrated path is from the rollout (small only when the
+/// rollout flies the whole path; a rollout that stalls near the start scores well on the
+/// to-path deviation but not here). symmetric = (to-path + coverage) / 2 per rollout.
 struct PolicyMetrics {
   double deviation = 0.0;
   double max_accel = 0.0;
+  double coverage = 0.0;
   std::size_t rollouts = 0;
 };
 
+/// Sees every rollout of evaluate_policy: the demonstration's index, the seed index
+/// (0 .. seeds - 1) and the rolled-out states (steps + 1, the start first).
+using RolloutObserver =
+    std::function<void(std::size_t demo, int seed, std::span<const State4> states)>;
+
 /// Rolls the policy out `seeds` times per demonstration and averages the metrics. The same
-/// options give the same start states for every policy (paired comparison).
+/// options give the same start states for every policy (paired comparison). `observer`
+/// (optional) is called after each rollout, e.g. to record the trajectories.
 PolicyMetrics evaluate_policy(const Lattice& lattice, VelocityPolicy& policy, Plant& plant,
-                              std::span<const Demonstration> demos, const RolloutOptions& options);
+                              std::span<const Demonstration> demos, const RolloutOptions& options,
+                              const RolloutObserver& observer = {});
 
 /// The paper's Table 2 for one experimental domain: DVPF beside the vanilla QMDP-RCNN.
 struct Table2 {

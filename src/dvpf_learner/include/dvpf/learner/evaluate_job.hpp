@@ -4,8 +4,10 @@
 // acceleration, normalised by the lattice diagonal). No argument parsing, no file access.
 #pragma once
 
+#include <functional>
 #include <ostream>
 #include <span>
+#include <string_view>
 
 #include "dvpf/core/demonstration.hpp"
 #include "dvpf/core/rollout.hpp"
@@ -26,16 +28,31 @@ struct EvaluateJobOptions {
   static core::RolloutOptions default_rollout_options();
 };
 
+/// Sees every rollout of evaluate_table2 (which policy, which demonstration, which seed).
+using Table2RolloutObserver = std::function<void(core::PolicyKind kind, std::size_t demo, int seed,
+                                                 std::span<const core::State4> states)>;
+
 /// Table 2 of the bundle's two policies on the kinematic plant; paired start states (the same
 /// for both policies). Throws std::invalid_argument when a demonstration's dt_s differs from
-/// the policy's, or there is no demonstration.
+/// the policy's, or there is no demonstration. `observer` (optional) sees each rollout.
 core::Table2 evaluate_table2(const io::PolicyBundle& policy,
                              std::span<const core::Demonstration> demos,
-                             const EvaluateJobOptions& options = {});
+                             const EvaluateJobOptions& options = {},
+                             const Table2RolloutObserver& observer = {});
+
+/// Rollouts as CSV, one row per state: `policy,demo,seed,t,x,y,z,yaw` (policy dvpf, vanilla
+/// or demonstration (the demonstrated path itself, seed 0), demo the 0-based index in the order
+/// given, t the step index).
+void write_rollout_csv_header(std::ostream& out);
+void write_rollout_csv_rows(std::ostream& out, std::string_view policy, std::size_t demo, int seed,
+                            std::span<const core::State4> states);
+/// "dvpf" or "vanilla".
+std::string_view policy_kind_name(core::PolicyKind kind);
 
 /// `{"table2": {"dvpf": {"deviation": d, "max_accel": a}, "vanilla": {"deviation": d,
-/// "max_accel": a}}, "rollouts": n, "demonstrations": m, "seeds": s}`: n rollouts per policy
-/// (m demonstrations times s seeds).
+/// "max_accel": a}}, "rollouts": n, "demonstrations": m, "seeds": s, "deviation_metric":
+/// "to_path" | "symmetric" | "time_aligned", "coverage": {"dvpf": c, "vanilla": c}}`: n
+/// rollouts per policy (m demonstrations times s seeds); coverage is PolicyMetrics::coverage.
 void write_table2_json(std::ostream& out, const core::Table2& table, std::size_t demonstrations,
                        const EvaluateJobOptions& options);
 

@@ -28,12 +28,14 @@ struct RewardJobOptions {
   /// train.temperature, so training and run time agree).
   core::PolicyOptions policy;
   /// core::SpeedModel prior weight (fitted on the demonstrations, hover steps left out with
-  /// train.min_scaled_l1).
+  /// train.steps).
   double speed_prior_weight = 1.0;
 
-  /// The defaults of dvpf_learn reward: 20 epochs, gamma 0.95, Adam at 0.05, 128-step chunks,
-  /// teacher-forced memberships, every step, seed 1. (The real-circle Table 2 experiment uses
-  /// plain SGD and cruise steps only: see table2_real_flights_test.cpp.)
+  /// The defaults of dvpf_learn reward: 20 epochs, gamma 0.9, plain SGD at 0.05, 128-step
+  /// chunks, teacher-forced memberships, seed 1; moving steps only (net speed >= 0.2 m/s over
+  /// 1 s, z >= 0.3 m). The core's RewardTrainOptions defaults are the paper's plain setting
+  /// (Adam, gamma 0.95, every step); these are what works on real flights with take-off,
+  /// hovers and landing (docs/ARCHITECTURE.md, "Table 2").
   static core::RewardTrainOptions default_train_options();
 };
 
