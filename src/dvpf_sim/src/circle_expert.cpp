@@ -50,6 +50,8 @@ void CircleExpertParams::validate() const {
   const double lowest =
       plane == CirclePlane::kVertical ? center_W_m.z() - radius_m : center_W_m.z();
   need(lowest > 0.2, "center_W_m.z (circle must stay 0.2 m above the floor)", lowest);
+  need(!land_on_circle || plane == CirclePlane::kHorizontal,
+       "land_on_circle (horizontal circles only)", land_on_circle ? 1.0 : 0.0);
 }
 
 CircleTrajectory::CircleTrajectory(const CircleExpertParams& params, double initial_yaw_rad)
@@ -70,7 +72,7 @@ CircleTrajectory::CircleTrajectory(const CircleExpertParams& params, double init
   t_out_start_ = t_climb_ + kHover_s;
   t_laps_start_ = t_out_start_ + t_spiral_;
   t_in_start_ = t_laps_start_ + t_laps_;
-  t_hover_end_ = t_in_start_ + t_spiral_ + kHover_s;
+  t_hover_end_ = t_in_start_ + (p_.land_on_circle ? 0.0 : t_spiral_) + kHover_s;
   t_end_ = t_hover_end_ + t_climb_;
   // Start yaw within pi of the first tangent so the blend turns the short way.
   const double tangent0 = (p_.yaw_mode == YawMode::kTangent && p_.plane == CirclePlane::kHorizontal)
@@ -116,6 +118,10 @@ CircleReference CircleTrajectory::at(double t) const {
     theta_dot = omega_;
     yaw = tangent ? theta + yaw_target_base : p_.fixed_yaw_rad;
     ref.in_laps = true;
+  } else if (t < t_hover_end_ && p_.land_on_circle) {
+    radius = p_.radius_m;
+    theta = theta_laps_end;
+    yaw = tangent ? theta + yaw_target_base : p_.fixed_yaw_rad;
   } else if (t < t_hover_end_) {
     const double u = std::min(1.0, (t - t_in_start_) / t_spiral_);
     radius = p_.radius_m * (1.0 - smoothstep(u));
@@ -129,7 +135,13 @@ CircleReference CircleTrajectory::at(double t) const {
     const double z = (c.z() + 0.05) * (1.0 - smoothstep(u)) - 0.05;
     base = floor_c + Eigen::Vector3d(0, 0, z);
     base_dot = Eigen::Vector3d(0, 0, -(c.z() + 0.05) * smoothstep_dot(u) / t_climb_);
-    const double theta_final = theta_laps_end + omega_ * t_spiral_ * (1.0 - smoothstep_int(1.0));
+    const double theta_final =
+        p_.land_on_circle ? theta_laps_end
+                          : theta_laps_end + omega_ * t_spiral_ * (1.0 - smoothstep_int(1.0));
+    if (p_.land_on_circle) {
+      radius = p_.radius_m;
+      theta = theta_final;
+    }
     yaw = tangent ? theta_final + yaw_target_base : p_.fixed_yaw_rad;
     ref.done = t >= t_end_;
   }

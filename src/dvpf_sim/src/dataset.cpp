@@ -211,6 +211,7 @@ DatasetSummary generate_dataset(const DatasetOptions& options_in,
       cp.center_W_m = Eigen::Vector3d(-0.1, -0.1, detail::uniform(rng, 0.7, 0.85));
       cp.yaw_offset_rad = detail::uniform(rng, -0.3, 0.3);
       cp.laps = detail::uniform_int(rng, 2, 5);
+      cp.land_on_circle = true;
     } else {
       cp.plane = CirclePlane::kVertical;
       cp.radius_m = detail::uniform(rng, 0.6, 0.75);

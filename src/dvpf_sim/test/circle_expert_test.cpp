@@ -127,6 +127,44 @@ TEST(CircleExpertTest, ReferenceIsContinuous) {
   }
 }
 
+// Tests land_on_circle: the reference is continuous, hovers and lands on the circle where the
+// laps end (not back at the take-off point), and the flown demonstration lands there.
+TEST(CircleExpertTest, LandsOnTheCircleWhereTheLapsEnd) {
+  CircleExpertParams cp;
+  cp.laps = 1;
+  cp.land_on_circle = true;
+  const CircleTrajectory traj(cp, 0.0);
+  CircleReference prev = traj.at(0.0);
+  for (double t = 0.01; t < traj.duration_s(); t += 0.01) {
+    const CircleReference r = traj.at(t);
+    EXPECT_LT((r.p_W_m - prev.p_W_m).norm(), 0.03) << "t=" << t;
+    EXPECT_LT(std::abs(r.yaw_rad - prev.yaw_rad), 0.05) << "t=" << t;
+    prev = r;
+  }
+  const CircleReference end = traj.at(traj.duration_s());
+  EXPECT_TRUE(end.done);
+  EXPECT_NEAR(
+      traj.distance_to_circle_m(Eigen::Vector3d(end.p_W_m.x(), end.p_W_m.y(), cp.center_W_m.z())),
+      0.0, 1e-9);
+  const Eigen::Vector2d takeoff = cp.center_W_m.head<2>();
+  EXPECT_NEAR((end.p_W_m.head<2>() - takeoff).norm(), cp.radius_m, 1e-9);
+  // Shorter than the spiral-in variant by the spiral's duration.
+  CircleExpertParams spiral = cp;
+  spiral.land_on_circle = false;
+  EXPECT_LT(traj.duration_s(), CircleTrajectory(spiral, 0.0).duration_s() - 2.9);
+
+  Simulator sim(config_below(cp, 3));
+  const Demonstration demo = fly_circle(sim, cp);
+  EXPECT_TRUE(demo.completed);
+  EXPECT_FALSE(demo.collided);
+  EXPECT_LT(demo.samples.back().p_W_m.z(), 0.01) << "ends on the floor";
+  EXPECT_NEAR((demo.samples.back().p_W_m.head<2>() - takeoff).norm(), cp.radius_m, 0.15);
+  cp.plane = CirclePlane::kVertical;
+  cp.center_W_m.z() = 1.0;
+  cp.radius_m = 0.6;
+  EXPECT_THROW(cp.validate(), SimError);
+}
+
 // Tests that invalid parameters are rejected with the field named.
 TEST(CircleExpertTest, RejectsInvalidParams) {
   CircleExpertParams cp;

@@ -1,5 +1,6 @@
 // Circle expert, like the real mocap flights: take off, spiral out, N laps of a horizontal or
-// vertical circle, spiral back in, land. It flies through velocity commands (DVPF's actions).
+// vertical circle, spiral back in and land (or, with land_on_circle, hover and land where the
+// laps end). It flies through velocity commands (DVPF's actions).
 #pragma once
 
 #include <atomic>
@@ -21,6 +22,11 @@ struct CircleExpertParams {
   double radius_m = 1.75;
   double speed_mps = 1.4;
   int laps = 2;
+  /// Horizontal circles only: after the laps, hover and land on the circle where they end (as
+  /// real flights often do) instead of spiralling back to the take-off point. Take-off and
+  /// landing then do not share one column, where a stationary policy learned from the flight
+  /// could not tell climbing from descending.
+  bool land_on_circle = false;
   /// Clockwise seen from above (horizontal) or from -y rotated by plane_heading (vertical).
   bool clockwise = true;
   /// Vertical circles lie in the plane spanned by (cos h, sin h, 0) and world z.
