@@ -13,7 +13,6 @@ find_package(dvpf_core REQUIRED)
 find_package(dvpf_io REQUIRED)
 find_package(dvpf_transport REQUIRED)
 find_package(dvpf_transport_dds REQUIRED)
-find_package(dvpf_vehicle_link REQUIRED)  # topics.hpp (names and QoS of every topic)
 find_package(yaml-cpp REQUIRED)
 # Only PCL common: the point type of the voxelizer.
 find_package(PCL 1.10 REQUIRED COMPONENTS common)
@@ -38,7 +37,7 @@ dvpf_project_target(dvpf_estimator_node_support)
 target_include_directories(dvpf_estimator_node_support PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(dvpf_estimator_node_support PUBLIC dvpf_io::dvpf_io
-  dvpf_transport::dvpf_transport dvpf_vehicle_link::topics yaml-cpp Threads::Threads)
+  dvpf_transport::dvpf_transport yaml-cpp Threads::Threads)
 
 # The nodes (transport adapters) and their parameters.
 add_library(dvpf_estimator_nodes SHARED

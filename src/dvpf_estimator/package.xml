@@ -10,7 +10,6 @@
   <depend>dvpf_io</depend>
   <depend>dvpf_transport</depend>
   <depend>dvpf_transport_dds</depend>
-  <depend>dvpf_vehicle_link</depend>
   <depend>yaml-cpp</depend>
   <depend>libpcl-dev</depend>
   <test_depend>gtest</test_depend>

@@ -6,7 +6,6 @@ find_package(dvpf_core REQUIRED)
 find_package(dvpf_io REQUIRED)
 find_package(dvpf_transport REQUIRED)
 find_package(dvpf_transport_dds REQUIRED)
-find_package(dvpf_vehicle_link REQUIRED)  # topics.hpp
 find_package(dvpf_estimator REQUIRED)     # node_support (common node main, heartbeat), conversions
 find_package(dvpf_planner REQUIRED)       # policy_field_codec (the agreed PolicyField layout)
 include(GNUInstallDirs)
@@ -30,13 +29,19 @@ add_library(dvpf_learner_service_lib STATIC src/learner_service.cpp)
 dvpf_project_target(dvpf_learner_service_lib)
 target_link_libraries(dvpf_learner_service_lib PUBLIC dvpf_learner_lib
   dvpf_estimator::node_support dvpf_estimator::logic dvpf_planner::logic
-  dvpf_vehicle_link::topics dvpf_transport::dvpf_transport)
+  dvpf_transport::dvpf_transport)
 add_executable(dvpf_learner_service src/service_main.cpp)
 dvpf_project_target(dvpf_learner_service)
 target_link_libraries(dvpf_learner_service PRIVATE dvpf_learner_service_lib
   dvpf_transport_dds::dvpf_transport_dds)
 
-install(TARGETS dvpf_learn dvpf_learner_service RUNTIME DESTINATION bin)
+# The command-line client of the service (one request, progress, reply metrics).
+add_executable(dvpf_learner_client src/client_main.cpp)
+dvpf_project_target(dvpf_learner_client)
+target_link_libraries(dvpf_learner_client PRIVATE dvpf_estimator::node_support
+  dvpf_transport::dvpf_transport dvpf_transport_dds::dvpf_transport_dds)
+
+install(TARGETS dvpf_learn dvpf_learner_service dvpf_learner_client RUNTIME DESTINATION bin)
 install(DIRECTORY config/ DESTINATION share/dvpf_learner/config)
 install(FILES package.xml DESTINATION share/dvpf_learner)
 
@@ -59,6 +64,12 @@ if(BUILD_TESTING)
       DVPF_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     add_dependencies(dvpf_learner_${t}_test dvpf_learner_service)
   endforeach()
+  dvpf_add_gtest(dvpf_learner_client_dds_test SOURCES test/learner_client_dds_test.cpp)
+  target_compile_definitions(dvpf_learner_client_dds_test PRIVATE
+    DVPF_LEARNER_SERVICE_EXE="$<TARGET_FILE:dvpf_learner_service>"
+    DVPF_LEARNER_CLIENT_EXE="$<TARGET_FILE:dvpf_learner_client>")
+  add_dependencies(dvpf_learner_client_dds_test dvpf_learner_service dvpf_learner_client)
+  add_test(NAME dvpf_learner_client_help COMMAND dvpf_learner_client --help)
   add_test(NAME dvpf_learner_service_help COMMAND dvpf_learner_service --help)
   add_test(NAME dvpf_learner_service_default_params COMMAND dvpf_learner_service
     --params ${CMAKE_CURRENT_SOURCE_DIR}/config/learner_service.yaml --print-params)

@@ -13,7 +13,6 @@ find_package(dvpf_io REQUIRED)
 find_package(dvpf_sim REQUIRED)
 find_package(dvpf_transport REQUIRED)
 find_package(dvpf_transport_dds REQUIRED)
-find_package(dvpf_vehicle_link REQUIRED)
 find_package(dvpf_estimator REQUIRED)
 
 # The circle expert on dvpf_sim's CircleTrajectory. Its own library: dvpf_sim's compile
@@ -44,7 +43,7 @@ add_library(dvpf_planner::node ALIAS dvpf_planner_node)
 set_target_properties(dvpf_planner_node PROPERTIES EXPORT_NAME node)
 dvpf_project_target(dvpf_planner_node)
 target_link_libraries(dvpf_planner_node PUBLIC dvpf_planner_logic dvpf_estimator::node_support
-  dvpf_vehicle_link::topics dvpf_io::dvpf_io)
+  dvpf_io::dvpf_io)
 
 add_executable(dvpf_planner src/main.cpp)
 dvpf_project_target(dvpf_planner)

@@ -11,7 +11,6 @@
   <depend>dvpf_sim</depend>
   <depend>dvpf_transport</depend>
   <depend>dvpf_transport_dds</depend>
-  <depend>dvpf_vehicle_link</depend>
   <depend>dvpf_estimator</depend>
   <test_depend>gtest</test_depend>
   <export>

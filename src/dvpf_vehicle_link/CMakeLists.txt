@@ -16,14 +16,6 @@ find_package(yaml-cpp REQUIRED)
 # The run-time vendor factory (Cyclone DDS, Fast DDS, in-process).
 find_package(dvpf_transport_dds REQUIRED)
 
-# Topic names and QoS profiles shared by every node (header only).
-add_library(dvpf_vehicle_link_topics INTERFACE)
-add_library(dvpf_vehicle_link::topics ALIAS dvpf_vehicle_link_topics)
-set_target_properties(dvpf_vehicle_link_topics PROPERTIES EXPORT_NAME topics)
-target_include_directories(dvpf_vehicle_link_topics INTERFACE
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(dvpf_vehicle_link_topics INTERFACE dvpf_transport::dvpf_transport)
-
 # Pure logic: the command watchdog / failsafe. No middleware, no clock.
 add_library(dvpf_vehicle_link_logic SHARED src/command_watchdog.cpp)
 add_library(dvpf_vehicle_link::logic ALIAS dvpf_vehicle_link_logic)
@@ -47,7 +39,7 @@ add_library(dvpf_vehicle_link::node ALIAS dvpf_vehicle_link_node)
 set_target_properties(dvpf_vehicle_link_node PROPERTIES EXPORT_NAME node)
 dvpf_project_target(dvpf_vehicle_link_node)
 target_link_libraries(dvpf_vehicle_link_node
-  PUBLIC dvpf_vehicle_link_backend dvpf_vehicle_link_topics dvpf_transport::dvpf_transport
+  PUBLIC dvpf_vehicle_link_backend dvpf_transport::dvpf_transport
          Threads::Threads
   PRIVATE dvpf_io::dvpf_io yaml-cpp)
 
@@ -81,13 +73,13 @@ if(BUILD_TESTING)
   if(DVPF_VEHICLE_LINK_INTEGRATION_TESTS AND EXISTS ${_vl_it})
     include(${_vl_it})
     dvpf_vehicle_link_integration_tests(NODE_EXECUTABLE $<TARGET_FILE:dvpf_vehicle_link>
-      LIBS dvpf_vehicle_link_topics dvpf_transport_dds::dvpf_transport_dds)
+      LIBS dvpf_transport_dds::dvpf_transport_dds)
   endif()
 endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS dvpf_vehicle_link_topics dvpf_vehicle_link_logic dvpf_vehicle_link_backend
+install(TARGETS dvpf_vehicle_link_logic dvpf_vehicle_link_backend
                 dvpf_vehicle_link_node
   EXPORT dvpf_vehicle_linkTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

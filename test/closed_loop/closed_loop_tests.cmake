@@ -16,7 +16,7 @@ find_program(DVPF_VEHICLE_LINK_EXE dvpf_vehicle_link
   HINTS ${dvpf_vehicle_link_DIR}/../../../bin NO_DEFAULT_PATH REQUIRED)
 dvpf_add_gtest(dvpf_closed_loop_test
   SOURCES ${_DVPF_CL_DIR}/closed_loop_test.cpp
-  LIBS dvpf_planner::node dvpf_vehicle_link::topics
+  LIBS dvpf_planner::node dvpf_transport::dvpf_transport
        dvpf_transport_dds::dvpf_transport_dds)
 target_compile_definitions(dvpf_closed_loop_test PRIVATE
   DVPF_VEHICLE_LINK_EXE="${DVPF_VEHICLE_LINK_EXE}"

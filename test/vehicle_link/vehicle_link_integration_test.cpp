@@ -27,7 +27,7 @@
 
 #include "../common/node_process.hpp"
 #include "dvpf/transport/factory.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf {
 namespace {

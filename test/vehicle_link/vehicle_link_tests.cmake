@@ -7,7 +7,7 @@
 #   dvpf_vehicle_link_integration_tests()
 # From the dvpf_vehicle_link package itself (option DVPF_VEHICLE_LINK_INTEGRATION_TESTS):
 #   dvpf_vehicle_link_integration_tests(NODE_EXECUTABLE $<TARGET_FILE:dvpf_vehicle_link>
-#                                       LIBS dvpf_vehicle_link_topics ...)
+#                                       LIBS dvpf_transport_dds::dvpf_transport_dds ...)
 # Only one of the two may be active in a build (both would share domains 41 and 42).
 include_guard(GLOBAL)
 set(_DVPF_VL_IT_DIR ${CMAKE_CURRENT_LIST_DIR})
@@ -22,7 +22,7 @@ function(dvpf_vehicle_link_integration_tests)
     set(ARG_NODE_EXECUTABLE ${dvpf_vehicle_link_EXECUTABLE})
   endif()
   if(NOT ARG_LIBS)
-    set(ARG_LIBS dvpf_vehicle_link::topics dvpf_transport_dds::dvpf_transport_dds)
+    set(ARG_LIBS dvpf_transport_dds::dvpf_transport_dds)
   endif()
   dvpf_add_gtest(dvpf_vehicle_link_integration_test
     SOURCES ${_DVPF_VL_IT_DIR}/vehicle_link_integration_test.cpp

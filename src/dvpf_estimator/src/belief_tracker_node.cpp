@@ -6,7 +6,7 @@
 #include "dvpf/estimator/nominal_model.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/model_file.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::estimator {
 namespace {

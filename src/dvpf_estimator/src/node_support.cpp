@@ -9,7 +9,7 @@
 
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::estimator {
 

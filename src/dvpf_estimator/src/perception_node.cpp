@@ -1,7 +1,7 @@
 #include "dvpf/estimator/perception_node.hpp"
 
 #include "dvpf/io/log.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::estimator {
 

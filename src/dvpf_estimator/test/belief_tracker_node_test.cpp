@@ -10,7 +10,7 @@
 #include "dvpf/estimator/conversions.hpp"
 #include "dvpf/estimator/nominal_model.hpp"
 #include "dvpf/transport/inprocess.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::estimator {
 namespace {

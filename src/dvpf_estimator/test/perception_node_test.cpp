@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "dvpf/transport/inprocess.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::estimator {
 namespace {

@@ -16,7 +16,7 @@
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/learner/transition_job.hpp"
 #include "dvpf/planner/policy_field_codec.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::learner {
 namespace {
@@ -216,7 +216,7 @@ LearnerService::LearnerService(LearnerServiceParams params, transport::Participa
   server_ = std::make_unique<transport::ServiceServer<msg::LearnerRequest, msg::LearnerReply>>(
       participant, topics::kLearnerService);
   progress_pub_ = participant.create_publisher<msg::LearnerProgress>(
-      transport::progress_topic(topics::kLearnerService), transport::Qos::status(64));
+      transport::progress_topic(topics::kLearnerService), topics::learner_progress_qos());
   model_pub_ = participant.create_publisher<msg::TransitionModel>(topics::kTransitionModel,
                                                                   topics::model_qos());
   field_pub_ =

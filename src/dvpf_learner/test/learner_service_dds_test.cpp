@@ -18,7 +18,7 @@
 #include "dvpf/planner/policy_field_codec.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::learner {
 namespace {
@@ -69,7 +69,7 @@ TEST(LearnerServiceDdsTest, ServesRequestsOverCycloneAndExitsOnSigterm) {
     auto heartbeats =
         participant->create_subscriber<msg::Heartbeat>(topics::kHeartbeat, topics::heartbeat_qos());
     auto progress = participant->create_subscriber<msg::LearnerProgress>(
-        transport::progress_topic(topics::kLearnerService), transport::Qos::status(64));
+        transport::progress_topic(topics::kLearnerService), topics::learner_progress_qos());
     auto field =
         participant->create_subscriber<msg::PolicyField>(topics::kPolicyField, topics::model_qos());
     {

@@ -17,7 +17,7 @@
 #include "dvpf/planner/policy_field_codec.hpp"
 #include "dvpf/transport/inprocess.hpp"
 #include "dvpf/transport/service.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::learner {
 namespace {

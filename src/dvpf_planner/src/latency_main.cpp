@@ -15,7 +15,7 @@
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/planner/latency.hpp"
 #include "dvpf/transport/factory.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace est = dvpf::estimator;
 namespace pl = dvpf::planner;

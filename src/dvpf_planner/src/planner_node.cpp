@@ -5,7 +5,7 @@
 
 #include "dvpf/estimator/conversions.hpp"
 #include "dvpf/io/log.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::planner {
 namespace {

@@ -9,7 +9,7 @@
 #include "dvpf/estimator/conversions.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/transport/inprocess.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 #include "test_fields.hpp"
 
 namespace dvpf::planner {

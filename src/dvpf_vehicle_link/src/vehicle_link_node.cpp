@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "dvpf/io/log.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::vehicle_link {
 namespace {

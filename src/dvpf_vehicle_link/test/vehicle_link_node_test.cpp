@@ -11,7 +11,7 @@
 
 #include "dvpf/transport/inprocess.hpp"
 #include "dvpf/vehicle_link/sim_backend.hpp"
-#include "dvpf/vehicle_link/topics.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::vehicle_link {
 namespace {

@@ -2,9 +2,9 @@
 // climb, spiral out, laps, spiral in, land) tracked with a velocity controller, as
 // dvpf::sim::fly_circle does, but driven by observations and time arguments (no simulator).
 //
-// The interface uses plain arrays on purpose: dvpf_sim is built with
-// EIGEN_MAX_STATIC_ALIGN_BYTES=16, dvpf_core without, so no fixed-size vectorisable Eigen type
-// may cross between code compiled with and without it. Only circle_expert.cpp sees dvpf_sim.
+// The interface uses plain arrays so that the planner's headers expose neither dvpf_sim nor
+// its types (only circle_expert.cpp sees dvpf_sim); the reference itself is dvpf_sim's, not a
+// second implementation.
 #pragma once
 
 #include <array>

@@ -1,6 +1,6 @@
 // The names and QoS profiles of every DVPF topic, in ONE place that every node includes
-// (header-only; target dvpf_vehicle_link::topics). Provisional home: the lead may move this
-// header into dvpf_transport; keep names and profiles here until then.
+// (header-only, part of dvpf_transport: the vocabulary every node shares, next to the neutral
+// messages and the QoS profiles).
 //
 // Conventions: names are "dvpf/<area>/<what>"; publisher and subscriber of a topic use the
 // same profile (the command deadline must match on both sides). Stamps (Header::stamp_ns)
@@ -58,5 +58,7 @@ inline Qos heartbeat_qos() { return Qos::status(10); }
 inline Qos cloud_qos() { return Qos::sensor(2); }
 inline Qos command_qos() { return Qos::command(kCommandDeadline); }
 inline Qos model_qos() { return Qos::latched_model(); }
+/// The learner service's progress topic (transport::progress_topic(kLearnerService)).
+inline Qos learner_progress_qos() { return Qos::status(64); }
 
 }  // namespace dvpf::topics

@@ -1,0 +1,142 @@
+// dvpf_learner_client against dvpf_learner_service, both as processes over Cyclone DDS in
+// their own domains (172, and 173 with no service): a transition request succeeds and prints
+// the reply's metrics, a request the service fails exits 1 with its message, no service exits
+// 3 after --server-timeout, bad arguments exit 2.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+constexpr int kDomain = 172;
+constexpr int kEmptyDomain = 173;
+constexpr double kPi = 3.14159265358979323846;
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Runs exe with args, stdout and stderr to `out` and `err`; returns the exit status (-1 when
+// it did not exit normally). The client bounds its own run time (--timeout, --server-timeout).
+int run(const std::string& exe, const std::vector<std::string>& args,
+        const std::filesystem::path& out, const std::filesystem::path& err) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen(out.c_str(), "w", stdout);
+    std::freopen(err.c_str(), "w", stderr);
+    std::vector<char*> argv{const_cast<char*>(exe.c_str())};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(exe.c_str(), argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  if (pid < 0 || waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+class LearnerClientDdsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device rd;
+    dir_ = std::filesystem::temp_directory_path() / ("dvpf_client_dds_" + std::to_string(rd()));
+    std::filesystem::create_directories(dir_);
+    std::ofstream csv(dir_ / "circle.csv");
+    csv << "t,x,y,z,yaw\n";
+    for (int k = 0; k <= 1200; ++k) {
+      const double t = 0.01 * k, phi = 0.8 * t;
+      csv << t << ',' << 1.5 * std::cos(phi) << ',' << 1.5 * std::sin(phi) << ",0.8,"
+          << std::remainder(phi + kPi / 2.0, 2.0 * kPi) << '\n';
+    }
+    std::ofstream(dir_ / "small.yaml")
+        << "lattice:\n  x: {min_m: -2.0, max_m: 2.0, bins: 17}\n"
+           "  y: {min_m: -2.0, max_m: 2.0, bins: 17}\n  z: {min_m: 0.4, max_m: 1.2, bins: 3}\n"
+           "  yaw_bins: 8\ntraining: {epochs: 2}\n";
+    std::ofstream(dir_ / "svc.yaml") << "node_name: learner_client_test\nconfig: small.yaml\n"
+                                        "output_dir: "
+                                     << (dir_ / "out").string() << "\n";
+  }
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  std::string client(const std::vector<std::string>& args, int* status) {
+    *status = run(DVPF_LEARNER_CLIENT_EXE, args, dir_ / "client.out", dir_ / "client.err");
+    return slurp(dir_ / "client.out") + slurp(dir_ / "client.err");
+  }
+  std::filesystem::path dir_;
+};
+
+// Tests a successful request, a failed one and bad arguments against a running service.
+TEST_F(LearnerClientDdsTest, SendsRequestsAndReportsReplies) {
+  const std::string exe = DVPF_LEARNER_SERVICE_EXE;
+  const std::string params = (dir_ / "svc.yaml").string();
+  const std::string log = (dir_ / "service.log").string();
+  const std::string domain = std::to_string(kDomain);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stderr);
+    execl(exe.c_str(), exe.c_str(), "--params", params.c_str(), "--dds", "cyclonedds",
+          "--domain-id", domain.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = -1;
+  std::string out = client({"--kind", "transition", "--demos", (dir_ / "circle.csv").string(),
+                            "--dds", "cyclonedds", "--domain-id", domain, "--timeout", "120"},
+                           &status);
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("result: "), std::string::npos) << out;
+  EXPECT_NE(out.find("table1_all: "), std::string::npos) << out;
+  EXPECT_NE(out.find("progress "), std::string::npos) << out;
+
+  out = client({"--kind", "transition", "--demos", (dir_ / "missing.csv").string(), "--dds",
+                "cyclonedds", "--domain-id", domain, "--timeout", "60"},
+               &status);
+  EXPECT_EQ(status, 1) << out;
+  EXPECT_NE(out.find("missing.csv"), std::string::npos) << out;
+
+  out = client({"--kind", "dream", "--domain-id", domain}, &status);
+  EXPECT_EQ(status, 2) << out;
+  EXPECT_NE(out.find("--kind: 'dream'"), std::string::npos) << out;
+  out = client({"--kind", "reward", "--param", "epochs", "--domain-id", domain}, &status);
+  EXPECT_EQ(status, 2) << out;
+  EXPECT_NE(out.find("expected KEY=VALUE"), std::string::npos) << out;
+
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  int node_status = 0;
+  EXPECT_EQ(waitpid(pid, &node_status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(node_status));
+  EXPECT_EQ(WEXITSTATUS(node_status), 0) << slurp(log);
+}
+
+// Tests that without a service the client gives up after --server-timeout with status 3.
+TEST_F(LearnerClientDdsTest, NoServiceTimesOut) {
+  int status = -1;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string out =
+      client({"--kind", "transition", "--demos", "x.csv", "--dds", "cyclonedds", "--domain-id",
+              std::to_string(kEmptyDomain), "--server-timeout", "1"},
+             &status);
+  EXPECT_EQ(status, 3) << out;
+  EXPECT_NE(out.find("no learner service answered within 1 s"), std::string::npos) << out;
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30));
+}
+
+}  // namespace
