@@ -389,7 +389,11 @@ msg::LearnerReply LearnerService::learn_reward(Job& job) {
   rp.get("learning_rate", &options.train.learning_rate);
   rp.get("min_speed_mps", &options.train.steps.min_window_speed_mps);
   rp.get("min_altitude_m", &options.train.steps.min_altitude_m);
-  options.train.steps.validate();
+  try {
+    options.train.steps.validate();
+  } catch (const std::invalid_argument& e) {
+    throw BadRequest(std::string("parameters min_speed_mps / min_altitude_m: ") + e.what());
+  }
   core::PolicyKind field = params_.publish_field;
   if (const std::string* f = rp.find("field")) field = parse_kind(*f, "parameter 'field'");
   if (options.train.epochs < 0) throw BadRequest("parameter 'epochs': must be >= 0");

@@ -162,6 +162,8 @@ TEST_F(LearnerServiceTest, BadRequestsGetErrorReplies) {
                kBadRequest, "parameter 'epochs': expected a number, got 'many'");
   expect_error(request(msg::LearnerRequestKind::kLearnTransition, {{"lattice", "x"}}), kBadRequest,
                "unknown parameter 'lattice'");
+  expect_error(request(msg::LearnerRequestKind::kLearnReward, {{"min_speed_mps", "-1"}}),
+               kBadRequest, "min_window_speed_mps = -1: must be finite and >= 0");
   msg::LearnerRequest no_demos = request(msg::LearnerRequestKind::kLearnTransition);
   no_demos.demonstration_files.clear();
   expect_error(no_demos, kBadRequest, "needs demonstration_files");
@@ -184,7 +186,7 @@ TEST_F(LearnerServiceTest, BadRequestsGetErrorReplies) {
                "expected dvpf or vanilla, got 'both'");
   const LearnerServiceStats s = service_->stats();
   EXPECT_EQ(s.succeeded, 1u);
-  EXPECT_EQ(s.failed, 11u);
+  EXPECT_EQ(s.failed, 12u);
   EXPECT_FALSE(s.busy);
 }
 
