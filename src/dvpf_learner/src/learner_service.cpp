@@ -484,18 +484,21 @@ void LearnerService::publish_field(const io::PolicyBundle& policy, core::PolicyK
   msg::Header header;
   header.stamp_ns = now_ns_();
   header.frame_id = params_.common.frame_id;
+  planner::FieldParameters fp;
+  fp.dt_s = policy.dynamics.dt_s;
+  fp.temperature = policy.options.temperature;
+  fp.speed_prior_weight = policy.speed.prior_weight;
+  fp.scale = policy.dynamics.scale;
   const msg::PolicyField m = planner::encode_policy_field(lattice, policy.tables(kind).q, &speed,
-                                                          ++field_version_, header);
+                                                          ++field_version_, header, fp);
   field_pub_->publish(m);
   {
     std::lock_guard lock(mutex_);
     ++stats_.fields_published;
   }
   io::log_info("learner: published the ", policy_kind_name(kind), " policy field version ",
-               field_version_, " (", lattice.describe(),
-               "); planner parameters must match: policy.dt_s ", policy.dynamics.dt_s,
-               ", policy.speed_prior_weight ", policy.speed.prior_weight, ", policy.temperature ",
-               policy.options.temperature);
+               field_version_, " (", lattice.describe(), ", dt ", fp.dt_s, " s, temperature ",
+               fp.temperature, ", speed prior weight ", fp.speed_prior_weight, ")");
 }
 
 }  // namespace dvpf::learner

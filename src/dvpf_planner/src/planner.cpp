@@ -63,22 +63,29 @@ Planner& Planner::operator=(Planner&&) noexcept = default;
 void Planner::set_policy_field(const DecodedPolicyField& f) {
   try {
     auto lattice = std::make_unique<core::Lattice>(f.lattice);
-    const core::ActionBasis basis(core::ActionScale::from_lattice(*lattice, options_.dt_s));
-    core::SpeedModel speed(*lattice, options_.speed_prior_weight);
+    // The field's own run-time parameters win over the planner's (they are what it was
+    // learned with); a field without them uses the planner's.
+    const FieldParameters& fp = f.parameters;
+    const double dt_s = fp.dt_s > 0.0 ? fp.dt_s : options_.dt_s;
+    const double prior =
+        fp.speed_prior_weight > 0.0 ? fp.speed_prior_weight : options_.speed_prior_weight;
+    const double temperature = fp.temperature > 0.0 ? fp.temperature : options_.temperature;
+    const core::ActionBasis basis(fp.has_scale() ? fp.scale
+                                                 : core::ActionScale::from_lattice(*lattice, dt_s));
+    core::SpeedModel speed(*lattice, prior);
     if (f.has_speed_model()) {
       const double w = std::accumulate(f.speed_weight.begin(), f.speed_weight.end(), 0.0);
       const double ws = std::accumulate(f.speed_weighted.begin(), f.speed_weighted.end(), 0.0);
       speed = core::SpeedModel::from_parts(*lattice, f.speed_weight, f.speed_weighted,
-                                           w > 0.0 ? ws / w : 0.0, options_.speed_prior_weight);
+                                           w > 0.0 ? ws / w : 0.0, prior);
     } else {
       // A constant speed: no local data, global mean = the fallback speed.
-      speed =
-          core::SpeedModel::from_parts(*lattice, std::vector<double>(lattice->size(), 0.0),
-                                       std::vector<double>(lattice->size(), 0.0),
-                                       options_.fallback_scaled_speed, options_.speed_prior_weight);
+      speed = core::SpeedModel::from_parts(*lattice, std::vector<double>(lattice->size(), 0.0),
+                                           std::vector<double>(lattice->size(), 0.0),
+                                           options_.fallback_scaled_speed, prior);
     }
     core::PolicyOptions po;
-    po.temperature = options_.temperature;
+    po.temperature = temperature;
     po.min_direction_l1 = options_.min_direction_l1;
     po.vanilla_scaled_speed = options_.vanilla_scaled_speed;
     auto field = std::make_unique<core::VectorPolicyField>(*lattice, basis, f.q, std::move(speed),

@@ -27,6 +27,24 @@ DecodedPolicyField decode_policy_field(const msg::PolicyField& m) {
     throw PolicyFieldError("PolicyField.values.size() = " + std::to_string(m.values.size()) +
                            " but the lattice needs " + std::to_string(cells * vpc));
   }
+  FieldParameters& fp = d.parameters;
+  const auto param = [](const char* name, double v) {
+    if (!(std::isfinite(v) && v >= 0.0)) {
+      throw PolicyFieldError(std::string("PolicyField.") + name + " = " + std::to_string(v) +
+                             ": must be finite and >= 0 (0: not given)");
+    }
+    return v;
+  };
+  fp.dt_s = param("dt_s", m.dt_s);
+  fp.temperature = param("temperature", m.temperature);
+  fp.speed_prior_weight = param("speed_prior_weight", m.speed_prior_weight);
+  fp.scale = {
+      param("action_scale[0]", m.action_scale[0]), param("action_scale[1]", m.action_scale[1]),
+      param("action_scale[2]", m.action_scale[2]), param("action_scale[3]", m.action_scale[3])};
+  if (fp.has_scale() && !(fp.scale.vx_mps > 0.0 && fp.scale.vy_mps > 0.0 && fp.scale.vz_mps > 0.0 &&
+                          fp.scale.yaw_rate_radps > 0.0)) {
+    throw PolicyFieldError("PolicyField.action_scale: all four entries must be > 0 (or all 0)");
+  }
   d.q.resize(cells * core::kNumActions);
   if (vpc == kValuesPerCellWithSpeed) {
     d.speed_weight.resize(cells);
@@ -58,7 +76,7 @@ DecodedPolicyField decode_policy_field(const msg::PolicyField& m) {
 
 msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<const float> q,
                                      const core::SpeedModel* speed, std::uint64_t version,
-                                     const msg::Header& header) {
+                                     const msg::Header& header, const FieldParameters& parameters) {
   const std::size_t cells = lattice.size();
   if (q.size() != cells * core::kNumActions) {
     throw PolicyFieldError("encode_policy_field: q has " + std::to_string(q.size()) +
@@ -73,6 +91,11 @@ msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<con
   m.lattice = estimator::to_msg(lattice.spec());
   m.version = version;
   m.values_per_cell = speed != nullptr ? kValuesPerCellWithSpeed : kValuesPerCellQOnly;
+  m.dt_s = parameters.dt_s;
+  m.temperature = parameters.temperature;
+  m.speed_prior_weight = parameters.speed_prior_weight;
+  m.action_scale = {parameters.scale.vx_mps, parameters.scale.vy_mps, parameters.scale.vz_mps,
+                    parameters.scale.yaw_rate_radps};
   m.values.resize(cells * m.values_per_cell);
   for (std::size_t s = 0; s < cells; ++s) {
     float* v = m.values.data() + s * m.values_per_cell;

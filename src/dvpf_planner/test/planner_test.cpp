@@ -45,6 +45,36 @@ TEST(PlannerTest, DvpfFollowsTheFieldOverTheBelief) {
   EXPECT_EQ(p.counters().decisions, 1U);
 }
 
+// Tests that a field's own run-time parameters override the planner's: the field's action
+// scale sets the commanded speed and its temperature the mix, whatever the planner's dt_s and
+// temperature say; without them the planner's apply.
+TEST(PlannerTest, FieldParametersOverrideThePlannersOwn) {
+  PlannerOptions o;
+  o.temperature = 100.0;  // y nearly uniform: d = sum_j y_j e_j keeps Q's 2:1 ratio of x to y
+  o.dt_s = 1.0;           // one scaled unit = one 0.5 m cell per second
+  o.fallback_scaled_speed = 1.0;
+  Planner p(o);
+  DecodedPolicyField f = prefer_action(small_spec(), static_cast<int>(core::Action::kPosX));
+  const std::size_t cells = core::Lattice(small_spec()).size();
+  for (std::size_t s = 0; s < cells; ++s)
+    f.q[static_cast<std::size_t>(core::Action::kPosY) * cells + s] = 0.5F;
+  const core::State4 at{0.3, -0.2, 1.0, 0.4};
+  // The planner's parameters: x : y = 2 : 1 of one unit at 0.5 m/s.
+  p.set_policy_field(f);
+  const auto w = p.decide_belief(0, belief_at(small_spec(), at));
+  ASSERT_TRUE(w.has_value());
+  EXPECT_NEAR((*w)[0], 0.5 * 2.0 / 3.0, 2e-3);
+  EXPECT_NEAR((*w)[1], 0.5 * 1.0 / 3.0, 2e-3);
+  // The field's: temperature 0.05 (nearly one-hot +x), one unit = 2 m/s along x.
+  f.parameters.temperature = 0.05;
+  f.parameters.scale = {2.0, 2.0, 1.0, 3.0};
+  p.set_policy_field(f);
+  const auto v = p.decide_belief(0, belief_at(small_spec(), at));
+  ASSERT_TRUE(v.has_value());
+  EXPECT_NEAR((*v)[0], 2.0, 2e-3);
+  EXPECT_NEAR((*v)[1], 0.0, 2e-3);
+}
+
 // Tests that vanilla mode gives the unit basis velocity at the nominal speed.
 TEST(PlannerTest, VanillaGivesUnitBasisVelocity) {
   PlannerOptions o;

@@ -39,6 +39,40 @@ TEST(PolicyFieldCodecTest, RoundTripsQAndSpeedModel) {
   EXPECT_FALSE(decode_policy_field(q_only).has_speed_model());
 }
 
+// Tests that the run-time parameters travel with the field, and that bad ones are refused.
+TEST(PolicyFieldCodecTest, CarriesTheRunTimeParameters) {
+  const core::Lattice l(testing::small_spec());
+  const std::vector<float> q(l.size() * core::kNumActions, 1.0F);
+  EXPECT_FALSE(decode_policy_field(encode_policy_field(l, q, nullptr, 1)).parameters.has_scale());
+  FieldParameters fp;
+  fp.dt_s = 0.05;
+  fp.temperature = 0.7;
+  fp.speed_prior_weight = 2.0;
+  fp.scale = {1.5, 1.6, 0.9, 4.0};
+  const msg::PolicyField m = encode_policy_field(l, q, nullptr, 2, {}, fp);
+  const FieldParameters d = decode_policy_field(m).parameters;
+  EXPECT_EQ(d.dt_s, 0.05);
+  EXPECT_EQ(d.temperature, 0.7);
+  EXPECT_EQ(d.speed_prior_weight, 2.0);
+  ASSERT_TRUE(d.has_scale());
+  EXPECT_EQ(d.scale.vz_mps, 0.9);
+  EXPECT_EQ(d.scale.yaw_rate_radps, 4.0);
+  msg::PolicyField bad = m;
+  bad.dt_s = -0.1;
+  try {
+    decode_policy_field(bad);
+    FAIL() << "no exception";
+  } catch (const PolicyFieldError& e) {
+    EXPECT_NE(std::string(e.what()).find("PolicyField.dt_s"), std::string::npos) << e.what();
+  }
+  bad = m;
+  bad.action_scale[2] = 0.0;  // partial scale
+  EXPECT_THROW(decode_policy_field(bad), PolicyFieldError);
+  bad = m;
+  bad.temperature = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(decode_policy_field(bad), PolicyFieldError);
+}
+
 // Tests that fields outside the agreed layout are refused with the problem named.
 TEST(PolicyFieldCodecTest, RejectsFieldsOutsideTheLayout) {
   const core::Lattice l(testing::small_spec());

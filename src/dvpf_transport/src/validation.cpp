@@ -217,6 +217,16 @@ Validation validate(const TransitionModel& m) {
 Validation validate(const PolicyField& m) {
   DVPF_CHECK(validate(m.lattice));
   if (m.values_per_cell < 1) return Validation::Fail("PolicyField.values_per_cell = 0");
+  const auto param = [](const char* name, double v) {
+    return std::isfinite(v) && v >= 0.0
+               ? Validation::Ok()
+               : Validation::Fail(std::string("PolicyField.") + name + " = " + str(v) +
+                                  ": must be finite and >= 0 (0: not given)");
+  };
+  DVPF_CHECK(param("dt_s", m.dt_s));
+  DVPF_CHECK(param("temperature", m.temperature));
+  DVPF_CHECK(param("speed_prior_weight", m.speed_prior_weight));
+  for (double v : m.action_scale) DVPF_CHECK(param("action_scale", v));
   const std::uint64_t expected = cell_count(m.lattice) * m.values_per_cell;
   if (m.values.size() != expected) {
     return Validation::Fail("PolicyField.values.size() = " + str(m.values.size()) +

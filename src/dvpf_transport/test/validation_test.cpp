@@ -181,6 +181,9 @@ TEST(ValidationTest, ModelAndPolicyTable) {
              {"vpc 0", [](auto& m) { m.values_per_cell = 0; }, "values_per_cell = 0"},
              {"nan value", [](auto& m) { m.values[7] = std::numeric_limits<float>::quiet_NaN(); },
               "values[7]"},
+             {"negative dt", [](auto& m) { m.dt_s = -0.1; }, "PolicyField.dt_s"},
+             {"nan temperature", [](auto& m) { m.temperature = kNaN; }, "temperature"},
+             {"negative scale", [](auto& m) { m.action_scale[3] = -1.0; }, "action_scale"},
          });
 }
 

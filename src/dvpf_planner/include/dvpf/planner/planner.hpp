@@ -30,7 +30,9 @@ const char* to_string(PlannerMode mode);
 
 struct PlannerOptions {
   PlannerMode mode = PlannerMode::kDvpf;
-  /// Softmax temperature of the DVPF action memberships (> 0).
+  /// Softmax temperature of the DVPF action memberships (> 0). temperature, dt_s and
+  /// speed_prior_weight apply only to fields that do not carry their own (the learner
+  /// service's fields carry them, and the action scale: see FieldParameters).
   double temperature = 1.0;
   double min_direction_l1 = 1e-3;
   /// Vanilla: scaled L1 speed (1 = one lattice cell per filter step); <= 0: the speed model's

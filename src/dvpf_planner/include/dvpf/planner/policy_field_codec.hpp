@@ -8,9 +8,10 @@
 //
 // values_per_cell = 8 (Q only) is accepted too: the speed is then a constant scaled speed of
 // the planner's options. The speed model's global mean is sum(weighted_speed) / sum(weight)
-// (SpeedModel::fit adds memberships summing to 1 per step); its prior weight, the filter step
-// dt_s and the action scale (ActionScale::from_lattice(lattice, dt_s)) are not in the message:
-// they are planner parameters and must match the learner's.
+// (SpeedModel::fit adds memberships summing to 1 per step). The run-time parameters the field
+// was learned with (FieldParameters: filter step, temperature, speed prior weight, action
+// scale) travel in the message's own fields; 0 there means "not given" (the planner's
+// parameters apply).
 //
 // Pure functions (no transport). The core keeps Q action-major (a * cells + s); the message
 // is cell-major, so encode/decode transpose.
@@ -36,8 +37,21 @@ class PolicyFieldError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// The run-time parameters a field was learned with. 0 (all-zero scale): not given.
+struct FieldParameters {
+  double dt_s = 0.0;
+  double temperature = 0.0;
+  double speed_prior_weight = 0.0;
+  core::ActionScale scale{0.0, 0.0, 0.0, 0.0};
+  bool has_scale() const {
+    return scale.vx_mps > 0.0 || scale.vy_mps > 0.0 || scale.vz_mps > 0.0 ||
+           scale.yaw_rate_radps > 0.0;
+  }
+};
+
 struct DecodedPolicyField {
   core::LatticeSpec lattice;
+  FieldParameters parameters;
   std::uint64_t version = 0;
   std::vector<float> q;  ///< action-major, 8 * cells
   /// Empty when the message had no speed model (values_per_cell = 8).
@@ -47,13 +61,15 @@ struct DecodedPolicyField {
 };
 
 /// Throws PolicyFieldError on a bad lattice, values_per_cell other than 8 or 10, a size
-/// mismatch, non-finite values, or negative speed-model entries.
+/// mismatch, non-finite values, negative speed-model entries, or negative / non-finite
+/// parameters (an action scale must be all zero or all positive).
 DecodedPolicyField decode_policy_field(const msg::PolicyField& m);
 
 /// The message of a field: q action-major (8 * cells); `speed` may be null (Q only).
 /// Throws PolicyFieldError on a size mismatch or a speed model on another lattice.
 msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<const float> q,
                                      const core::SpeedModel* speed, std::uint64_t version,
-                                     const msg::Header& header = {});
+                                     const msg::Header& header = {},
+                                     const FieldParameters& parameters = {});
 
 }  // namespace dvpf::planner

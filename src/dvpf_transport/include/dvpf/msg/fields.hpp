@@ -53,7 +53,9 @@
   F(header)                         \
   F(lattice) F(indices) F(probabilities) F(mean_x_m) F(mean_y_m) F(mean_z_m) F(mean_yaw_rad)
 #define DVPF_FIELDS_TransitionModel(F) F(header) F(lattice) F(dt_s) F(version) F(kernels)
-#define DVPF_FIELDS_PolicyField(F) F(header) F(lattice) F(version) F(values_per_cell) F(values)
+#define DVPF_FIELDS_PolicyField(F)                                                       \
+  F(header) F(lattice) F(version) F(values_per_cell) F(values) F(dt_s) F(temperature) \
+      F(speed_prior_weight) F(action_scale)
 #define DVPF_FIELDS_LearnerRequest(F) \
   F(correlation) F(header) F(kind) F(demonstration_files) F(output_dir) F(parameters)
 #define DVPF_FIELDS_LearnerReply(F) \

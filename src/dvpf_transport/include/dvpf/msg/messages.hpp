@@ -177,6 +177,11 @@ struct PolicyField {
   std::uint64_t version = 0;
   std::uint32_t values_per_cell = 1;
   std::vector<float> values;  ///< values[cell * values_per_cell + k]
+  /// Run-time parameters the field was learned with; 0 (all four scale entries 0): not given.
+  double dt_s = 0.0;
+  double temperature = 0.0;
+  double speed_prior_weight = 0.0;
+  std::array<double, 4> action_scale{};  ///< vx, vy, vz (m/s), yaw rate (rad/s) of one unit
   bool operator==(const PolicyField&) const = default;
 };
 

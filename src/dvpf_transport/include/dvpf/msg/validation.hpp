@@ -36,7 +36,8 @@ std::uint64_t cell_count_xyz(const LatticeSpec& spec);
 // - SparseBelief: indices.size() == probabilities.size(), indices < cells, masses >= 0 and
 //   summing to 1 within kBeliefMassTolerance (when not empty).
 // - TransitionModel: dt_s > 0, kernel taps >= 0.
-// - PolicyField: values_per_cell >= 1, values.size() == cells * values_per_cell.
+// - PolicyField: values_per_cell >= 1, values.size() == cells * values_per_cell; dt_s,
+//   temperature, speed_prior_weight and action_scale finite and >= 0 (0: not given).
 // - Learner messages: correlation.client_id not empty; progress fraction in [0, 1].
 //   An unknown LearnerRequest::kind is valid here: the server must answer it with an error.
 Validation validate(const LatticeSpec& m);
