@@ -3,8 +3,8 @@ project(dvpf_estimator VERSION 0.1.0 LANGUAGES CXX)
 include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/DvpfCommon.cmake)
 
 # Perception (point cloud -> voxel grid) and the belief tracker: pure logic in libraries,
-# nodes that adapt DDS, executables dvpf_perception and dvpf_belief_tracker. The node support
-# library (command line, YAML params, heartbeat) is shared with dvpf_planner.
+# nodes that adapt DDS, executables dvpf_perception and dvpf_belief_tracker (the common node
+# command line, YAML params and heartbeat come from dvpf_node).
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_INSTALL_RPATH_USE_LINK_PATH TRUE)
@@ -13,6 +13,7 @@ find_package(dvpf_core REQUIRED)
 find_package(dvpf_io REQUIRED)
 find_package(dvpf_transport REQUIRED)
 find_package(dvpf_transport_dds REQUIRED)
+find_package(dvpf_node REQUIRED)
 find_package(yaml-cpp REQUIRED)
 # Only PCL common: the point type of the voxelizer.
 find_package(PCL 1.10 REQUIRED COMPONENTS common)
@@ -29,16 +30,6 @@ target_include_directories(dvpf_estimator_logic SYSTEM PUBLIC ${PCL_INCLUDE_DIRS
 target_link_libraries(dvpf_estimator_logic PUBLIC dvpf_core::dvpf_core
   dvpf_transport::dvpf_transport ${PCL_LIBRARIES})
 
-# Node support shared by every node executable (also dvpf_planner).
-add_library(dvpf_estimator_node_support SHARED src/node_support.cpp)
-add_library(dvpf_estimator::node_support ALIAS dvpf_estimator_node_support)
-set_target_properties(dvpf_estimator_node_support PROPERTIES EXPORT_NAME node_support)
-dvpf_project_target(dvpf_estimator_node_support)
-target_include_directories(dvpf_estimator_node_support PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(dvpf_estimator_node_support PUBLIC dvpf_io::dvpf_io
-  dvpf_transport::dvpf_transport yaml-cpp Threads::Threads)
-
 # The nodes (transport adapters) and their parameters.
 add_library(dvpf_estimator_nodes SHARED
   src/params.cpp src/belief_tracker_node.cpp src/perception_node.cpp)
@@ -46,7 +37,7 @@ add_library(dvpf_estimator::nodes ALIAS dvpf_estimator_nodes)
 set_target_properties(dvpf_estimator_nodes PROPERTIES EXPORT_NAME nodes)
 dvpf_project_target(dvpf_estimator_nodes)
 target_link_libraries(dvpf_estimator_nodes PUBLIC dvpf_estimator_logic
-  dvpf_estimator_node_support dvpf_io::dvpf_io)
+  dvpf_node::dvpf_node dvpf_io::dvpf_io)
 
 add_executable(dvpf_perception src/perception_main.cpp)
 dvpf_project_target(dvpf_perception)
@@ -80,7 +71,7 @@ if(BUILD_TESTING)
 endif()
 
 include(CMakePackageConfigHelpers)
-install(TARGETS dvpf_estimator_logic dvpf_estimator_node_support dvpf_estimator_nodes
+install(TARGETS dvpf_estimator_logic dvpf_estimator_nodes
   EXPORT dvpf_estimatorTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

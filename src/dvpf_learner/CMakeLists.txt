@@ -6,7 +6,8 @@ find_package(dvpf_core REQUIRED)
 find_package(dvpf_io REQUIRED)
 find_package(dvpf_transport REQUIRED)
 find_package(dvpf_transport_dds REQUIRED)
-find_package(dvpf_estimator REQUIRED)     # node_support (common node main, heartbeat), conversions
+find_package(dvpf_estimator REQUIRED)     # conversions (estimator::logic)
+find_package(dvpf_node REQUIRED)          # common node main, YAML params, heartbeat
 find_package(dvpf_planner REQUIRED)       # policy_field_codec (the agreed PolicyField layout)
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -28,7 +29,7 @@ target_link_libraries(dvpf_learn PRIVATE dvpf_learner_lib)
 add_library(dvpf_learner_service_lib STATIC src/learner_service.cpp)
 dvpf_project_target(dvpf_learner_service_lib)
 target_link_libraries(dvpf_learner_service_lib PUBLIC dvpf_learner_lib
-  dvpf_estimator::node_support dvpf_estimator::logic dvpf_planner::logic
+  dvpf_node::dvpf_node dvpf_estimator::logic dvpf_planner::logic
   dvpf_transport::dvpf_transport)
 add_executable(dvpf_learner_service src/service_main.cpp)
 dvpf_project_target(dvpf_learner_service)
@@ -38,7 +39,7 @@ target_link_libraries(dvpf_learner_service PRIVATE dvpf_learner_service_lib
 # The command-line client of the service (one request, progress, reply metrics).
 add_executable(dvpf_learner_client src/client_main.cpp)
 dvpf_project_target(dvpf_learner_client)
-target_link_libraries(dvpf_learner_client PRIVATE dvpf_estimator::node_support
+target_link_libraries(dvpf_learner_client PRIVATE dvpf_node::dvpf_node
   dvpf_transport::dvpf_transport dvpf_transport_dds::dvpf_transport_dds)
 
 install(TARGETS dvpf_learn dvpf_learner_service dvpf_learner_client RUNTIME DESTINATION bin)

@@ -11,6 +11,7 @@
   <depend>dvpf_transport</depend>
   <depend>dvpf_transport_dds</depend>
   <depend>dvpf_estimator</depend>
+  <depend>dvpf_node</depend>
   <depend>dvpf_planner</depend>
   <test_depend>gtest</test_depend>
   <export>

@@ -14,6 +14,7 @@ find_package(dvpf_sim REQUIRED)
 find_package(dvpf_transport REQUIRED)
 find_package(dvpf_transport_dds REQUIRED)
 find_package(dvpf_estimator REQUIRED)
+find_package(dvpf_node REQUIRED)
 
 # The circle expert on dvpf_sim's CircleTrajectory. Its own library: dvpf_sim's compile
 # definition EIGEN_MAX_STATIC_ALIGN_BYTES=16 must not reach code that uses dvpf_core types.
@@ -42,7 +43,7 @@ add_library(dvpf_planner_node SHARED src/params.cpp src/planner_node.cpp src/dem
 add_library(dvpf_planner::node ALIAS dvpf_planner_node)
 set_target_properties(dvpf_planner_node PROPERTIES EXPORT_NAME node)
 dvpf_project_target(dvpf_planner_node)
-target_link_libraries(dvpf_planner_node PUBLIC dvpf_planner_logic dvpf_estimator::node_support
+target_link_libraries(dvpf_planner_node PUBLIC dvpf_planner_logic dvpf_node::dvpf_node
   dvpf_io::dvpf_io)
 
 add_executable(dvpf_planner src/main.cpp)

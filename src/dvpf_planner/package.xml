@@ -12,6 +12,7 @@
   <depend>dvpf_transport</depend>
   <depend>dvpf_transport_dds</depend>
   <depend>dvpf_estimator</depend>
+  <depend>dvpf_node</depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>

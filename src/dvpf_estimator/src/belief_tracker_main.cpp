@@ -2,22 +2,23 @@
 #include <iostream>
 
 #include "dvpf/estimator/belief_tracker_node.hpp"
-#include "dvpf/estimator/node_support.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
+#include "dvpf/node/node_support.hpp"
 #include "dvpf/transport/factory.hpp"
 
 namespace est = dvpf::estimator;
+namespace node = dvpf::node;
 
 int main(int argc, char** argv) {
-  return est::node_main(
+  return node::node_main(
       "dvpf_belief_tracker",
       "Tracks the belief over the 4D lattice from the vehicle pose (dvpf/vehicle/pose) and the "
       "commanded velocity (dvpf/vehicle/cmd_vel) with the latched transition model "
       "(dvpf/model/transition; until one arrives: model_file, else a nominal model), and "
       "publishes the sparse belief (dvpf/belief/sparse) and its mean (dvpf/belief/estimate) at "
       "the filter rate.",
-      argc, argv, [](const est::NodeCommandLine& cl) {
+      argc, argv, [](const node::NodeCommandLine& cl) {
         est::BeliefTrackerParams p = est::load_belief_tracker_params(cl.params_file);
         const auto popts = cl.participant_options(p.common);
         if (cl.print_params) {
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
         auto participant = dvpf::transport::make_participant(popts);
         {
           est::BeliefTrackerNode node(p, std::move(model), *participant);
-          est::HeartbeatPublisher hb(*participant, p.common.node_name, p.common.heartbeat_hz, [&] {
+          node::HeartbeatPublisher hb(*participant, p.common.node_name, p.common.heartbeat_hz, [&] {
             const auto s = node.stats();
             return std::pair{s.has_model ? dvpf::msg::Health::kOk : dvpf::msg::Health::kWarn,
                              (s.has_model ? "model " + std::to_string(s.model_version)
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
                              participant->domain_id(), ", ",
                              p.model_file.empty() ? "nominal model" : p.model_file.string(),
                              "); Ctrl-C to stop");
-          est::wait_for_stop(std::chrono::milliseconds(10000), [&] {
+          node::wait_for_stop(std::chrono::milliseconds(10000), [&] {
             const auto s = node.stats();
             dvpf::io::log_debug("poses ", s.poses_received, ", beliefs ", s.beliefs_published);
           });

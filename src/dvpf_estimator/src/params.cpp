@@ -13,7 +13,7 @@ io::DvpfConfig load_dvpf_config(const std::filesystem::path& path, const std::st
   try {
     return io::load_config(path);
   } catch (const std::exception& e) {
-    throw ParamsError(source + ": config_file: " + e.what());
+    throw node::ParamsError(source + ": config_file: " + e.what());
   }
 }
 
@@ -30,11 +30,11 @@ std::string lattice_yaml(const core::LatticeSpec& s) {
 PerceptionParams parse_perception_params(std::string_view yaml, const std::string& source,
                                          const std::filesystem::path& base_dir) {
   PerceptionParams p;
-  const YamlReader r(source);
+  const node::YamlReader r(source);
   const YAML::Node root = r.load(std::string(yaml));
   std::string config;
   if (!root.IsNull()) {
-    auto keys = YamlReader::common_keys();
+    auto keys = node::YamlReader::common_keys();
     keys.insert({"config_file", "max_points", "min_points", "points_for_full"});
     r.check_keys(root, "", keys);
     r.get_common(root, &p.common);
@@ -45,13 +45,13 @@ PerceptionParams parse_perception_params(std::string_view yaml, const std::strin
     r.get(root, "", "min_points", &p.voxelizer.min_points);
     r.get(root, "", "points_for_full", &p.voxelizer.points_for_full);
   }
-  p.config_file = resolve_path(config, base_dir);
+  p.config_file = node::resolve_path(config, base_dir);
   p.lattice = load_dvpf_config(p.config_file, source).lattice;
   try {
     p.common.validate();
     p.voxelizer.validate();
   } catch (const std::exception& e) {
-    throw ParamsError(source + ": " + e.what());
+    throw node::ParamsError(source + ": " + e.what());
   }
   return p;
 }
@@ -59,12 +59,12 @@ PerceptionParams parse_perception_params(std::string_view yaml, const std::strin
 BeliefTrackerParams parse_belief_tracker_params(std::string_view yaml, const std::string& source,
                                                 const std::filesystem::path& base_dir) {
   BeliefTrackerParams p;
-  const YamlReader r(source);
+  const node::YamlReader r(source);
   const YAML::Node root = r.load(std::string(yaml));
   std::string config;
   std::string model;
   if (!root.IsNull()) {
-    auto keys = YamlReader::common_keys();
+    auto keys = node::YamlReader::common_keys();
     keys.insert({"config_file", "model_file", "nominal_move_probability", "wait_for_model",
                  "publish_estimate", "tracker"});
     r.check_keys(root, "", keys);
@@ -92,8 +92,8 @@ BeliefTrackerParams parse_belief_tracker_params(std::string_view yaml, const std
       p.tracker.max_gap_ns = static_cast<std::int64_t>(gap_s * 1e9);
     }
   }
-  p.config_file = resolve_path(config, base_dir);
-  p.model_file = resolve_path(model, base_dir);
+  p.config_file = node::resolve_path(config, base_dir);
+  p.model_file = node::resolve_path(model, base_dir);
   const io::DvpfConfig c = load_dvpf_config(p.config_file, source);
   p.lattice = c.lattice;
   p.dt_s = c.dt_s;
@@ -103,24 +103,24 @@ BeliefTrackerParams parse_belief_tracker_params(std::string_view yaml, const std
   try {
     p.common.validate();
   } catch (const std::exception& e) {
-    throw ParamsError(source + ": " + e.what());
+    throw node::ParamsError(source + ": " + e.what());
   }
   return p;
 }
 
 PerceptionParams load_perception_params(const std::filesystem::path& path) {
   if (path.empty()) return parse_perception_params("", "<defaults>", ".");
-  return parse_perception_params(read_text_file(path), path.string(), path.parent_path());
+  return parse_perception_params(node::read_text_file(path), path.string(), path.parent_path());
 }
 
 BeliefTrackerParams load_belief_tracker_params(const std::filesystem::path& path) {
   if (path.empty()) return parse_belief_tracker_params("", "<defaults>", ".");
-  return parse_belief_tracker_params(read_text_file(path), path.string(), path.parent_path());
+  return parse_belief_tracker_params(node::read_text_file(path), path.string(), path.parent_path());
 }
 
 std::string to_yaml(const PerceptionParams& p) {
   std::ostringstream o;
-  o << common_to_yaml(p.common) << "config_file: \"" << p.config_file.string() << "\"\n"
+  o << node::common_to_yaml(p.common) << "config_file: \"" << p.config_file.string() << "\"\n"
     << "# lattice (from config_file): " << lattice_yaml(p.lattice) << "\n"
     << "max_points: " << p.voxelizer.max_points << "\n"
     << "min_points: " << p.voxelizer.min_points << "\n"
@@ -130,7 +130,7 @@ std::string to_yaml(const PerceptionParams& p) {
 
 std::string to_yaml(const BeliefTrackerParams& p) {
   std::ostringstream o;
-  o << common_to_yaml(p.common) << "config_file: \"" << p.config_file.string() << "\"\n"
+  o << node::common_to_yaml(p.common) << "config_file: \"" << p.config_file.string() << "\"\n"
     << "# lattice (from config_file): " << lattice_yaml(p.lattice) << ", dt_s " << p.dt_s << "\n"
     << "model_file: \"" << p.model_file.string() << "\"\n"
     << "nominal_move_probability: " << p.nominal_move_probability << "\n"

@@ -1,21 +1,22 @@
 // dvpf_perception: camera point clouds -> voxel grids on the planning lattice.
 #include <iostream>
 
-#include "dvpf/estimator/node_support.hpp"
 #include "dvpf/estimator/perception_node.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
+#include "dvpf/node/node_support.hpp"
 #include "dvpf/transport/factory.hpp"
 
 namespace est = dvpf::estimator;
+namespace node = dvpf::node;
 
 int main(int argc, char** argv) {
-  return est::node_main(
+  return node::node_main(
       "dvpf_perception",
       "Bins camera point clouds (dvpf/camera/cloud) into occupancy voxel grids on the x, y, z "
       "axes of the planning lattice (dvpf/perception/voxels). NaN points are dropped and "
       "counted; clouds above max_points are rejected.",
-      argc, argv, [](const est::NodeCommandLine& cl) {
+      argc, argv, [](const node::NodeCommandLine& cl) {
         est::PerceptionParams p = est::load_perception_params(cl.params_file);
         const auto popts = cl.participant_options(p.common);
         if (cl.print_params) {
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
         int status = 0;
         {
           est::PerceptionNode node(p, *participant);
-          est::HeartbeatPublisher hb(*participant, p.common.node_name, p.common.heartbeat_hz, [&] {
+          node::HeartbeatPublisher hb(*participant, p.common.node_name, p.common.heartbeat_hz, [&] {
             const auto s = node.stats();
             return std::pair{
                 s.clouds_rejected > 0 ? dvpf::msg::Health::kWarn : dvpf::msg::Health::kOk,
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
           });
           dvpf::io::log_info("perception running on ", popts.name, " (", participant->vendor(),
                              ", domain ", participant->domain_id(), "); Ctrl-C to stop");
-          est::wait_for_stop();
+          node::wait_for_stop();
           const auto s = node.stats();
           dvpf::io::log_info(
               "stopped by signal ", dvpf::io::stop_signal(), ": clouds ", s.clouds_received,

@@ -26,7 +26,7 @@ TEST(EstimatorParamsTest, BadValuesNameTheKey) {
   const auto message = [](const std::string& yaml) {
     try {
       (void)parse_belief_tracker_params(yaml, "t.yaml", ".");
-    } catch (const ParamsError& e) {
+    } catch (const node::ParamsError& e) {
       return std::string(e.what());
     }
     return std::string("no error");

@@ -6,15 +6,15 @@
 #include <string>
 #include <vector>
 
-#include "dvpf/estimator/node_support.hpp"
 #include "dvpf/io/args.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
+#include "dvpf/node/node_support.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
 #include "dvpf/transport/topics.hpp"
 
-namespace est = dvpf::estimator;
+namespace node = dvpf::node;
 namespace msg = dvpf::msg;
 namespace transport = dvpf::transport;
 
@@ -24,7 +24,7 @@ namespace {
 constexpr int kTimedOut = 3;
 
 struct ClientParams {
-  est::CommonParams common = est::CommonParams::named("dvpf_learner_client");
+  node::CommonParams common = node::CommonParams::named("dvpf_learner_client");
   double timeout_s = 3600.0;       ///< for the reply
   double server_timeout_s = 20.0;  ///< to discover the service
 };
@@ -32,10 +32,10 @@ struct ClientParams {
 ClientParams load_client_params(const std::string& path) {
   ClientParams p;
   if (path.empty()) return p;
-  const est::YamlReader r(path);
-  const YAML::Node root = r.load(est::read_text_file(path));
+  const node::YamlReader r(path);
+  const YAML::Node root = r.load(node::read_text_file(path));
   if (root.IsNull()) return p;
-  auto keys = est::YamlReader::common_keys();
+  auto keys = node::YamlReader::common_keys();
   keys.insert({"timeout_s", "server_timeout_s"});
   r.check_keys(root, "", keys);
   r.get_common(root, &p.common);
@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
   std::string kind, output_dir;
   std::vector<std::string> demos, params;
   double timeout_s = std::nan(""), server_timeout_s = std::nan("");  // NaN: not given
-  return est::node_main(
+  return node::node_main(
       "dvpf_learner_client",
       "Sends one request to dvpf_learner_service (dvpf/learner/request) and waits for its\n"
       "reply: learn transition kernels, learn rewards (DVPF and vanilla), or plan (Table 2).\n"
@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
       "1 the service failed the request (its message is printed), 2 usage, 3 no reply in\n"
       "time (no service found, or the job outlived --timeout).",
       argc, argv,
-      [&](const est::NodeCommandLine& cl) {
+      [&](const node::NodeCommandLine& cl) {
         ClientParams p = load_client_params(cl.params_file);
         if (!std::isnan(timeout_s)) p.timeout_s = timeout_s;
         if (!std::isnan(server_timeout_s)) p.server_timeout_s = server_timeout_s;
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
         }
         const auto popts = cl.participant_options(p.common);
         if (cl.print_params) {
-          std::cout << est::common_to_yaml(p.common) << "timeout_s: " << p.timeout_s
+          std::cout << node::common_to_yaml(p.common) << "timeout_s: " << p.timeout_s
                     << "\nserver_timeout_s: " << p.server_timeout_s << "\n";
           return 0;
         }

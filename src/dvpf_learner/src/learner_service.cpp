@@ -21,8 +21,8 @@
 namespace dvpf::learner {
 namespace {
 
-using estimator::ParamsError;
-using estimator::YamlReader;
+using node::ParamsError;
+using node::YamlReader;
 
 // A request that cannot be served as asked (kBadRequest).
 class BadRequest : public std::runtime_error {
@@ -120,7 +120,7 @@ LearnerServiceParams parse_learner_service_params(std::string_view yaml, const s
     r.get(root, "", "config", &config);
     r.get(root, "", "output_dir", &out);
     r.get(root, "", "publish_field", &field);
-    p.config_file = estimator::resolve_path(config, base_dir);
+    p.config_file = node::resolve_path(config, base_dir);
     p.output_dir = out;
     if (field != "dvpf" && field != "vanilla") {
       r.fail("publish_field", "expected dvpf or vanilla, got '" + field + "'");
@@ -161,7 +161,7 @@ LearnerServiceParams parse_learner_service_params(std::string_view yaml, const s
 
 LearnerServiceParams load_learner_service_params(const std::filesystem::path& path) {
   if (path.empty()) return parse_learner_service_params("", "<defaults>", ".");
-  return parse_learner_service_params(estimator::read_text_file(path), path.string(),
+  return parse_learner_service_params(node::read_text_file(path), path.string(),
                                       path.parent_path());
 }
 
@@ -170,7 +170,7 @@ std::string to_yaml(const LearnerServiceParams& p) {
   s.precision(12);
   const core::RewardTrainOptions& t = p.reward.train;
   const core::RolloutOptions& e = p.evaluate.rollout;
-  s << estimator::common_to_yaml(p.common) << "config: \"" << p.config_file.string() << "\"\n"
+  s << node::common_to_yaml(p.common) << "config: \"" << p.config_file.string() << "\"\n"
     << "output_dir: \"" << p.output_dir.string() << "\"\n"
     << "publish_field: " << policy_kind_name(p.publish_field) << "\n"
     << "reward: {epochs: " << t.epochs << ", seed: " << t.seed << ", temperature: " << t.temperature

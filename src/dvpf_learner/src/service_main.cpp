@@ -1,24 +1,24 @@
 // dvpf_learner_service: the learning jobs of dvpf_learn as a DDS service (learner_service.hpp).
 #include <iostream>
 
-#include "dvpf/estimator/node_support.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/learner/learner_service.hpp"
+#include "dvpf/node/node_support.hpp"
 #include "dvpf/transport/factory.hpp"
 
-namespace est = dvpf::estimator;
+namespace node = dvpf::node;
 namespace ln = dvpf::learner;
 
 int main(int argc, char** argv) {
-  return est::node_main(
+  return node::node_main(
       "dvpf_learner_service",
       "Serves learning requests on dvpf/learner/{request,reply,progress}: learn transition "
       "(1), learn reward (2, DVPF and vanilla QMDP-RCNN), plan / evaluate (3, Table 2) over "
       "demonstration CSV files named in the request. Publishes the transition model "
       "(dvpf/model/transition) and the policy field (dvpf/model/policy_field) latched, and a "
       "heartbeat (dvpf/heartbeat).",
-      argc, argv, [&](const est::NodeCommandLine& cl) {
+      argc, argv, [&](const node::NodeCommandLine& cl) {
         ln::LearnerServiceParams p = ln::load_learner_service_params(cl.params_file);
         const auto popts = cl.participant_options(p.common);
         if (cl.print_params) {
@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
         auto participant = dvpf::transport::make_participant(popts);
         {
           ln::LearnerService service(p, *participant);
-          est::HeartbeatPublisher hb(*participant, p.common.node_name, p.common.heartbeat_hz, [&] {
+          node::HeartbeatPublisher hb(*participant, p.common.node_name, p.common.heartbeat_hz, [&] {
             const ln::LearnerServiceStats s = service.stats();
             std::string detail = s.busy ? "busy: " + s.stage : std::string("idle");
             detail += ", requests " + std::to_string(s.requests) + " (failed " +

@@ -10,14 +10,14 @@
 #include <iostream>
 #include <mutex>
 
-#include "dvpf/estimator/node_support.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
+#include "dvpf/node/node_support.hpp"
 #include "dvpf/planner/latency.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/topics.hpp"
 
-namespace est = dvpf::estimator;
+namespace node = dvpf::node;
 namespace pl = dvpf::planner;
 
 namespace {
@@ -31,13 +31,13 @@ std::int64_t steady_ns() {
 int main(int argc, char** argv) {
   double duration_s = 10.0;
   double warmup_s = 1.0;
-  return est::node_main(
+  return node::node_main(
       "dvpf_command_latency",
       "Measures the pose -> velocity-command latency of a running vehicle link, belief tracker "
       "and planner (commands carry the stamp of their pose) and prints median / p90 / p99.",
       argc, argv,
-      [&](const est::NodeCommandLine& cl) {
-        est::CommonParams common = est::CommonParams::named("command_latency");
+      [&](const node::NodeCommandLine& cl) {
+        node::CommonParams common = node::CommonParams::named("command_latency");
         const auto popts = cl.participant_options(common);
         auto participant = dvpf::transport::make_participant(popts);
         std::mutex mutex;

@@ -1,19 +1,19 @@
 // dvpf_planner: policy field + belief (or pose) -> velocity commands (see planner_node.hpp).
 #include <iostream>
 
-#include "dvpf/estimator/node_support.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
+#include "dvpf/node/node_support.hpp"
 #include "dvpf/planner/planner_node.hpp"
 #include "dvpf/transport/factory.hpp"
 
-namespace est = dvpf::estimator;
+namespace node = dvpf::node;
 namespace pl = dvpf::planner;
 
 int main(int argc, char** argv) {
   std::string mode_override;
   std::string demo_override;
-  return est::node_main(
+  return node::node_main(
       "dvpf_planner",
       "Turns the latched policy field (dvpf/model/policy_field) and the belief "
       "(dvpf/belief/sparse) or the pose (dvpf/vehicle/pose) into velocity commands "
@@ -21,11 +21,11 @@ int main(int argc, char** argv) {
       "vanilla (discrete argmax baseline), expert (circle expert; writes the flown demonstration "
       "to demo_file).",
       argc, argv,
-      [&](const est::NodeCommandLine& cl) {
+      [&](const node::NodeCommandLine& cl) {
         pl::PlannerParams p = pl::load_planner_params(cl.params_file);
         if (!mode_override.empty() || !demo_override.empty()) {
           // Overrides go through the YAML path (one rule set, e.g. input: auto).
-          YAML::Node root = YAML::Load(est::read_text_file_or_empty(cl.params_file));
+          YAML::Node root = YAML::Load(node::read_text_file_or_empty(cl.params_file));
           if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
           if (!mode_override.empty()) root["mode"] = mode_override;
           if (!demo_override.empty()) {
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
         auto participant = dvpf::transport::make_participant(popts);
         {
           pl::PlannerNode node(p, *participant);
-          est::HeartbeatPublisher hb(*participant, p.common.node_name, p.common.heartbeat_hz, [&] {
+          node::HeartbeatPublisher hb(*participant, p.common.node_name, p.common.heartbeat_hz, [&] {
             const auto s = node.stats();
             const bool waiting = p.planner.mode != pl::PlannerMode::kExpert &&
                                  s.field_version == 0 && s.planner.fields_accepted == 0;
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
                              p.input == pl::PlannerInput::kPose ? "poses" : "beliefs", " (",
                              participant->vendor(), ", domain ", participant->domain_id(),
                              "); Ctrl-C to stop");
-          est::wait_for_stop();
+          node::wait_for_stop();
           const auto s = node.stats();
           dvpf::io::log_info("stopped by signal ", dvpf::io::stop_signal(), ": inputs ",
                              s.inputs_received, " (rejected ", s.inputs_rejected, ", throttled ",

@@ -4,8 +4,8 @@
 
 namespace dvpf::planner {
 
-using estimator::ParamsError;
-using estimator::YamlReader;
+using node::ParamsError;
+using node::YamlReader;
 
 PlannerParams parse_planner_params(std::string_view yaml, const std::string& source,
                                    const std::filesystem::path& base_dir) {
@@ -94,7 +94,7 @@ PlannerParams parse_planner_params(std::string_view yaml, const std::string& sou
   if (!(p.control_rate_hz > 0.0 && p.control_rate_hz <= 1000.0)) {
     r.fail("control_rate_hz", "must be in (0, 1000]");
   }
-  p.demo_file = estimator::resolve_path(demo, base_dir);
+  p.demo_file = node::resolve_path(demo, base_dir);
   try {
     p.common.validate();
     Planner check(p.planner);  // validates the options (and the expert's)
@@ -106,7 +106,7 @@ PlannerParams parse_planner_params(std::string_view yaml, const std::string& sou
 
 PlannerParams load_planner_params(const std::filesystem::path& path) {
   if (path.empty()) return parse_planner_params("", "<defaults>", ".");
-  return parse_planner_params(estimator::read_text_file(path), path.string(), path.parent_path());
+  return parse_planner_params(node::read_text_file(path), path.string(), path.parent_path());
 }
 
 std::string to_yaml(const PlannerParams& p) {
@@ -114,7 +114,7 @@ std::string to_yaml(const PlannerParams& p) {
   const CircleExpertOptions& e = o.expert;
   std::ostringstream s;
   s.precision(12);
-  s << estimator::common_to_yaml(p.common) << "mode: " << to_string(o.mode) << "\n"
+  s << node::common_to_yaml(p.common) << "mode: " << to_string(o.mode) << "\n"
     << "input: " << (p.input == PlannerInput::kPose ? "pose" : "belief") << "\n"
     << "control_rate_hz: " << p.control_rate_hz << "\n"
     << "demo_file: \"" << p.demo_file.string() << "\"\n"

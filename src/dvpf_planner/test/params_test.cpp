@@ -24,7 +24,7 @@ TEST(PlannerParamsTest, BadValuesNameTheKey) {
   const auto message = [](const std::string& yaml) {
     try {
       (void)parse_planner_params(yaml, "p.yaml", ".");
-    } catch (const estimator::ParamsError& e) {
+    } catch (const node::ParamsError& e) {
       return std::string(e.what());
     }
     return std::string("no error");

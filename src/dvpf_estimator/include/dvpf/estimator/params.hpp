@@ -23,20 +23,20 @@
 
 #include "dvpf/core/belief_tracker.hpp"
 #include "dvpf/core/lattice.hpp"
-#include "dvpf/estimator/node_support.hpp"
 #include "dvpf/estimator/voxelizer.hpp"
+#include "dvpf/node/node_support.hpp"
 
 namespace dvpf::estimator {
 
 struct PerceptionParams {
-  CommonParams common = CommonParams::named("perception");
+  node::CommonParams common = node::CommonParams::named("perception");
   std::filesystem::path config_file;
   core::LatticeSpec lattice;  ///< from config_file (dvpf_io defaults when empty)
   VoxelizerOptions voxelizer;
 };
 
 struct BeliefTrackerParams {
-  CommonParams common = CommonParams::named("belief_tracker");
+  node::CommonParams common = node::CommonParams::named("belief_tracker");
   std::filesystem::path config_file;
   core::LatticeSpec lattice;  ///< from config_file
   double dt_s = 0.0625;       ///< from config_file

@@ -65,12 +65,12 @@
 #include <string_view>
 
 #include "dvpf/core/transition_model.hpp"
-#include "dvpf/estimator/node_support.hpp"
 #include "dvpf/io/config.hpp"
 #include "dvpf/io/policy_file.hpp"
 #include "dvpf/learner/evaluate_job.hpp"
 #include "dvpf/learner/reward_job.hpp"
 #include "dvpf/msg/messages.hpp"
+#include "dvpf/node/node_support.hpp"
 #include "dvpf/transport/participant.hpp"
 #include "dvpf/transport/service.hpp"
 
@@ -92,7 +92,7 @@ inline constexpr std::int32_t kInterrupted = 3;
 ///   reward: {epochs: 20, seed: 1, temperature: 1.0, gamma: 0.95, learning_rate: 0.05}
 ///   evaluate: {seeds: 5, seed: 1, start_noise_m: 0.05}
 struct LearnerServiceParams {
-  estimator::CommonParams common = estimator::CommonParams::named("dvpf_learner_service");
+  node::CommonParams common = node::CommonParams::named("dvpf_learner_service");
   std::filesystem::path config_file;  ///< empty: built-in DvpfConfig defaults
   io::DvpfConfig config;              ///< loaded from config_file
   std::filesystem::path output_dir = "learner_out";
@@ -102,7 +102,7 @@ struct LearnerServiceParams {
 };
 
 /// Parses YAML over the defaults; relative `config` paths are resolved against base_dir and
-/// the config is loaded. Throws estimator::ParamsError naming the key, or io::IoError.
+/// the config is loaded. Throws node::ParamsError naming the key, or io::IoError.
 LearnerServiceParams parse_learner_service_params(std::string_view yaml, const std::string& source,
                                                   const std::filesystem::path& base_dir);
 /// Defaults for an empty path. Throws as parse_learner_service_params.
@@ -130,7 +130,7 @@ class LearnerService {
   /// The participant must outlive the service. `now_ns` stamps the messages (default: the
   /// system clock, see topics.hpp). Throws TransportError.
   LearnerService(LearnerServiceParams params, transport::Participant& participant,
-                 std::function<std::int64_t()> now_ns = estimator::system_now_ns);
+                 std::function<std::int64_t()> now_ns = node::system_now_ns);
   ~LearnerService();
   LearnerService(const LearnerService&) = delete;
   LearnerService& operator=(const LearnerService&) = delete;

@@ -18,7 +18,7 @@
 #include <string>
 #include <string_view>
 
-#include "dvpf/estimator/node_support.hpp"
+#include "dvpf/node/node_support.hpp"
 #include "dvpf/planner/planner.hpp"
 
 namespace dvpf::planner {
@@ -26,14 +26,14 @@ namespace dvpf::planner {
 enum class PlannerInput { kBelief, kPose };
 
 struct PlannerParams {
-  estimator::CommonParams common = estimator::CommonParams::named("planner");
+  node::CommonParams common = node::CommonParams::named("planner");
   PlannerOptions planner;
   PlannerInput input = PlannerInput::kBelief;
   double control_rate_hz = 50.0;
   std::filesystem::path demo_file;
 };
 
-/// Throws estimator::ParamsError.
+/// Throws node::ParamsError.
 PlannerParams parse_planner_params(std::string_view yaml, const std::string& source,
                                    const std::filesystem::path& base_dir);
 /// "" = defaults.

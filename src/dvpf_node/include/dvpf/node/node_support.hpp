@@ -27,7 +27,7 @@
 #include "dvpf/transport/options.hpp"
 #include "dvpf/transport/participant.hpp"
 
-namespace dvpf::estimator {
+namespace dvpf::node {
 
 /// Nanoseconds of CLOCK_REALTIME (the stamp clock of every DVPF topic, see topics.hpp).
 std::int64_t system_now_ns();
@@ -129,4 +129,4 @@ class HeartbeatPublisher {
   std::thread thread_;
 };
 
-}  // namespace dvpf::estimator
+}  // namespace dvpf::node

@@ -1,4 +1,4 @@
-#include "dvpf/estimator/node_support.hpp"
+#include "dvpf/node/node_support.hpp"
 
 #include <cmath>
 #include <exception>
@@ -11,7 +11,7 @@
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/transport/topics.hpp"
 
-namespace dvpf::estimator {
+namespace dvpf::node {
 
 std::int64_t system_now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -202,4 +202,4 @@ void HeartbeatPublisher::run(std::chrono::nanoseconds period) {
   }
 }
 
-}  // namespace dvpf::estimator
+}  // namespace dvpf::node
