@@ -19,11 +19,12 @@
 
 #include <gtest/gtest.h>
 
+#include "service_test_data.hpp"
+
 namespace {
 
 constexpr int kDomain = 172;
 constexpr int kEmptyDomain = 173;
-constexpr double kPi = 3.14159265358979323846;
 
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream f(p);
@@ -57,17 +58,8 @@ class LearnerClientDdsTest : public ::testing::Test {
     std::random_device rd;
     dir_ = std::filesystem::temp_directory_path() / ("dvpf_client_dds_" + std::to_string(rd()));
     std::filesystem::create_directories(dir_);
-    std::ofstream csv(dir_ / "circle.csv");
-    csv << "t,x,y,z,yaw\n";
-    for (int k = 0; k <= 1200; ++k) {
-      const double t = 0.01 * k, phi = 0.8 * t;
-      csv << t << ',' << 1.5 * std::cos(phi) << ',' << 1.5 * std::sin(phi) << ",0.8,"
-          << std::remainder(phi + kPi / 2.0, 2.0 * kPi) << '\n';
-    }
-    std::ofstream(dir_ / "small.yaml")
-        << "lattice:\n  x: {min_m: -2.0, max_m: 2.0, bins: 17}\n"
-           "  y: {min_m: -2.0, max_m: 2.0, bins: 17}\n  z: {min_m: 0.4, max_m: 1.2, bins: 3}\n"
-           "  yaw_bins: 8\ntraining: {epochs: 2}\n";
+    dvpf::learner::testing::write_circle_csv(dir_ / "circle.csv", 1200);
+    dvpf::learner::testing::write_small_config(dir_ / "small.yaml", 2);
     std::ofstream(dir_ / "svc.yaml") << "node_name: learner_client_test\nconfig: small.yaml\n"
                                         "output_dir: "
                                      << (dir_ / "out").string() << "\n";

@@ -19,12 +19,12 @@
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
 #include "dvpf/transport/topics.hpp"
+#include "service_test_data.hpp"
 
 namespace dvpf::learner {
 namespace {
 
 constexpr int kDomain = 171;
-constexpr double kPi = 3.14159265358979323846;
 
 // Tests the node over DDS: learn transition, learn reward, a bad request, heartbeats, SIGTERM.
 TEST(LearnerServiceDdsTest, ServesRequestsOverCycloneAndExitsOnSigterm) {
@@ -32,19 +32,8 @@ TEST(LearnerServiceDdsTest, ServesRequestsOverCycloneAndExitsOnSigterm) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("dvpf_svc_dds_" + std::to_string(rd()));
   std::filesystem::create_directories(dir);
-  {
-    std::ofstream csv(dir / "circle.csv");
-    csv << "t,x,y,z,yaw\n";
-    for (int k = 0; k <= 1200; ++k) {
-      const double t = 0.01 * k, phi = 0.8 * t;
-      csv << t << ',' << 1.5 * std::cos(phi) << ',' << 1.5 * std::sin(phi) << ",0.8,"
-          << std::remainder(phi + kPi / 2.0, 2.0 * kPi) << '\n';
-    }
-  }
-  std::ofstream(dir / "small.yaml")
-      << "lattice:\n  x: {min_m: -2.0, max_m: 2.0, bins: 17}\n"
-         "  y: {min_m: -2.0, max_m: 2.0, bins: 17}\n  z: {min_m: 0.4, max_m: 1.2, bins: 3}\n"
-         "  yaw_bins: 8\ntraining: {epochs: 2}\n";
+  testing::write_circle_csv(dir / "circle.csv", 1200);
+  testing::write_small_config(dir / "small.yaml", 2);
   std::ofstream(dir / "svc.yaml") << "node_name: learner_dds_test\nheartbeat_hz: 10\n"
                                      "config: small.yaml\noutput_dir: "
                                   << (dir / "out").string()

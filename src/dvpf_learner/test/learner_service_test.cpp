@@ -17,12 +17,12 @@
 #include "dvpf/planner/policy_field_codec.hpp"
 #include "dvpf/transport/inprocess.hpp"
 #include "dvpf/transport/service.hpp"
+#include "service_test_data.hpp"
 #include "dvpf/transport/topics.hpp"
 
 namespace dvpf::learner {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kDomain = 17;  // in-process bus of this test
 
 class LearnerServiceTest : public ::testing::Test {
@@ -31,19 +31,8 @@ class LearnerServiceTest : public ::testing::Test {
     std::random_device rd;
     dir_ = std::filesystem::temp_directory_path() / ("dvpf_learner_svc_" + std::to_string(rd()));
     std::filesystem::create_directories(dir_);
-    {
-      std::ofstream csv(dir_ / "circle.csv");
-      csv << "t,x,y,z,yaw\n";
-      for (int k = 0; k <= 1500; ++k) {
-        const double t = 0.01 * k, phi = 0.8 * t;
-        csv << t << ',' << 1.5 * std::cos(phi) << ',' << 1.5 * std::sin(phi) << ",0.8,"
-            << std::remainder(phi + kPi / 2.0, 2.0 * kPi) << '\n';
-      }
-    }
-    std::ofstream(dir_ / "small.yaml")
-        << "lattice:\n  x: {min_m: -2.0, max_m: 2.0, bins: 17}\n"
-           "  y: {min_m: -2.0, max_m: 2.0, bins: 17}\n  z: {min_m: 0.4, max_m: 1.2, bins: 3}\n"
-           "  yaw_bins: 8\ntraining: {epochs: 3}\n";
+    testing::write_circle_csv(dir_ / "circle.csv", 1500);
+    testing::write_small_config(dir_ / "small.yaml", 3);
     params_ = parse_learner_service_params(
         "config: small.yaml\nreward: {epochs: 4, gamma: 0.9}\nevaluate: {seeds: 2}\n", "test.yaml",
         dir_);

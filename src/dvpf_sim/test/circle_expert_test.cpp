@@ -24,6 +24,17 @@ SimulatorConfig config_below(const CircleExpertParams& cp, std::uint64_t seed) {
   return c;
 }
 
+// The reference moves less than 3 cm and turns less than 0.05 rad every 10 ms.
+void expect_continuous(const CircleTrajectory& traj) {
+  CircleReference prev = traj.at(0.0);
+  for (double t = 0.01; t < traj.duration_s(); t += 0.01) {
+    const CircleReference r = traj.at(t);
+    EXPECT_LT((r.p_W_m - prev.p_W_m).norm(), 0.03) << "t=" << t;
+    EXPECT_LT(std::abs(r.yaw_rad - prev.yaw_rad), 0.05) << "t=" << t;
+    prev = r;
+  }
+}
+
 Fan side_fan() {
   Fan f;
   f.p_W_m = Eigen::Vector3d(-3.1, -0.1, 0.77);
@@ -117,14 +128,7 @@ TEST(CircleExpertTest, FliesVerticalCircleWithFixedYaw) {
 TEST(CircleExpertTest, ReferenceIsContinuous) {
   CircleExpertParams cp;
   cp.laps = 1;
-  const CircleTrajectory traj(cp, 2.5);
-  CircleReference prev = traj.at(0.0);
-  for (double t = 0.01; t < traj.duration_s(); t += 0.01) {
-    const CircleReference r = traj.at(t);
-    EXPECT_LT((r.p_W_m - prev.p_W_m).norm(), 0.03) << "t=" << t;
-    EXPECT_LT(std::abs(r.yaw_rad - prev.yaw_rad), 0.05) << "t=" << t;
-    prev = r;
-  }
+  expect_continuous(CircleTrajectory(cp, 2.5));
 }
 
 // Tests land_on_circle: the reference is continuous, hovers and lands on the circle where the
@@ -134,13 +138,7 @@ TEST(CircleExpertTest, LandsOnTheCircleWhereTheLapsEnd) {
   cp.laps = 1;
   cp.land_on_circle = true;
   const CircleTrajectory traj(cp, 0.0);
-  CircleReference prev = traj.at(0.0);
-  for (double t = 0.01; t < traj.duration_s(); t += 0.01) {
-    const CircleReference r = traj.at(t);
-    EXPECT_LT((r.p_W_m - prev.p_W_m).norm(), 0.03) << "t=" << t;
-    EXPECT_LT(std::abs(r.yaw_rad - prev.yaw_rad), 0.05) << "t=" << t;
-    prev = r;
-  }
+  expect_continuous(traj);
   const CircleReference end = traj.at(traj.duration_s());
   EXPECT_TRUE(end.done);
   EXPECT_NEAR(

@@ -16,7 +16,7 @@ namespace dvpf::core {
 ///    no speed has no direction);
 ///  - its windowed speed is >= min_window_speed_mps: |p(t + h) - p(t - h)| / (2 h dt) in m/s
 ///    over x, y, z, with h = round(speed_window_s / (2 dt)) steps, clipped at the ends of the
-///    demonstration. A hover is a pause in the demonstration, not a place: its velocity is
+///    demonstration (a window under one step measures the step itself: p(t + 1) - p(t)). A hover is a pause in the demonstration, not a place: its velocity is
 ///    position-hold jitter in every direction, and a stationary policy trained on it learns
 ///    "no preferred direction" there, i.e. a fixed point that the demonstrator left after some
 ///    time (which a policy of the state alone cannot know). The net displacement over a window
