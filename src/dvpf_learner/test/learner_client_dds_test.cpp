@@ -19,7 +19,7 @@
 
 #include <gtest/gtest.h>
 
-#include "service_test_data.hpp"
+#include "test_util.hpp"
 
 namespace {
 

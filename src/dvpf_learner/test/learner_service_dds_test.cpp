@@ -19,7 +19,7 @@
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
 #include "dvpf/transport/topics.hpp"
-#include "service_test_data.hpp"
+#include "test_util.hpp"
 
 namespace dvpf::learner {
 namespace {

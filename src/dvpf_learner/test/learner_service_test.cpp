@@ -17,8 +17,8 @@
 #include "dvpf/planner/policy_field_codec.hpp"
 #include "dvpf/transport/inprocess.hpp"
 #include "dvpf/transport/service.hpp"
-#include "service_test_data.hpp"
 #include "dvpf/transport/topics.hpp"
+#include "test_util.hpp"
 
 namespace dvpf::learner {
 namespace {

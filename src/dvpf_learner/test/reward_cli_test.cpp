@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/policy_file.hpp"
 
@@ -23,14 +25,7 @@ namespace {
 const std::string kExe = DVPF_LEARN_EXE;
 constexpr double kPi = 3.14159265358979323846;
 
-// JSON text without whitespace (the writer pretty-prints).
-std::string compact(const std::string& json) {
-  std::string out;
-  for (char c : json) {
-    if (c != ' ' && c != '\n') out += c;
-  }
-  return out;
-}
+using testing::compact;
 
 class RewardCliTest : public ::testing::Test {
  protected:

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include "dvpf/learner/evaluate_job.hpp"
 #include "dvpf/learner/reward_job.hpp"
 #include "dvpf/learner/transition_job.hpp"
@@ -15,14 +17,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// JSON text without whitespace (the writer pretty-prints).
-std::string compact(const std::string& json) {
-  std::string out;
-  for (char c : json) {
-    if (c != ' ' && c != '\n') out += c;
-  }
-  return out;
-}
+using testing::compact;
 
 // A horizontal circle: radius 1.75 m around the origin, 1.4 m/s, z = 0.75 m, yaw tangent,
 // sampled at 16 Hz; actions are the executed velocities.

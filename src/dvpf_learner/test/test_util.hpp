@@ -1,10 +1,11 @@
-// Small inputs shared by the learner service tests: a horizontal circle demonstration CSV and
-// a small lattice config (17 x 17 x 3 x 8) so training takes milliseconds.
+// Shared by the learner tests: a horizontal circle demonstration CSV and a small lattice config
+// (17 x 17 x 3 x 8, so training takes milliseconds) for the service tests, and JSON compaction.
 #pragma once
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 namespace dvpf::learner::testing {
 
@@ -28,6 +29,15 @@ inline void write_small_config(const std::filesystem::path& path, int epochs) {
                          "  z: {min_m: 0.4, max_m: 1.2, bins: 3}\n"
                          "  yaw_bins: 8\ntraining: {epochs: "
                       << epochs << "}\n";
+}
+
+/// JSON text without whitespace (the writer pretty-prints), for regex checks.
+inline std::string compact(const std::string& json) {
+  std::string out;
+  for (char c : json) {
+    if (c != ' ' && c != '\n') out += c;
+  }
+  return out;
 }
 
 }  // namespace dvpf::learner::testing
