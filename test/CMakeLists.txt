@@ -5,8 +5,8 @@ include(${CMAKE_CURRENT_LIST_DIR}/../cmake/DvpfCommon.cmake)
 # Integration tests of the DVPF system. Each test binary lives in its own folder; later
 # closed-loop tests add folders and find_package() what they need here.
 #
-# Domain ids: every test uses its own DDS domain so parallel tests never see each other.
-# Taken: 100-149 cross_vendor. (Unit tests of the backends use 61-64.)
+# Domain ids: every test leases its own (dvpf::transport::DomainLease, see
+# docs/ARCHITECTURE.md "DDS domain ids of the tests"); no fixed ids.
 find_package(dvpf_transport REQUIRED)
 find_package(dvpf_transport_dds REQUIRED)
 
@@ -16,12 +16,12 @@ if(BUILD_TESTING)
     SOURCES cross_vendor/cross_vendor_test.cpp
     LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport)
   find_package(dvpf_vehicle_link QUIET)
-  # Vehicle link node over DDS (domains 41, 42).
+  # Vehicle link node over DDS.
   if(dvpf_vehicle_link_FOUND)
     include(vehicle_link/vehicle_link_tests.cmake)
     dvpf_vehicle_link_integration_tests()
   endif()
-  # Closed loop (vehicle link + belief tracker + planner processes): closed_loop/, domains 150-154.
+  # Closed loop (vehicle link + belief tracker + planner processes): closed_loop/.
   find_package(dvpf_estimator QUIET)
   find_package(dvpf_planner QUIET)
   find_package(dvpf_learner QUIET)

@@ -56,7 +56,7 @@ if(BUILD_TESTING)
   endforeach()
   add_dependencies(dvpf_learner_cli_test dvpf_learn)
   add_dependencies(dvpf_learner_reward_cli_test dvpf_learn)
-  # Learner service: in-process unit test; DDS test (the executable, Cyclone, domain 171).
+  # Learner service: in-process unit test; DDS test (the executable, Cyclone, a leased domain).
   foreach(t learner_service learner_service_dds)
     dvpf_add_gtest(dvpf_learner_${t}_test SOURCES test/${t}_test.cpp
       LIBS dvpf_learner_service_lib dvpf_transport_dds::dvpf_transport_dds)
@@ -65,7 +65,8 @@ if(BUILD_TESTING)
       DVPF_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     add_dependencies(dvpf_learner_${t}_test dvpf_learner_service)
   endforeach()
-  dvpf_add_gtest(dvpf_learner_client_dds_test SOURCES test/learner_client_dds_test.cpp)
+  dvpf_add_gtest(dvpf_learner_client_dds_test SOURCES test/learner_client_dds_test.cpp
+    LIBS dvpf_transport::dvpf_transport)
   target_compile_definitions(dvpf_learner_client_dds_test PRIVATE
     DVPF_LEARNER_SERVICE_EXE="$<TARGET_FILE:dvpf_learner_service>"
     DVPF_LEARNER_CLIENT_EXE="$<TARGET_FILE:dvpf_learner_client>")

@@ -66,8 +66,8 @@ if(BUILD_TESTING)
   add_test(NAME dvpf_vehicle_link_default_params
     COMMAND dvpf_vehicle_link --params ${CMAKE_CURRENT_SOURCE_DIR}/config/vehicle_link.yaml
             --print-params)
-  # Integration test over real DDS (test/vehicle_link in the workspace's test/ folder). Turn
-  # this off once the dvpf_integration_tests package runs it (both would use domains 41, 42).
+  # Integration test over real DDS (test/vehicle_link in the workspace's test/ folder). Off by
+  # default: the dvpf_integration_tests package runs it (it would run twice).
   option(DVPF_VEHICLE_LINK_INTEGRATION_TESTS "Build test/vehicle_link from this package (the workspace builds it in test/)" OFF)
   set(_vl_it ${CMAKE_CURRENT_SOURCE_DIR}/../../test/vehicle_link/vehicle_link_tests.cmake)
   if(DVPF_VEHICLE_LINK_INTEGRATION_TESTS AND EXISTS ${_vl_it})

@@ -1,10 +1,11 @@
 // Closed loop on loopback: dvpf_vehicle_link (simulator) + dvpf_belief_tracker + dvpf_planner
-// as processes on their own DDS domain (Cyclone DDS); this process watches the topics.
+// as processes on a DDS domain id leased for the test (Cyclone DDS); this process watches
+// the topics.
 //
 // The fixture starts and stops node processes (start_vehicle_link / start_tracker /
 // start_planner / start_node), records poses, estimates, commands and heartbeats, and prints
 // every node's log when a test fails. Later steps (learner service, learned field, failsafe on
-// a killed planner) add tests on domains 153-154 with the same fixture.
+// a killed planner) add tests with the same fixture.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -19,6 +20,7 @@
 #include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/planner/circle_expert.hpp"
 #include "dvpf/planner/latency.hpp"
+#include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -64,10 +66,10 @@ planner::CircleExpertOptions test_circle() {
 
 class ClosedLoopTest : public ::testing::Test {
  protected:
-  void start_system(int domain) {
-    domain_ = domain;
+  void start_system() {
+    domain_ = lease_.id();
     dir_ = std::filesystem::temp_directory_path() /
-           ("dvpf_closed_loop_" + std::to_string(getpid()) + "_" + std::to_string(domain));
+           ("dvpf_closed_loop_" + std::to_string(getpid()) + "_" + std::to_string(domain_));
     std::filesystem::create_directories(dir_);
     participant_ = transport::make_participant(
         transport::ParticipantOptions{transport::Vendor::kCycloneDds, domain_, "closed_loop_test"});
@@ -187,6 +189,7 @@ class ClosedLoopTest : public ::testing::Test {
     if (!HasFailure()) std::filesystem::remove_all(dir_);
   }
 
+  transport::DomainLease lease_;  // this test's own domain id on this host (first in, last out)
   int domain_ = 0;
   std::filesystem::path dir_;
   std::vector<std::unique_ptr<NodeProcess>> nodes_;
@@ -214,7 +217,7 @@ double laps_end_s(const planner::CircleExpert& e) {
 // Tests that the planner in expert mode flies the circle through the vehicle link, that the
 // belief tracker's estimate follows the vehicle, and that the flown demonstration is written.
 TEST_F(ClosedLoopTest, ExpertFliesCircleAndEstimateFollowsVehicle) {
-  start_system(150);
+  start_system();
   start_vehicle_link();
   start_tracker();
   const auto demo = dir_ / "demo" / "circle.csv";
@@ -292,7 +295,7 @@ TEST_F(ClosedLoopTest, ExpertFliesCircleAndEstimateFollowsVehicle) {
 // link) survives NaN poses, inconsistent beliefs and an unusable transition model, counting
 // them, and measures the pose -> command latency of that path.
 TEST_F(ClosedLoopTest, BeliefDrivenLoopSurvivesBadMessagesAndReportsLatency) {
-  start_system(151);
+  start_system();
   start_vehicle_link();
   start_tracker();
   start_planner(std::string("mode: expert\ninput: belief\n") + kExpertYaml);
@@ -367,7 +370,7 @@ TEST_F(ClosedLoopTest, BeliefDrivenLoopSurvivesBadMessagesAndReportsLatency) {
 // Tests the failsafe end to end: when the planner process is killed (SIGKILL: no goodbye),
 // the vehicle link holds position after 0.5 s without commands, then lands after 3 s.
 TEST_F(ClosedLoopTest, FailsafeHoldsThenLandsWhenThePlannerIsKilled) {
-  start_system(153);
+  start_system();
   start_vehicle_link();
   NodeProcess& planner = start_planner(std::string("mode: expert\ninput: pose\n") + kExpertYaml);
   wait_for_heartbeats();
@@ -443,7 +446,7 @@ std::pair<double, double> distance_to_path(const std::vector<Eigen::Vector3d>& p
 // planner flies the learned vector policy field from the beliefs. The learned flight must stay
 // near the demonstrated path.
 TEST_F(ClosedLoopTest, LearnerTrainsFromTheFlownCircleAndThePlannerFliesTheLearnedField) {
-  start_system(154);
+  start_system();
   // The vehicle holds (and does not land) while the learner trains between the two flights.
   start_vehicle_link("failsafe: {hold_after_s: 0.5, land_after_s: 600.0}\n");
   start_tracker();
@@ -498,11 +501,21 @@ TEST_F(ClosedLoopTest, LearnerTrainsFromTheFlownCircleAndThePlannerFliesTheLearn
   start_planner("mode: dvpf\ninput: belief\n");
   ASSERT_TRUE(wait_until([&] { return command_count() > commands_before + 50; }, 60s))
       << "the planner sent no commands from the learned field";
-  const auto flight_start = Clock::now();
-  ASSERT_TRUE(wait_until([&] { return Clock::now() - flight_start > 12s; }, 20s));
+  // 12 s of flight on the vehicle's clock (pose stamps), however long a loaded machine takes
+  // to deliver them; the poses of those 12 s are the flight.
+  const std::int64_t flight_start_ns = rec_.with([&] { return rec_.poses.back().header.stamp_ns; });
+  constexpr std::int64_t kFlightNs = 12'000'000'000;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return rec_.with(
+            [&] { return rec_.poses.back().header.stamp_ns - flight_start_ns >= kFlightNs; });
+      },
+      60s))
+      << "the vehicle's clock did not advance 12 s within 60 s";
   std::vector<Eigen::Vector3d> flown;
   rec_.with([&] {
     for (std::size_t i = poses_before; i < rec_.poses.size(); ++i) {
+      if (rec_.poses[i].header.stamp_ns - flight_start_ns > kFlightNs) continue;
       const auto& p = rec_.poses[i];
       flown.emplace_back(p.x_m, p.y_m, p.z_m);
     }

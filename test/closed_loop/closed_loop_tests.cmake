@@ -1,5 +1,5 @@
 # Closed-loop integration tests (test/closed_loop): vehicle link (simulator) + belief tracker +
-# planner as processes on loopback, each test on its own DDS domain (taken: 150-154).
+# planner as processes on loopback, each test on a leased DDS domain id of its own.
 #
 #   include(closed_loop/closed_loop_tests.cmake)   # after find_package of the node packages
 #

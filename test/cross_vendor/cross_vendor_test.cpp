@@ -1,7 +1,7 @@
 // Cross-vendor integration: a Cyclone DDS participant and a Fast DDS participant (same
 // process, real UDP loopback, separate DDS stacks) exchange every message type, a
 // multi-megabyte latched policy field, request/reply with progress, and bad messages.
-// Every test waits on conditions with timeouts and uses its own domain id (100-149).
+// Every test waits on conditions with timeouts and uses its own domain id (a DomainLease).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "dvpf/msg/testing.hpp"
+#include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
 
@@ -50,7 +51,8 @@ TYPED_TEST_SUITE(CrossVendorTypedTest, AllTypes);
 
 template <class T>
 void exchange_intact(const Direction& dir) {
-  const int domain = 100 + 2 * static_cast<int>(msg::MsgTraits<T>::kind) + dir.index;
+  const DomainLease lease;  // a domain id of its own on this host
+  const int domain = lease.id();
   SCOPED_TRACE(name_of(dir) + " domain " + std::to_string(domain));
   auto pub_p = participant(dir.from, domain, "pub");
   auto sub_p = participant(dir.to, domain, "sub");
@@ -101,7 +103,8 @@ msg::PolicyField big_policy_field() {
 // exists reaches it intact (transient local + the large-message settings), validation on.
 TEST_P(CrossVendorTest, LatchedMultiMegabytePolicyFieldReachesLateSubscriber) {
   const Direction dir = GetParam();
-  const int domain = 130 + dir.index;
+  const DomainLease lease;  // a domain id of its own on this host
+  const int domain = lease.id();
   auto pub_p = participant(dir.from, domain, "learner");
   auto sub_p = participant(dir.to, domain, "planner");
   const msg::PolicyField sent = big_policy_field();
@@ -122,7 +125,8 @@ TEST_P(CrossVendorTest, LatchedMultiMegabytePolicyFieldReachesLateSubscriber) {
 // arrive go latched / transient local.
 TEST_P(CrossVendorTest, MultiMegabyteStreamAllDelivered) {
   const Direction dir = GetParam();
-  const int domain = 132 + dir.index;
+  const DomainLease lease;  // a domain id of its own on this host
+  const int domain = lease.id();
   auto pub_p = participant(dir.from, domain, "pub");
   auto sub_p = participant(dir.to, domain, "sub");
   const Qos qos{Reliability::kReliable, Durability::kTransientLocal, 4, Duration::zero()};
@@ -144,7 +148,8 @@ TEST_P(CrossVendorTest, MultiMegabyteStreamAllDelivered) {
 // Tests a best-effort sensor stream (pose): keep publishing until one arrives.
 TEST_P(CrossVendorTest, BestEffortSensorPoseArrives) {
   const Direction dir = GetParam();
-  const int domain = 134 + dir.index;
+  const DomainLease lease;  // a domain id of its own on this host
+  const int domain = lease.id();
   auto pub_p = participant(dir.from, domain, "vehicle");
   auto sub_p = participant(dir.to, domain, "tracker");
   auto sub = sub_p->create_subscriber<msg::PoseStamped>("dvpf/pose", Qos::sensor());
@@ -167,7 +172,8 @@ TEST_P(CrossVendorTest, BestEffortSensorPoseArrives) {
 // clients (other vendor) each get only their own replies.
 TEST_P(CrossVendorTest, RequestReplyWithProgress) {
   const Direction dir = GetParam();
-  const int domain = 136 + dir.index;
+  const DomainLease lease;  // a domain id of its own on this host
+  const int domain = lease.id();
   auto server_p = participant(dir.from, domain, "learner");
   auto client_p = participant(dir.to, domain, "client");
   const std::string service = "dvpf/learner";
@@ -239,7 +245,8 @@ TEST_P(CrossVendorTest, RequestReplyWithProgress) {
 // dropped by the other vendor's subscriber, which keeps working.
 TEST_P(CrossVendorTest, BadMessagesAreCountedAndSurvived) {
   const Direction dir = GetParam();
-  const int domain = 138 + dir.index;
+  const DomainLease lease;  // a domain id of its own on this host
+  const int domain = lease.id();
   auto pub_p = participant(dir.from, domain, "bad");
   auto sub_p = participant(dir.to, domain, "good");
   std::atomic<int> reported{0};
@@ -293,7 +300,8 @@ TEST_P(CrossVendorTest, CommandDeadlineMissIsCounted) {
     // time out commands with their own clock, not rely on deadline events.
     GTEST_SKIP() << "Cyclone reader reports no deadline misses for a Fast DDS writer";
   }
-  const int domain = 140 + dir.index;
+  const DomainLease lease;  // a domain id of its own on this host
+  const int domain = lease.id();
   auto pub_p = participant(dir.from, domain, "planner");
   auto sub_p = participant(dir.to, domain, "vehicle");
   const Qos qos = Qos::command(50ms);

@@ -1,7 +1,8 @@
 // Integration test of the dvpf_vehicle_link executable over real DDS on loopback: the node
-// runs as a subprocess (Cyclone DDS) on its own domain; this process subscribes to its pose
-// and status and sends velocity commands, with Cyclone DDS and with Fast DDS (cross-vendor).
-// Every wait is a condition with a timeout; the node's log is printed when a test fails.
+// runs as a subprocess (Cyclone DDS) on a leased domain id of its own; this process subscribes to
+// its pose and status and sends velocity commands, with Cyclone DDS and with Fast DDS
+// (cross-vendor). Every wait is a condition with a timeout; the node's log is printed when a test
+// fails.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/types.h>
@@ -26,6 +27,7 @@
 #include <gtest/gtest.h>
 
 #include "../common/node_process.hpp"
+#include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/topics.hpp"
 
@@ -40,7 +42,6 @@ using testing::wait_until;
 struct PoseLog {
   std::mutex mutex;
   std::vector<msg::PoseStamped> poses;
-  std::vector<Clock::time_point> arrivals;
   std::vector<double> age_ms;  ///< receipt wall time - stamp (stamp = sample's simulated wall time)
   std::size_t size() {
     std::lock_guard lock(mutex);
@@ -50,11 +51,12 @@ struct PoseLog {
     std::lock_guard lock(mutex);
     return poses.empty() ? msg::PoseStamped{} : poses.back();
   }
-  // Poses that arrived in [from, to).
-  std::size_t count_between(Clock::time_point from, Clock::time_point to) {
+  // Poses stamped in [from_ns, to_ns) (wall clock, ns since the epoch) that have arrived.
+  std::size_t count_stamped_between(std::int64_t from_ns, std::int64_t to_ns) {
     std::lock_guard lock(mutex);
-    return static_cast<std::size_t>(std::count_if(arrivals.begin(), arrivals.end(),
-                                                  [&](auto t) { return t >= from && t < to; }));
+    return static_cast<std::size_t>(std::count_if(poses.begin(), poses.end(), [&](const auto& p) {
+      return p.header.stamp_ns >= from_ns && p.header.stamp_ns < to_ns;
+    }));
   }
 };
 
@@ -85,7 +87,7 @@ struct StatusLog {
 class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Vendor> {
  protected:
   void SetUp() override {
-    domain_ = GetParam() == transport::Vendor::kCycloneDds ? 41 : 42;
+    domain_ = lease_.id();
     dir_ = std::filesystem::temp_directory_path() /
            ("dvpf_vl_it_" + std::to_string(getpid()) + "_" + std::to_string(domain_));
     std::filesystem::create_directories(dir_);
@@ -108,7 +110,6 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
         {[this](const msg::PoseStamped& m) {
            std::lock_guard lock(poses_.mutex);
            poses_.poses.push_back(m);
-           poses_.arrivals.push_back(Clock::now());
            poses_.age_ms.push_back(1e-6 * static_cast<double>(wall_ns() - m.header.stamp_ns));
          },
          true,
@@ -198,6 +199,7 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
     ASSERT_TRUE(wait_until([&] { return poses_.size() >= 10; }, 10s)) << "no poses arrive";
   }
 
+  transport::DomainLease lease_;  // this test's own domain id on this host (first in, last out)
   int domain_ = 0;
   std::filesystem::path dir_;
   std::unique_ptr<NodeProcess> node_;
@@ -220,14 +222,23 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
 TEST_P(VehicleLinkIntegrationTest, PoseRateCommandsFailsafeAndBadCommands) {
   wait_for_node();
 
-  // 1. Pose rate over a 2 s window (wall clock of this process).
-  const auto w0 = Clock::now();
-  const auto w1 = w0 + 2s;
-  ASSERT_TRUE(wait_until([&] { return Clock::now() >= w1 + 50ms; }, 5s));
-  const double rate_hz = static_cast<double>(poses_.count_between(w0, w1)) / 2.0;
+  // 1. Pose rate over a 2 s window of wall time: the poses the node stamped in it (a pose's
+  // stamp is its sample's wall time, also after a stall of the node) that reached this
+  // process. Counting by stamp rather than by arrival keeps the bursts in which a descheduled
+  // node or test catches up on a loaded machine from moving poses across the window's edges;
+  // a node that skips samples, or a transport that loses them, still fails the bounds.
+  const std::int64_t w0_ns = wall_ns();
+  const std::int64_t w1_ns = w0_ns + 2'000'000'000;
+  const std::size_t in_window_at_end = [&] {
+    // Stamps up to w1 are all published once a pose stamped after w1 + 100 ms arrived.
+    EXPECT_TRUE(
+        wait_until([&] { return poses_.last().header.stamp_ns > w1_ns + 100'000'000; }, 30s));
+    return poses_.count_stamped_between(w0_ns, w1_ns);
+  }();
+  const double rate_hz = static_cast<double>(in_window_at_end) / 2.0;
   std::cout << "[measured] pose rate " << rate_hz << " Hz (" << transport::to_string(GetParam())
             << " subscriber)\n";
-  // 100 Hz nominal; the margin covers a loaded 2-core machine (the node catches up in bursts).
+  // 100 Hz nominal (best effort: a lost sample is possible, not 10 % of them).
   EXPECT_GT(rate_hz, 90.0);
   EXPECT_LT(rate_hz, 110.0);
 

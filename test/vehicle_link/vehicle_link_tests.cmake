@@ -1,5 +1,5 @@
 # Integration tests of dvpf_vehicle_link over real DDS (test/vehicle_link): the executable as
-# a subprocess (Cyclone DDS), Cyclone and Fast DDS on the test side. Domain ids taken: 41, 42.
+# a subprocess (Cyclone DDS), Cyclone and Fast DDS on the test side, on leased domain ids.
 #
 # In the dvpf_integration_tests package (after find_package(dvpf_vehicle_link QUIET) and
 # find_package(dvpf_transport_dds REQUIRED)):
@@ -8,7 +8,7 @@
 # From the dvpf_vehicle_link package itself (option DVPF_VEHICLE_LINK_INTEGRATION_TESTS):
 #   dvpf_vehicle_link_integration_tests(NODE_EXECUTABLE $<TARGET_FILE:dvpf_vehicle_link>
 #                                       LIBS dvpf_transport_dds::dvpf_transport_dds ...)
-# Only one of the two may be active in a build (both would share domains 41 and 42).
+# Only one of the two should be active in a build (the same test would run twice).
 include_guard(GLOBAL)
 set(_DVPF_VL_IT_DIR ${CMAKE_CURRENT_LIST_DIR})
 

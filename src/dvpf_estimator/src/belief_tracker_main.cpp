@@ -35,7 +35,9 @@ int main(int argc, char** argv) {
                              (s.has_model ? "model " + std::to_string(s.model_version)
                                           : std::string("waiting for a model")) +
                                  ", beliefs " + std::to_string(s.beliefs_published) +
-                                 ", rejected poses " + std::to_string(s.poses_rejected)};
+                                 ", rejected poses " + std::to_string(s.poses_rejected) +
+                                 ", commands " + std::to_string(s.commands_rejected) + ", models " +
+                                 std::to_string(s.models_rejected)};
           });
           dvpf::io::log_info("belief tracker running (", participant->vendor(), ", domain ",
                              participant->domain_id(), ", ",

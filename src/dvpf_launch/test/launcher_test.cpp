@@ -134,6 +134,16 @@ class LauncherTest : public ::testing::Test {
 // A long-running shell child that reports SIGINT and exits 0.
 const std::string kPolite =
     "trap \"echo got INT; exit 0\" INT; echo ready; while true; do sleep 0.02; done";
+// kPolite that also creates `ready_file` once its trap is set, so that another node can wait
+// for it (a SIGINT that comes before the trap would kill the shell, not make it say so).
+std::string polite(const std::string& ready_file) {
+  return "trap \"echo got INT; exit 0\" INT; touch " + ready_file +
+         "; echo ready; while true; do sleep 0.02; done";
+}
+// Shell code that waits (polling; the test's own timeout bounds it) until `file` exists.
+std::string wait_for_file(const std::string& file) {
+  return "while [ ! -e " + file + " ]; do sleep 0.01; done; ";
+}
 
 // Tests that stdout and stderr lines are prefixed with the node name, partial last lines too.
 TEST_F(LauncherTest, PrefixesEveryLineWithTheNodeName) {
@@ -154,8 +164,9 @@ TEST_F(LauncherTest, PrefixesEveryLineWithTheNodeName) {
 
 // Tests that a dying node stops the others and makes the launcher exit 1 naming it.
 TEST_F(LauncherTest, FailsFastWhenANodeDies) {
-  Launch l(dir_, "nodes:\n" + sh_node("steady", kPolite) +
-                     sh_node("crasher", "sleep 0.3; echo bye; exit 3"));
+  const std::string ready = (dir_ / "steady.ready").string();
+  Launch l(dir_, "nodes:\n" + sh_node("steady", polite(ready)) +
+                     sh_node("crasher", wait_for_file(ready) + "echo bye; exit 3"));
   ASSERT_EQ(l.wait(15s), 1) << l.dump();
   EXPECT_TRUE(std::regex_search(l.err(), std::regex("node 'crasher' exited with status 3")))
       << l.dump();
@@ -166,7 +177,9 @@ TEST_F(LauncherTest, FailsFastWhenANodeDies) {
 
 // Tests that a node killed by a signal is reported with the signal.
 TEST_F(LauncherTest, ReportsANodeKilledByASignal) {
-  Launch l(dir_, "nodes:\n" + sh_node("steady", kPolite) + sh_node("victim", "kill -9 $$"));
+  const std::string ready = (dir_ / "steady.ready").string();
+  Launch l(dir_, "nodes:\n" + sh_node("steady", polite(ready)) +
+                     sh_node("victim", wait_for_file(ready) + "kill -9 $$"));
   ASSERT_EQ(l.wait(15s), 1) << l.dump();
   EXPECT_NE(l.err().find("node 'victim' was killed by signal 9"), std::string::npos) << l.dump();
 }

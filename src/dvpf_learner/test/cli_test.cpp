@@ -1,7 +1,11 @@
 // End-to-end: runs the dvpf_learn executable on a synthetic CSV and checks its outputs.
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +13,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -47,6 +52,10 @@ class CliTest : public ::testing::Test {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
   std::string file(const std::string& name) { return io::read_file(dir_ / name); }
+  // The file's text, "" while it does not exist yet.
+  std::string file_if_any(const std::string& name) {
+    return std::filesystem::exists(dir_ / name) ? file(name) : std::string();
+  }
   std::filesystem::path dir_;
 };
 
@@ -113,14 +122,44 @@ TEST_F(CliTest, ReportsErrorsWithExitStatus) {
   EXPECT_EQ(run("nosuch"), 2);
 }
 
-// Tests that SIGINT during training exits with 130 without writing the outputs.
+// Tests that SIGINT during training exits with 130 without writing the outputs. The signal
+// goes out once the program logged its first line (its handlers are installed before the
+// subcommand runs), never at a fixed time that a loaded machine can beat.
 TEST_F(CliTest, SigintStopsCleanly) {
   const std::string d = dir_.string();
-  const std::string cmd = "timeout --preserve-status -s INT 0.5 " + kExe + " transition --demos " +
-                          d + "/demo.csv --out " + d + "/m.dvpf --json " + d +
-                          "/j.json --epochs 100000 2> " + d + "/stderr.txt";
-  const int status = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::freopen((d + "/stderr.txt").c_str(), "w", stderr);
+    execl(kExe.c_str(), kExe.c_str(), "transition", "--demos", (d + "/demo.csv").c_str(), "--out",
+          (d + "/m.dvpf").c_str(), "--json", (d + "/j.json").c_str(), "--epochs", "100000",
+          "--log-level", "info", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (file_if_any("stderr.txt").find("lattice ") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (file_if_any("stderr.txt").find("lattice ") == std::string::npos) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    FAIL() << "no ready line within 60 s: " << file_if_any("stderr.txt");
+  }
+  kill(pid, SIGINT);
+  const auto stop_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  int status = 0;
+  bool exited = false;
+  while (!(exited = waitpid(pid, &status, WNOHANG) == pid) &&
+         std::chrono::steady_clock::now() < stop_deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!exited) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    FAIL() << "dvpf_learn did not stop within 60 s of SIGINT";
+  }
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 130) << file("stderr.txt");
   EXPECT_NE(file("stderr.txt").find("interrupted by signal 2"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir_ / "m.dvpf"));

@@ -1,7 +1,7 @@
-// dvpf_learner_client against dvpf_learner_service, both as processes over Cyclone DDS in
-// their own domains (172, and 173 with no service): a transition request succeeds and prints
-// the reply's metrics, a request the service fails exits 1 with its message, no service exits
-// 3 after --server-timeout, bad arguments exit 2.
+// dvpf_learner_client against dvpf_learner_service, both as processes over Cyclone DDS on
+// domain ids leased for the test (DomainLease; one with no service): a transition request succeeds
+// and prints the reply's metrics, a request the service fails exits 1 with its message, no service
+// exits 3 after --server-timeout, bad arguments exit 2.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -19,12 +20,12 @@
 
 #include <gtest/gtest.h>
 
+#include "dvpf/transport/domain_lease.hpp"
 #include "test_util.hpp"
 
 namespace {
 
-constexpr int kDomain = 172;
-constexpr int kEmptyDomain = 173;
+using namespace std::chrono_literals;
 
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream f(p);
@@ -33,8 +34,33 @@ std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
+// Waits up to `timeout` for `pid` to exit; its wait status, or nullopt after SIGKILL (and a
+// test failure naming `what`) when it did not exit in time.
+std::optional<int> wait_exit(pid_t pid, std::chrono::steady_clock::duration timeout,
+                             const std::string& what) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  int status = 0;
+  for (;;) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) return status;
+    if (r < 0) {
+      ADD_FAILURE() << what << ": waitpid failed";
+      return std::nullopt;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) break;
+    std::this_thread::sleep_for(10ms);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  ADD_FAILURE() << what << " did not exit within "
+                << std::chrono::duration_cast<std::chrono::seconds>(timeout).count()
+                << " s (killed)";
+  return std::nullopt;
+}
+
 // Runs exe with args, stdout and stderr to `out` and `err`; returns the exit status (-1 when
-// it did not exit normally). The client bounds its own run time (--timeout, --server-timeout).
+// it did not exit normally). The client bounds its own run time (--timeout, --server-timeout);
+// this wait is bounded too (300 s, then SIGKILL and a failure).
 int run(const std::string& exe, const std::vector<std::string>& args,
         const std::filesystem::path& out, const std::filesystem::path& err) {
   const pid_t pid = fork();
@@ -47,9 +73,9 @@ int run(const std::string& exe, const std::vector<std::string>& args,
     execv(exe.c_str(), argv.data());
     _exit(127);
   }
-  int status = 0;
-  if (pid < 0 || waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (pid < 0) return -1;
+  const std::optional<int> status = wait_exit(pid, 300s, exe);
+  return status && WIFEXITED(*status) ? WEXITSTATUS(*status) : -1;
 }
 
 class LearnerClientDdsTest : public ::testing::Test {
@@ -80,7 +106,8 @@ TEST_F(LearnerClientDdsTest, SendsRequestsAndReportsReplies) {
   const std::string exe = DVPF_LEARNER_SERVICE_EXE;
   const std::string params = (dir_ / "svc.yaml").string();
   const std::string log = (dir_ / "service.log").string();
-  const std::string domain = std::to_string(kDomain);
+  const dvpf::transport::DomainLease lease;
+  const std::string domain = lease.id_string();
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -112,20 +139,20 @@ TEST_F(LearnerClientDdsTest, SendsRequestsAndReportsReplies) {
   EXPECT_NE(out.find("expected KEY=VALUE"), std::string::npos) << out;
 
   ASSERT_EQ(kill(pid, SIGTERM), 0);
-  int node_status = 0;
-  EXPECT_EQ(waitpid(pid, &node_status, 0), pid);
-  EXPECT_TRUE(WIFEXITED(node_status));
-  EXPECT_EQ(WEXITSTATUS(node_status), 0) << slurp(log);
+  const std::optional<int> node_status = wait_exit(pid, 30s, "the service after SIGTERM");
+  ASSERT_TRUE(node_status.has_value()) << slurp(log);
+  EXPECT_TRUE(WIFEXITED(*node_status));
+  EXPECT_EQ(WEXITSTATUS(*node_status), 0) << slurp(log);
 }
 
 // Tests that without a service the client gives up after --server-timeout with status 3.
 TEST_F(LearnerClientDdsTest, NoServiceTimesOut) {
+  const dvpf::transport::DomainLease empty;  // nobody else is on it: no service answers
   int status = -1;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string out =
-      client({"--kind", "transition", "--demos", "x.csv", "--dds", "cyclonedds", "--domain-id",
-              std::to_string(kEmptyDomain), "--server-timeout", "1"},
-             &status);
+  const std::string out = client({"--kind", "transition", "--demos", "x.csv", "--dds", "cyclonedds",
+                                  "--domain-id", empty.id_string(), "--server-timeout", "1"},
+                                 &status);
   EXPECT_EQ(status, 3) << out;
   EXPECT_NE(out.find("no learner service answered within 1 s"), std::string::npos) << out;
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30));

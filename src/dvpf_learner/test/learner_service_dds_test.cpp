@@ -1,4 +1,4 @@
-// dvpf_learner_service as a process over Cyclone DDS in its own domain (171): a client in this
+// dvpf_learner_service as a process over Cyclone DDS on a leased domain id: a client in this
 // process sends requests, gets replies and progress, the latched field and heartbeats; SIGTERM
 // stops the node cleanly (exit status 0).
 #include <signal.h>
@@ -16,6 +16,7 @@
 
 #include "dvpf/learner/learner_service.hpp"
 #include "dvpf/planner/policy_field_codec.hpp"
+#include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -24,10 +25,10 @@
 namespace dvpf::learner {
 namespace {
 
-constexpr int kDomain = 171;
-
 // Tests the node over DDS: learn transition, learn reward, a bad request, heartbeats, SIGTERM.
 TEST(LearnerServiceDdsTest, ServesRequestsOverCycloneAndExitsOnSigterm) {
+  const transport::DomainLease lease;  // a domain id of its own on this host
+  const std::string domain = lease.id_string();
   std::random_device rd;
   const auto dir =
       std::filesystem::temp_directory_path() / ("dvpf_svc_dds_" + std::to_string(rd()));
@@ -46,14 +47,13 @@ TEST(LearnerServiceDdsTest, ServesRequestsOverCycloneAndExitsOnSigterm) {
   if (pid == 0) {
     std::freopen(log.c_str(), "w", stderr);
     execl(exe.c_str(), exe.c_str(), "--params", params.c_str(), "--dds", "cyclonedds",
-          "--domain-id", std::to_string(kDomain).c_str(), "--log-level", "info",
-          static_cast<char*>(nullptr));
+          "--domain-id", domain.c_str(), "--log-level", "info", static_cast<char*>(nullptr));
     _exit(127);
   }
   {
     transport::ParticipantOptions o;
     o.vendor = transport::Vendor::kCycloneDds;
-    o.domain_id = kDomain;
+    o.domain_id = lease.id();
     auto participant = transport::make_participant(o);
     auto heartbeats =
         participant->create_subscriber<msg::Heartbeat>(topics::kHeartbeat, topics::heartbeat_qos());

@@ -51,7 +51,9 @@ int main(int argc, char** argv) {
             return std::pair{waiting ? dvpf::msg::Health::kWarn : dvpf::msg::Health::kOk,
                              std::string("mode ") + pl::to_string(p.planner.mode) +
                                  (waiting ? ", waiting for a policy field" : "") + ", commands " +
-                                 std::to_string(s.commands_published) +
+                                 std::to_string(s.commands_published) + ", rejected inputs " +
+                                 std::to_string(s.inputs_rejected) + ", fields " +
+                                 std::to_string(s.fields_rejected) +
                                  (s.expert_done ? ", expert flight done" : "")};
           });
           dvpf::io::log_info("planner running in mode ", pl::to_string(p.planner.mode), " on ",

@@ -6,6 +6,7 @@
 #include "convert.hpp"
 #include "dvpf/msg/testing.hpp"
 #include "dvpf/transport/cyclone.hpp"
+#include "dvpf/transport/domain_lease.hpp"
 
 namespace dvpf::transport::cyclone {
 namespace {
@@ -36,8 +37,9 @@ TYPED_TEST(CycloneConvertTest, RoundTripKeepsEveryField) {
 
 // Tests a Cyclone-only loopback on a private domain: write, read, compare.
 TEST(CycloneParticipantTest, LoopbackPose) {
+  const DomainLease lease;
   ParticipantOptions o;
-  o.domain_id = 61;
+  o.domain_id = lease.id();
   auto p = make_participant(o);
   EXPECT_EQ(p->vendor(), "cyclonedds");
   auto sub = p->create_subscriber<msg::PoseStamped>("dvpf/test/pose", Qos::status());
@@ -52,8 +54,9 @@ TEST(CycloneParticipantTest, LoopbackPose) {
 
 // Tests that a command subscriber counts missed deadlines once the publisher goes quiet.
 TEST(CycloneParticipantTest, CommandDeadlineMissIsCounted) {
+  const DomainLease lease;
   ParticipantOptions o;
-  o.domain_id = 62;
+  o.domain_id = lease.id();
   auto p = make_participant(o);
   auto sub = p->create_subscriber<msg::VelocityCommand>("dvpf/test/cmd", Qos::command(50ms));
   auto pub = p->create_publisher<msg::VelocityCommand>("dvpf/test/cmd", Qos::command(50ms));

@@ -4,6 +4,7 @@
 
 #include "convert.hpp"
 #include "dvpf/msg/testing.hpp"
+#include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/fastdds.hpp"
 
 namespace dvpf::transport::fastdds {
@@ -34,8 +35,9 @@ TYPED_TEST(FastDdsConvertTest, RoundTripKeepsEveryField) {
 
 // Tests a Fast DDS-only loopback on a private domain: write, read, compare.
 TEST(FastDdsParticipantTest, LoopbackPose) {
+  const DomainLease lease;
   ParticipantOptions o;
-  o.domain_id = 63;
+  o.domain_id = lease.id();
   auto p = make_participant(o);
   EXPECT_EQ(p->vendor(), "fastdds");
   auto sub = p->create_subscriber<msg::PoseStamped>("dvpf/test/pose", Qos::status());
@@ -50,8 +52,9 @@ TEST(FastDdsParticipantTest, LoopbackPose) {
 
 // Tests that reusing a topic name with another type is reported as a TransportError.
 TEST(FastDdsParticipantTest, TopicTypeMismatchThrows) {
+  const DomainLease lease;
   ParticipantOptions o;
-  o.domain_id = 64;
+  o.domain_id = lease.id();
   auto p = make_participant(o);
   auto pub = p->create_publisher<msg::PoseStamped>("dvpf/test/t", Qos::sensor());
   EXPECT_THROW(p->create_subscriber<msg::Heartbeat>("dvpf/test/t", Qos::sensor()), TransportError);

@@ -485,10 +485,13 @@ void VehicleLinkNode::run(bool wall_clock_stamps) {
     const std::int64_t wall_ns =
         std::chrono::duration_cast<std::chrono::nanoseconds>(now - t0).count();
     std::int64_t wall_step_ns = wall_ns - wall_done_ns;
-    bool lagging = false;
+    std::int64_t dropped_ns = 0;  // wall time that does not become sim time (a stall)
     if (wall_step_ns > kMaxStepWallNs) {
+      dropped_ns = wall_step_ns - kMaxStepWallNs;
       wall_step_ns = kMaxStepWallNs;
-      lagging = true;
+      // Stamps stay the samples' wall time after a stall (the sim clock fell behind by the
+      // dropped time): receivers that compare stamps with their clock see no phantom age.
+      if (wall_clock_stamps) stamp_offset_ns_ += dropped_ns;
     }
     wall_done_ns = wall_ns;
     const auto dt_ns = static_cast<std::int64_t>(
@@ -502,7 +505,10 @@ void VehicleLinkNode::run(bool wall_clock_stamps) {
         wall_ns > 0 ? static_cast<double>(backend_->time_ns() - sim0) / static_cast<double>(wall_ns)
                     : 0.0;
     stats_.max_step_wall_ms = std::max(stats_.max_step_wall_ms, step_ms);
-    if (lagging) ++stats_.lagging_steps;
+    if (dropped_ns > 0) {
+      ++stats_.lagging_steps;
+      stats_.wall_dropped_ns += dropped_ns;
+    }
   }
 }
 

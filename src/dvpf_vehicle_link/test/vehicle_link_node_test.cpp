@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -10,8 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "dvpf/transport/inprocess.hpp"
-#include "dvpf/vehicle_link/sim_backend.hpp"
 #include "dvpf/transport/topics.hpp"
+#include "dvpf/vehicle_link/sim_backend.hpp"
 
 namespace dvpf::vehicle_link {
 namespace {
@@ -190,8 +191,19 @@ TEST_F(VehicleLinkNodeTest, RealTimeThreadKeepsPaceAndStops) {
   EXPECT_EQ(s.command_apply_samples, s.commands_accepted);
   EXPECT_EQ(s.failsafe, FailsafeState::kTracking);
   EXPECT_GE(s.sim_time_ns, 1'000'000'000);
-  EXPECT_GT(s.real_time_factor, 1.2);
-  EXPECT_LT(s.real_time_factor, 2.2);
+  // Pacing: every nanosecond of wall time becomes time_scale ns of sim time, except the wall
+  // time the thread declares lost to stalls (steps longer than 50 ms are cut). This holds on
+  // a loaded machine too, where the factor itself depends on what the scheduler gave us.
+  const double wall_ns = static_cast<double>(s.wall_time_ns);
+  const double sim_ns = s.real_time_factor * wall_ns;
+  EXPECT_NEAR(sim_ns, 2.0 * (wall_ns - static_cast<double>(s.wall_dropped_ns)), 10e6)
+      << "lagging steps " << s.lagging_steps << ", dropped " << s.wall_dropped_ns * 1e-6 << " ms";
+  EXPECT_LT(s.real_time_factor, 2.0 + 0.01);  // never ahead of time_scale x wall
+  EXPECT_LT(static_cast<double>(s.wall_dropped_ns), 0.5 * wall_ns)
+      << "the vehicle thread lost more than half its wall time to stalls";
+  std::cout << "[measured] real-time factor " << s.real_time_factor << " (time scale 2), "
+            << s.lagging_steps << " lagging steps, " << s.wall_dropped_ns * 1e-6
+            << " ms dropped of " << wall_ns * 1e-6 << " ms\n";
   EXPECT_GT(s.poses_published, 95U);
 }
 

@@ -41,6 +41,7 @@ struct NodeStats {
   std::uint64_t command_deadlines_missed = 0;  ///< command QoS deadline missed (no sender)
   std::uint64_t backend_errors = 0;            ///< exceptions from the backend, caught and logged
   std::uint64_t lagging_steps = 0;             ///< steps where the loop fell behind real time
+  std::int64_t wall_dropped_ns = 0;            ///< wall time those steps lost (not simulated)
   std::int64_t sim_time_ns = 0;                ///< backend time
   std::int64_t wall_time_ns = 0;               ///< wall time the vehicle thread ran
   double real_time_factor = 0.0;               ///< sim time / wall time of the vehicle thread
