@@ -1,6 +1,6 @@
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.22)
 project(dvpf_integration_tests LANGUAGES CXX)
-include(${CMAKE_CURRENT_LIST_DIR}/../cmake/DvpfCommon.cmake)
+find_package(dvpf_cmake REQUIRED)
 
 # Integration tests of the DVPF system. Each test binary lives in its own folder; later
 # closed-loop tests add folders and find_package() what they need here.
@@ -19,7 +19,6 @@ if(BUILD_TESTING)
   # Vehicle link node over DDS.
   if(dvpf_vehicle_link_FOUND)
     include(vehicle_link/vehicle_link_tests.cmake)
-    dvpf_vehicle_link_integration_tests()
   endif()
   # Closed loop (vehicle link + belief tracker + planner processes): closed_loop/.
   find_package(dvpf_estimator QUIET)

@@ -1,41 +1,16 @@
 cmake_minimum_required(VERSION 3.22)
 project(dvpf_core VERSION 0.1.0 LANGUAGES CXX)
-include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/DvpfCommon.cmake)
+find_package(dvpf_cmake REQUIRED)
 
 # dvpf_core is pure numerics: it links Eigen and the standard library, nothing else
 # (no DDS, no files, no clocks). Keep it that way.
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(Threads REQUIRED)
+dvpf_find_package(Eigen3 3.4 NO_MODULE)
+dvpf_find_package(Threads)
 
-set(DVPF_CORE_SOURCES
-  src/lattice.cpp
-  src/action_basis.cpp
-  src/transition_model.cpp
-  src/belief.cpp
-  src/belief_filter.cpp
-  src/demonstration.cpp
-  src/transition_learner.cpp
-  src/belief_tracker.cpp
-)
-file(GLOB DVPF_CORE_EXTRA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/planning/*.cpp)
-
-add_library(dvpf_core ${DVPF_CORE_SOURCES} ${DVPF_CORE_EXTRA_SOURCES})
-add_library(dvpf_core::dvpf_core ALIAS dvpf_core)
-dvpf_project_target(dvpf_core)
-target_include_directories(dvpf_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
-target_link_libraries(dvpf_core PUBLIC Eigen3::Eigen Threads::Threads)
-
-include(GNUInstallDirs)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS dvpf_core EXPORT dvpf_coreTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(EXPORT dvpf_coreTargets NAMESPACE dvpf_core:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dvpf_core)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/dvpf_coreConfig.cmake
-  "include(CMakeFindDependencyMacro)\nfind_dependency(Eigen3 3.4 NO_MODULE)\nfind_dependency(Threads)\ninclude(\${CMAKE_CURRENT_LIST_DIR}/dvpf_coreTargets.cmake)\n")
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dvpf_coreConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dvpf_core)
+file(GLOB DVPF_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/planning/*.cpp)
+dvpf_add_library(dvpf_core STATIC SOURCES ${DVPF_CORE_SOURCES}
+  PUBLIC Eigen3::Eigen Threads::Threads)
 
 include(CTest)
 if(BUILD_TESTING)
@@ -46,7 +21,7 @@ if(BUILD_TESTING)
   option(DVPF_CORE_SANITIZER_TESTS "Also run dvpf_core tests under ASan+UBSan" ON)
   if(DVPF_CORE_SANITIZER_TESTS)
     set(_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-    add_library(dvpf_core_asan STATIC ${DVPF_CORE_SOURCES} ${DVPF_CORE_EXTRA_SOURCES})
+    add_library(dvpf_core_asan STATIC ${DVPF_CORE_SOURCES})
     dvpf_project_target(dvpf_core_asan)
     target_include_directories(dvpf_core_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
     target_link_libraries(dvpf_core_asan PUBLIC Eigen3::Eigen Threads::Threads)
@@ -68,10 +43,10 @@ if(BUILD_TESTING)
   if(benchmark_FOUND)
     file(GLOB DVPF_CORE_BENCH CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
     if(DVPF_CORE_BENCH)
-      add_executable(dvpf_core_bench ${DVPF_CORE_BENCH})
-      dvpf_project_target(dvpf_core_bench)
-      target_link_libraries(dvpf_core_bench PRIVATE dvpf_core benchmark::benchmark)
-      install(TARGETS dvpf_core_bench RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/dvpf_core)
+      dvpf_add_executable(dvpf_core_bench SOURCES ${DVPF_CORE_BENCH}
+        LIBS dvpf_core benchmark::benchmark DESTINATION ${CMAKE_INSTALL_LIBDIR}/dvpf_core)
     endif()
   endif()
 endif()
+
+dvpf_package()

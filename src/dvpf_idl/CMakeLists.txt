@@ -1,15 +1,15 @@
-cmake_minimum_required(VERSION 3.16)
-project(dvpf_idl LANGUAGES C CXX)
-include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/DvpfCommon.cmake)
+cmake_minimum_required(VERSION 3.22)
+project(dvpf_idl VERSION 0.1.0 LANGUAGES C CXX)
+find_package(dvpf_cmake REQUIRED)
 
 # DVPF message IDL, generated at build time for both DDS vendors:
 #   dvpf_idl::dvpf_idl_cyclone  C types from idlc      (#include <dvpf_idl/cyclone/Vehicle.h>)
 #   dvpf_idl::dvpf_idl_fastdds  C++ types from fastddsgen (#include <dvpf_idl/fastdds/Vehicle.h>)
 # Generated code is not built with the project warning flags.
 
-find_package(CycloneDDS REQUIRED)
-find_package(fastcdr REQUIRED)
-find_package(fastrtps REQUIRED)
+dvpf_find_package(CycloneDDS)
+dvpf_find_package(fastcdr)
+dvpf_find_package(fastrtps)
 
 set(DVPF_IDL_NAMES Common Vehicle Perception Planning Learner)
 set(DVPF_IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/idl)
@@ -39,22 +39,12 @@ add_custom_command(
   DEPENDS ${DVPF_IDL_FILES}
   COMMENT "fastddsgen: DVPF IDL -> ${DVPF_FASTDDS_OUT}"
   VERBATIM)
-add_library(dvpf_idl_fastdds SHARED ${DVPF_FASTDDS_SOURCES})
+dvpf_add_library(dvpf_idl_fastdds GENERATED SOURCES ${DVPF_FASTDDS_SOURCES}
+  PUBLIC fastcdr fastrtps)
 target_include_directories(dvpf_idl_fastdds PUBLIC
   $<BUILD_INTERFACE:${DVPF_GEN_DIR}> $<INSTALL_INTERFACE:include>)
-target_link_libraries(dvpf_idl_fastdds PUBLIC fastcdr fastrtps)
 
-# --- install and export
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
-install(TARGETS dvpf_idl_cyclone dvpf_idl_fastdds EXPORT dvpf_idlTargets
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${DVPF_FASTDDS_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dvpf_idl/fastdds)
 install(FILES ${DVPF_IDL_FILES} DESTINATION share/dvpf_idl/idl)
-install(EXPORT dvpf_idlTargets NAMESPACE dvpf_idl:: DESTINATION share/dvpf_idl/cmake)
-configure_package_config_file(cmake/dvpf_idlConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/dvpf_idlConfig.cmake INSTALL_DESTINATION share/dvpf_idl/cmake)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dvpf_idlConfig.cmake DESTINATION share/dvpf_idl/cmake)
+
+dvpf_package()

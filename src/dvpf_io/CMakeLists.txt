@@ -1,49 +1,15 @@
 cmake_minimum_required(VERSION 3.22)
 project(dvpf_io VERSION 0.1.0 LANGUAGES CXX)
-include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/DvpfCommon.cmake)
+find_package(dvpf_cmake REQUIRED)
 
 # dvpf_io owns every file format and the small utilities shared by DVPF executables.
 # It is the layer that touches files, clocks and signals so that dvpf_core does not.
-find_package(dvpf_core REQUIRED)
-find_package(yaml-cpp REQUIRED)
+dvpf_find_package(dvpf_core)
+dvpf_find_package(yaml-cpp)
 
-add_library(dvpf_io
-  src/io_error.cpp
-  src/atomic_file.cpp
-  src/demonstration_csv.cpp
-  src/config.cpp
-  src/section_file.cpp
-  src/model_file.cpp
-  src/policy_file.cpp
-  src/log.cpp
-  src/args.cpp
-  src/stop_signal.cpp
-  src/json_writer.cpp
-  src/progress.cpp
-  src/yaml_reader.cpp)
-add_library(dvpf_io::dvpf_io ALIAS dvpf_io)
-dvpf_project_target(dvpf_io)
-target_include_directories(dvpf_io PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
-target_link_libraries(dvpf_io PUBLIC dvpf_core::dvpf_core PRIVATE yaml-cpp)
-
-include(GNUInstallDirs)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY config/ DESTINATION share/dvpf_io/config)
-install(TARGETS dvpf_io EXPORT dvpf_ioTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(EXPORT dvpf_ioTargets NAMESPACE dvpf_io:: DESTINATION share/dvpf_io/cmake)
-include(CMakePackageConfigHelpers)
-configure_package_config_file(cmake/dvpf_ioConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/dvpf_ioConfig.cmake INSTALL_DESTINATION share/dvpf_io/cmake)
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dvpf_ioConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dvpf_ioConfig.cmake
-  ${CMAKE_CURRENT_BINARY_DIR}/dvpf_ioConfigVersion.cmake DESTINATION share/dvpf_io/cmake)
-install(FILES package.xml DESTINATION share/dvpf_io)
+file(GLOB DVPF_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+dvpf_add_library(dvpf_io STATIC SOURCES ${DVPF_IO_SOURCES}
+  PUBLIC dvpf_core::dvpf_core PRIVATE yaml-cpp)
 
 include(CTest)
 if(BUILD_TESTING)
@@ -59,3 +25,5 @@ if(BUILD_TESTING)
   # yaml_reader.hpp includes yaml-cpp (dvpf_io links it privately).
   target_link_libraries(dvpf_io_yaml_reader_test PRIVATE yaml-cpp)
 endif()
+
+dvpf_package()

@@ -1,25 +1,19 @@
-cmake_minimum_required(VERSION 3.16)
-project(dvpf_transport LANGUAGES CXX)
-include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/DvpfCommon.cmake)
+cmake_minimum_required(VERSION 3.22)
+project(dvpf_transport VERSION 0.1.0 LANGUAGES CXX)
+find_package(dvpf_cmake REQUIRED)
 
 # Vendor-neutral transport: message structs (dvpf::msg), validation, role interfaces,
-# request/reply, vendor options and the in-process transport. No DDS dependency.
-find_package(Threads REQUIRED)
+# request/reply, vendor options, the in-process transport and the DDS domain leases of tests.
+# No DDS dependency.
+dvpf_find_package(Threads)
 
-add_library(dvpf_transport SHARED
-  src/validation.cpp src/options.cpp src/service.cpp src/inprocess.cpp src/domain_lease.cpp)
-add_library(dvpf_transport::dvpf_transport ALIAS dvpf_transport)
-dvpf_project_target(dvpf_transport)
-target_include_directories(dvpf_transport PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(dvpf_transport PUBLIC Threads::Threads)
-target_compile_features(dvpf_transport PUBLIC cxx_std_20)
+dvpf_add_library(dvpf_transport
+  SOURCES src/validation.cpp src/options.cpp src/service.cpp src/inprocess.cpp
+          src/domain_lease.cpp
+  PUBLIC Threads::Threads)
 
 # dvpf_domain_lease: runs a command on a leased DDS domain id (scripts: soak, latency evidence).
-add_executable(dvpf_domain_lease src/domain_lease_main.cpp)
-dvpf_project_target(dvpf_domain_lease)
-target_link_libraries(dvpf_domain_lease PRIVATE dvpf_transport)
-set_target_properties(dvpf_domain_lease PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
+dvpf_add_executable(dvpf_domain_lease SOURCES src/domain_lease_main.cpp LIBS dvpf_transport)
 
 include(CTest)
 if(BUILD_TESTING)
@@ -33,14 +27,4 @@ if(BUILD_TESTING)
     COMMAND dvpf_domain_lease sh -c "test \"$DVPF_DOMAIN_ID\" -ge 1 && test \"$DVPF_DOMAIN_ID\" -le 232")
 endif()
 
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
-install(TARGETS dvpf_domain_lease RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS dvpf_transport EXPORT dvpf_transportTargets
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT dvpf_transportTargets NAMESPACE dvpf_transport:: DESTINATION share/dvpf_transport/cmake)
-configure_package_config_file(cmake/dvpf_transportConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/dvpf_transportConfig.cmake INSTALL_DESTINATION share/dvpf_transport/cmake)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dvpf_transportConfig.cmake DESTINATION share/dvpf_transport/cmake)
+dvpf_package()

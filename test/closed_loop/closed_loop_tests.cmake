@@ -12,20 +12,18 @@ if(NOT dvpf_vehicle_link_FOUND OR NOT dvpf_estimator_FOUND OR NOT dvpf_planner_F
   return()
 endif()
 
-find_program(DVPF_VEHICLE_LINK_EXE dvpf_vehicle_link
-  HINTS ${dvpf_vehicle_link_DIR}/../../../bin NO_DEFAULT_PATH REQUIRED)
 dvpf_add_gtest(dvpf_closed_loop_test
   SOURCES ${_DVPF_CL_DIR}/closed_loop_test.cpp
   LIBS dvpf_planner::node dvpf_transport::dvpf_transport
        dvpf_transport_dds::dvpf_transport_dds)
 target_compile_definitions(dvpf_closed_loop_test PRIVATE
-  DVPF_VEHICLE_LINK_EXE="${DVPF_VEHICLE_LINK_EXE}"
-  DVPF_BELIEF_TRACKER_EXE="${dvpf_estimator_BELIEF_TRACKER_EXECUTABLE}"
+  DVPF_VEHICLE_LINK_EXE="${dvpf_vehicle_link_EXECUTABLE}"
+  DVPF_BELIEF_TRACKER_EXE="${dvpf_belief_tracker_EXECUTABLE}"
   DVPF_PLANNER_EXE="${dvpf_planner_EXECUTABLE}"
-  DVPF_COMMAND_LATENCY_EXE="${dvpf_planner_LATENCY_EXECUTABLE}")
+  DVPF_COMMAND_LATENCY_EXE="${dvpf_command_latency_EXECUTABLE}")
 if(dvpf_learner_FOUND)
   target_compile_definitions(dvpf_closed_loop_test PRIVATE
-    DVPF_LEARNER_SERVICE_EXE="${dvpf_learner_SERVICE_EXECUTABLE}")
+    DVPF_LEARNER_SERVICE_EXE="${dvpf_learner_service_EXECUTABLE}")
 else()
   message(STATUS "closed_loop: dvpf_learner not found, the learned-field test is skipped")
 endif()

@@ -8,6 +8,7 @@ int main(int argc, char** argv) {
       dvpf::learner::transition_subcommand(),
       dvpf::learner::reward_subcommand(),
       dvpf::learner::evaluate_subcommand(),
+      dvpf::learner::export_subcommand(),
   };
   return dvpf::io::run_subcommands("dvpf_learn", "Learns DVPF models from demonstrations.",
                                    commands, argc, argv);

@@ -1,7 +1,7 @@
 // The subcommands of dvpf_learn. Each lives in its own source file, src/<name>_command.cpp,
 // and is listed in main.cpp. To add one (e.g. `reward`): write reward_command.cpp defining
-// reward_subcommand(), declare it here, add it to kCommands in main.cpp and to the
-// dvpf_learn sources in CMakeLists.txt.
+// reward_subcommand(), declare it here and add it to the list in main.cpp (CMakeLists.txt
+// compiles every src/*_command.cpp).
 #pragma once
 
 #include <string>
@@ -20,6 +20,8 @@ io::Subcommand transition_subcommand();
 io::Subcommand reward_subcommand();
 /// `dvpf_learn evaluate`: roll both policies out, print and save Table 2 (evaluate_command.cpp).
 io::Subcommand evaluate_subcommand();
+/// `dvpf_learn export`: a model file as HDF5 (export_command.cpp).
+io::Subcommand export_subcommand();
 
 /// Throws io::StopRequested once SIGINT / SIGTERM arrived (reward_command.cpp).
 void check_stop();

@@ -1,4 +1,4 @@
-# Common build settings for every DVPF package (included by relative path from each package).
+# Common build settings for every DVPF package (find_package(dvpf_cmake) includes this file).
 include_guard(GLOBAL)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -9,7 +9,11 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# Installed binaries find the other packages' libraries without LD_LIBRARY_PATH.
+# Installed binaries find their own package's libraries ($ORIGIN/../lib) and the other
+# packages' libraries (the link path) without LD_LIBRARY_PATH. The one place for RPATH rules;
+# dvpf_add_executable(... DT_RPATH) adds the one exception (see DvpfPackage.cmake).
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 
 # Target CPU for the numerical kernels. "native" is right for the machine that runs the
