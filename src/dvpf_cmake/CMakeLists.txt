@@ -11,3 +11,12 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/dvpf_cmakeConfig.cmake
   "include(\${CMAKE_CURRENT_LIST_DIR}/DvpfPackage.cmake)\n")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dvpf_cmakeConfig.cmake DESTINATION ${_dest})
 install(FILES package.xml DESTINATION share/dvpf_cmake)
+
+# docs/ARCHITECTURE.md's package dependency graph must match the CMake.
+include(CTest)
+if(BUILD_TESTING)
+  find_program(DVPF_PYTHON3 python3 REQUIRED)
+  set(_root ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+  add_test(NAME dvpf_architecture_package_graph_is_current
+    COMMAND ${DVPF_PYTHON3} ${_root}/scripts/package_graph.py --check ${_root}/docs/ARCHITECTURE.md)
+endif()
