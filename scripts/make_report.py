@@ -171,6 +171,31 @@ def main():
                      f"{cov_text} |")
     if not have_table2:
         lines.append("| (Table 2 not run in this build) | | | | | | |")
+    lines += ["", "Metrics that a stalled or backwards rollout cannot pass (`dvpf_learn evaluate` "
+              "JSON `metrics`): progress = share of the demonstrated path's arc length flown along "
+              "it in order; symmetric deviation = mean of rollout -> path and path -> rollout, / "
+              "lattice diagonal; stuck = share of 2 s windows with net displacement < 0.3 m; "
+              "take-off / landing = share of rollouts that reproduce them (– : the demonstrations "
+              "have none). Target (issue 11): progress >= 90 % with symmetric deviation <= 0.03.",
+              "", "| condition | policy | progress | sym. deviation | stuck | take-off | landing | "
+              "max accel |", "|---|---|---|---|---|---|---|---|"]
+
+    def pct(v):
+        return "–" if v is None else f"{100.0 * v:.0f} %"
+
+    for key, name in TABLE2_ROWS:
+        m = load(os.path.join(args.out, "table2", key + ".json"))
+        if m is None or "metrics" not in m:
+            continue
+        ref = m["metrics"].get("demonstrations", [])
+        if ref:
+            stuck = sum(r["stuck_fraction"] for r in ref) / len(ref)
+            lines.append(f"| {name} | demonstrations | 100 % | 0 | {pct(stuck)} | – | – | – |")
+        for policy in ("dvpf", "vanilla"):
+            p = m["metrics"][policy]
+            lines.append(f"| {name} | {policy} | {pct(p['progress'])} | "
+                         f"{fmt(p['symmetric_deviation'])} | {pct(p['stuck_fraction'])} | "
+                         f"{pct(p['takeoff'])} | {pct(p['landing'])} | {fmt(p['max_accel'])} |")
     figures = []
     for key, name in TABLE2_ROWS:
         tracks = load_rollouts(os.path.join(args.out, "table2", key + ".rollouts.csv"))

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "../common/node_process.hpp"
+#include "dvpf/core/path_metrics.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/planner/circle_expert.hpp"
 #include "dvpf/planner/latency.hpp"
@@ -422,6 +423,10 @@ TEST_F(ClosedLoopTest, FailsafeHoldsThenLandsWhenThePlannerIsKilled) {
 }
 
 #ifdef DVPF_LEARNER_SERVICE_EXE
+/// The learned-field flight has to fly at least this share of the demonstrated path's arc
+/// length along it (core::path_progress).
+constexpr double kMinLearnedProgress = 0.8;
+
 /// Mean and max distance (m, x/y/z) from each point to the polyline through `path`.
 std::pair<double, double> distance_to_path(const std::vector<Eigen::Vector3d>& points,
                                            const std::vector<Eigen::Vector3d>& path) {
@@ -524,19 +529,31 @@ TEST_F(ClosedLoopTest, LearnerTrainsFromTheFlownCircleAndThePlannerFliesTheLearn
   const auto [mean_m, max_m] = distance_to_path(flown, path);
   double travelled_m = 0.0;
   for (std::size_t i = 1; i < flown.size(); ++i) travelled_m += (flown[i] - flown[i - 1]).norm();
+  // Progress along the demonstration (core::path_progress): the share of the demonstrated
+  // path's arc length flown along it, in order, within 0.3 m of it. The learned flight starts
+  // where the demonstration ended (one lap: near its start on the circle), so it has to fly
+  // the lap again in the demonstrated direction; a hovering vehicle, or one that circles the
+  // other way, scores about the approach from the centre only.
+  std::vector<core::State4> flown4, path4;
+  for (const auto& p : flown) flown4.emplace_back(p.x(), p.y(), p.z(), 0.0);
+  for (const auto& p : path) path4.emplace_back(p.x(), p.y(), p.z(), 0.0);
+  const double progress = core::path_progress(flown4, path4);
+  const double path_m = core::path_arc_length(path4);
   std::cout << "[measured] learned-field flight: distance to the demonstrated path mean " << mean_m
             << " m, max " << max_m << " m over " << flown.size() << " poses; travelled "
-            << travelled_m << " m\n";
+            << travelled_m << " m; progress along the demonstration " << 100.0 * progress
+            << " % of " << path_m << " m\n";
   for (auto& n : nodes_) {
     if (n.get() != &expert) {
       EXPECT_TRUE(n->alive()) << n->name() << " died";
     }
   }
   // Stated bounds: the learned field keeps the vehicle near the demonstrated circle (0.8 m
-  // radius, 0.15 m cells) and it is a flight, not a hover.
+  // radius, 0.15 m cells) and flies the demonstrated lap (at ~1 m/s, 12 s is over two laps of
+  // 5 m; progress saturates at the end of the demonstrated path).
   EXPECT_LT(mean_m, 0.35);
   EXPECT_LT(max_m, 1.0);
-  EXPECT_GT(travelled_m, 1.0);
+  EXPECT_GE(progress, kMinLearnedProgress);
   stop_all();
 }
 #endif

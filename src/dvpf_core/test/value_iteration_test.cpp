@@ -27,7 +27,7 @@ LatticeSpec small_spec() {
 // Naive double-precision reference of one synchronous Bellman backup (pull form).
 void reference_sweep(const Lattice& lattice, const std::array<Kernel, kNumActions>& kernels,
                      double gamma, const std::vector<double>& r, std::vector<double>& q,
-                     std::vector<double>& v) {
+                     std::vector<double>& v, double soft_temperature = 0.0) {
   const std::size_t n = lattice.size();
   std::vector<double> v_new(n, -1e300);
   for (std::size_t s = 0; s < n; ++s) {
@@ -42,6 +42,12 @@ void reference_sweep(const Lattice& lattice, const std::array<Kernel, kNumAction
       const std::size_t i = static_cast<std::size_t>(a) * n + s;
       q[i] = r[i] + gamma * acc;
       v_new[s] = std::max(v_new[s], q[i]);
+    }
+    if (soft_temperature > 0.0) {
+      double sum = 0.0;
+      for (int a = 0; a < kNumActions; ++a)
+        sum += std::exp(q[static_cast<std::size_t>(a) * n + s] / soft_temperature);
+      v_new[s] = soft_temperature * std::log(sum);
     }
   }
   v = v_new;
@@ -93,6 +99,43 @@ TEST_F(ValueIterationTest, SweepMatchesNaiveReference) {
     }
     for (std::size_t s = 0; s < n; ++s) ASSERT_NEAR(vi.value()[s], v[s], kFloatRelTol * scale);
   }
+}
+
+// Tests that the soft (log-sum-exp) backup matches the naive double reference, and that it
+// lies between max_a Q and max_a Q + tau log 8.
+TEST_F(ValueIterationTest, SoftBackupMatchesNaiveReference) {
+  const TransitionModel model = TransitionModel::random(5, 1.0);
+  ValueIterationOptions options;
+  options.gamma = 0.9;
+  options.soft_temperature = 0.7;
+  ValueIteration vi(lattice_, model, options);
+  const std::size_t n = lattice_.size();
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<float> v0(n);
+  for (auto& x : v0) x = u(rng);
+  for (auto& x : vi.reward()) x = u(rng);
+  vi.set_value(v0);
+  std::vector<double> r(vi.reward().begin(), vi.reward().end());
+  std::vector<double> q(kNumActions * n), v(v0.begin(), v0.end());
+  for (int it = 0; it < 3; ++it) {
+    vi.sweep();
+    reference_sweep(lattice_, model.kernels(), options.gamma, r, q, v, options.soft_temperature);
+    double scale = 0.0;
+    for (double x : v) scale = std::max(scale, std::abs(x));
+    scale += 1.0;
+    for (std::size_t s = 0; s < n; ++s) {
+      ASSERT_NEAR(vi.value()[s], v[s], kFloatRelTol * scale) << "sweep " << it << " cell " << s;
+      double qmax = -1e300;
+      for (int a = 0; a < kNumActions; ++a)
+        qmax = std::max(qmax, static_cast<double>(vi.q()[static_cast<std::size_t>(a) * n + s]));
+      ASSERT_GE(static_cast<double>(vi.value()[s]), qmax - 1e-5);
+      ASSERT_LE(static_cast<double>(vi.value()[s]),
+                qmax + options.soft_temperature * std::log(8.0) + 1e-5);
+    }
+  }
+  options.soft_temperature = -1.0;
+  EXPECT_THROW(ValueIteration(lattice_, model, options), std::invalid_argument);
 }
 
 // Tests that the result is bit-identical for 1, 2 and 3 worker threads.

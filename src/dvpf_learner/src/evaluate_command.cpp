@@ -30,7 +30,11 @@ int run_evaluate(std::span<const std::string> args) {
       "each demonstration's start (several seeds, the same starts for both), and\n"
       "prints paper Table 2: trajectory deviation (mean distance of the rollout to\n"
       "the demonstrated path) and maximum acceleration (per step^2), both divided by\n"
-      "the lattice diagonal.");
+      "the lattice diagonal. Beside it, per policy and per demonstration: progress\n"
+      "(fraction of the demonstrated path's arc length flown along it, in order),\n"
+      "symmetric deviation (mean of rollout -> path and path -> rollout, / diagonal),\n"
+      "stuck fraction (2 s windows with net displacement < 0.3 m), and the share of\n"
+      "rollouts that reproduce the demonstrated take-off and landing.");
   p.list("--demos", "FILE", "demonstration CSV files (resampled to the policy's dt_s)", &demo_paths)
       .required();
   p.option("--policy", "POLICY", "DVPF-POLICY file (dvpf_learn reward)", &policy_path).required();
@@ -99,14 +103,14 @@ int run_evaluate(std::span<const std::string> args) {
   const core::Table2 table = evaluate_table2(policy, demos, options, observer);
   io::log_info(table.dvpf.rollouts, " rollouts per policy in ", io::steady_now_s() - t0, " s");
   std::ostringstream json;
-  write_table2_json(json, table, demos.size(), options);
+  write_table2_json(json, table, demos.size(), options, demos);
   io::write_file_atomic(json_path, json.str());
   io::log_info("wrote metrics ", json_path);
   if (!rollouts_path.empty()) {
     io::write_file_atomic(rollouts_path, rollouts.str());
     io::log_info("wrote rollouts ", rollouts_path);
   }
-  std::cout << core::format_table2(table, domain);
+  std::cout << core::format_table2(table, domain) << "\n" << format_path_metrics(table, demos);
   return 0;
 }
 

@@ -466,13 +466,17 @@ msg::LearnerReply LearnerService::plan(Job& job) {
   const core::Table2 t = evaluate_table2(policy, demos, options);
   progress(job.request.correlation, 1.0F, "evaluate", 1, 0.0);
   std::ostringstream json;
-  write_table2_json(json, t, demos.size(), options);
+  write_table2_json(json, t, demos.size(), options, demos);
   const std::filesystem::path table_path = job.out("table2.json");
   io::write_file_atomic(table_path, json.str());
   reply.result_path = table_path.string();
   add(reply, "dvpf_deviation", t.dvpf.deviation);
   add(reply, "dvpf_max_accel", t.dvpf.max_accel);
+  add(reply, "dvpf_progress", t.dvpf.progress);
+  add(reply, "dvpf_symmetric_deviation", t.dvpf.symmetric);
   add(reply, "vanilla_deviation", t.vanilla.deviation);
+  add(reply, "vanilla_progress", t.vanilla.progress);
+  add(reply, "vanilla_symmetric_deviation", t.vanilla.symmetric);
   add(reply, "vanilla_max_accel", t.vanilla.max_accel);
   add(reply, "rollouts", static_cast<double>(t.dvpf.rollouts));
   return reply;

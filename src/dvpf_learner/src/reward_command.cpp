@@ -99,6 +99,15 @@ int run_reward(std::span<const std::string> args) {
            "(leaves out hovers; default 0.2; 0: all steps)",
            &min_speed);
   p.option("--speed-window", "S", "window of --min-speed in s (default 1)", &speed_window);
+  double soft_backup = 0.0, vanilla_speed = 0.0;
+  p.option("--soft-backup", "T",
+           "soft (log-sum-exp) Bellman backup at temperature T in value iteration (default 0: "
+           "V = max_a Q)",
+           &soft_backup);
+  p.option("--vanilla-speed", "S",
+           "scaled L1 speed of the vanilla command (1: one lattice cell per step; <= 0: the "
+           "demonstrations' mean speed; default 1)",
+           &vanilla_speed);
   io::add_log_level_option(p);
   if (!p.parse(args)) {
     std::cout << p.help();
@@ -112,6 +121,11 @@ int run_reward(std::span<const std::string> args) {
     if (!(speed_window >= 0.0)) throw io::UsageError("--speed-window: must be >= 0");
     options.train.steps.speed_window_s = speed_window;
   }
+  if (p.given("--soft-backup")) {
+    if (!(soft_backup >= 0.0)) throw io::UsageError("--soft-backup: must be >= 0");
+    options.train.vi.soft_temperature = soft_backup;
+  }
+  if (p.given("--vanilla-speed")) options.policy.vanilla_scaled_speed = vanilla_speed;
   if (p.given("--epochs")) {
     if (epochs < 0) throw io::UsageError("--epochs: must be >= 0");
     options.train.epochs = epochs;

@@ -125,49 +125,108 @@ double max_acceleration(const Lattice& lattice, std::span<const State4> rollout_
   return best / lattice.diagonal_m();
 }
 
+namespace {
+
+// Running sums of MetricMeans.
+struct MetricSums {
+  double deviation = 0.0, max_accel = 0.0, coverage = 0.0, to_path = 0.0, symmetric = 0.0,
+         progress = 0.0, stuck = 0.0;
+  std::size_t rollouts = 0, takeoff_n = 0, takeoff_ok = 0, landing_n = 0, landing_ok = 0;
+
+  void add(const RolloutScore& r, DeviationMetric metric) {
+    switch (metric) {
+      case DeviationMetric::kToPath:
+        deviation += r.to_path;
+        break;
+      case DeviationMetric::kSymmetric:
+        deviation += r.symmetric;
+        break;
+      case DeviationMetric::kTimeAligned:
+        deviation += r.time_aligned;
+        break;
+    }
+    max_accel += r.max_accel;
+    coverage += r.coverage;
+    to_path += r.to_path;
+    symmetric += r.symmetric;
+    progress += r.progress;
+    stuck += r.stuck_fraction;
+    ++rollouts;
+    takeoff_n += r.takeoff_applicable ? 1 : 0;
+    takeoff_ok += r.takeoff ? 1 : 0;
+    landing_n += r.landing_applicable ? 1 : 0;
+    landing_ok += r.landing ? 1 : 0;
+  }
+  void add(const MetricSums& o) {
+    deviation += o.deviation;
+    max_accel += o.max_accel;
+    coverage += o.coverage;
+    to_path += o.to_path;
+    symmetric += o.symmetric;
+    progress += o.progress;
+    stuck += o.stuck;
+    rollouts += o.rollouts;
+    takeoff_n += o.takeoff_n;
+    takeoff_ok += o.takeoff_ok;
+    landing_n += o.landing_n;
+    landing_ok += o.landing_ok;
+  }
+  void mean_into(MetricMeans& m) const {
+    m.rollouts = rollouts;
+    if (rollouts == 0) return;
+    const double n = static_cast<double>(rollouts);
+    m.deviation = deviation / n;
+    m.max_accel = max_accel / n;
+    m.coverage = coverage / n;
+    m.to_path = to_path / n;
+    m.symmetric = symmetric / n;
+    m.progress = progress / n;
+    m.stuck_fraction = stuck / n;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    m.takeoff_rate =
+        takeoff_n > 0 ? static_cast<double>(takeoff_ok) / static_cast<double>(takeoff_n) : nan;
+    m.landing_rate =
+        landing_n > 0 ? static_cast<double>(landing_ok) / static_cast<double>(landing_n) : nan;
+  }
+};
+
+}  // namespace
+
 PolicyMetrics evaluate_policy(const Lattice& lattice, VelocityPolicy& policy, Plant& plant,
                               std::span<const Demonstration> demos, const RolloutOptions& options,
                               const RolloutObserver& observer) {
   if (options.seeds < 1) throw std::invalid_argument("evaluate_policy: seeds must be >= 1");
   if (!(options.start_noise_m >= 0.0) || !(options.start_noise_yaw_rad >= 0.0))
     throw std::invalid_argument("evaluate_policy: start noise must be >= 0");
+  options.path.validate();
   PolicyMetrics m;
+  MetricSums all;
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   for (std::size_t di = 0; di < demos.size(); ++di) {
     const Demonstration& d = demos[di];
     d.validate();
-    if (d.state.empty()) continue;
-    const std::size_t steps = options.steps > 0 ? options.steps : d.steps();
-    const double dt = options.dt_s > 0.0 ? options.dt_s : d.dt_s;
-    for (int k = 0; k < options.seeds; ++k) {
-      State4 start = d.state.front();
-      for (int i = 0; i < 3; ++i) start[i] += options.start_noise_m * normal(rng);
-      start[3] = wrap_angle(start[3] + options.start_noise_yaw_rad * normal(rng));
-      const std::vector<State4> states = rollout(policy, plant, start, steps, dt);
-      const double coverage = trajectory_deviation(lattice, d.state, states);
-      m.coverage += coverage;
-      switch (options.deviation) {
-        case DeviationMetric::kToPath:
-          m.deviation += trajectory_deviation(lattice, states, d.state);
-          break;
-        case DeviationMetric::kSymmetric:
-          m.deviation += 0.5 * (trajectory_deviation(lattice, states, d.state) + coverage);
-          break;
-        case DeviationMetric::kTimeAligned:
-          m.deviation += time_aligned_deviation(lattice, states, d.state);
-          break;
+    MetricSums sums;
+    if (!d.state.empty()) {
+      const std::size_t steps = options.steps > 0 ? options.steps : d.steps();
+      const double dt = options.dt_s > 0.0 ? options.dt_s : d.dt_s;
+      Demonstration scored_against = d;
+      scored_against.dt_s = dt;
+      for (int k = 0; k < options.seeds; ++k) {
+        State4 start = d.state.front();
+        for (int i = 0; i < 3; ++i) start[i] += options.start_noise_m * normal(rng);
+        start[3] = wrap_angle(start[3] + options.start_noise_yaw_rad * normal(rng));
+        const std::vector<State4> states = rollout(policy, plant, start, steps, dt);
+        sums.add(score_rollout(lattice, states, scored_against, options.path), options.deviation);
+        if (observer) observer(di, k, states);
       }
-      m.max_accel += max_acceleration(lattice, states);
-      ++m.rollouts;
-      if (observer) observer(di, k, states);
     }
+    MetricMeans per;
+    sums.mean_into(per);
+    m.per_demo.push_back(per);
+    all.add(sums);
   }
-  if (m.rollouts > 0) {
-    m.deviation /= static_cast<double>(m.rollouts);
-    m.max_accel /= static_cast<double>(m.rollouts);
-    m.coverage /= static_cast<double>(m.rollouts);
-  }
+  all.mean_into(m);
   return m;
 }
 

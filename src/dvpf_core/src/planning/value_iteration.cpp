@@ -162,6 +162,8 @@ void validate(const ValueIterationOptions& o) {
   if (o.threads < 1) fail("threads", o.threads, ">= 1");
   if (!(o.tap_tolerance >= 0.0 && o.tap_tolerance <= 1.0 / kKernelTaps))
     fail("tap_tolerance", o.tap_tolerance, "in [0, 1/81]");
+  if (!(o.soft_temperature >= 0.0) || !std::isfinite(o.soft_temperature))
+    fail("soft_temperature", o.soft_temperature, "finite and >= 0");
 }
 
 }  // namespace
@@ -261,6 +263,7 @@ struct ValueIteration::Impl {
       wsrc[gi] = weights[static_cast<std::size_t>(active[gi])][0].data();
     }
     double residual = 0.0;
+    const auto soft = static_cast<float>(options.soft_temperature);
     for (int slab = slab_begin; slab < slab_end; ++slab) {
       const int iyaw = slab / nz;
       const int iz = slab % nz;
@@ -295,6 +298,19 @@ struct ValueIteration::Impl {
               const float qv = ra[x] + acc[a][x];
               qa[x] = qv;
               vmax[x] = std::max(vmax[x], qv);
+            }
+          }
+          if (soft > 0.0f) {
+            // V = m + tau log sum_a exp((Q_a - m) / tau), m = max_a Q_a (no overflow).
+            const float inv = 1.0f / soft;
+            for (int x = 0; x < count; ++x) {
+              float sum = 0.0f;
+              for (int a = 0; a < kNumActions; ++a) {
+                const float qv =
+                    q[static_cast<std::size_t>(a) * n + base + static_cast<std::size_t>(xb + x)];
+                sum += std::exp((qv - vmax[x]) * inv);
+              }
+              vmax[x] += soft * std::log(sum);
             }
           }
           float* __restrict vrow = v.data() + base + static_cast<std::size_t>(xb);

@@ -4,12 +4,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "dvpf/core/demonstration.hpp"
 #include "dvpf/core/lattice.hpp"
+#include "dvpf/core/path_metrics.hpp"
 #include "dvpf/core/qmdp_policy.hpp"
 
 namespace dvpf::core {
@@ -95,18 +97,32 @@ struct RolloutOptions {
   double start_noise_yaw_rad = 0.05;
   std::uint64_t seed = 1;
   DeviationMetric deviation = DeviationMetric::kToPath;
+  /// Thresholds of progress, stuck fraction, take-off and landing.
+  PathMetricOptions path;
 };
 
-/// Averages over rollouts: deviation is the mean of the chosen DeviationMetric; max_accel the
-/// mean of each rollout's max_acceleration; coverage the mean of trajectory_deviation(path,
-/// rollout), i.e. how far the demonstrated path is from the rollout (small only when the
-/// rollout flies the whole path; a rollout that stalls near the start scores well on the
-/// to-path deviation but not here). symmetric = (to-path + coverage) / 2 per rollout.
-struct PolicyMetrics {
+/// Means over rollouts (of one demonstration, or of all). deviation is the mean of the chosen
+/// DeviationMetric; to_path, coverage (path -> rollout: small only when the rollout flies the
+/// whole path), symmetric ((to_path + coverage) / 2), max_accel, progress and stuck_fraction
+/// the means of RolloutScore's fields; takeoff_rate / landing_rate the fraction of rollouts
+/// that reproduce the take-off / landing among those whose demonstration has one (NaN when
+/// none has).
+struct MetricMeans {
   double deviation = 0.0;
   double max_accel = 0.0;
   double coverage = 0.0;
+  double to_path = 0.0;
+  double symmetric = 0.0;
+  double progress = 0.0;
+  double stuck_fraction = 0.0;
+  double takeoff_rate = std::numeric_limits<double>::quiet_NaN();
+  double landing_rate = std::numeric_limits<double>::quiet_NaN();
   std::size_t rollouts = 0;
+};
+
+/// MetricMeans over every rollout, and per demonstration (in the order given).
+struct PolicyMetrics : MetricMeans {
+  std::vector<MetricMeans> per_demo;
 };
 
 /// Sees every rollout of evaluate_policy: the demonstration's index, the seed index

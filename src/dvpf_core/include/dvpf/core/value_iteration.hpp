@@ -26,10 +26,16 @@ struct ValueIterationOptions {
   /// The default 1e-9 is below float32 resolution (6e-8) and removes the 1e-12 taps that
   /// TransitionModel::from_kernels gives zero probabilities, so sparse kernels are fast.
   double tap_tolerance = 1e-9;
+  /// 0: the hard backup V(s) = max_a Q(s, a). > 0: the soft (log-sum-exp) backup
+  /// V(s) = soft_temperature * log sum_a exp(Q(s, a) / soft_temperature), which is the value
+  /// of the softmax policy at that temperature (maximum-entropy RL): with the policy's
+  /// temperature the field's softmax is consistent with the values it comes from.
+  double soft_temperature = 0.0;
 };
 
 /// Value iteration (the VI-RCNN):
-///   Q(s, a) = R(s, a) + gamma * sum_k T_a(k) V(s + offset_k),   V(s) = max_a Q(s, a),
+///   Q(s, a) = R(s, a) + gamma * sum_k T_a(k) V(s + offset_k),   V(s) = max_a Q(s, a)
+/// (or its log-sum-exp, ValueIterationOptions::soft_temperature),
 /// in pull form with the same boundary rule as the filter (Lattice::neighbour: x, y, z clamped
 /// onto the lattice, yaw wrapped). Dimensionless reward units; Q and V in the same units.
 ///

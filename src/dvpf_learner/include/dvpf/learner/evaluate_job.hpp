@@ -7,6 +7,7 @@
 #include <functional>
 #include <ostream>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "dvpf/core/demonstration.hpp"
@@ -51,9 +52,23 @@ std::string_view policy_kind_name(core::PolicyKind kind);
 
 /// `{"table2": {"dvpf": {"deviation": d, "max_accel": a}, "vanilla": {"deviation": d,
 /// "max_accel": a}}, "rollouts": n, "demonstrations": m, "seeds": s, "deviation_metric":
-/// "to_path" | "symmetric" | "time_aligned", "coverage": {"dvpf": c, "vanilla": c}}`: n
-/// rollouts per policy (m demonstrations times s seeds); coverage is PolicyMetrics::coverage.
+/// "to_path" | "symmetric" | "time_aligned", "coverage": {"dvpf": c, "vanilla": c},
+/// "metrics": {"dvpf": M, "vanilla": M, "demonstrations": [D, ...]}}`: n rollouts per policy
+/// (m demonstrations times s seeds); coverage is PolicyMetrics::coverage. M holds the means of
+/// core::MetricMeans over all rollouts ("progress", "symmetric_deviation", "stuck_fraction",
+/// "takeoff", "landing" (rates; null when no demonstration has one), "to_path_deviation",
+/// "coverage", "max_accel", "rollouts") and "per_demo": the same per demonstration with its
+/// "demo" name. D describes each demonstration itself (the reference a sceptic compares to):
+/// "name", "arc_length_m", "stuck_fraction", "takeoff", "landing" (whether it has them).
+/// `demos` (optional, the demonstrations evaluated) gives the names and D; without them the
+/// names are "demo 0", ... and D is empty.
 void write_table2_json(std::ostream& out, const core::Table2& table, std::size_t demonstrations,
-                       const EvaluateJobOptions& options);
+                       const EvaluateJobOptions& options,
+                       std::span<const core::Demonstration> demos = {});
+
+/// The metrics per policy and demonstration as an aligned text table (one row per policy and
+/// demonstration, then one per policy over all), the columns of write_table2_json's "metrics".
+std::string format_path_metrics(const core::Table2& table,
+                                std::span<const core::Demonstration> demos);
 
 }  // namespace dvpf::learner
