@@ -110,6 +110,21 @@ TEST_F(RewardJobTest, EvaluateGivesTable2DvpfBeatsVanilla) {
           "\"vanilla\":\\{\"deviation\":[0-9.e+-]+,\"max_accel\":[0-9.e+-]+\\}\\},"
           "\"rollouts\":3,")))
       << json.str();
+  // The metrics that a stalled rollout cannot pass, per policy and per demonstration.
+  std::printf("%s", format_path_metrics(t, demos_).c_str());
+  ASSERT_EQ(t.dvpf.per_demo.size(), 1u);
+  EXPECT_GT(t.dvpf.progress, t.vanilla.progress);
+  EXPECT_LT(t.dvpf.symmetric, t.vanilla.symmetric);
+  std::ostringstream with_names;
+  write_table2_json(with_names, t, 1, eo, demos_);
+  EXPECT_TRUE(std::regex_search(
+      compact(with_names.str()),
+      std::regex("\"metrics\":\\{\"dvpf\":\\{\"progress\":[0-9.e+-]+,\"symmetric_deviation\":"
+                 "[0-9.e+-]+,\"stuck_fraction\":[0-9.e+-]+,\"takeoff\":(null|[0-9.e+-]+),"
+                 "\"landing\":(null|[0-9.e+-]+),.*\"per_demo\":\\[\\{\"demo\":\"")))
+      << with_names.str();
+  EXPECT_NE(compact(with_names.str()).find("\"demonstrations\":[{\"name\":"), std::string::npos)
+      << with_names.str();
 }
 
 // Tests that demonstrations at another step than the model's are refused with both named.
