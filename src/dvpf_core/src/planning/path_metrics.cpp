@@ -143,11 +143,21 @@ double path_progress(std::span<const State4> rollout_states, std::span<const Sta
       continue;
     }
     // Off the path here: the rollout may re-join it further ahead (it skipped a part of the
-    // demonstration, e.g. a detour), moving in the path's direction. The jump is not counted.
+    // demonstration, e.g. a detour or a return to a hover spot), moving in the path's
+    // direction: at the first such point ahead (laps flown again overlap; the first keeps
+    // their order). The jump is not counted.
     if (step.squaredNorm() > 0.0) {
-      const Hit ahead =
-          nearest(p, lo, pts.size() - 1, [&](double s) { return s > s_cur + window; });
-      if (ahead.d2 <= tol2 && step.dot(ahead.tangent) > 0.0) s_cur = ahead.s;
+      for (std::size_t k = hi; k + 1 < pts.size(); ++k) {
+        const Eigen::Vector3d ab = pts[k + 1] - pts[k];
+        const double len_sq = ab.squaredNorm();
+        if (len_sq <= 0.0 || step.dot(ab) <= 0.0) continue;
+        const double t = std::clamp((p - pts[k]).dot(ab) / len_sq, 0.0, 1.0);
+        const double s = cum[k] + t * (cum[k + 1] - cum[k]);
+        if (s > s_cur + window && (pts[k] + t * ab - p).squaredNorm() <= tol2) {
+          s_cur = s;
+          break;
+        }
+      }
     }
   }
   return std::clamp(flown / total, 0.0, 1.0);
