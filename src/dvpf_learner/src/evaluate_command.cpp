@@ -62,6 +62,21 @@ int run_evaluate(std::span<const std::string> args) {
                                     "': must be to_path, symmetric or time_aligned");
              }
            });
+  double vanilla_speed = 0.0;
+  std::string vanilla_belief;
+  p.option("--vanilla-speed", "S",
+           "override the policy's vanilla command speed (scaled L1: 1 = one lattice cell per "
+           "step; <= 0: the demonstrations' mean speed)",
+           &vanilla_speed);
+  p.custom(
+      "--vanilla-belief", "KIND",
+      "override the policy's vanilla belief: nearest (the nearest lattice cell, discrete "
+      "states) or memberships (multilinear, as DVPF)",
+      [&](const std::string& v) {
+        if (v != "nearest" && v != "memberships")
+          throw io::UsageError("--vanilla-belief: '" + v + "': must be nearest or memberships");
+        vanilla_belief = v;
+      });
   p.option("--domain", "NAME", "row label of Table 2 (default 'kinematic point')", &domain);
   io::add_log_level_option(p);
   if (!p.parse(args)) {
@@ -82,7 +97,9 @@ int run_evaluate(std::span<const std::string> args) {
     options.plant_lag_s = lag_s;
   }
 
-  const io::PolicyBundle policy = io::load_policy(policy_path);
+  io::PolicyBundle policy = io::load_policy(policy_path);
+  if (p.given("--vanilla-speed")) policy.options.vanilla_scaled_speed = vanilla_speed;
+  if (!vanilla_belief.empty()) policy.options.vanilla_nearest_cell = vanilla_belief == "nearest";
   io::log_info("policy ", policy_path, ": lattice ",
                core::Lattice(policy.dynamics.lattice).describe(), ", dt ", policy.dynamics.dt_s,
                " s, temperature ", policy.options.temperature);
