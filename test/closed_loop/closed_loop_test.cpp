@@ -423,9 +423,10 @@ TEST_F(ClosedLoopTest, FailsafeHoldsThenLandsWhenThePlannerIsKilled) {
 }
 
 #ifdef DVPF_LEARNER_SERVICE_EXE
-/// The learned-field flight has to fly at least this share of the demonstrated path's arc
-/// length along it (core::path_progress).
-constexpr double kMinLearnedProgress = 0.8;
+/// The learned-field flight has to fly at least this share of the demonstrated lap along the
+/// demonstrated path (core::path_progress times the path's arc length).
+constexpr double kMinLapShare = 0.8;
+constexpr double kPi = 3.14159265358979323846;
 
 /// Mean and max distance (m, x/y/z) from each point to the polyline through `path`.
 std::pair<double, double> distance_to_path(const std::vector<Eigen::Vector3d>& points,
@@ -530,10 +531,11 @@ TEST_F(ClosedLoopTest, LearnerTrainsFromTheFlownCircleAndThePlannerFliesTheLearn
   double travelled_m = 0.0;
   for (std::size_t i = 1; i < flown.size(); ++i) travelled_m += (flown[i] - flown[i - 1]).norm();
   // Progress along the demonstration (core::path_progress): the share of the demonstrated
-  // path's arc length flown along it, in order, within 0.3 m of it. The learned flight starts
-  // where the demonstration ended (one lap: near its start on the circle), so it has to fly
-  // the lap again in the demonstrated direction; a hovering vehicle, or one that circles the
-  // other way, scores about the approach from the centre only.
+  // path's arc length flown along it, in order and in its direction, within 0.3 m of it. The
+  // demonstration is take-off, the way out to the circle and one lap; the learned flight
+  // starts where it ended (on the circle), so what it can fly again is the lap: it has to fly
+  // it in the demonstrated direction. A hovering vehicle, or one that circles the other way,
+  // scores about nothing.
   std::vector<core::State4> flown4, path4;
   for (const auto& p : flown) flown4.emplace_back(p.x(), p.y(), p.z(), 0.0);
   for (const auto& p : path) path4.emplace_back(p.x(), p.y(), p.z(), 0.0);
@@ -542,18 +544,19 @@ TEST_F(ClosedLoopTest, LearnerTrainsFromTheFlownCircleAndThePlannerFliesTheLearn
   std::cout << "[measured] learned-field flight: distance to the demonstrated path mean " << mean_m
             << " m, max " << max_m << " m over " << flown.size() << " poses; travelled "
             << travelled_m << " m; progress along the demonstration " << 100.0 * progress
-            << " % of " << path_m << " m\n";
+            << " % of " << path_m << " m (" << progress * path_m << " m of the "
+            << 2.0 * kPi * test_circle().radius_m << " m lap)\n";
   for (auto& n : nodes_) {
     if (n.get() != &expert) {
       EXPECT_TRUE(n->alive()) << n->name() << " died";
     }
   }
   // Stated bounds: the learned field keeps the vehicle near the demonstrated circle (0.8 m
-  // radius, 0.15 m cells) and flies the demonstrated lap (at ~1 m/s, 12 s is over two laps of
-  // 5 m; progress saturates at the end of the demonstrated path).
+  // radius, 0.15 m cells) and flies the demonstrated lap again (at ~1 m/s, 12 s is over two
+  // laps of 5 m; progress saturates at the end of the demonstrated path).
   EXPECT_LT(mean_m, 0.35);
   EXPECT_LT(max_m, 1.0);
-  EXPECT_GE(progress, kMinLearnedProgress);
+  EXPECT_GE(progress * path_m, kMinLapShare * 2.0 * kPi * test_circle().radius_m);
   stop_all();
 }
 #endif
