@@ -1,6 +1,5 @@
 #include "dvpf/learner/learner_service.hpp"
 
-#include <chrono>
 #include <exception>
 #include <map>
 #include <sstream>
@@ -34,10 +33,6 @@ core::PolicyKind parse_kind(const std::string& v, const std::string& what) {
   if (v == "dvpf") return core::PolicyKind::kDvpf;
   if (v == "vanilla") return core::PolicyKind::kVanilla;
   throw BadRequest(what + ": expected dvpf or vanilla, got '" + v + "'");
-}
-
-double steady_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // The request's parameters: typed access, unknown keys rejected.
@@ -187,7 +182,7 @@ std::string to_yaml(const LearnerServiceParams& p) {
 struct LearnerService::Job {
   const msg::LearnerRequest& request;
   std::filesystem::path output_dir;
-  double start_s = steady_s();
+  std::int64_t start_steady_ns = 0;
 
   std::vector<core::Demonstration> load_demos(double dt_s, io::CommandSampling sampling) const {
     std::vector<core::Demonstration> demos;
@@ -211,8 +206,11 @@ struct LearnerService::Job {
 };
 
 LearnerService::LearnerService(LearnerServiceParams params, transport::Participant& participant,
-                               std::function<std::int64_t()> now_ns)
-    : params_(std::move(params)), now_ns_(std::move(now_ns)) {
+                               std::function<std::int64_t()> wall_now_ns,
+                               std::function<std::int64_t()> steady_now_ns)
+    : params_(std::move(params)),
+      wall_now_ns_(std::move(wall_now_ns)),
+      steady_now_ns_(std::move(steady_now_ns)) {
   server_ = std::make_unique<transport::ServiceServer<msg::LearnerRequest, msg::LearnerReply>>(
       participant, topics::kLearnerService);
   progress_pub_ = participant.create_publisher<msg::LearnerProgress>(
@@ -242,7 +240,7 @@ void LearnerService::progress(const msg::Correlation& c, float fraction, const s
   if (io::stop_requested()) throw io::StopRequested{io::stop_signal()};
   msg::LearnerProgress p;
   p.correlation = c;
-  p.header.stamp_ns = now_ns_();
+  p.header.stamp_ns = wall_now_ns_();
   p.header.frame_id = params_.common.frame_id;
   p.fraction = fraction;
   p.stage = stage;
@@ -270,8 +268,10 @@ msg::LearnerReply LearnerService::handle(const msg::LearnerRequest& request) {
   }
   msg::LearnerReply reply;
   reply.correlation = request.correlation;
-  Job job{request, request.output_dir.empty() ? params_.output_dir
-                                              : std::filesystem::path(request.output_dir)};
+  Job job{
+      request,
+      request.output_dir.empty() ? params_.output_dir : std::filesystem::path(request.output_dir),
+      steady_now_ns_()};
   io::log_info("learner: request ", request.correlation.client_id, "#",
                request.correlation.request_id, " kind ", static_cast<int>(request.kind), " with ",
                request.demonstration_files.size(), " demonstration files");
@@ -291,7 +291,7 @@ msg::LearnerReply LearnerService::handle(const msg::LearnerRequest& request) {
                          " (1 learn transition, 2 learn reward, 3 plan)");
     }
     reply.success = true;
-    add(reply, "seconds", steady_s() - job.start_s);
+    add(reply, "seconds", 1e-9 * static_cast<double>(steady_now_ns_() - job.start_steady_ns));
   } catch (const BadRequest& e) {
     reply = {};
     reply.error_code = kBadRequest;
@@ -310,7 +310,7 @@ msg::LearnerReply LearnerService::handle(const msg::LearnerRequest& request) {
     reply.error_message = "unknown error";
   }
   reply.correlation = request.correlation;
-  reply.header.stamp_ns = now_ns_();
+  reply.header.stamp_ns = wall_now_ns_();
   reply.header.frame_id = params_.common.frame_id;
   std::lock_guard lock(mutex_);
   stats_.busy = false;
@@ -356,7 +356,7 @@ msg::LearnerReply LearnerService::learn_transition(Job& job) {
   io::write_file_atomic(job.out("transition.json"), json.str());
   last_model_ = r.model;
   msg::TransitionModel m = estimator::to_msg(r.model, ++model_version_);
-  m.header.stamp_ns = now_ns_();
+  m.header.stamp_ns = wall_now_ns_();
   m.header.frame_id = params_.common.frame_id;
   model_pub_->publish(m);
   {
@@ -486,7 +486,7 @@ void LearnerService::publish_field(const io::PolicyBundle& policy, core::PolicyK
   const core::Lattice lattice(policy.dynamics.lattice);
   const core::SpeedModel speed = policy.speed_model();
   msg::Header header;
-  header.stamp_ns = now_ns_();
+  header.stamp_ns = wall_now_ns_();
   header.frame_id = params_.common.frame_id;
   planner::FieldParameters fp;
   fp.dt_s = policy.dynamics.dt_s;

@@ -130,6 +130,20 @@ TEST_F(LearnerServiceTest, LearnsTransitionRewardAndPlans) {
   EXPECT_EQ(service_->stats().succeeded, 3u);
 }
 
+// Tests that the service times a job with the steady clock it was given and stamps its
+// messages with the wall clock it was given (no clock read behind the caller's back).
+TEST_F(LearnerServiceTest, UsesTheClocksItIsGiven) {
+  std::int64_t steady_ns = 5'000'000'000;
+  const std::int64_t wall_ns = 1'700'000'000'123'456'789;
+  service_.reset();  // one service on the topics at a time
+  LearnerService service(
+      params_, *participant_, [&] { return wall_ns; }, [&] { return steady_ns += 1'250'000'000; });
+  const msg::LearnerReply t = service.handle(request(msg::LearnerRequestKind::kLearnTransition));
+  ASSERT_TRUE(t.success) << t.error_message;
+  EXPECT_DOUBLE_EQ(metric(t, "seconds"), 1.25);  // one call at the start, one at the end
+  EXPECT_EQ(t.header.stamp_ns, wall_ns);
+}
+
 // Tests that bad requests get error replies naming the problem and the node keeps serving.
 TEST_F(LearnerServiceTest, BadRequestsGetErrorReplies) {
   const auto expect_error = [&](const msg::LearnerRequest& req, std::int32_t code,

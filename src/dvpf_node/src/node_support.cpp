@@ -19,6 +19,12 @@ std::int64_t system_now_ns() {
       .count();
 }
 
+std::int64_t steady_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
 void CommonParams::validate() const {
   if (node_name.empty()) throw ParamsError("node_name: must not be empty");
   if (!(heartbeat_hz >= 0.0 && heartbeat_hz <= 100.0)) {

@@ -89,7 +89,7 @@ inline constexpr std::int32_t kInterrupted = 3;
 ///   config: ""                 # DvpfConfig YAML for learn transition (relative to this file)
 ///   output_dir: learner_out    # when a request names none (relative to the working folder)
 ///   publish_field: dvpf        # dvpf | vanilla
-///   reward: {epochs: 20, seed: 1, temperature: 1.0, gamma: 0.95, learning_rate: 0.05}
+///   reward: {epochs: 20, seed: 1, temperature: 1.0, gamma: 0.9, learning_rate: 0.05}
 ///   evaluate: {seeds: 5, seed: 1, start_noise_m: 0.05}
 struct LearnerServiceParams {
   node::CommonParams common = node::CommonParams::named("dvpf_learner_service");
@@ -127,10 +127,13 @@ struct LearnerServiceStats {
 /// A job polls io::stop_requested() after each epoch and stops with kInterrupted.
 class LearnerService {
  public:
-  /// The participant must outlive the service. `now_ns` stamps the messages (default: the
-  /// system clock, see topics.hpp). Throws TransportError.
+  /// The participant must outlive the service. `wall_now_ns` stamps the messages (default:
+  /// the system clock, see topics.hpp); `steady_now_ns` times the jobs (the "seconds" of a
+  /// reply; default: the monotonic clock). Tests pass their own clocks. Throws
+  /// TransportError.
   LearnerService(LearnerServiceParams params, transport::Participant& participant,
-                 std::function<std::int64_t()> now_ns = node::system_now_ns);
+                 std::function<std::int64_t()> wall_now_ns = node::system_now_ns,
+                 std::function<std::int64_t()> steady_now_ns = node::steady_now_ns);
   ~LearnerService();
   LearnerService(const LearnerService&) = delete;
   LearnerService& operator=(const LearnerService&) = delete;
@@ -154,7 +157,8 @@ class LearnerService {
   void set_stage(const std::string& stage);
 
   LearnerServiceParams params_;
-  std::function<std::int64_t()> now_ns_;
+  std::function<std::int64_t()> wall_now_ns_;
+  std::function<std::int64_t()> steady_now_ns_;
   std::unique_ptr<transport::ServiceServer<msg::LearnerRequest, msg::LearnerReply>> server_;
   std::unique_ptr<transport::Publisher<msg::LearnerProgress>> progress_pub_;
   std::unique_ptr<transport::Publisher<msg::TransitionModel>> model_pub_;

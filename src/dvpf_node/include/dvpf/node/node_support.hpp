@@ -31,6 +31,8 @@ namespace dvpf::node {
 
 /// Nanoseconds of CLOCK_REALTIME (the stamp clock of every DVPF topic, see topics.hpp).
 std::int64_t system_now_ns();
+/// Nanoseconds of CLOCK_MONOTONIC (durations: never jumps with the wall clock).
+std::int64_t steady_now_ns();
 
 /// Error in a parameter file: "<source>: <key path>: <problem>".
 class ParamsError : public std::runtime_error {
