@@ -34,10 +34,11 @@ inline constexpr const char* kVelocityCommand = "dvpf/vehicle/cmd_vel";
 /// msg::Heartbeat from every node (Heartbeat::node_name tells them apart), 1 Hz. Status QoS.
 inline constexpr const char* kHeartbeat = "dvpf/heartbeat";
 
-// ---- estimator / planner / learner (names reserved for the other nodes)
+// ---- estimator / planner / learner
 /// msg::VoxelGrid on the planning lattice. Publisher: perception. Sensor QoS (depth 2).
 inline constexpr const char* kVoxelGrid = "dvpf/perception/voxels";
-/// msg::SparseBelief at the pose rate. Publisher: belief tracker. Sensor QoS.
+/// msg::SparseBelief after each filter step (one per transition-model dt, 16 Hz by default;
+/// not at the pose rate). Publisher: belief tracker. Sensor QoS.
 inline constexpr const char* kBelief = "dvpf/belief/sparse";
 /// msg::Odometry, the belief's estimate. Publisher: belief tracker. Sensor QoS.
 inline constexpr const char* kEstimate = "dvpf/belief/estimate";
