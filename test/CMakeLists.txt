@@ -25,4 +25,6 @@ if(BUILD_TESTING)
   find_package(dvpf_planner QUIET)
   find_package(dvpf_learner QUIET)
   include(closed_loop/closed_loop_tests.cmake)
+  # Malformed samples on every node input (both vendors on the rogue side): malformed/.
+  include(malformed/malformed_tests.cmake)
 endif()

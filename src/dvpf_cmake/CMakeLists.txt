@@ -5,6 +5,7 @@ project(dvpf_cmake VERSION 0.1.0 LANGUAGES NONE)
 # functions (DvpfPackage.cmake). Other packages start with find_package(dvpf_cmake REQUIRED).
 set(_dest share/dvpf_cmake/cmake)
 install(FILES cmake/DvpfCommon.cmake cmake/DvpfPackage.cmake cmake/DvpfPackageConfig.cmake.in
+  cmake/fuzz_replay_main.cpp
   DESTINATION ${_dest})
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/dvpf_cmakeConfig.cmake
   "include(\${CMAKE_CURRENT_LIST_DIR}/DvpfCommon.cmake)\n"

@@ -26,4 +26,12 @@ if(BUILD_TESTING)
   target_link_libraries(dvpf_io_yaml_reader_test PRIVATE yaml-cpp)
 endif()
 
+# Fuzz targets: CSV, YAML/config, section files (libFuzzer with -DDVPF_FUZZ=ON and clang, see
+# ./dvpf fuzz; otherwise replay tests of their checked-in inputs).
+if(DVPF_FUZZ OR BUILD_TESTING)
+  foreach(f csv yaml section)
+    dvpf_add_fuzzer(dvpf_fuzz_${f} CORPUS ${f} SOURCES fuzz/${f}_fuzz.cpp LIBS dvpf_io)
+  endforeach()
+endif()
+
 dvpf_package()

@@ -22,4 +22,10 @@ if(BUILD_TESTING)
   add_test(NAME dvpf_launch_help COMMAND dvpf_launch --help)
 endif()
 
+# Fuzz target: the launch-file parser (libFuzzer with -DDVPF_FUZZ=ON and clang, see ./dvpf
+# fuzz; otherwise a replay test of its checked-in inputs).
+if(DVPF_FUZZ OR BUILD_TESTING)
+  dvpf_add_fuzzer(dvpf_fuzz_launch CORPUS launch SOURCES fuzz/launch_fuzz.cpp LIBS dvpf_launch_lib)
+endif()
+
 dvpf_package()

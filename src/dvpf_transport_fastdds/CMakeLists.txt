@@ -19,4 +19,11 @@ if(BUILD_TESTING)
   target_include_directories(dvpf_transport_fastdds_test PRIVATE src)
 endif()
 
+# Fuzz target: every IDL type's receive path (libFuzzer with -DDVPF_FUZZ=ON and clang, see
+# ./dvpf fuzz; otherwise a replay test of its checked-in inputs).
+if(DVPF_FUZZ OR BUILD_TESTING)
+  dvpf_add_fuzzer(dvpf_fuzz_fastdds_msg CORPUS msg SOURCES fuzz/msg_fuzz.cpp INCLUDES src
+    LIBS dvpf_transport_fastdds dvpf_idl::dvpf_idl_fastdds fastrtps fastcdr)
+endif()
+
 dvpf_package()

@@ -20,6 +20,15 @@ set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 # benchmarks and tests; set -DDVPF_MARCH=x86-64-v3 (or empty) when building for another host.
 set(DVPF_MARCH "native" CACHE STRING "-march value for project code (empty: compiler default)")
 
+# libFuzzer build (`./dvpf fuzz`): clang, every project target instrumented for coverage
+# and built with ASan + UBSan, and the packages' fuzz/ targets built (dvpf_add_fuzzer).
+option(DVPF_FUZZ "Build the libFuzzer targets with ASan+UBSan (clang only; see ./dvpf fuzz)" OFF)
+if(DVPF_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "DVPF_FUZZ=ON needs clang (CC=clang CXX=clang++); use ./dvpf fuzz")
+endif()
+set(DVPF_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                    -fno-omit-frame-pointer -g)
+
 # Warnings are errors in project code (never applied to generated or third-party code).
 function(dvpf_project_target target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
@@ -35,6 +44,10 @@ function(dvpf_project_target target)
     target_compile_definitions(${target} PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16)
   else()
     target_compile_definitions(${target} PRIVATE EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+  endif()
+  if(DVPF_FUZZ AND NOT _type STREQUAL "INTERFACE_LIBRARY")
+    target_compile_options(${target} PRIVATE ${DVPF_FUZZ_FLAGS})
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
   if(DVPF_MARCH)
     # GCC 12 reports false "maybe-uninitialized" positives inside its own AVX-512 intrinsic
@@ -52,4 +65,25 @@ function(dvpf_add_gtest name)
   dvpf_project_target(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# A fuzz target. With DVPF_FUZZ=ON: `name`, a libFuzzer executable (./dvpf fuzz runs it). Without:
+# `name`_replay, a test that runs the same LLVMFuzzerTestOneInput once on every checked-in input
+# of the target, its seed corpus fuzz/corpus/CORPUS/ and its crash regressions
+# fuzz/regressions/CORPUS/ (so every crash found stays a regression test of ./dvpf test). The
+# dictionary is fuzz/CORPUS.dict.
+function(dvpf_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "CORPUS" "SOURCES;LIBS;INCLUDES" ${ARGN})
+  if(DVPF_FUZZ)
+    add_executable(${name} ${ARG_SOURCES})
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    set(name ${name}_replay)
+    add_executable(${name} ${ARG_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/fuzz_replay_main.cpp)
+    add_test(NAME ${name} COMMAND ${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${ARG_CORPUS}
+                                          ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${ARG_CORPUS})
+  endif()
+  dvpf_project_target(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${ARG_INCLUDES})
 endfunction()

@@ -23,6 +23,24 @@ Validation finite(const char* type, const char* field, double v) {
   return Validation::Fail(std::string(type) + "." + field + " is not finite (" + str(v) + ")");
 }
 
+// Physical quantities (positions in m, angles in rad, velocities in m/s or rad/s, lattice
+// bounds) above this magnitude are absurd for any vehicle this system flies: a sample carrying
+// one (1e30 from a broken or hostile sender) is refused like a NaN, before a node clamps it
+// into its lattice and acts on it.
+constexpr double kMaxPhysicalMagnitude = 1e6;
+
+// Returns a failure naming `type.field` when `v` is not finite or absurdly large.
+Validation physical(const char* type, const char* field, double v) {
+  if (!std::isfinite(v)) {
+    return Validation::Fail(std::string(type) + "." + field + " is not finite (" + str(v) + ")");
+  }
+  if (std::abs(v) > kMaxPhysicalMagnitude) {
+    return Validation::Fail(std::string(type) + "." + field + " = " + str(v) +
+                            " is an absurd magnitude (above " + str(kMaxPhysicalMagnitude) + ")");
+  }
+  return Validation::Ok();
+}
+
 #define DVPF_CHECK(expr)    \
   do {                      \
     Validation v_ = (expr); \
@@ -30,6 +48,7 @@ Validation finite(const char* type, const char* field, double v) {
   } while (false)
 
 #define DVPF_FINITE(type, m, field) DVPF_CHECK(finite(#type, #field, (m).field))
+#define DVPF_PHYSICAL(type, m, field) DVPF_CHECK(physical(#type, #field, (m).field))
 
 Validation in_unit(const char* type, const char* field, double v) {
   DVPF_CHECK(finite(type, field, v));
@@ -54,8 +73,8 @@ Validation client_id(const char* type, const Correlation& c) {
 
 Validation axis(const char* name, double lo, double hi, std::int32_t bins) {
   const std::string n(name);
-  DVPF_CHECK(finite("LatticeSpec", (n + "_min_m").c_str(), lo));
-  DVPF_CHECK(finite("LatticeSpec", (n + "_max_m").c_str(), hi));
+  DVPF_CHECK(physical("LatticeSpec", (n + "_min_m").c_str(), lo));
+  DVPF_CHECK(physical("LatticeSpec", (n + "_max_m").c_str(), hi));
   if (!(hi > lo)) {
     return Validation::Fail("LatticeSpec." + n + "_max_m = " + str(hi) + " is not above " + n +
                             "_min_m = " + str(lo));
@@ -93,26 +112,26 @@ Validation validate(const LatticeSpec& m) {
 }
 
 Validation validate(const PoseStamped& m) {
-  DVPF_FINITE(PoseStamped, m, x_m);
-  DVPF_FINITE(PoseStamped, m, y_m);
-  DVPF_FINITE(PoseStamped, m, z_m);
-  DVPF_FINITE(PoseStamped, m, roll_rad);
-  DVPF_FINITE(PoseStamped, m, pitch_rad);
-  DVPF_FINITE(PoseStamped, m, yaw_rad);
+  DVPF_PHYSICAL(PoseStamped, m, x_m);
+  DVPF_PHYSICAL(PoseStamped, m, y_m);
+  DVPF_PHYSICAL(PoseStamped, m, z_m);
+  DVPF_PHYSICAL(PoseStamped, m, roll_rad);
+  DVPF_PHYSICAL(PoseStamped, m, pitch_rad);
+  DVPF_PHYSICAL(PoseStamped, m, yaw_rad);
   return Validation::Ok();
 }
 
 Validation validate(const Odometry& m) {
-  DVPF_FINITE(Odometry, m, x_m);
-  DVPF_FINITE(Odometry, m, y_m);
-  DVPF_FINITE(Odometry, m, z_m);
-  DVPF_FINITE(Odometry, m, roll_rad);
-  DVPF_FINITE(Odometry, m, pitch_rad);
-  DVPF_FINITE(Odometry, m, yaw_rad);
-  DVPF_FINITE(Odometry, m, vx_mps);
-  DVPF_FINITE(Odometry, m, vy_mps);
-  DVPF_FINITE(Odometry, m, vz_mps);
-  DVPF_FINITE(Odometry, m, yaw_rate_radps);
+  DVPF_PHYSICAL(Odometry, m, x_m);
+  DVPF_PHYSICAL(Odometry, m, y_m);
+  DVPF_PHYSICAL(Odometry, m, z_m);
+  DVPF_PHYSICAL(Odometry, m, roll_rad);
+  DVPF_PHYSICAL(Odometry, m, pitch_rad);
+  DVPF_PHYSICAL(Odometry, m, yaw_rad);
+  DVPF_PHYSICAL(Odometry, m, vx_mps);
+  DVPF_PHYSICAL(Odometry, m, vy_mps);
+  DVPF_PHYSICAL(Odometry, m, vz_mps);
+  DVPF_PHYSICAL(Odometry, m, yaw_rate_radps);
   for (std::size_t i = 0; i < m.covariance.size(); ++i) {
     DVPF_CHECK(finite("Odometry", ("covariance[" + str(i) + "]").c_str(), m.covariance[i]));
   }
@@ -120,10 +139,10 @@ Validation validate(const Odometry& m) {
 }
 
 Validation validate(const VelocityCommand& m) {
-  DVPF_FINITE(VelocityCommand, m, vx_mps);
-  DVPF_FINITE(VelocityCommand, m, vy_mps);
-  DVPF_FINITE(VelocityCommand, m, vz_mps);
-  DVPF_FINITE(VelocityCommand, m, yaw_rate_radps);
+  DVPF_PHYSICAL(VelocityCommand, m, vx_mps);
+  DVPF_PHYSICAL(VelocityCommand, m, vy_mps);
+  DVPF_PHYSICAL(VelocityCommand, m, vz_mps);
+  DVPF_PHYSICAL(VelocityCommand, m, yaw_rate_radps);
   return Validation::Ok();
 }
 
@@ -168,7 +187,8 @@ Validation validate(const VoxelGrid& m) {
       return Validation::Fail("VoxelGrid.indices[" + str(i) + "] = " + str(m.indices[i]) +
                               " is outside the " + str(cells) + " cells");
     }
-    DVPF_CHECK(in_unit("VoxelGrid", ("occupancy[" + str(i) + "]").c_str(), m.occupancy[i]));
+    DVPF_CHECK(in_unit("VoxelGrid", ("occupancy[" + str(i) + "]").c_str(),
+                       static_cast<double>(m.occupancy[i])));
   }
   return Validation::Ok();
 }
@@ -194,10 +214,10 @@ Validation validate(const SparseBelief& m) {
   if (!m.indices.empty() && std::abs(sum - 1.0) > kBeliefMassTolerance) {
     return Validation::Fail("SparseBelief.probabilities sum to " + str(sum) + ", not 1");
   }
-  DVPF_FINITE(SparseBelief, m, mean_x_m);
-  DVPF_FINITE(SparseBelief, m, mean_y_m);
-  DVPF_FINITE(SparseBelief, m, mean_z_m);
-  DVPF_FINITE(SparseBelief, m, mean_yaw_rad);
+  DVPF_PHYSICAL(SparseBelief, m, mean_x_m);
+  DVPF_PHYSICAL(SparseBelief, m, mean_y_m);
+  DVPF_PHYSICAL(SparseBelief, m, mean_z_m);
+  DVPF_PHYSICAL(SparseBelief, m, mean_yaw_rad);
   return Validation::Ok();
 }
 

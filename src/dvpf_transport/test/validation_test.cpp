@@ -46,7 +46,8 @@ void run_table(const T& valid, const std::vector<Case<T>>& cases) {
   }
 }
 
-// Tests pose checks: NaN and Inf in any field are rejected; large finite values pass.
+// Tests pose checks: NaN, Inf and absurd magnitudes (above 1e6) in any field are rejected;
+// large plausible values pass.
 TEST(ValidationTest, PoseTable) {
   run_table<PoseStamped>(
       PoseStamped{}, {
@@ -54,6 +55,9 @@ TEST(ValidationTest, PoseTable) {
                          {"inf yaw", [](auto& m) { m.yaw_rad = kInf; }, "PoseStamped.yaw_rad"},
                          {"-inf pitch", [](auto& m) { m.pitch_rad = -kInf; }, "pitch_rad"},
                          {"big yaw", [](auto& m) { m.yaw_rad = 1e6; }, ""},
+                         {"absurd x", [](auto& m) { m.x_m = 1e30; },
+                          "PoseStamped.x_m = 1e+30 is an absurd magnitude"},
+                         {"absurd roll", [](auto& m) { m.roll_rad = -1e7; }, "roll_rad"},
                      });
 }
 
@@ -64,6 +68,7 @@ TEST(ValidationTest, CommandAndOdometryTable) {
       {
           {"nan vx", [](auto& m) { m.vx_mps = kNaN; }, "vx_mps"},
           {"inf rate", [](auto& m) { m.yaw_rate_radps = kInf; }, "yaw_rate_radps"},
+          {"absurd vz", [](auto& m) { m.vz_mps = 1e30; }, "vz_mps = 1e+30 is an absurd magnitude"},
           {"zero", [](auto&) {}, ""},
       });
   run_table<Odometry>(

@@ -4,9 +4,12 @@
 #pragma once
 
 #include <array>
+#include <exception>
 #include <string>
 #include <type_traits>
 #include <vector>
+
+#include <fastcdr/exceptions/Exception.h>
 
 #include <dvpf_idl/fastdds/Common.h>
 #include <dvpf_idl/fastdds/CommonPubSubTypes.h>
@@ -24,14 +27,34 @@
 
 namespace dvpf::transport::fastdds {
 
+/// The generated TopicDataType with a deserialize() that never throws. fastddsgen's code
+/// catches only Fast CDR's NotEnoughMemoryException; a received sample with, for example, a
+/// boolean byte other than 0 or 1 makes Fast CDR throw BadParamException out of the
+/// DataReader's take() and terminates the node (found by ./dvpf fuzz fastdds_msg; regression
+/// input src/dvpf_transport_fastdds/fuzz/regressions/msg/). A sample that does not decode is
+/// dropped like a truncated one.
+template <class PubSub>
+class SafePubSubType : public PubSub {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return PubSub::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    } catch (const std::exception&) {  // std::bad_alloc, std::length_error
+      return false;
+    }
+  }
+};
+
 /// The generated class and its TopicDataType of a neutral message type.
 template <class T>
 struct FdType;
-#define DVPF_FD_TYPE(T)                        \
-  template <>                                  \
-  struct FdType<msg::T> {                      \
-    using type = ::dvpf_msgs::T;               \
-    using pubsub = ::dvpf_msgs::T##PubSubType; \
+#define DVPF_FD_TYPE(T)                                        \
+  template <>                                                  \
+  struct FdType<msg::T> {                                      \
+    using type = ::dvpf_msgs::T;                               \
+    using pubsub = SafePubSubType<::dvpf_msgs::T##PubSubType>; \
   };
 DVPF_MSG_ALL_TYPES(DVPF_FD_TYPE)
 #undef DVPF_FD_TYPE

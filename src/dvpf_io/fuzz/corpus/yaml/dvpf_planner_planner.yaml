@@ -1,0 +1,34 @@
+# Default parameters of dvpf_planner (every key optional; see params.hpp).
+node_name: planner
+frame_id: world
+heartbeat_hz: 1.0
+mode: dvpf                 # dvpf | vanilla | expert
+input: auto                # belief | pose | auto (belief for dvpf/vanilla, pose for expert)
+control_rate_hz: 50.0      # at most this many commands per second
+demo_file: ""              # expert: write the flown demonstration (CSV) here
+policy:
+  temperature: 1.0         # softmax temperature of the DVPF action memberships
+  min_direction_l1: 0.001
+  vanilla_scaled_speed: 1.0   # 1 = one lattice cell per filter step
+  dt_s: 0.0625             # filter step the field was learned with (action scale)
+  speed_prior_weight: 1.0  # as the learner's speed model
+  fallback_scaled_speed: 1.0  # fields without a speed model (values_per_cell 8)
+expert:
+  plane: horizontal        # horizontal | vertical
+  center_m: [-0.1, -0.1, 0.77]
+  radius_m: 1.75
+  speed_mps: 1.4
+  laps: 2
+  clockwise: true
+  yaw: tangent             # tangent | fixed
+  fixed_yaw_rad: 0.0
+  climb_speed_mps: 0.5
+  position_gain_1ps: 1.5
+  lookahead_s: 0.2
+  yaw_gain_1ps: 2.0
+  max_speed_mps: 2.0
+  skip_takeoff: true       # the vehicle is already hovering: start above the centre
+  land_at_end: true
+dds:
+  vendor: cyclonedds
+  domain_id: 0

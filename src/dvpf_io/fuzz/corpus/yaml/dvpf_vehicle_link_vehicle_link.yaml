@@ -1,0 +1,36 @@
+# Default parameters of dvpf_vehicle_link (every key optional; see params.hpp).
+node_name: vehicle_link
+frame_id: world
+world_file: ""            # dvpf_sim world YAML, relative to this file; "" = empty arena
+seed: 1
+initial_pose: {x_m: 0.0, y_m: 0.0, z_m: 1.0, yaw_rad: 0.0}
+start: hovering           # hovering | takeoff | ground
+time_scale: 1.0           # simulated seconds per wall second
+step_period_s: 0.002      # vehicle thread period (wall)
+rates:
+  status_hz: 10.0
+  heartbeat_hz: 1.0
+  camera_hz: 0.0          # 0 = camera off; 2-10 Hz for perception
+limits:
+  max_speed_xy_mps: 2.0
+  max_speed_z_mps: 1.0
+  max_yaw_rate_radps: 2.0
+failsafe:
+  hold_after_s: 0.5       # no valid command for this long: hold position
+  land_after_s: 3.0       # no valid command for this long: land
+mocap:
+  rate_hz: 100.0
+  position_noise_std_m: 0.0003
+  yaw_noise_std_rad: 0.002
+  dropout_probability: 0.005
+  dropout_mean_length_samples: 3.0
+camera:
+  width_px: 160
+  height_px: 120
+  horizontal_fov_rad: 0.995
+  position_m: [0.0, -6.0, 2.6]
+  target_m: [0.0, 0.0, 0.6]
+  express_in_world: true
+dds:
+  vendor: cyclonedds
+  domain_id: 0
