@@ -185,8 +185,17 @@ core::Demonstration resample(const RawTrajectory& raw, const CsvImportOptions& o
   }
   const double t0 = raw.t_s.front();
   const double span = raw.t_s.back() - t0;
+  // Resource limit (found by ./dvpf fuzz csv: a time of 1e303 overflowed the step count, a
+  // time of 1e9 s would allocate gigabytes): at most kMaxResampledSteps steps.
+  const double steps_real = std::floor(span / dt + 1e-9);
+  if (!(steps_real <= static_cast<double>(kMaxResampledSteps))) {
+    std::ostringstream msg;
+    msg << "trajectory spans " << span << " s: more than the limit of " << kMaxResampledSteps
+        << " steps of " << dt << " s (a time column in the wrong unit?)";
+    throw IoError({raw.source}, msg.str());
+  }
   // Tolerate rounding so a trajectory of exactly K steps keeps its last sample.
-  const auto steps = static_cast<std::size_t>(std::floor(span / dt + 1e-9));
+  const auto steps = static_cast<std::size_t>(steps_real);
   if (steps < 1) {
     std::ostringstream msg;
     msg << "trajectory spans " << span << " s, less than one step of " << dt << " s";

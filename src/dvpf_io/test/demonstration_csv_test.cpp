@@ -225,5 +225,28 @@ TEST(DemonstrationCsvTest, LoadsFilesAndNamesMissingOnes) {
   }
 }
 
+// Tests the resampling limit (a fuzz finding: a time of 1e303 overflowed the step count, and
+// a span of 1e9 s would allocate gigabytes): a clear error naming the file, the limit just
+// below it still resamples.
+TEST(DemonstrationCsvTest, RefusesSpansAboveTheResamplingLimit) {
+  for (const char* t : {"0.1e303", "1e9"}) {
+    const RawTrajectory raw = parse_demonstration_csv(
+        std::string("t,x,y,z,yaw\n0,0,0,1,0\n0.02,0,0,1,0\n") + t + ",0,0,1,0\n", "long.csv");
+    try {
+      resample(raw, {});
+      FAIL() << "a span of " << t << " s was resampled";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("long.csv"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("more than the limit of 2000000 steps"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  const double just_below = 0.0625 * static_cast<double>(kMaxResampledSteps);
+  const RawTrajectory ok = parse_demonstration_csv(
+      "t,x,y,z,yaw\n0,0,0,1,0\n" + std::to_string(just_below) + ",1,0,1,0\n", "ok.csv");
+  EXPECT_EQ(resample(ok, {}).action.size(), kMaxResampledSteps);
+}
+
 }  // namespace
 }  // namespace dvpf::io

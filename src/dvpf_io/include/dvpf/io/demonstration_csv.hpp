@@ -84,8 +84,13 @@ RawTrajectory read_demonstration_csv(const std::filesystem::path& path);
 /// difference lies in (-pi, pi]. The first element is kept.
 void unwrap_angles(std::span<double> angles_rad);
 
+/// Largest resampled demonstration: 2,000,000 steps (about 35 h at the default 16 Hz; 128 MB
+/// of states and actions). Longer spans are an error (usually a time column in ms or ns).
+inline constexpr std::size_t kMaxResampledSteps = 2'000'000;
+
 /// Resamples a raw trajectory to options.dt_s (see the file comment). Throws IoError naming
-/// raw.source when dt_s is invalid or the trajectory spans less than one step.
+/// raw.source when dt_s is invalid, the trajectory spans less than one step, or more than
+/// kMaxResampledSteps steps.
 core::Demonstration resample(const RawTrajectory& raw, const CsvImportOptions& options);
 
 /// read_demonstration_csv + resample; the demonstration is named after the file stem.
