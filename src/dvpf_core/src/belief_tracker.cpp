@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dvpf/core/transition_learner.hpp"
+
 namespace dvpf::core {
 
 BeliefFilter BeliefTracker::make_filter(const DynamicsModel& model, const Options& options) {
@@ -66,7 +68,7 @@ bool BeliefTracker::on_pose(std::int64_t t_ns, const State4& pose) {
   const bool fresh =
       last_command_ns_.has_value() && t_ns - *last_command_ns_ <= options_.command_timeout_ns;
   const Velocity4 action = fresh ? command_ : Velocity4::Zero();
-  const Kernel kernel = model_.transition.blend(basis_.beta(action));
+  const Kernel kernel = prediction_kernel(model_.transition, basis_, action, model_.speed_scaled);
   // A gap of several model steps is predicted step by step (bounded by max_gap_ns).
   for (std::int64_t i = 0; i < steps; ++i) filter_.predict(kernel);
   if (filter_.correct(pose).reinitialised) ++counters_.reinitialisations;

@@ -11,9 +11,35 @@
 
 namespace dvpf::core {
 
+double speed_fraction(const ActionBasis& basis, const Velocity4& action) {
+  return std::min(1.0, basis.scaled_l1(action));
+}
+
+Kernel speed_scaled_kernel(const Kernel& blended, double speed) {
+  if (!(speed >= 0.0 && speed <= 1.0)) {
+    throw std::invalid_argument("speed_scaled_kernel: speed must be in [0, 1] (got " +
+                                std::to_string(speed) + ")");
+  }
+  Kernel k;
+  for (std::size_t t = 0; t < kKernelTaps; ++t) k[t] = speed * blended[t];
+  k[kCentreTap] += 1.0 - speed;
+  return k;
+}
+
+Kernel prediction_kernel(const TransitionModel& model, const ActionBasis& basis,
+                         const Velocity4& action, bool speed_scaled) {
+  const Kernel k = model.blend(basis.beta(action));
+  return speed_scaled ? speed_scaled_kernel(k, speed_fraction(basis, action)) : k;
+}
+
 TransitionSample TransitionSample::make(const Lattice& lattice, const State4& from,
-                                        const Beta& beta, const State4& to) {
+                                        const Beta& beta, const State4& to, double speed) {
+  if (!(speed >= 0.0 && speed <= 1.0)) {
+    throw std::invalid_argument("TransitionSample::make: speed must be in [0, 1] (got " +
+                                std::to_string(speed) + ")");
+  }
   TransitionSample s;
+  s.speed = speed;
   s.from = SparseBelief::from_memberships(lattice.memberships(from));
   s.beta = beta;
   s.to = SparseBelief::from_memberships(lattice.memberships(to));
@@ -23,7 +49,7 @@ TransitionSample TransitionSample::make(const Lattice& lattice, const State4& fr
 }
 
 SampleSet make_transition_samples(const Lattice& lattice, const ActionBasis& basis,
-                                  std::span<const Demonstration> demos) {
+                                  std::span<const Demonstration> demos, bool speed_scaled) {
   SampleSet set;
   for (const Demonstration& d : demos) {
     d.validate();
@@ -33,7 +59,8 @@ SampleSet make_transition_samples(const Lattice& lattice, const ActionBasis& bas
     }
     for (std::size_t t = 0; t + 1 < d.state.size(); ++t) {
       set.samples.push_back(
-          TransitionSample::make(lattice, d.state[t], basis.beta(d.action[t]), d.state[t + 1]));
+          TransitionSample::make(lattice, d.state[t], basis.beta(d.action[t]), d.state[t + 1],
+                                 speed_scaled ? speed_fraction(basis, d.action[t]) : 1.0));
     }
   }
   return set;
@@ -67,7 +94,8 @@ inline Eigen::Vector4d folded_offset(const Lattice& l, const Coord4& c,
 
 double TransitionLoss::evaluate(const TransitionModel& model, const TransitionSample& sample,
                                 std::array<Kernel, kNumActions>* dkernel) {
-  const Kernel k = model.blend(sample.beta);
+  const Kernel k = sample.speed < 1.0 ? speed_scaled_kernel(model.blend(sample.beta), sample.speed)
+                                      : model.blend(sample.beta);
   predict_sparse_into(lattice_, k, sample.from, scratch_, flags_, touched_);
   // scratch := residual b' - g on the union of both supports.
   for (std::size_t i = 0; i < sample.to.size(); ++i) {
@@ -96,7 +124,7 @@ double TransitionLoss::evaluate(const TransitionModel& model, const TransitionSa
   }
   if (dkernel != nullptr) {
     // dL/dK(k) = sum_i b(i) [2 r(target(i, k)) + 2 w (m - d) . folded_offset(i, k)];
-    // dL/dT_j(k) = beta_j dL/dK(k).
+    // dL/dT_j(k) = sigma beta_j dL/dK(k) (K = sigma sum_j beta_j T_j + (1 - sigma) identity).
     Kernel dk{};
     const Eigen::Vector4d m2 = 2.0 * moment_weight_ * moment_residual;
     for (std::size_t i = 0; i < sample.from.size(); ++i) {
@@ -110,7 +138,7 @@ double TransitionLoss::evaluate(const TransitionModel& model, const TransitionSa
       }
     }
     for (std::size_t j = 0; j < kNumActions; ++j) {
-      const double b = sample.beta[j];
+      const double b = sample.speed * sample.beta[j];
       if (b == 0.0) continue;
       for (std::size_t tap = 0; tap < kKernelTaps; ++tap) (*dkernel)[j][tap] += b * dk[tap];
     }
@@ -185,7 +213,7 @@ TransitionModel train_transition_model(
 
 Table1 evaluate_table1(const Lattice& lattice, const ActionBasis& basis,
                        const TransitionModel& model, std::span<const Demonstration> demos,
-                       double min_speed_mps) {
+                       double min_speed_mps, bool speed_scaled) {
   Table1 table;
   std::array<double, kNumActions> sum{};
   double all = 0.0;
@@ -194,7 +222,8 @@ Table1 evaluate_table1(const Lattice& lattice, const ActionBasis& basis,
     for (std::size_t t = 0; t < d.steps(); ++t) {
       const Eigen::Vector3d v = d.executed_velocity(t).head<3>();
       const Beta beta = basis.beta(d.action[t]);
-      const Eigen::Vector4d off = model.expected_offset_cells(beta);
+      const Eigen::Vector4d off =
+          expected_offset_cells(prediction_kernel(model, basis, d.action[t], speed_scaled));
       const Eigen::Vector3d q(off[0] * lattice.cell(0) / d.dt_s, off[1] * lattice.cell(1) / d.dt_s,
                               off[2] * lattice.cell(2) / d.dt_s);
       if (v.norm() < min_speed_mps || q.norm() < 1e-12) continue;

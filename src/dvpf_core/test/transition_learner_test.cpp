@@ -53,6 +53,43 @@ TEST(TransitionLoss, GradientMatchesFiniteDifferences) {
   }
 }
 
+// Tests the gradient of a speed-scaled sample (sigma T + (1 - sigma) identity) against
+// central finite differences, and that sigma = 1 is the paper's prediction.
+TEST(TransitionLoss, SpeedScaledGradientMatchesFiniteDifferences) {
+  const Lattice l(test_spec(6, 6, 5, 6));
+  std::mt19937_64 rng(11);
+  TransitionModel model = TransitionModel::random(7, 0.7);
+  TransitionLoss loss(l, 3.0);
+  const State4 from(0.23, 0.31, 0.2, -1.0);
+  const Beta beta = random_beta(rng);
+  const TransitionSample s =
+      TransitionSample::make(l, from, beta, from + State4(0.03, -0.02, 0.01, 0.1), 0.4);
+  std::array<Kernel, kNumActions> dk{};
+  loss.evaluate(model, s, &dk);
+  std::array<Kernel, kNumActions> dlogit{};
+  model.kernel_grad_to_logit_grad(dk, dlogit);
+  constexpr double h = 1e-6;
+  for (int j = 0; j < kNumActions; ++j) {
+    for (int t = 0; t < kKernelTaps; t += 5) {
+      Kernel lp = model.logits(j), lm = model.logits(j);
+      lp[static_cast<std::size_t>(t)] += h;
+      lm[static_cast<std::size_t>(t)] -= h;
+      TransitionModel mp = model, mm = model;
+      mp.set_logits(j, lp);
+      mm.set_logits(j, lm);
+      const double fd = (loss.evaluate(mp, s, nullptr) - loss.evaluate(mm, s, nullptr)) / (2 * h);
+      EXPECT_NEAR(dlogit[static_cast<std::size_t>(j)][static_cast<std::size_t>(t)], fd, 1e-7)
+          << "action " << j << " tap " << t;
+    }
+  }
+  const Kernel blended = model.blend(beta);
+  const Kernel scaled = speed_scaled_kernel(blended, 0.4);
+  EXPECT_LT((expected_offset_cells(scaled) - 0.4 * expected_offset_cells(blended)).norm(), 1e-12);
+  EXPECT_EQ(speed_scaled_kernel(blended, 1.0), blended);
+  EXPECT_THROW(speed_scaled_kernel(blended, 1.5), std::invalid_argument);
+  EXPECT_THROW(TransitionSample::make(l, from, beta, from, -0.1), std::invalid_argument);
+}
+
 // Tests that the observed displacement of a sample is in cells, clamped and yaw-wrapped.
 TEST(TransitionSample, DisplacementIsInCells) {
   const Lattice l(test_spec(6, 6, 5, 8));

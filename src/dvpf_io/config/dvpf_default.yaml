@@ -31,6 +31,10 @@ training:
   # Weight of the first-moment term of the loss (core::TransitionLoss): matches the predicted
   # mean displacement to the observed one. 0 is the paper's squared belief loss alone.
   moment_weight: 5
+  # Speed-scaled kernels (core::speed_scaled_kernel): T_j is the response to a command of one
+  # cell per step, a slower command moves that fraction of it. false is the paper's model,
+  # whose expected motion does not depend on the commanded speed.
+  speed_scaled: false
   # Steps with translational speed < min_speed_mps and |yaw rate| < min_yaw_rate_radps are
   # not trained on (resting on the floor: the executed "velocity" is sensor noise). 0 keeps all.
   min_speed_mps: 0.05

@@ -65,6 +65,7 @@ class Parser {
 
   template <class T>
   static const char* type_name() {
+    if constexpr (std::is_same_v<T, bool>) return "true or false";
     if constexpr (std::is_floating_point_v<T>) return "a number";
     if constexpr (std::is_integral_v<T>) return "an integer";
     return "a string";
@@ -123,9 +124,10 @@ class Parser {
     }
     if (const YAML::Node tr = root["training"]) {
       const std::string p = "training";
-      expect_map(tr, p,
-                 {"optimizer", "epochs", "batch_size", "learning_rate", "lr_decay", "seed",
-                  "init_stddev", "moment_weight", "min_speed_mps", "min_yaw_rate_radps"});
+      expect_map(
+          tr, p,
+          {"optimizer", "epochs", "batch_size", "learning_rate", "lr_decay", "seed", "init_stddev",
+           "moment_weight", "speed_scaled", "min_speed_mps", "min_yaw_rate_radps"});
       core::TransitionTrainOptions& o = c.training;
       if (tr["optimizer"]) {
         std::string s;
@@ -145,6 +147,7 @@ class Parser {
       read(tr, p, "seed", o.seed);
       read(tr, p, "init_stddev", o.init_stddev);
       read(tr, p, "moment_weight", o.moment_weight);
+      read(tr, p, "speed_scaled", o.speed_scaled);
       if (!(o.moment_weight >= 0.0))
         fail(tr["moment_weight"], p + ".moment_weight", "must be >= 0");
       read(tr, p, "min_speed_mps", c.min_speed_mps);
@@ -229,6 +232,7 @@ std::string to_yaml(const DvpfConfig& c) {
       << "  seed: " << o.seed << "\n"
       << "  init_stddev: " << o.init_stddev << "\n"
       << "  moment_weight: " << o.moment_weight << "\n"
+      << "  speed_scaled: " << (o.speed_scaled ? "true" : "false") << "\n"
       << "  min_speed_mps: " << c.min_speed_mps << "\n"
       << "  min_yaw_rate_radps: " << c.min_yaw_rate_radps << "\n";
   return out.str();

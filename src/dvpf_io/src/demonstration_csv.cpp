@@ -217,6 +217,7 @@ core::Demonstration resample(const RawTrajectory& raw, const CsvImportOptions& o
   for (std::size_t k = 0; k < steps; ++k) {
     demo.action.push_back((demo.state[k + 1] - demo.state[k]) / dt);
   }
+  demo.commanded = raw.commanded[0] && raw.commanded[1] && raw.commanded[2];
   if (!raw.has_command()) return demo;
   const std::vector<core::Velocity4>& cmd = raw.command;
   // Row j holds its command over [t_j, t_{j+1}) (the last row beyond).

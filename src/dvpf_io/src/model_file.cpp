@@ -54,6 +54,10 @@ std::string encode_dynamics_model(const core::DynamicsModel& model) {
     logits.insert(logits.end(), l.begin(), l.end());
   }
   w.add_f64("logits", {core::kNumActions, core::kKernelTaps}, logits);
+  if (model.speed_scaled) {  // optional: absent in the paper's (and older) models
+    const std::array<std::int64_t, 1> flag = {1};
+    w.add_i64("speed_scaled", {1}, flag);
+  }
   return w.bytes();
 }
 
@@ -83,6 +87,13 @@ core::DynamicsModel decode_dynamics_model(std::string_view bytes, const std::str
     model.transition = core::TransitionModel::from_logits(logits);
   } catch (const std::invalid_argument& e) {
     throw IoError({source}, std::string("section 'logits': ") + e.what());
+  }
+  if (file.find("speed_scaled") != nullptr) {
+    const std::int64_t flag = file.require("speed_scaled", DType::kI64, {1}).i64[0];
+    if (flag != 0 && flag != 1) {
+      throw IoError({source}, "section 'speed_scaled' must be 0 or 1, got " + std::to_string(flag));
+    }
+    model.speed_scaled = flag == 1;
   }
   return model;
 }

@@ -148,6 +148,10 @@ std::string encode_policy(const PolicyBundle& b) {
     logits.insert(logits.end(), l.begin(), l.end());
   }
   w.add_f64("logits", {kActions, core::kKernelTaps}, logits);
+  if (b.dynamics.speed_scaled) {  // optional, as in DVPF-TRANSITION
+    const std::array<std::int64_t, 1> flag = {1};
+    w.add_i64("speed_scaled", {1}, flag);
+  }
   const std::array<double, 1> gamma = {b.gamma};
   w.add_f64("gamma", {1}, gamma);
   const core::PolicyOptions& o = b.options;
@@ -175,8 +179,10 @@ PolicyBundle decode_policy(std::string_view bytes, const std::string& source) {
   // file and reuse its decoder, so both formats validate the same way.
   {
     SectionFileWriter t(std::string(kTransitionMagic), kTransitionVersion);
-    for (const char* name : {"lattice_bounds", "lattice_bins", "dt_s", "action_scale", "logits"}) {
+    for (const char* name :
+         {"lattice_bounds", "lattice_bins", "dt_s", "action_scale", "logits", "speed_scaled"}) {
       const Section* s = f.find(name);
+      if (s == nullptr && std::string_view(name) == "speed_scaled") continue;  // optional
       if (s == nullptr) throw IoError({source}, std::string("missing section '") + name + "'");
       switch (s->dtype) {
         case DType::kF64:

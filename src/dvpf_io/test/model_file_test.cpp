@@ -73,6 +73,18 @@ TEST(ModelFileTest, RoundTripsExactly) {
   expect_equal(load_dynamics_model(path), fixture_model());
 }
 
+// Tests that the optional speed_scaled section round-trips, is absent from the paper's
+// models (so their bytes do not change).
+TEST(ModelFileTest, SpeedScaledFlagRoundTrips) {
+  core::DynamicsModel m = fixture_model();
+  EXPECT_FALSE(decode_dynamics_model(encode_dynamics_model(m), "m.dvpf").speed_scaled);
+  EXPECT_EQ(encode_dynamics_model(m).find("speed_scaled"), std::string::npos);
+  m.speed_scaled = true;
+  const core::DynamicsModel back = decode_dynamics_model(encode_dynamics_model(m), "m.dvpf");
+  EXPECT_TRUE(back.speed_scaled);
+  expect_equal(back, m);
+}
+
 // Tests that the checked-in version-1 fixture still loads (regression for format changes).
 // Regenerate only for a new version: DVPF_REGENERATE_FIXTURES=1 writes it from fixture_model().
 TEST(ModelFileTest, LoadsVersion1Fixture) {

@@ -17,6 +17,11 @@ struct Demonstration {
   double dt_s = 0.0625;
   std::vector<State4> state;
   std::vector<Velocity4> action;
+  /// True when the actions are commanded velocities (x, y and z at least). False when they are
+  /// the executed velocity (a CSV without commanded columns): the expected velocity of a
+  /// model then points along the executed one by construction, and Table 1's cosine is not
+  /// evidence of learning.
+  bool commanded = true;
 
   std::size_t steps() const { return action.size(); }
   /// Executed velocity over step t: (state[t+1] - state[t]) / dt, yaw difference wrapped.

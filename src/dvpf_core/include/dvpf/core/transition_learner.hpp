@@ -21,11 +21,31 @@ struct TransitionSample {
   Beta beta{};
   SparseBelief to;
   Eigen::Vector4d displacement_cells = Eigen::Vector4d::Zero();
+  /// Speed fraction sigma in [0, 1] of a speed-scaled model (speed_scaled_kernel): the
+  /// prediction is sigma * sum_j beta_j T_j + (1 - sigma) * identity. 1 for the paper's model.
+  double speed = 1.0;
 
   /// The sample of a step from `from` to `to` under the action mix `beta`.
   static TransitionSample make(const Lattice& lattice, const State4& from, const Beta& beta,
-                               const State4& to);
+                               const State4& to, double speed = 1.0);
 };
+
+/// The speed fraction of an action for a speed-scaled model: min(1, |a|_1 scaled), so a
+/// command of one cell per step (ActionScale::from_lattice) or faster is a whole step.
+double speed_fraction(const ActionBasis& basis, const Velocity4& action);
+
+/// The prediction kernel of a speed-scaled model: sigma * blended + (1 - sigma) * identity.
+/// The kernels T_j are then the response to a command of one cell per step along e_j, and a
+/// slower command moves that fraction of it (the nominal model's "fractional shift"), so the
+/// model is right about how far the vehicle moves at every commanded speed, not only at the
+/// speed it was trained on. With the paper's model (not speed scaled) the expected motion of
+/// an action does not depend on its speed at all.
+Kernel speed_scaled_kernel(const Kernel& blended, double speed);
+
+/// The kernel of the filter's prediction step for `action`: model.blend(beta(action)), speed
+/// scaled when `speed_scaled`.
+Kernel prediction_kernel(const TransitionModel& model, const ActionBasis& basis,
+                         const Velocity4& action, bool speed_scaled);
 
 /// Builds teacher-forced samples from demonstrations (ground-truth beliefs are the memberships
 /// of the observations; states outside the lattice are clamped and counted).
@@ -33,8 +53,9 @@ struct SampleSet {
   std::vector<TransitionSample> samples;
   std::size_t clamped_states = 0;
 };
+/// `speed_scaled`: samples carry speed_fraction(action) (for a speed-scaled model).
 SampleSet make_transition_samples(const Lattice& lattice, const ActionBasis& basis,
-                                  std::span<const Demonstration> demos);
+                                  std::span<const Demonstration> demos, bool speed_scaled = false);
 
 /// The BP-RCNN training loss and its gradient with respect to every kernel tap:
 ///
@@ -74,6 +95,9 @@ struct TransitionTrainOptions {
   double init_stddev = 0.1;  ///< random initial logits ~ N(0, init_stddev^2)
   /// Weight of the first-moment term of TransitionLoss (0: the paper's squared loss only).
   double moment_weight = 5.0;
+  /// Learn a speed-scaled model (speed_scaled_kernel): the samples must carry their speed
+  /// fraction (make_transition_samples(..., true)); the learner job does this. Not the paper.
+  bool speed_scaled = false;
 };
 
 struct TransitionEpochReport {
@@ -99,8 +123,10 @@ struct Table1 {
   double all = 0.0;
   std::size_t samples = 0;
 };
+/// `speed_scaled`: the model's prediction kernel is speed scaled (a zero action then has no
+/// expected motion and is skipped).
 Table1 evaluate_table1(const Lattice& lattice, const ActionBasis& basis,
                        const TransitionModel& model, std::span<const Demonstration> demos,
-                       double min_speed_mps = 0.05);
+                       double min_speed_mps = 0.05, bool speed_scaled = false);
 
 }  // namespace dvpf::core

@@ -88,6 +88,10 @@ struct DynamicsModel {
   double dt_s = 0.0625;
   ActionScale scale;
   TransitionModel transition;
+  /// The kernels are speed scaled (core::speed_scaled_kernel in transition_learner.hpp): the
+  /// prediction for an action of speed fraction sigma is sigma * blend + (1 - sigma) *
+  /// identity. False: the paper's model, blend(beta) whatever the speed.
+  bool speed_scaled = false;
 };
 
 }  // namespace dvpf::core

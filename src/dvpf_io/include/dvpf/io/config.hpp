@@ -23,6 +23,8 @@
 //     lr_decay: 0.93              # learning rate multiplied by this after every epoch
 //     seed: 1
 //     init_stddev: 0.1
+//     moment_weight: 5
+//     speed_scaled: false         # speed-scaled kernels (core::speed_scaled_kernel)
 //     min_speed_mps: 0.05         # skip near-zero actions (both below): see DvpfConfig
 //     min_yaw_rate_radps: 0.05
 #pragma once

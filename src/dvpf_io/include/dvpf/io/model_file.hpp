@@ -10,6 +10,8 @@
 //   | `action_scale`   | f64   | [4]    | nominal speeds vx_mps, vy_mps, vz_mps, yaw_rate_radps|
 //   | `logits`         | f64   | [8, 81]| softmax logits per action (+x -x +y -y +z -z +yaw -yaw)|
 //   |                  |       |        | and tap k = ((dyaw+1)*3 + dz+1)*9 + (dy+1)*3 + dx+1 |
+//   | `speed_scaled`   | i64   | [1]    | optional: 1 when the kernels are speed scaled       |
+//   |                  |       |        | (DynamicsModel::speed_scaled); absent means 0       |
 //
 // Values are stored exactly (f64), so save -> load reproduces the model bit for bit.
 // A version-1 fixture lives in src/dvpf_io/test/fixtures/transition_v1.dvpf.
