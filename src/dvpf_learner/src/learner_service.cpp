@@ -338,6 +338,11 @@ msg::LearnerReply LearnerService::learn_transition(Job& job) {
   rp.get("seed", &config.training.seed);
   rp.get("dt_s", &config.dt_s);
   if (config.training.epochs < 0) throw BadRequest("parameter 'epochs': must be >= 0");
+  if (config.training.speed_scaled) {
+    throw BadRequest(
+        "config training.speed_scaled: the TransitionModel message does not carry speed-scaled "
+        "kernels yet (the tracker would misuse them); learn them with dvpf_learn transition");
+  }
   if (!(config.dt_s > 0.0)) throw BadRequest("parameter 'dt_s': must be > 0");
   job.require_demos();
   set_stage("transition");

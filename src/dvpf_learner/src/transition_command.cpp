@@ -25,6 +25,7 @@ void throw_if_stopped() {
 
 int run_transition(std::span<const std::string> args) {
   std::vector<std::string> demo_paths;
+  std::vector<std::string> eval_paths;
   std::string out_path;
   std::string json_path;
   std::string params_path;
@@ -35,11 +36,19 @@ int run_transition(std::span<const std::string> args) {
   io::ArgParser p("dvpf_learn transition",
                   "Learns the 8 transition kernels from demonstrations (executed or commanded\n"
                   "velocities as actions), saves a DVPF-TRANSITION model file, prints paper\n"
-                  "Table 1 on the demonstrations and writes it as JSON.\n"
+                  "Table 1 on the demonstrations and writes it as JSON. Beside the learned\n"
+                  "model it always scores the nominal model (each action moves along its\n"
+                  "axis at the commanded speed) and a least-squares linear velocity map fitted\n"
+                  "to the same steps: cosine, velocity RMSE, log-likelihood of the next\n"
+                  "state, filter tracking error with every 4th observation withheld; on\n"
+                  "held-out flights too with --eval-demos.\n"
                   "Settings: built-in defaults < --params < --lattice < --dt/--epochs/--seed.");
   p.list("--demos", "FILE", "demonstration CSV files (see dvpf/io/demonstration_csv.hpp)",
          &demo_paths)
       .required();
+  p.list("--eval-demos", "FILE",
+         "held-out demonstration CSVs: the same metrics on flights not trained on (\"eval\")",
+         &eval_paths);
   p.option("--out", "MODEL", "model file to write (DVPF-TRANSITION v1)", &out_path).required();
   p.option("--json", "METRICS", "metrics JSON file to write", &json_path).required();
   p.option("--params", "YAML", "DVPF config file (lattice, dt_s, training, ...)", &params_path);
@@ -76,8 +85,16 @@ int run_transition(std::span<const std::string> args) {
     io::log_info("loaded ", path, ": ", demos.back().steps(), " steps of ", config.dt_s, " s");
   }
 
+  std::vector<core::Demonstration> eval_demos;
+  for (const std::string& path : eval_paths) {
+    throw_if_stopped();
+    eval_demos.push_back(io::load_demonstration_csv(path, config.csv_options()));
+    io::log_info("loaded held-out ", path, ": ", eval_demos.back().steps(), " steps");
+  }
+  if (const std::string w = executed_action_warning(demos); !w.empty()) io::log_warn(w);
+
   io::ProgressLine progress("epoch", static_cast<std::size_t>(config.training.epochs));
-  const TransitionJobResult result =
+  TransitionJobResult result =
       learn_transitions(demos, config, [&](const core::TransitionEpochReport& e) {
         std::ostringstream detail;
         detail << "loss " << e.mean_loss << " lr " << e.learning_rate;
@@ -98,6 +115,15 @@ int run_transition(std::span<const std::string> args) {
     }
   }
   throw_if_stopped();
+  result.train = score_transitions(result, demos, config);
+  throw_if_stopped();
+  if (!eval_demos.empty()) {
+    if (const std::string w = executed_action_warning(eval_demos); !w.empty()) {
+      io::log_warn("held-out: ", w);
+    }
+    result.eval = score_transitions(result, eval_demos, config);
+  }
+  throw_if_stopped();
 
   io::save_dynamics_model(out_path, result.model);
   io::log_info("wrote model ", out_path);
@@ -106,6 +132,15 @@ int run_transition(std::span<const std::string> args) {
   io::write_file_atomic(json_path, json.str());
   io::log_info("wrote metrics ", json_path);
   std::cout << format_table1(result.table1);
+  std::cout << "moving steps (commanded speed >= " << metrics_options(config).steps.moving_speed_mps
+            << " m/s):\n"
+            << format_table1(result.train->learned.table1_moving);
+  std::cout << format_comparison(*result.train, "training demonstrations");
+  if (result.eval) std::cout << format_comparison(*result.eval, "held-out demonstrations");
+  if (!result.commanded_actions) {
+    std::cout << "WARNING: the actions are executed velocities (no commanded velocity in the "
+                 "demonstrations): the cosine is not evidence of learning\n";
+  }
   return 0;
 }
 
