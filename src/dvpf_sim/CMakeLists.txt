@@ -19,7 +19,7 @@ if(BUILD_TESTING)
   set(DVPF_SIM_TESTS
     quadrotor_model flight_controller wind_field mocap control_noise world world_io
     world_generator simulator rgbd_camera occupancy_grid path_planner circle_expert goal_expert
-    demonstration dataset params_io)
+    demonstration dataset params_io response_error whole_flight_expert)
   foreach(t ${DVPF_SIM_TESTS})
     dvpf_add_gtest(${t}_test SOURCES test/${t}_test.cpp LIBS dvpf_sim yaml-cpp)
     target_compile_definitions(${t}_test PRIVATE

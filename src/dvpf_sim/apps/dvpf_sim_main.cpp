@@ -1,8 +1,10 @@
 // dvpf_sim: command-line front end of the simulator library.
-//   dvpf_sim dataset --seed N --out DIR [--small] [--params FILE] [--log-level LEVEL]
+//   dvpf_sim dataset --seed N --out DIR [--small] [--conditions LIST] [--flights-per-condition N]
+//                    [--params FILE] [--log-level LEVEL]
 //   dvpf_sim world   --seed N --out FILE.yaml
 //   dvpf_sim fly     --out FILE.csv [--seed N] [--radius M] [--speed MPS] [--laps N]
 //                    [--vertical] [--fans] [--world FILE.yaml]
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -43,6 +45,12 @@ commands:
             --seed N        seed (default 0)
             --out DIR       output folder (required)
             --small         quick set for tests (3 goal demos, 2 short circle flights)
+            --conditions L  also whole flights (take-off, hover, transits under position
+                            hold, velocity-command manoeuvre, landing) per disturbance
+                            condition, comma-separated, or "all": clean, push, gain,
+                            drag_asymmetry, learnable, noise, lag (see
+                            dvpf/sim/response_error.hpp)
+            --flights-per-condition N   (default 4; 2 with --small)
   world     write one random obstacle world
             --seed N --out FILE.yaml
   fly       fly one circle expert flight and write its demonstration CSV
@@ -76,8 +84,9 @@ class UsageError : public std::runtime_error {
 
 Args parse(int argc, char** argv) {
   Args a;
-  const std::vector<std::string> valued{"--seed",   "--out",   "--params", "--log-level",
-                                        "--radius", "--speed", "--laps",   "--world"};
+  const std::vector<std::string> valued{
+      "--seed",  "--out",  "--params", "--log-level",  "--radius",
+      "--speed", "--laps", "--world",  "--conditions", "--flights-per-condition"};
   const std::vector<std::string> flags{"--small", "--vertical", "--fans", "--help"};
   for (int i = 1; i < argc; ++i) {
     const std::string s = argv[i];
@@ -129,6 +138,28 @@ double parse_double(const std::string& name, const std::string& v) {
 int run_dataset(const Args& a, dvpf::sim::DatasetOptions opts) {
   if (!a.values.count("--out")) throw UsageError("dataset needs --out DIR");
   opts.small = a.has("--small");
+  if (a.values.count("--conditions")) {
+    const std::string& list = a.values.at("--conditions");
+    opts.conditions.clear();
+    if (list == "all") {
+      opts.conditions = dvpf::sim::disturbance_condition_names();
+    } else {
+      std::size_t start = 0;
+      while (start <= list.size()) {
+        const std::size_t comma = std::min(list.find(',', start), list.size());
+        const std::string name = list.substr(start, comma - start);
+        if (!dvpf::sim::disturbance_condition(name)) {
+          throw UsageError("--conditions: unknown condition '" + name + "'");
+        }
+        opts.conditions.push_back(name);
+        start = comma + 1;
+      }
+    }
+  }
+  if (a.values.count("--flights-per-condition")) {
+    opts.flights_per_condition = static_cast<int>(
+        parse_u64("--flights-per-condition", a.values.at("--flights-per-condition")));
+  }
   dvpf::sim::DatasetCallbacks cb;
   cb.stop = &g_stop;
   cb.warn = [](const std::string& m) { log(Level::kDebug, m); };

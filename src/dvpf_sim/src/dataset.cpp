@@ -9,6 +9,7 @@
 #include "dvpf/sim/circle_expert.hpp"
 #include "dvpf/sim/error.hpp"
 #include "dvpf/sim/goal_expert.hpp"
+#include "dvpf/sim/response_error.hpp"
 #include "dvpf/sim/sim_time.hpp"
 #include "dvpf/sim/simulator.hpp"
 #include "dvpf/sim/world_io.hpp"
@@ -62,6 +63,25 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
 
 }  // namespace
 
+Demonstration fly_condition_flight(const DatasetOptions& o, const DisturbanceCondition& condition,
+                                   std::uint64_t seed, const std::atomic<bool>* stop) {
+  std::mt19937_64 rng(seed);
+  SimulatorConfig sc;
+  sc.vehicle = o.vehicle;
+  sc.controller = o.controller;
+  sc.mocap = o.mocap;
+  sc.control_noise = condition.noise;
+  sc.response_error = condition.response;
+  sc.seed = seed;
+  sc.initial_p_W_m =
+      Eigen::Vector3d(detail::uniform(rng, -1.0, 1.0), detail::uniform(rng, -1.0, 1.0), 0.0);
+  sc.initial_yaw_rad = detail::uniform(rng, -kPi, kPi);
+  Simulator sim(sc);
+  WholeFlightParams wp = o.whole_flight;
+  wp.seed = seed;
+  return fly_whole_flight(sim, wp, stop);
+}
+
 void DatasetOptions::validate() const {
   if (goal_demos < 0 || circle_flights < 0 || goal_demos > 10000 || circle_flights > 10000) {
     throw SimError("DatasetOptions: goal_demos and circle_flights must be in [0, 10000]");
@@ -81,6 +101,18 @@ void DatasetOptions::validate() const {
   vehicle.validate();
   controller.validate();
   mocap.validate();
+  for (const std::string& c : conditions) {
+    if (!disturbance_condition(c)) {
+      std::string known;
+      for (const std::string& n : disturbance_condition_names()) known += " " + n;
+      throw SimError("DatasetOptions: unknown disturbance condition '" + c + "' (known:" + known +
+                     ")");
+    }
+  }
+  if (flights_per_condition < 1 || flights_per_condition > 1000) {
+    throw SimError("DatasetOptions: flights_per_condition must be in [1, 1000]");
+  }
+  whole_flight.validate();
 }
 
 std::string manifest_yaml(const DatasetOptions& o, const DatasetSummary& s) {
@@ -99,8 +131,9 @@ std::string manifest_yaml(const DatasetOptions& o, const DatasetSummary& s) {
        << ", fans: " << (e.fans ? "true" : "false") << ", steps: " << e.steps
        << ", rate_hz: " << num(e.rate_hz) << ", duration_s: " << num(e.duration_s)
        << ", mean_tracking_error_m: " << num(e.mean_tracking_error_m)
-       << ", min_clearance_m: " << num(std::isfinite(e.min_clearance_m) ? e.min_clearance_m : -1.0)
-       << "}\n";
+       << ", min_clearance_m: " << num(std::isfinite(e.min_clearance_m) ? e.min_clearance_m : -1.0);
+    if (!e.condition.empty()) os << ", condition: " << e.condition;
+    os << "}\n";
   }
   return os.str();
 }
@@ -112,12 +145,15 @@ DatasetSummary generate_dataset(const DatasetOptions& options_in,
     o.goal_demos = std::min(o.goal_demos, 3);
     o.circle_flights = std::min(o.circle_flights, 2);
     o.min_circle_steps = 0;
+    o.flights_per_condition = std::min(o.flights_per_condition, 2);
+    o.whole_flight.manoeuvre_s = std::min(o.whole_flight.manoeuvre_s, 15.0);
   }
   o.validate();
   std::filesystem::create_directories(out_dir / "demos");
   std::filesystem::create_directories(out_dir / "worlds");
   DatasetSummary summary;
-  const int total = o.goal_demos + o.circle_flights;
+  const int total = o.goal_demos + o.circle_flights +
+                    static_cast<int>(o.conditions.size()) * o.flights_per_condition;
   int done = 0;
   auto stopped = [&] { return cb.stop && cb.stop->load(); };
   auto warn = [&](const std::string& m) {
@@ -267,6 +303,47 @@ DatasetSummary generate_dataset(const DatasetOptions& options_in,
     save_demonstration_csv(demo, out_dir / e.file);
     summary.entries.push_back(e);
     if (cb.progress) cb.progress(++done, total, e.file);
+  }
+  // Whole flights per disturbance condition.
+  for (std::size_t ci = 0; ci < o.conditions.size(); ++ci) {
+    const DisturbanceCondition cond = *disturbance_condition(o.conditions[ci]);
+    for (int i = 0; i < o.flights_per_condition; ++i) {
+      // The seed depends on the condition's name, not its position in the list, so a flight
+      // is the same whichever other conditions are generated beside it.
+      std::uint64_t name_hash = 1469598103934665603ULL;
+      for (const char ch : cond.name)
+        name_hash = (name_hash ^ static_cast<unsigned char>(ch)) * 1099511628211ULL;
+      const std::uint64_t seed = detail::mix_seed(detail::mix_seed(o.seed, name_hash),
+                                                  9000 + static_cast<std::uint64_t>(i)) &
+                                 kSeedMask;
+      const Demonstration demo = fly_condition_flight(o, cond, seed, cb.stop);
+      if (stopped()) {
+        summary.cancelled = true;
+        return summary;
+      }
+      if (!demo.completed || demo.collided) {
+        throw SimError("generate_dataset: " + cond.name + " flight " + std::to_string(i) +
+                       (demo.collided ? " collided" : " did not land"));
+      }
+      DatasetEntry e;
+      e.file = "demos/" + indexed(cond.name.c_str(), i, ".csv");
+      e.world = "worlds/" + indexed(cond.name.c_str(), i, ".yaml");
+      e.kind = "whole_flight";
+      e.seed = seed;
+      e.control_noise = cond.noise.std_mps > 0.0;
+      e.fans = false;
+      e.condition = cond.name;
+      e.steps = demo.samples.size();
+      e.rate_hz = demo.rate_hz;
+      e.duration_s = demo.samples.empty() ? 0.0 : demo.samples.back().t_s;
+      e.min_clearance_m = demo.min_clearance_m;
+      World world;
+      world.name = indexed(cond.name.c_str(), i, "");
+      save_world(world, out_dir / e.world);
+      save_demonstration_csv(demo, out_dir / e.file);
+      summary.entries.push_back(e);
+      if (cb.progress) cb.progress(++done, total, e.file);
+    }
   }
   write_text(out_dir / "manifest.yaml", manifest_yaml(o, summary));
   return summary;

@@ -16,6 +16,7 @@ Simulator::Simulator(SimulatorConfig config)
       controller_(config_.vehicle, config_.controller),
       wind_(config_.world.fans, detail::mix_seed(config_.seed, 1)),
       noise_(config_.control_noise, detail::mix_seed(config_.seed, 2)),
+      response_(config_.response_error),
       mocap_(config_.mocap, detail::mix_seed(config_.seed, 3)),
       min_clearance_m_(std::numeric_limits<double>::infinity()) {
   config_.world.validate();
@@ -66,10 +67,17 @@ void Simulator::step(std::int64_t dt_ns) {
 
 void Simulator::physics_step() {
   const double h = to_seconds(config_.physics_step_ns);
-  const Eigen::Vector3d& noise = noise_.advance(h);
+  Eigen::Vector3d offset = noise_.advance(h);
+  // The command-path error enters as an offset of the tracked set point (kVelocity only).
+  if (controller_.mode() == FlightMode::kVelocity && !config_.response_error.is_identity()) {
+    const Eigen::Vector3d& c = controller_.velocity_command().v_W_mps;
+    offset += response_.apply(c, h) - c;
+  } else {
+    response_.reset();
+  }
   wind_.advance(h);
   const double since_command_s = to_seconds(physics_t_ns_ - last_command_ns_);
-  const MotorCommand cmd = controller_.update(state_, h, noise, since_command_s);
+  const MotorCommand cmd = controller_.update(state_, h, offset, since_command_s);
   model_.step(state_, cmd, wind_.velocity_W_mps(state_.p_W_m), h);
   physics_t_ns_ += config_.physics_step_ns;
 

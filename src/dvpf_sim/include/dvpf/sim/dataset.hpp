@@ -11,6 +11,8 @@
 #include "dvpf/sim/flight_controller.hpp"
 #include "dvpf/sim/mocap.hpp"
 #include "dvpf/sim/quadrotor_model.hpp"
+#include "dvpf/sim/response_error.hpp"
+#include "dvpf/sim/whole_flight_expert.hpp"
 #include "dvpf/sim/world_generator.hpp"
 
 namespace dvpf::sim {
@@ -35,6 +37,13 @@ struct DatasetOptions {
   ControllerParams controller;
   MocapParams mocap;
   WorldGeneratorParams world_generator;
+  /// Whole flights for transition learning (fly_whole_flight), flights_per_condition per
+  /// named disturbance condition (disturbance_condition_names(); none by default, so the
+  /// paper's sets above are unchanged). Written as demos/<condition>_NNN.csv, kind
+  /// "whole_flight". The small set flies 2 per condition with a 15 s manoeuvre.
+  std::vector<std::string> conditions;
+  int flights_per_condition = 4;
+  WholeFlightParams whole_flight;
 
   void validate() const;
 };
@@ -52,6 +61,8 @@ struct DatasetEntry {
   double duration_s = 0.0;
   double mean_tracking_error_m = 0.0;
   double min_clearance_m = 0.0;
+  /// Whole flights: the disturbance condition ("" for the paper's sets).
+  std::string condition;
 };
 
 struct DatasetSummary {
@@ -73,6 +84,13 @@ struct DatasetCallbacks {
 /// when an item cannot be produced within its attempt budget.
 DatasetSummary generate_dataset(const DatasetOptions& options, const std::filesystem::path& out_dir,
                                 const DatasetCallbacks& callbacks = {});
+
+/// One whole flight (fly_whole_flight) under `condition` with the vehicle, controller, mocap
+/// and whole-flight parameters of `options`, seeded by `seed` (take-off spot, heading,
+/// manoeuvre, noise). What generate_dataset writes for its conditions, in memory.
+Demonstration fly_condition_flight(const DatasetOptions& options,
+                                   const DisturbanceCondition& condition, std::uint64_t seed,
+                                   const std::atomic<bool>* stop = nullptr);
 
 /// The manifest text for a summary (what generate_dataset writes to manifest.yaml).
 std::string manifest_yaml(const DatasetOptions& options, const DatasetSummary& summary);

@@ -93,6 +93,8 @@ class FlightController {
                       const Eigen::Vector3d& velocity_noise_W_mps, double since_command_s);
 
   FlightMode mode() const { return mode_; }
+  /// The last velocity command (tracked in kVelocity).
+  const VelocityCommand& velocity_command() const { return command_; }
   bool armed() const { return mode_ != FlightMode::kIdle; }
   /// The velocity set point of the last update (output of the position loop, or the command).
   const Eigen::Vector3d& velocity_setpoint_W_mps() const { return v_sp_; }

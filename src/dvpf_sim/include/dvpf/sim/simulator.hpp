@@ -12,6 +12,7 @@
 #include "dvpf/sim/flight_controller.hpp"
 #include "dvpf/sim/mocap.hpp"
 #include "dvpf/sim/quadrotor_model.hpp"
+#include "dvpf/sim/response_error.hpp"
 #include "dvpf/sim/wind_field.hpp"
 #include "dvpf/sim/world.hpp"
 
@@ -22,6 +23,9 @@ struct SimulatorConfig {
   ControllerParams controller;
   MocapParams mocap;
   ControlNoiseParams control_noise;
+  /// How the executed velocity differs from velocity commands (kVelocity only); the identity
+  /// by default.
+  ResponseErrorParams response_error;
   /// The world; its fans make the wind.
   World world;
   /// Fixed physics and control step (RK4). Must divide one second's worth of mocap periods
@@ -106,6 +110,7 @@ class Simulator {
   FlightController controller_;
   WindField wind_;
   ControlNoise noise_;
+  ResponseError response_;
   MocapSensor mocap_;
   RigidBodyState state_;
   std::int64_t t_ns_ = 0;
