@@ -313,17 +313,26 @@ DatasetSummary generate_dataset(const DatasetOptions& options_in,
       std::uint64_t name_hash = 1469598103934665603ULL;
       for (const char ch : cond.name)
         name_hash = (name_hash ^ static_cast<unsigned char>(ch)) * 1099511628211ULL;
-      const std::uint64_t seed = detail::mix_seed(detail::mix_seed(o.seed, name_hash),
-                                                  9000 + static_cast<std::uint64_t>(i)) &
-                                 kSeedMask;
-      const Demonstration demo = fly_condition_flight(o, cond, seed, cb.stop);
+      const std::uint64_t base_seed = detail::mix_seed(detail::mix_seed(o.seed, name_hash),
+                                                       9000 + static_cast<std::uint64_t>(i));
+      // A flight whose noise or lag carries it out of the arena is flown again with the next
+      // attempt's seed (as goal demos redraw their world).
+      Demonstration demo;
+      std::uint64_t seed = 0;
+      for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
+        seed = detail::mix_seed(base_seed, static_cast<std::uint64_t>(attempt)) & kSeedMask;
+        demo = fly_condition_flight(o, cond, seed, cb.stop);
+        if (stopped() || (demo.completed && !demo.collided)) break;
+        warn(cond.name + " flight " + std::to_string(i) + " attempt " + std::to_string(attempt) +
+             (demo.collided ? " collided" : " did not land") + ", flying it again");
+      }
       if (stopped()) {
         summary.cancelled = true;
         return summary;
       }
       if (!demo.completed || demo.collided) {
         throw SimError("generate_dataset: " + cond.name + " flight " + std::to_string(i) +
-                       (demo.collided ? " collided" : " did not land"));
+                       " failed " + std::to_string(kMaxAttempts) + " attempts");
       }
       DatasetEntry e;
       e.file = "demos/" + indexed(cond.name.c_str(), i, ".csv");
