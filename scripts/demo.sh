@@ -35,7 +35,9 @@ mkdir -p "$OUT/table1" "$OUT/table2"
 START=$(date +%s)
 
 step "1/4 simulated demonstrations (seed $SEED)"
-dvpf_sim dataset --seed "$SEED" --out "$OUT/dataset" "${SMALL[@]}"
+# Beside the paper's sets: whole flights per disturbance condition (src/dvpf_sim/README.md).
+dvpf_sim dataset --seed "$SEED" --out "$OUT/dataset" "${SMALL[@]}" \
+  --conditions clean,push,gain,drag_asymmetry,learnable,noise,lag --flights-per-condition 4
 
 # Demonstration files of one condition, from the manifest.
 select_demos() {  # kind-regex control_noise fans
@@ -50,13 +52,28 @@ for line in open(manifest):
 EOF
 }
 
-learn_table1() {  # name files...
+learn_table1() {  # name files... [-- held-out files...]
   local name="$1"; shift
-  [ $# -gt 0 ] || { echo "demo: no demonstrations for $name" >&2; return 0; }
-  step "   Table 1 / $name: $# demonstrations"
-  dvpf_learn transition --demos "$@" --out "$OUT/table1/$name.dvpf" \
-    --json "$OUT/table1/$name.json" --log-level warn
+  local train=() eval=()
+  while [ $# -gt 0 ] && [ "$1" != "--" ]; do train+=("$1"); shift; done
+  [ $# -gt 0 ] && shift
+  eval=("$@")
+  [ ${#train[@]} -gt 0 ] || { echo "demo: no demonstrations for $name" >&2; return 0; }
+  step "   Table 1 / $name: ${#train[@]} demonstrations, ${#eval[@]} held out"
+  local held=()
+  [ ${#eval[@]} -gt 0 ] && held=(--eval-demos "${eval[@]}")
+  dvpf_learn transition --demos "${train[@]}" "${held[@]}" --out "$OUT/table1/$name.dvpf" \
+    --json "$OUT/table1/$name.json" --log-level warn > "$OUT/table1/$name.txt"
+  if [ -n "${SPEED_SCALED_PARAMS:-}" ]; then
+    dvpf_learn transition --demos "${train[@]}" "${held[@]}" --params "$SPEED_SCALED_PARAMS" \
+      --out "$OUT/table1/$name.scaled.dvpf" --json "$OUT/table1/$name.scaled.json" \
+      --log-level warn > "$OUT/table1/$name.scaled.txt"
+  fi
 }
+# The speed-scaled variant of every row (training.speed_scaled with moment_weight 1, the
+# weight chosen on another dataset seed in the issue 10 note).
+SPEED_SCALED_PARAMS="$OUT/table1/speed_scaled.yaml"
+printf 'training:\n  speed_scaled: true\n  moment_weight: 1\n' > "$SPEED_SCALED_PARAMS"
 
 step "2/4 Table 1: learning transition kernels (BP-RCNN)"
 cd "$OUT/dataset"
@@ -66,8 +83,18 @@ mapfile -t sim_fans < <(select_demos 'circle_horizontal|circle_vertical' any tru
 learn_table1 sim_no_noise "${sim_clean[@]}"
 learn_table1 sim_control_noise "${sim_noise[@]}"
 learn_table1 sim_fans "${sim_fans[@]}"
+# Whole flights: train on flights 0..n-2 of a condition, score on the last (held out).
+for cond in clean push gain drag_asymmetry learnable noise lag; do
+  mapfile -t flights < <(ls demos/"${cond}"_[0-9][0-9][0-9].csv 2>/dev/null)
+  n=${#flights[@]}
+  [ "$n" -ge 2 ] || continue
+  learn_table1 "sim_whole_$cond" "${flights[@]:0:$((n - 1))}" -- "${flights[$((n - 1))]}"
+done
 if compgen -G "$REAL/circle_T[0-9].csv" >/dev/null; then
   learn_table1 real_no_fans "$REAL"/circle_T[0-9].csv
+  # Held out: T4 scored by a model learned on T0..T3 (executed velocity as action: the cosine
+  # is not evidence there, see the report).
+  learn_table1 real_heldout_T4 "$REAL"/circle_T[0-3].csv -- "$REAL"/circle_T4.csv
 else
   step "   real flights not found at $REAL: skipping the real rows"
 fi

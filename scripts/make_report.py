@@ -18,13 +18,69 @@ TABLE1_ROWS = [
     ("sim_no_noise", "Simulated, no noise"),
     ("sim_control_noise", "Simulated, control noise"),
     ("sim_fans", "Simulated, fans"),
+    ("sim_whole_clean", "Simulated whole flights, clean"),
+    ("sim_whole_push", "Simulated whole flights, steady push"),
+    ("sim_whole_gain", "Simulated whole flights, gain error"),
+    ("sim_whole_drag_asymmetry", "Simulated whole flights, asymmetric drag"),
+    ("sim_whole_learnable", "Simulated whole flights, all learnable errors"),
+    ("sim_whole_noise", "Simulated whole flights, zero-mean noise"),
+    ("sim_whole_lag", "Simulated whole flights, command lag"),
     ("real_no_fans", "Real quadrotor, no fans"),
+    ("real_heldout_T4", "Real quadrotor, T0..T3 -> T4"),
 ]
+MODELS = ["learned", "nominal", "linear"]
 TABLE2_ROWS = [
     ("sim_circles", "Simulated circles"),
     ("real_no_fans", "Real quadrotor, no fans"),
     ("real_no_fans_cruise", "Real quadrotor, no fans, cruise phase"),
 ]
+
+
+def score_cells(score):
+    return [fmt(score.get(k)) for k in
+            ("cosine_all", "cosine_moving", "velocity_rmse_mps", "velocity_rmse_relative",
+             "log_likelihood", "tracking_error_m")]
+
+
+def table1_baselines(out):
+    """Table 1 beside the nominal and linear baselines, on training and held-out flights."""
+    lines = ["", "### Beside the baselines a sceptic would try", "",
+             "Every model scored on the same steps: the learned kernels (the paper's model, and "
+             "the speed-scaled variant `training.speed_scaled: true` with `moment_weight: 1`), the nominal model (each "
+             "action moves along its axis at the commanded speed, no learning) and a "
+             "least-squares linear velocity map fitted to the training steps. cos: Table 1 "
+             "`all` over every step / over moving steps (commanded speed >= 0.2 m/s); RMSE of "
+             "the expected against the executed velocity (m/s, and relative to the RMS speed); "
+             "log-lik: mean log-likelihood of the next observed state's memberships under the "
+             "predicted belief (floor 1e-4 per cell); track: the filter's mean error (m) at "
+             "withheld observations (every 4th dropped). Held-out rows score flights the model "
+             "was not trained on.", "",
+             "| condition | data | model | cos all | cos moving | RMSE m/s | RMSE rel | log-lik "
+             "| track m | steps |", "|---|---|---|---|---|---|---|---|---|---|"]
+    warned = []
+    for key, name in TABLE1_ROWS:
+        for suffix, variant in (("", "paper"), (".scaled", "speed-scaled")):
+            m = load(os.path.join(out, "table1", key + suffix + ".json"))
+            if m is None or "train" not in m:
+                continue
+            if not m.get("commanded_actions", True) and name not in warned:
+                warned.append(name)
+            for part, label in (("train", "training"), ("eval", "held out")):
+                if part not in m:
+                    continue
+                c = m[part]
+                for model in MODELS:
+                    if model != "learned" and suffix:
+                        continue  # the baselines do not depend on the variant
+                    shown = f"learned ({variant})" if model == "learned" else model
+                    lines.append(f"| {name} | {label} | {shown} | " +
+                                 " | ".join(score_cells(c[model])) + f" | {c.get('samples', '?')} |")
+    if warned:
+        lines += ["", "**Warning:** " + ", ".join(warned) + ": the demonstrations carry no "
+                  "commanded velocity, so the action is the executed velocity and the expected "
+                  "velocity points along it by construction. The cosine there is not evidence "
+                  "of learning (the nominal model scores as high or higher)."]
+    return lines
 
 
 def load(path):
@@ -150,6 +206,7 @@ def main():
     lines += ["", "The paper (Table 1; +x -x +y -y +z -z, all):", ""]
     for name, v in PAPER_TABLE1.items():
         lines.append(f"- {name}: " + ", ".join(f"{x:.4f}" for x in v[:-1]) + f"; all {v[-1]:.4f}")
+    lines += table1_baselines(args.out)
 
     lines += ["", "## Table 2: reconstructing demonstrations", "",
               "Trajectory deviation (mean distance of rollout points to the demonstrated path) "

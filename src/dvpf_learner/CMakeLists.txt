@@ -42,6 +42,10 @@ if(BUILD_TESTING)
       DVPF_LEARN_EXE="$<TARGET_FILE:dvpf_learn>")
   endforeach()
   add_dependencies(dvpf_learner_cli_test dvpf_learn)
+  # Issue 10's targets on simulated whole flights (the simulator is a test dependency only).
+  dvpf_find_package(dvpf_sim)
+  dvpf_add_gtest(dvpf_learner_transition_targets_test SOURCES test/transition_targets_test.cpp
+    LIBS dvpf_learner_lib dvpf_sim::dvpf_sim)
   add_dependencies(dvpf_learner_reward_cli_test dvpf_learn)
   # Learner service: in-process unit test; DDS test (the executable, Cyclone, a leased domain).
   foreach(t learner_service learner_service_dds)

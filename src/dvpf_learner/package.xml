@@ -13,6 +13,7 @@
   <depend>dvpf_estimator</depend>
   <depend>dvpf_node</depend>
   <depend>dvpf_planner</depend>
+  <test_depend>dvpf_sim</test_depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>
