@@ -70,10 +70,9 @@ learn_table1() {  # name files... [-- held-out files...]
       --log-level warn > "$OUT/table1/$name.scaled.txt"
   fi
 }
-# The speed-scaled variant of every row (training.speed_scaled with moment_weight 1, the
-# weight chosen on another dataset seed in the issue 10 note).
+# The speed-scaled variant of every row (training.speed_scaled, see src/dvpf_io/config).
 SPEED_SCALED_PARAMS="$OUT/table1/speed_scaled.yaml"
-printf 'training:\n  speed_scaled: true\n  moment_weight: 1\n' > "$SPEED_SCALED_PARAMS"
+printf 'training:\n  speed_scaled: true\n' > "$SPEED_SCALED_PARAMS"
 
 step "2/4 Table 1: learning transition kernels (BP-RCNN)"
 cd "$OUT/dataset"

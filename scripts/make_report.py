@@ -46,7 +46,7 @@ def table1_baselines(out):
     """Table 1 beside the nominal and linear baselines, on training and held-out flights."""
     lines = ["", "### Beside the baselines a sceptic would try", "",
              "Every model scored on the same steps: the learned kernels (the paper's model, and "
-             "the speed-scaled variant `training.speed_scaled: true` with `moment_weight: 1`), the nominal model (each "
+             "the speed-scaled variant `training.speed_scaled: true`), the nominal model (each "
              "action moves along its axis at the commanded speed, no learning) and a "
              "least-squares linear velocity map fitted to the training steps. cos: Table 1 "
              "`all` over every step / over moving steps (commanded speed >= 0.2 m/s); RMSE of "

@@ -65,12 +65,10 @@ class TransitionTargetsTest : public ::testing::Test {
   // Speed-scaled kernels: the paper's kernels predict one motion per direction whatever the
   // commanded speed, so on flights with varied speeds they cannot match the nominal model's
   // RMSE even without disturbance (measured in the issue 10 note).
-  // Moment weight 1: chosen on the dataset of seed 1 (issue 10 note), these flights are others.
   static io::DvpfConfig config() {
     io::DvpfConfig c;
     c.training.epochs = 20;
     c.training.speed_scaled = true;
-    c.training.moment_weight = 1.0;
     return c;
   }
   static Outcome run(const std::string& condition) {
