@@ -320,7 +320,9 @@ DatasetSummary generate_dataset(const DatasetOptions& options_in,
       Demonstration demo;
       std::uint64_t seed = 0;
       for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
-        seed = detail::mix_seed(base_seed, static_cast<std::uint64_t>(attempt)) & kSeedMask;
+        seed = (attempt == 0 ? base_seed
+                             : detail::mix_seed(base_seed, static_cast<std::uint64_t>(attempt))) &
+               kSeedMask;
         demo = fly_condition_flight(o, cond, seed, cb.stop);
         if (stopped() || (demo.completed && !demo.collided)) break;
         warn(cond.name + " flight " + std::to_string(i) + " attempt " + std::to_string(attempt) +

@@ -40,7 +40,7 @@ struct WholeFlightParams {
   /// The manoeuvre keeps to |x|, |y| <= half_extent_m and z in [min_z_m, max_z_m].
   double half_extent_m = 1.6;
   double min_z_m = 0.5;
-  double max_z_m = 1.3;
+  double max_z_m = 1.6;
 
   /// Throws SimError naming the field.
   void validate() const;
