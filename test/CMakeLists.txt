@@ -15,6 +15,10 @@ if(BUILD_TESTING)
   dvpf_add_gtest(dvpf_cross_vendor_test
     SOURCES cross_vendor/cross_vendor_test.cpp
     LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport)
+  # Raw samples and discovery across vendors.
+  dvpf_add_gtest(dvpf_raw_transport_test
+    SOURCES cross_vendor/raw_test.cpp
+    LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport)
   find_package(dvpf_vehicle_link QUIET)
   # Vehicle link node over DDS.
   if(dvpf_vehicle_link_FOUND)

@@ -19,7 +19,7 @@ include(CTest)
 if(BUILD_TESTING)
   dvpf_add_gtest(dvpf_transport_test
     SOURCES test/inprocess_test.cpp test/validation_test.cpp test/options_test.cpp
-            test/domain_lease_test.cpp
+            test/domain_lease_test.cpp test/cdr_test.cpp
     LIBS dvpf_transport)
   add_test(NAME dvpf_domain_lease_help COMMAND dvpf_domain_lease --help)
   # The command sees its leased id in DVPF_DOMAIN_ID (1..232, never the default 0).

@@ -27,3 +27,16 @@ if(dvpf_learner_FOUND)
 else()
   message(STATUS "closed_loop: dvpf_learner not found, the learned-field test is skipped")
 endif()
+
+# The vehicle-limits loop on the real flights (issue 12): one test per vendor.
+if(dvpf_learner_FOUND)
+  dvpf_add_gtest(dvpf_vehicle_limits_loop_test
+    SOURCES ${_DVPF_CL_DIR}/vehicle_limits_test.cpp
+    LIBS dvpf_transport::dvpf_transport dvpf_transport_dds::dvpf_transport_dds)
+  target_compile_definitions(dvpf_vehicle_limits_loop_test PRIVATE
+    DVPF_VEHICLE_LINK_EXE="${DVPF_VEHICLE_LINK_EXE}"
+    DVPF_BELIEF_TRACKER_EXE="${dvpf_estimator_BELIEF_TRACKER_EXECUTABLE}"
+    DVPF_PLANNER_EXE="${dvpf_planner_EXECUTABLE}"
+    DVPF_LEARNER_SERVICE_EXE="${dvpf_learner_SERVICE_EXECUTABLE}"
+    DVPF_REAL_FLIGHTS_DIR="${_DVPF_CL_DIR}/../../../shared/data/real_flights")
+endif()

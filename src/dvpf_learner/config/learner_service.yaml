@@ -14,3 +14,7 @@ publish_field: dvpf
 reward: {epochs: 20, seed: 1, temperature: 1.0, gamma: 0.9, learning_rate: 0.05,
          min_speed_mps: 0.2, min_altitude_m: 0.3}
 evaluate: {seeds: 5, seed: 1, start_noise_m: 0.05}
+# Vehicle limits the reward job's speed model stays within (0: none); from_vehicle: the limits
+# the vehicle advertises in dvpf/vehicle/status win when a vehicle is on the bus.
+vehicle_limits: {max_speed_xy_mps: 0.0, max_speed_z_mps: 0.0, max_yaw_rate_radps: 0.0,
+                 max_accel_mps2: 0.0, from_vehicle: true}

@@ -107,7 +107,7 @@ LearnerServiceParams parse_learner_service_params(std::string_view yaml, const s
   const YAML::Node root = r.load(std::string(yaml));
   if (!root.IsNull()) {
     auto keys = YamlReader::common_keys();
-    keys.insert({"config", "output_dir", "publish_field", "reward", "evaluate"});
+    keys.insert({"config", "output_dir", "publish_field", "reward", "evaluate", "vehicle_limits"});
     r.check_keys(root, "", keys);
     r.get_common(root, &p.common);
     std::string config, out = p.output_dir.string(),
@@ -138,6 +138,22 @@ LearnerServiceParams parse_learner_service_params(std::string_view yaml, const s
       if (!(t.temperature > 0.0)) r.fail("reward.temperature", "must be > 0");
       if (!(t.vi.gamma >= 0.0 && t.vi.gamma < 1.0)) r.fail("reward.gamma", "must be in [0, 1)");
       if (!(t.learning_rate > 0.0)) r.fail("reward.learning_rate", "must be > 0");
+    }
+    if (const YAML::Node n = root["vehicle_limits"]) {
+      r.check_keys(n, "vehicle_limits",
+                   {"max_speed_xy_mps", "max_speed_z_mps", "max_yaw_rate_radps", "max_accel_mps2",
+                    "from_vehicle"});
+      core::VehicleLimits& l = p.reward.vehicle_limits;
+      r.get(n, "vehicle_limits", "max_speed_xy_mps", &l.max_speed_xy_mps);
+      r.get(n, "vehicle_limits", "max_speed_z_mps", &l.max_speed_z_mps);
+      r.get(n, "vehicle_limits", "max_yaw_rate_radps", &l.max_yaw_rate_radps);
+      r.get(n, "vehicle_limits", "max_accel_mps2", &l.max_accel_mps2);
+      r.get(n, "vehicle_limits", "from_vehicle", &p.limits_from_vehicle);
+      try {
+        l.validate();
+      } catch (const std::invalid_argument& e) {
+        r.fail("vehicle_limits", e.what());
+      }
     }
     if (const YAML::Node n = root["evaluate"]) {
       r.check_keys(n, "evaluate", {"seeds", "seed", "start_noise_m"});
@@ -174,6 +190,11 @@ std::string to_yaml(const LearnerServiceParams& p) {
     << ", min_altitude_m: " << t.steps.min_altitude_m << "}\n"
     << "evaluate: {seeds: " << e.seeds << ", seed: " << e.seed
     << ", start_noise_m: " << e.start_noise_m << "}\n";
+  const core::VehicleLimits& l = p.reward.vehicle_limits;
+  s << "vehicle_limits: {max_speed_xy_mps: " << l.max_speed_xy_mps
+    << ", max_speed_z_mps: " << l.max_speed_z_mps
+    << ", max_yaw_rate_radps: " << l.max_yaw_rate_radps << ", max_accel_mps2: " << l.max_accel_mps2
+    << ", from_vehicle: " << (p.limits_from_vehicle ? "true" : "false") << "}\n";
   return s.str();
 }
 
@@ -219,9 +240,25 @@ LearnerService::LearnerService(LearnerServiceParams params, transport::Participa
                                                                   topics::model_qos());
   field_pub_ =
       participant.create_publisher<msg::PolicyField>(topics::kPolicyField, topics::model_qos());
+  if (params_.limits_from_vehicle) {
+    transport::SubscriberOptions<msg::VehicleStatus> so;
+    so.on_message = [this](const msg::VehicleStatus& m) {
+      const core::VehicleLimits l{m.max_speed_xy_mps, m.max_speed_z_mps, m.max_yaw_rate_radps,
+                                  m.max_accel_mps2};
+      if (!l.any()) return;
+      std::lock_guard lock(mutex_);
+      if (l == stats_.vehicle_limits) return;
+      stats_.vehicle_limits = l;
+      io::log_info("vehicle limits from ", topics::kVehicleStatus, ": xy ", l.max_speed_xy_mps,
+                   " m/s, z ", l.max_speed_z_mps, " m/s, yaw rate ", l.max_yaw_rate_radps,
+                   " rad/s (the reward job's speed model stays within them)");
+    };
+    status_sub_ = participant.create_subscriber<msg::VehicleStatus>(topics::kVehicleStatus,
+                                                                    topics::status_qos(), so);
+  }
 }
 
-LearnerService::~LearnerService() = default;
+LearnerService::~LearnerService() { status_sub_.reset(); }
 
 LearnerServiceStats LearnerService::stats() const {
   std::lock_guard lock(mutex_);
@@ -385,8 +422,31 @@ msg::LearnerReply LearnerService::learn_transition(Job& job) {
 msg::LearnerReply LearnerService::learn_reward(Job& job) {
   const RequestParams rp(job.request.parameters,
                          {"transition", "epochs", "seed", "temperature", "gamma", "learning_rate",
-                          "min_speed_mps", "min_altitude_m", "field"});
+                          "min_speed_mps", "min_altitude_m", "field", "max_speed_xy_mps",
+                          "max_speed_z_mps", "max_yaw_rate_radps", "max_accel_mps2"});
   RewardJobOptions options = params_.reward;
+  bool limits_from_vehicle = false;
+  {
+    std::lock_guard lock(mutex_);
+    if (stats_.vehicle_limits.any()) {
+      options.vehicle_limits = stats_.vehicle_limits;
+      limits_from_vehicle = true;
+    }
+  }
+  {
+    core::VehicleLimits& l = options.vehicle_limits;
+    const core::VehicleLimits before = l;
+    rp.get("max_speed_xy_mps", &l.max_speed_xy_mps);
+    rp.get("max_speed_z_mps", &l.max_speed_z_mps);
+    rp.get("max_yaw_rate_radps", &l.max_yaw_rate_radps);
+    rp.get("max_accel_mps2", &l.max_accel_mps2);
+    if (!(l == before)) limits_from_vehicle = false;
+    try {
+      l.validate();
+    } catch (const std::invalid_argument& e) {
+      throw BadRequest(std::string("vehicle limit parameters: ") + e.what());
+    }
+  }
   rp.get("epochs", &options.train.epochs);
   rp.get("seed", &options.train.seed);
   rp.get("temperature", &options.train.temperature);
@@ -438,6 +498,22 @@ msg::LearnerReply LearnerService::learn_reward(Job& job) {
   add(reply, "vanilla_final_loss", r.vanilla_final_loss);
   add(reply, "samples", static_cast<double>(r.dvpf_samples));
   add(reply, "field_version", static_cast<double>(field_version_));
+  const core::VehicleLimits& vl = options.vehicle_limits;
+  add(reply, "limit_xy_mps", vl.max_speed_xy_mps);
+  add(reply, "limit_z_mps", vl.max_speed_z_mps);
+  add(reply, "limit_yaw_rate_radps", vl.max_yaw_rate_radps);
+  add(reply, "limits_from_vehicle", limits_from_vehicle ? 1.0 : 0.0);
+  add(reply, "demo_steps_over_limits", static_cast<double>(r.limits.over_limits));
+  add(reply, "demo_fraction_over_limits", r.limits.fraction_over());
+  add(reply, "demo_max_xy_mps", r.limits.max_xy_mps);
+  add(reply, "demo_max_yaw_rate_radps", r.limits.max_yaw_rate_radps);
+  io::log_info("reward: speed model within the vehicle limits xy ", vl.max_speed_xy_mps, " m/s, z ",
+               vl.max_speed_z_mps, " m/s, yaw rate ", vl.max_yaw_rate_radps, " rad/s (",
+               limits_from_vehicle ? "advertised by the vehicle" : "configured / requested",
+               "; 0: none): ", r.limits.over_limits, " of ", r.limits.steps,
+               " demonstrated steps exceeded them (", 100.0 * r.limits.fraction_over(),
+               " %; max |v_xy| ", r.limits.max_xy_mps, " m/s, max |yaw rate| ",
+               r.limits.max_yaw_rate_radps, " rad/s)");
   return reply;
 }
 

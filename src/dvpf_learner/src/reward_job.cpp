@@ -1,11 +1,13 @@
 #include "dvpf/learner/reward_job.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "dvpf/core/action_basis.hpp"
 #include "dvpf/core/lattice.hpp"
+#include "dvpf/core/step_selection.hpp"
 #include "dvpf/io/json_writer.hpp"
 
 namespace dvpf::learner {
@@ -42,6 +44,32 @@ void check_demo_steps(std::span<const core::Demonstration> demos, double dt_s) {
   }
 }
 
+LimitReport check_demo_limits(std::span<const core::Demonstration> demos,
+                              const core::ActionBasis& basis, const core::StepSelection& selection,
+                              const core::VehicleLimits& limits) {
+  LimitReport r;
+  const core::VehicleLimits xy{limits.max_speed_xy_mps, 0.0, 0.0, 0.0};
+  const core::VehicleLimits z{0.0, limits.max_speed_z_mps, 0.0, 0.0};
+  const core::VehicleLimits yaw{0.0, 0.0, limits.max_yaw_rate_radps, 0.0};
+  for (const core::Demonstration& d : demos) {
+    d.validate();
+    const std::vector<bool> selected = core::select_steps(d, basis, selection);
+    for (std::size_t t = 0; t < d.steps(); ++t) {
+      if (!selected[t]) continue;
+      const core::Velocity4& a = d.action[t];
+      ++r.steps;
+      r.over_limits += core::exceeds_limits(a, limits) ? 1 : 0;
+      r.over_xy += core::exceeds_limits(a, xy) ? 1 : 0;
+      r.over_z += core::exceeds_limits(a, z) ? 1 : 0;
+      r.over_yaw_rate += core::exceeds_limits(a, yaw) ? 1 : 0;
+      r.max_xy_mps = std::max(r.max_xy_mps, std::hypot(a[0], a[1]));
+      r.max_z_mps = std::max(r.max_z_mps, std::abs(a[2]));
+      r.max_yaw_rate_radps = std::max(r.max_yaw_rate_radps, std::abs(a[3]));
+    }
+  }
+  return r;
+}
+
 namespace {
 
 io::PolicyTables tables_of(const core::RewardLearner& learner) {
@@ -68,9 +96,22 @@ RewardJobResult learn_rewards(std::span<const core::Demonstration> demos,
   b.gamma = options.train.vi.gamma;
   b.options = options.policy;
   b.options.temperature = options.train.temperature;
-  const core::SpeedModel speed =
-      core::SpeedModel::fit(lattice, basis, demos, options.speed_prior_weight, options.train.steps);
-  b.speed = io::SpeedModelParts::from(speed);
+  options.vehicle_limits.validate();
+  r.limits = check_demo_limits(demos, basis, options.train.steps, options.vehicle_limits);
+  if (options.vehicle_limits.any()) {
+    // The speed model learns the speeds the vehicle can fly: each demonstrated action shaped
+    // to the limits (the planner's rule), on the same selected steps.
+    std::vector<core::Demonstration> shaped(demos.begin(), demos.end());
+    for (core::Demonstration& d : shaped) {
+      for (core::Velocity4& a : d.action)
+        a = core::shape_to_limits(a, options.vehicle_limits).velocity;
+    }
+    b.speed = io::SpeedModelParts::from(core::SpeedModel::fit(
+        lattice, basis, shaped, options.speed_prior_weight, options.train.steps));
+  } else {
+    b.speed = io::SpeedModelParts::from(core::SpeedModel::fit(
+        lattice, basis, demos, options.speed_prior_weight, options.train.steps));
+  }
 
   const auto train = [&](core::PolicyKind kind, const core::RewardTrainOptions& o,
                          std::vector<core::RewardEpochReport>& reports, std::size_t& samples,
@@ -133,6 +174,23 @@ void write_reward_metrics_json(std::ostream& out, const RewardJobResult& r,
   axis("y", l.y);
   axis("z", l.z);
   j.key("yaw_bins").value(l.yaw_bins);
+  j.end_object();
+  const core::VehicleLimits& vl = options.vehicle_limits;
+  const LimitReport& lr = r.limits;
+  j.key("vehicle_limits").begin_object();
+  j.key("max_speed_xy_mps").value(vl.max_speed_xy_mps);
+  j.key("max_speed_z_mps").value(vl.max_speed_z_mps);
+  j.key("max_yaw_rate_radps").value(vl.max_yaw_rate_radps);
+  j.key("max_accel_mps2").value(vl.max_accel_mps2);
+  j.key("steps").value(static_cast<std::uint64_t>(lr.steps));
+  j.key("over_limits").value(static_cast<std::uint64_t>(lr.over_limits));
+  j.key("fraction_over").value(lr.fraction_over());
+  j.key("over_xy").value(static_cast<std::uint64_t>(lr.over_xy));
+  j.key("over_z").value(static_cast<std::uint64_t>(lr.over_z));
+  j.key("over_yaw_rate").value(static_cast<std::uint64_t>(lr.over_yaw_rate));
+  j.key("max_xy_mps").value(lr.max_xy_mps);
+  j.key("max_z_mps").value(lr.max_z_mps);
+  j.key("max_yaw_rate_radps_seen").value(lr.max_yaw_rate_radps);
   j.end_object();
   j.end_object();
 }

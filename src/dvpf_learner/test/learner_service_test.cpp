@@ -236,6 +236,16 @@ TEST(LearnerServiceParamsTest, ParsesAndRejectsWithKeyNamed) {
   EXPECT_NE(error("reward: {epochs: -1}\n").find("reward.epochs"), std::string::npos);
   EXPECT_NE(error("publish_field: both\n").find("publish_field"), std::string::npos);
   EXPECT_NE(error("evaluate: {seeds: 0}\n").find("evaluate.seeds"), std::string::npos);
+  EXPECT_NE(error("vehicle_limits: {max_speed_xy_mps: -1}\n").find("vehicle_limits"),
+            std::string::npos);
+  EXPECT_NE(error("vehicle_limits: {top_speed: 1}\n").find("top_speed"), std::string::npos);
+  const LearnerServiceParams l = parse_learner_service_params(
+      "vehicle_limits: {max_speed_xy_mps: 1.5, max_yaw_rate_radps: 2, from_vehicle: false}\n",
+      "p.yaml", ".");
+  EXPECT_DOUBLE_EQ(l.reward.vehicle_limits.max_speed_xy_mps, 1.5);
+  EXPECT_FALSE(l.limits_from_vehicle);
+  EXPECT_TRUE(p.limits_from_vehicle);
+  EXPECT_FALSE(p.reward.vehicle_limits.any());
   EXPECT_NE(error("config: /no/such.yaml\n").find("/no/such.yaml"), std::string::npos);
 }
 

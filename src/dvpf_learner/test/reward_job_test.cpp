@@ -148,5 +148,57 @@ TEST_F(RewardJobTest, RejectsDemonstrationsAtAnotherStep) {
   EXPECT_THROW(learn_rewards({}, model_, options_), std::invalid_argument);
 }
 
+// Mean |v_xy| (m/s) the DVPF field of `r` commands along the demonstrated circle.
+double mean_commanded_xy(const RewardJobResult& r, const core::Demonstration& d) {
+  const io::PolicyBundle& b = r.policy;
+  const core::Lattice lattice(b.dynamics.lattice);
+  const core::ActionBasis basis(b.dynamics.scale);
+  core::VectorPolicyField field(
+      lattice, basis, b.dvpf.q,
+      core::SpeedModel::from_parts(lattice, b.speed.weight, b.speed.weighted_speed,
+                                   b.speed.global_mean, b.speed.prior_weight),
+      core::PolicyKind::kDvpf, b.options);
+  double sum = 0.0;
+  for (const core::State4& s : d.state) {
+    const core::Velocity4 v = field.command(s);
+    sum += std::hypot(v[0], v[1]);
+  }
+  return sum / static_cast<double>(d.state.size());
+}
+
+// Tests that with vehicle limits the job reports how much of the demonstrations exceeded them
+// and fits the speed model on shaped actions: the learned field then commands about the
+// horizontal limit along the circle (1.0 m/s) where without limits it asks for the
+// demonstrated 1.4 m/s; the reward (directions) is the same either way.
+TEST_F(RewardJobTest, VehicleLimitsBoundTheSpeedModelAndAreReported) {
+  const RewardJobResult free = learn_rewards(demos_, model_, options_);
+  EXPECT_EQ(free.limits.over_limits, 0U);  // no limits: nothing exceeds
+  RewardJobOptions limited = options_;
+  limited.vehicle_limits = {1.0, 1.0, 2.0, 0.0};
+  const RewardJobResult r = learn_rewards(demos_, model_, limited);
+  EXPECT_GT(r.limits.steps, 300U);
+  EXPECT_EQ(r.limits.over_limits, r.limits.steps);  // the circle is flown at 1.4 m/s
+  EXPECT_EQ(r.limits.over_xy, r.limits.steps);
+  EXPECT_EQ(r.limits.over_yaw_rate, 0U);  // 0.8 rad/s < 2.0
+  EXPECT_NEAR(r.limits.max_xy_mps, 1.4, 0.01);
+  EXPECT_DOUBLE_EQ(r.limits.fraction_over(), 1.0);
+  EXPECT_EQ(r.policy.dvpf.reward, free.policy.dvpf.reward);
+  EXPECT_LT(r.policy.speed.global_mean, free.policy.speed.global_mean);
+  const double v_free = mean_commanded_xy(free, demos_[0]);
+  const double v_limited = mean_commanded_xy(r, demos_[0]);
+  std::printf(
+      "[measured] mean commanded |v_xy| on the circle: %.3f m/s free, %.3f m/s within "
+      "a 1.0 m/s limit\n",
+      v_free, v_limited);
+  EXPECT_GT(v_free, 1.15);
+  EXPECT_LT(v_limited, 1.05);
+  EXPECT_GT(v_limited, 0.7);
+  std::ostringstream json;
+  write_reward_metrics_json(json, r, limited);
+  EXPECT_NE(compact(json.str()).find("\"fraction_over\":1"), std::string::npos) << json.str();
+  limited.vehicle_limits.max_speed_z_mps = -1.0;
+  EXPECT_THROW(learn_rewards(demos_, model_, limited), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace dvpf::learner

@@ -13,6 +13,12 @@ policy:
   dt_s: 0.0625             # filter step the field was learned with (action scale)
   speed_prior_weight: 1.0  # as the learner's speed model
   fallback_scaled_speed: 1.0  # fields without a speed model (values_per_cell 8)
+limits:                    # every command is shaped to these (0 = no limit)
+  max_speed_xy_mps: 0.0
+  max_speed_z_mps: 0.0
+  max_yaw_rate_radps: 0.0
+  max_accel_mps2: 0.0
+  from_vehicle: true       # use the limits the vehicle advertises in dvpf/vehicle/status
 expert:
   plane: horizontal        # horizontal | vertical
   center_m: [-0.1, -0.1, 0.77]

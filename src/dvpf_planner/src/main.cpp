@@ -62,14 +62,17 @@ int main(int argc, char** argv) {
                              "); Ctrl-C to stop");
           node::wait_for_stop();
           const auto s = node.stats();
-          dvpf::io::log_info("stopped by signal ", dvpf::io::stop_signal(), ": inputs ",
-                             s.inputs_received, " (rejected ", s.inputs_rejected, ", throttled ",
-                             s.inputs_throttled, "), fields ", s.fields_received, " (rejected ",
-                             s.fields_rejected, "), commands ", s.commands_published,
-                             ", publish failures ", s.publish_failures, ", waiting for a field ",
-                             s.planner.waiting_for_field, ", belief fallbacks ",
-                             s.planner.belief_fallbacks, ", bad inputs ", s.planner.bad_inputs,
-                             ", demo rows ", s.demo_rows, ", heartbeats ", hb.published());
+          dvpf::io::log_info(
+              "stopped by signal ", dvpf::io::stop_signal(), ": inputs ", s.inputs_received,
+              " (rejected ", s.inputs_rejected, ", throttled ", s.inputs_throttled, "), fields ",
+              s.fields_received, " (rejected ", s.fields_rejected, "), commands ",
+              s.commands_published, ", publish failures ", s.publish_failures,
+              ", waiting for a field ", s.planner.waiting_for_field, ", belief fallbacks ",
+              s.planner.belief_fallbacks, ", bad inputs ", s.planner.bad_inputs, ", demo rows ",
+              s.demo_rows, ", heartbeats ", hb.published(), "; shaped to the vehicle limits ",
+              s.planner.commands_shaped, " (translation scaled ", s.planner.translation_scaled,
+              ", yaw rate clamped ", s.planner.yaw_clamped, ", acceleration limited ",
+              s.planner.accel_limited, ")");
         }
         return 0;
       },

@@ -17,13 +17,24 @@ PlannerParams parse_planner_params(std::string_view yaml, const std::string& sou
   std::string demo;
   if (!root.IsNull()) {
     auto keys = YamlReader::common_keys();
-    keys.insert({"mode", "input", "control_rate_hz", "demo_file", "policy", "expert"});
+    keys.insert({"mode", "input", "control_rate_hz", "demo_file", "policy", "expert", "limits"});
     r.check_keys(root, "", keys);
     r.get_common(root, &p.common);
     r.get(root, "", "mode", &mode);
     r.get(root, "", "input", &input);
     r.get(root, "", "control_rate_hz", &p.control_rate_hz);
     r.get(root, "", "demo_file", &demo);
+    if (const YAML::Node n = root["limits"]) {
+      r.check_keys(n, "limits",
+                   {"max_speed_xy_mps", "max_speed_z_mps", "max_yaw_rate_radps", "max_accel_mps2",
+                    "from_vehicle"});
+      core::VehicleLimits& l = p.planner.limits;
+      r.get(n, "limits", "max_speed_xy_mps", &l.max_speed_xy_mps);
+      r.get(n, "limits", "max_speed_z_mps", &l.max_speed_z_mps);
+      r.get(n, "limits", "max_yaw_rate_radps", &l.max_yaw_rate_radps);
+      r.get(n, "limits", "max_accel_mps2", &l.max_accel_mps2);
+      r.get(n, "limits", "from_vehicle", &p.limits_from_vehicle);
+    }
     if (const YAML::Node n = root["policy"]) {
       r.check_keys(n, "policy",
                    {"temperature", "min_direction_l1", "vanilla_scaled_speed", "dt_s",
@@ -122,6 +133,11 @@ std::string to_yaml(const PlannerParams& p) {
     << ", vanilla_scaled_speed: " << o.vanilla_scaled_speed << ", dt_s: " << o.dt_s
     << ", speed_prior_weight: " << o.speed_prior_weight
     << ", fallback_scaled_speed: " << o.fallback_scaled_speed << "}\n"
+    << "limits: {max_speed_xy_mps: " << o.limits.max_speed_xy_mps
+    << ", max_speed_z_mps: " << o.limits.max_speed_z_mps
+    << ", max_yaw_rate_radps: " << o.limits.max_yaw_rate_radps
+    << ", max_accel_mps2: " << o.limits.max_accel_mps2
+    << ", from_vehicle: " << (p.limits_from_vehicle ? "true" : "false") << "}\n"
     << "expert: {plane: " << (e.vertical ? "vertical" : "horizontal") << ", center_m: ["
     << e.center_m[0] << ", " << e.center_m[1] << ", " << e.center_m[2]
     << "], radius_m: " << e.radius_m << ", speed_mps: " << e.speed_mps << ", laps: " << e.laps

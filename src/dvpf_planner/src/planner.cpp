@@ -46,9 +46,10 @@ void PlannerOptions::validate() const {
           speed_prior_weight, "> 0");
   require(std::isfinite(fallback_scaled_speed) && fallback_scaled_speed >= 0.0,
           "fallback_scaled_speed", fallback_scaled_speed, ">= 0");
+  limits.validate();
 }
 
-Planner::Planner(const PlannerOptions& options) : options_(options) {
+Planner::Planner(const PlannerOptions& options) : options_(options), limits_(options.limits) {
   options_.validate();
   if (options_.mode == PlannerMode::kExpert) {
     // Validates the expert options now; the real expert starts with the first input's yaw.
@@ -115,7 +116,33 @@ std::optional<core::Velocity4> Planner::expert(std::int64_t t_ns, const core::St
   return core::Velocity4(v[0], v[1], v[2], v[3]);
 }
 
+void Planner::set_vehicle_limits(const core::VehicleLimits& limits) {
+  limits.validate();
+  limits_ = limits;
+}
+
+std::optional<core::Velocity4> Planner::shape(std::int64_t t_ns, std::optional<core::Velocity4> v) {
+  if (!v) return v;
+  const double dt_s = last_command_ && t_ns > last_command_->first
+                          ? static_cast<double>(t_ns - last_command_->first) * 1e-9
+                          : 0.0;
+  const core::ShapedCommand s = core::shape_to_limits(
+      *v, limits_, last_command_ ? last_command_->second : core::Velocity4::Zero(), dt_s);
+  if (s.shaped()) {
+    ++counters_.commands_shaped;
+    counters_.translation_scaled += s.translation_scaled ? 1 : 0;
+    counters_.yaw_clamped += s.yaw_clamped ? 1 : 0;
+    counters_.accel_limited += s.accel_limited ? 1 : 0;
+  }
+  last_command_ = std::pair{t_ns, s.velocity};
+  return s.velocity;
+}
+
 std::optional<core::Velocity4> Planner::decide_state(std::int64_t t_ns, const core::State4& s) {
+  return shape(t_ns, decide_raw(t_ns, s));
+}
+
+std::optional<core::Velocity4> Planner::decide_raw(std::int64_t t_ns, const core::State4& s) {
   if (!s.allFinite()) {
     ++counters_.bad_inputs;
     return std::nullopt;
@@ -145,7 +172,7 @@ std::optional<core::Velocity4> Planner::decide_belief(std::int64_t t_ns,
     return decide_state(t_ns, mean);
   }
   ++counters_.decisions;
-  return field_->command(belief);
+  return shape(t_ns, field_->command(belief));
 }
 
 }  // namespace dvpf::planner

@@ -30,6 +30,13 @@ PlannerNode::PlannerNode(const PlannerParams& params, transport::Participant& pa
     field_sub_ = participant.create_subscriber<msg::PolicyField>(topics::kPolicyField,
                                                                  topics::model_qos(), fo);
   }
+  if (params_.limits_from_vehicle) {
+    transport::SubscriberOptions<msg::VehicleStatus> so;
+    so.on_message = [this](const msg::VehicleStatus& m) { on_status(m); };
+    so.on_rejected = [this](const std::string& p) { on_rejected(topics::kVehicleStatus, p); };
+    status_sub_ = participant.create_subscriber<msg::VehicleStatus>(topics::kVehicleStatus,
+                                                                    topics::status_qos(), so);
+  }
   if (params_.input == PlannerInput::kBelief) {
     transport::SubscriberOptions<msg::SparseBelief> bo;
     bo.on_message = [this](const msg::SparseBelief& m) { on_belief(m); };
@@ -46,6 +53,7 @@ PlannerNode::PlannerNode(const PlannerParams& params, transport::Participant& pa
 }
 
 PlannerNode::~PlannerNode() {
+  status_sub_.reset();
   pose_sub_.reset();
   belief_sub_.reset();
   field_sub_.reset();
@@ -56,6 +64,7 @@ PlannerNodeStats PlannerNode::stats() const {
   PlannerNodeStats s = stats_;
   s.planner = planner_.counters();
   s.field_version = planner_.field_version();
+  s.limits = planner_.vehicle_limits();
   if (const auto& e = planner_.last_expert_command()) {
     s.expert_in_laps = e->in_laps;
     s.expert_done = e->done;
@@ -69,6 +78,8 @@ void PlannerNode::on_rejected(const std::string& topic, const std::string& probl
   if (topic == topics::kPolicyField) {
     ++stats_.fields_received;
     ++stats_.fields_rejected;
+  } else if (topic == topics::kVehicleStatus) {
+    // not an input: only the problem is kept and logged
   } else {
     ++stats_.inputs_received;
     ++stats_.inputs_rejected;
@@ -99,6 +110,28 @@ void PlannerNode::on_field(const msg::PolicyField& m) {
   }
   io::log_info("policy field version ", m.version, " in use (", m.values_per_cell,
                " values per cell, ", m.values.size(), " values)");
+}
+
+void PlannerNode::on_status(const msg::VehicleStatus& m) {
+  core::VehicleLimits l;
+  l.max_speed_xy_mps = m.max_speed_xy_mps;
+  l.max_speed_z_mps = m.max_speed_z_mps;
+  l.max_yaw_rate_radps = m.max_yaw_rate_radps;
+  l.max_accel_mps2 = m.max_accel_mps2;
+  if (!l.any()) return;  // a vehicle that advertises none: keep the configured ones
+  std::lock_guard lock(mutex_);
+  if (l == planner_.vehicle_limits()) return;
+  try {
+    planner_.set_vehicle_limits(l);
+  } catch (const std::exception& e) {  // validated by the transport already; belt and braces
+    stats_.last_problem = std::string("vehicle limits: ") + e.what();
+    return;
+  }
+  ++stats_.limit_updates;
+  io::log_info("vehicle limits from ", topics::kVehicleStatus, ": xy ", l.max_speed_xy_mps,
+               " m/s, z ", l.max_speed_z_mps, " m/s, yaw rate ", l.max_yaw_rate_radps,
+               " rad/s, acceleration ", l.max_accel_mps2,
+               " m/s^2 (0: none); commands are shaped to them");
 }
 
 bool PlannerNode::throttled(std::int64_t t_ns) {

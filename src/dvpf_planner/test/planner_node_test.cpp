@@ -120,5 +120,52 @@ TEST_F(PlannerNodeTest, DvpfUsesTheFieldAndSurvivesBadMessages) {
   EXPECT_NE(s.last_problem.find("SparseBelief"), std::string::npos) << s.last_problem;
 }
 
+// Tests that the node takes the limits the vehicle advertises in its status and shapes the
+// field's commands to them (direction kept), counting it; a status without limits changes
+// nothing.
+TEST_F(PlannerNodeTest, ShapesCommandsToTheLimitsTheVehicleAdvertises) {
+  PlannerParams p;
+  node_ = std::make_unique<PlannerNode>(p, *participant_);
+  auto status_pub = participant_->create_publisher<msg::VehicleStatus>(topics::kVehicleStatus,
+                                                                       topics::status_qos());
+  const core::LatticeSpec spec = testing::small_spec();
+  const core::Lattice l(spec);
+  const auto belief = [&](std::int64_t t_ns) {
+    const core::State4 s(0.0, 0.0, 1.0, 0.0);
+    msg::Header h;
+    h.stamp_ns = t_ns;
+    return estimator::to_msg(core::SparseBelief::from_memberships(l.memberships(s)), l, s, h);
+  };
+  const DecodedPolicyField f = testing::prefer_action(spec, static_cast<int>(core::Action::kPosY));
+  field_pub_->publish(encode_policy_field(l, f.q, nullptr, 5));
+  belief_pub_->publish(belief(0));
+  auto c = commands();
+  ASSERT_EQ(c.size(), 1U);
+  const double unshaped = std::hypot(c[0].vx_mps, c[0].vy_mps);
+  ASSERT_GT(unshaped, 1.0);  // the test field asks for one 0.5 m cell per 62.5 ms
+  EXPECT_EQ(node_->stats().planner.commands_shaped, 0U);
+
+  msg::VehicleStatus none;  // advertises no limits: ignored
+  status_pub->publish(none);
+  EXPECT_EQ(node_->stats().limit_updates, 0U);
+  msg::VehicleStatus st;
+  st.max_speed_xy_mps = 1.0;
+  st.max_speed_z_mps = 0.5;
+  st.max_yaw_rate_radps = 1.5;
+  st.saturation_bound = 2.0;
+  status_pub->publish(st);
+  status_pub->publish(st);  // the same again: no update
+  EXPECT_EQ(node_->stats().limit_updates, 1U);
+  EXPECT_DOUBLE_EQ(node_->stats().limits.max_speed_xy_mps, 1.0);
+  belief_pub_->publish(belief(100'000'000));
+  c = commands();
+  ASSERT_EQ(c.size(), 1U);
+  EXPECT_NEAR(std::hypot(c[0].vx_mps, c[0].vy_mps), 1.0, 1e-9);
+  EXPECT_GT(c[0].vy_mps, 0.0);
+  const PlannerNodeStats s = node_->stats();
+  EXPECT_EQ(s.planner.commands_shaped, 1U);
+  EXPECT_EQ(s.planner.translation_scaled, 1U);
+}
+
 }  // namespace
 }  // namespace dvpf::planner

@@ -45,6 +45,35 @@ TEST(PlannerTest, DvpfFollowsTheFieldOverTheBelief) {
   EXPECT_EQ(p.counters().decisions, 1U);
 }
 
+// Tests that commands are shaped to the vehicle limits (translation scaled with its direction
+// kept, yaw rate clamped on its own) and counted, in every mode's output path.
+TEST(PlannerTest, ShapesCommandsToTheVehicleLimitsAndCountsIt) {
+  PlannerOptions o;
+  o.temperature = 0.05;
+  o.fallback_scaled_speed = 1.0;
+  o.limits = {2.0, 1.0, 2.0, 0.0};
+  Planner p(o);
+  p.set_policy_field(prefer_action(small_spec(), static_cast<int>(core::Action::kPosX)));
+  auto v = p.decide_belief(0, belief_at(small_spec(), {0.3, -0.2, 1.0, 0.4}));
+  ASSERT_TRUE(v.has_value());
+  EXPECT_NEAR(std::hypot((*v)[0], (*v)[1]), 2.0, 1e-9);  // 8 m/s asked, 2 m/s limit
+  EXPECT_GT((*v)[0], 1.99);
+  EXPECT_EQ(p.counters().commands_shaped, 1U);
+  EXPECT_EQ(p.counters().translation_scaled, 1U);
+  p.set_policy_field(prefer_action(small_spec(), static_cast<int>(core::Action::kNegYaw)));
+  v = p.decide_state(1'000'000, {0.3, -0.2, 1.0, 0.4});
+  ASSERT_TRUE(v.has_value());
+  EXPECT_NEAR((*v)[3], -2.0, 1e-9);
+  EXPECT_EQ(p.counters().yaw_clamped, 1U);
+  // Without limits the same field asks for more than 2 rad/s.
+  p.set_vehicle_limits({});
+  v = p.decide_state(2'000'000, {0.3, -0.2, 1.0, 0.4});
+  ASSERT_TRUE(v.has_value());
+  EXPECT_LT((*v)[3], -2.5);
+  EXPECT_EQ(p.counters().commands_shaped, 2U);
+  EXPECT_THROW(p.set_vehicle_limits({-1.0, 0.0, 0.0, 0.0}), std::invalid_argument);
+}
+
 // Tests that a field's own run-time parameters override the planner's: the field's action
 // scale sets the commanded speed and its temperature the mix, whatever the planner's dt_s and
 // temperature say; without them the planner's apply.

@@ -152,6 +152,18 @@ Validation validate(const VehicleStatus& m) {
   }
   DVPF_CHECK(in_unit("VehicleStatus", "battery_fraction", m.battery_fraction));
   DVPF_FINITE(VehicleStatus, m, last_command_age_s);
+  const std::pair<const char*, double> limits[] = {{"max_speed_xy_mps", m.max_speed_xy_mps},
+                                                   {"max_speed_z_mps", m.max_speed_z_mps},
+                                                   {"max_yaw_rate_radps", m.max_yaw_rate_radps},
+                                                   {"max_accel_mps2", m.max_accel_mps2},
+                                                   {"saturation_bound", m.saturation_bound}};
+  for (const auto& [field, v] : limits) {
+    DVPF_CHECK(finite("VehicleStatus", field, v));
+    if (v < 0.0) {
+      return Validation::Fail(std::string("VehicleStatus.") + field + " = " + str(v) +
+                              " is negative");
+    }
+  }
   return Validation::Ok();
 }
 

@@ -87,6 +87,9 @@ TEST(ValidationTest, StatusAndHeartbeatTable) {
           {"battery > 1", [](auto& m) { m.battery_fraction = 1.5; }, "battery_fraction"},
           {"battery nan", [](auto& m) { m.battery_fraction = kNaN; }, "battery_fraction"},
           {"age nan", [](auto& m) { m.last_command_age_s = kNaN; }, "last_command_age_s"},
+          {"negative xy limit", [](auto& m) { m.max_speed_xy_mps = -1.0; }, "max_speed_xy_mps"},
+          {"inf yaw limit", [](auto& m) { m.max_yaw_rate_radps = kInf; }, "max_yaw_rate_radps"},
+          {"nan accel limit", [](auto& m) { m.max_accel_mps2 = kNaN; }, "max_accel_mps2"},
       });
   run_table<Heartbeat>(Heartbeat{}, {{"health 3", [](auto& m) { m.health = 3; }, "health"}});
 }

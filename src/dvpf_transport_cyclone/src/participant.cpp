@@ -1,12 +1,17 @@
 #include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
 
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "convert.hpp"
+#include "dvpf/msg/cdr.hpp"
 #include "dvpf/transport/cyclone.hpp"
 #include "dvpf/transport/error.hpp"
 
@@ -183,6 +188,137 @@ class Reader final : public detail::ErasedReader {
   dds_entity_t reader_ = 0;
 };
 
+std::string hex_guid(const dds_guid_t& g) {
+  char buf[40];
+  const auto* v = g.v;
+  std::snprintf(buf, sizeof(buf),
+                "%02x%02x%02x%02x.%02x%02x%02x%02x.%02x%02x%02x%02x.%02x%02x%02x%02x", v[0], v[1],
+                v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11], v[12], v[13], v[14],
+                v[15]);
+  return buf;
+}
+
+// The vendor from a GUID prefix: both vendors start it with their RTPS vendor id.
+std::string vendor_of_prefix(const dds_guid_t& g) {
+  if (g.v[0] == 0x01 && g.v[1] == 0x10) return "cyclonedds";
+  if (g.v[0] == 0x01 && g.v[1] == 0x0f) return "fastdds";
+  char buf[24];
+  std::snprintf(buf, sizeof(buf), "vendor 0x%02x%02x", g.v[0], g.v[1]);
+  return buf;
+}
+
+Qos qos_of(const dds_qos_t* q) {
+  Qos out;
+  out.depth = -1;
+  if (q == nullptr) return out;
+  dds_reliability_kind_t rel = DDS_RELIABILITY_BEST_EFFORT;
+  dds_duration_t blocking = 0;
+  if (dds_qget_reliability(q, &rel, &blocking)) {
+    out.reliability =
+        rel == DDS_RELIABILITY_RELIABLE ? Reliability::kReliable : Reliability::kBestEffort;
+  }
+  dds_durability_kind_t dur = DDS_DURABILITY_VOLATILE;
+  if (dds_qget_durability(q, &dur)) {
+    out.durability =
+        dur == DDS_DURABILITY_VOLATILE ? Durability::kVolatile : Durability::kTransientLocal;
+  }
+  dds_duration_t deadline = DDS_INFINITY;
+  if (dds_qget_deadline(q, &deadline) && deadline != DDS_INFINITY) {
+    out.deadline = Duration(deadline);
+  }
+  return out;
+}
+
+std::int64_t system_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Raw reader: a reader of the compiled type whose samples are taken serialized (dds_takecdr),
+// so the bytes are exactly those received.
+class RawReaderImpl final : public RawReader {
+ public:
+  RawReaderImpl(dds_entity_t participant, const std::string& topic, msg::MsgKind kind,
+                const Qos& qos, std::function<void()> on_data)
+      : on_data_(std::make_unique<std::function<void()>>(std::move(on_data))) {
+    topic_ = msg::visit_kind(
+        kind, [&](auto t) { return create_topic<typename decltype(t)::type>(participant, topic); });
+    QosPtr q(qos);
+    dds_listener_t* l = dds_create_listener(on_data_.get());
+    dds_lset_data_available(l, &RawReaderImpl::on_data);
+    reader_ = dds_create_reader(participant, topic_, q.q, l);
+    dds_delete_listener(l);
+    if (reader_ < 0) {
+      dds_delete(topic_);
+      fail("dds_create_reader(raw)", topic, reader_);
+    }
+  }
+  ~RawReaderImpl() override {
+    dds_delete(reader_);
+    dds_delete(topic_);
+  }
+  RawReaderImpl(const RawReaderImpl&) = delete;
+  RawReaderImpl& operator=(const RawReaderImpl&) = delete;
+
+  std::optional<RawSample> take() override {
+    for (;;) {
+      struct ddsi_serdata* sd = nullptr;
+      dds_sample_info_t info{};
+      const dds_return_t n = dds_takecdr(reader_, &sd, 1, &info, DDS_ANY_STATE);
+      if (n <= 0) return std::nullopt;
+      if (!info.valid_data) {
+        ddsi_serdata_unref(sd);
+        continue;
+      }
+      RawSample s;
+      s.bytes.resize(ddsi_serdata_size(sd));
+      ddsi_serdata_to_ser(sd, 0, s.bytes.size(), s.bytes.data());
+      ddsi_serdata_unref(sd);
+      s.source_timestamp_ns = info.source_timestamp;
+      s.received_ns = system_now_ns();
+      return s;
+    }
+  }
+  int matched() const override {
+    dds_subscription_matched_status_t st{};
+    if (dds_get_subscription_matched_status(reader_, &st) < 0) return 0;
+    return static_cast<int>(st.current_count);
+  }
+
+ private:
+  static void on_data(dds_entity_t, void* arg) {
+    auto* f = static_cast<std::function<void()>*>(arg);
+    if (*f) (*f)();
+  }
+  std::unique_ptr<std::function<void()>> on_data_;
+  dds_entity_t topic_ = 0;
+  dds_entity_t reader_ = 0;
+};
+
+// Raw writer: the bytes are decoded with the neutral CDR codec (msg/cdr.hpp, checked against
+// idlc's serializer in the tests) and written with the compiled type, which serializes them
+// back to the same CDR.
+template <class T>
+class RawWriterImpl final : public RawWriter {
+ public:
+  RawWriterImpl(dds_entity_t participant, const std::string& topic, const Qos& qos)
+      : writer_(participant, topic, qos) {}
+  bool write(std::span<const std::uint8_t> bytes) override {
+    T m;
+    try {
+      m = msg::cdr::decode<T>(bytes);
+    } catch (const msg::cdr::DecodeError&) {
+      return false;
+    }
+    return writer_.write(&m);
+  }
+  int matched() const override { return writer_.matched(); }
+
+ private:
+  Writer<T> writer_;
+};
+
 class CycloneParticipant final : public Participant {
  public:
   explicit CycloneParticipant(const ParticipantOptions& o) : domain_id_(o.domain_id) {
@@ -197,6 +333,8 @@ class CycloneParticipant final : public Participant {
     }
   }
   ~CycloneParticipant() override {
+    if (publications_ > 0) dds_delete(publications_);
+    if (subscriptions_ > 0) dds_delete(subscriptions_);
     dds_delete(participant_);
     Domains::instance().release(domain_id_);
   }
@@ -219,9 +357,69 @@ class CycloneParticipant final : public Participant {
     });
   }
 
+  std::unique_ptr<RawWriter> create_raw_writer(const std::string& topic, const std::string& type,
+                                               const Qos& qos) override {
+    const auto kind = kind_of_type_name(type);
+    if (!kind) throw TransportError("cyclonedds: raw writer: '" + type + "' is not a DVPF type");
+    return msg::visit_kind(*kind, [&](auto t) -> std::unique_ptr<RawWriter> {
+      return std::make_unique<RawWriterImpl<typename decltype(t)::type>>(participant_, topic, qos);
+    });
+  }
+  std::unique_ptr<RawReader> create_raw_reader(const std::string& topic, const std::string& type,
+                                               const Qos& qos,
+                                               std::function<void()> on_data) override {
+    const auto kind = kind_of_type_name(type);
+    if (!kind) throw TransportError("cyclonedds: raw reader: '" + type + "' is not a DVPF type");
+    return std::make_unique<RawReaderImpl>(participant_, topic, *kind, qos, std::move(on_data));
+  }
+
+  std::vector<EndpointInfo> discovered_endpoints() const override {
+    std::lock_guard lock(discovery_mutex_);
+    if (publications_ == 0) {
+      publications_ =
+          dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+      subscriptions_ =
+          dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
+      if (publications_ < 0 || subscriptions_ < 0) {
+        const dds_return_t rc = publications_ < 0 ? publications_ : subscriptions_;
+        publications_ = subscriptions_ = 0;
+        fail("dds_create_reader(builtin publications / subscriptions)", "", rc);
+      }
+    }
+    std::vector<EndpointInfo> out;
+    read_builtin(publications_, true, out);
+    read_builtin(subscriptions_, false, out);
+    return out;
+  }
+
  private:
+  static void read_builtin(dds_entity_t reader, bool writers, std::vector<EndpointInfo>& out) {
+    constexpr int kBatch = 256;
+    void* samples[kBatch] = {};
+    dds_sample_info_t infos[kBatch];
+    // dds_read keeps the samples: every call sees all endpoints alive now.
+    const dds_return_t n = dds_read(reader, samples, infos, kBatch, kBatch);
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
+      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      EndpointInfo info;
+      info.topic = e->topic_name != nullptr ? e->topic_name : "";
+      info.type_name = e->type_name != nullptr ? e->type_name : "";
+      info.is_writer = writers;
+      info.qos = qos_of(e->qos);
+      info.guid = hex_guid(e->key);
+      info.participant_guid = hex_guid(e->participant_key);
+      info.vendor = vendor_of_prefix(e->participant_key);
+      out.push_back(std::move(info));
+    }
+    if (n > 0) dds_return_loan(reader, samples, n);
+  }
+
   int domain_id_;
   dds_entity_t participant_ = 0;
+  mutable std::mutex discovery_mutex_;
+  mutable dds_entity_t publications_ = 0;
+  mutable dds_entity_t subscriptions_ = 0;
 };
 
 }  // namespace

@@ -1,6 +1,13 @@
+#include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
+#include <fastdds/rtps/builtin/data/ReaderProxyData.h>
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
+#include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -10,13 +17,19 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "convert.hpp"
 #include "dvpf/transport/error.hpp"
@@ -53,6 +66,147 @@ void apply(const Qos& qos, Q& q) {
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
 
+namespace rtps = eprosima::fastrtps::rtps;
+
+std::string hex_guid(const rtps::GUID_t& g) {
+  char buf[40];
+  const auto& p = g.guidPrefix.value;
+  const auto& e = g.entityId.value;
+  std::snprintf(
+      buf, sizeof(buf), "%02x%02x%02x%02x.%02x%02x%02x%02x.%02x%02x%02x%02x.%02x%02x%02x%02x", p[0],
+      p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], e[0], e[1], e[2], e[3]);
+  return buf;
+}
+
+std::string vendor_name(const rtps::VendorId_t& v) {
+  if (v[0] == 0x01 && v[1] == 0x10) return "cyclonedds";
+  if (v[0] == 0x01 && v[1] == 0x0f) return "fastdds";
+  char buf[24];
+  std::snprintf(buf, sizeof(buf), "vendor 0x%02x%02x", v[0], v[1]);
+  return buf;
+}
+
+Duration from_duration(const eprosima::fastrtps::Duration_t& d) {
+  if (d == eprosima::fastrtps::c_TimeInfinite) return Duration::zero();
+  return std::chrono::seconds(d.seconds) + std::chrono::nanoseconds(d.nanosec);
+}
+
+template <class Q>
+Qos qos_of(const Q& q) {
+  Qos out;
+  out.reliability = q.m_reliability.kind == dds::RELIABLE_RELIABILITY_QOS
+                        ? Reliability::kReliable
+                        : Reliability::kBestEffort;
+  out.durability = q.m_durability.kind == dds::TRANSIENT_LOCAL_DURABILITY_QOS ||
+                           q.m_durability.kind == dds::TRANSIENT_DURABILITY_QOS ||
+                           q.m_durability.kind == dds::PERSISTENT_DURABILITY_QOS
+                       ? Durability::kTransientLocal
+                       : Durability::kVolatile;
+  out.depth = -1;  // not carried by discovery
+  out.deadline = from_duration(q.m_deadline.period);
+  return out;
+}
+
+// Records every writer and reader this participant discovers (from participant creation on,
+// so nothing announced early is missed).
+class DiscoveryListener final : public dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(dds::DomainParticipant*,
+                                rtps::ParticipantDiscoveryInfo&& info) override {
+    std::lock_guard lock(mutex_);
+    const std::string key = hex_guid(info.info.m_guid);
+    if (info.status == rtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT ||
+        info.status == rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) {
+      vendors_.erase(key);
+    } else {
+      vendors_[key] = vendor_name(info.info.m_VendorId);
+    }
+  }
+  void on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
+    const bool gone = info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER;
+    record(true, info.info.guid(), info.info.topicName().to_string(),
+           info.info.typeName().to_string(), qos_of(info.info.m_qos), gone);
+  }
+  void on_subscriber_discovery(dds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
+    const bool gone = info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER;
+    record(false, info.info.guid(), info.info.topicName().to_string(),
+           info.info.typeName().to_string(), qos_of(info.info.m_qos), gone);
+  }
+  std::vector<EndpointInfo> endpoints() const {
+    std::lock_guard lock(mutex_);
+    std::vector<EndpointInfo> out;
+    for (const auto& [guid, e] : endpoints_) {
+      EndpointInfo i = e;
+      const auto v = vendors_.find(i.participant_guid);
+      if (v != vendors_.end()) i.vendor = v->second;
+      out.push_back(std::move(i));
+    }
+    return out;
+  }
+
+ private:
+  void record(bool writer, const rtps::GUID_t& guid, std::string topic, std::string type,
+              const Qos& qos, bool gone) {
+    std::lock_guard lock(mutex_);
+    const std::string key = hex_guid(guid);
+    if (gone) {
+      endpoints_.erase(key);
+      return;
+    }
+    EndpointInfo& e = endpoints_[key];
+    e.topic = std::move(topic);
+    e.type_name = std::move(type);
+    e.is_writer = writer;
+    e.qos = qos;
+    e.guid = key;
+    rtps::GUID_t pp(guid.guidPrefix, rtps::c_EntityId_RTPSParticipant);
+    e.participant_guid = hex_guid(pp);
+    // The RTPS vendor id of the participant when its announcement was seen; until then the
+    // GUID prefix (both vendors start it with their vendor id).
+    e.vendor = vendor_name({guid.guidPrefix.value[0], guid.guidPrefix.value[1]});
+  }
+  mutable std::mutex mutex_;
+  std::map<std::string, EndpointInfo> endpoints_;
+  std::map<std::string, std::string> vendors_;
+};
+
+// A raw sample as the opaque type's data: the serialized bytes.
+struct RawBuffer {
+  std::vector<std::uint8_t> bytes;
+};
+
+// Any type by name: samples are the serialized payload (encapsulation header included), copied
+// in and out, never decoded. Keyless.
+class OpaqueType final : public dds::TopicDataType {
+ public:
+  explicit OpaqueType(const std::string& name) {
+    setName(name.c_str());
+    m_typeSize = 64 * 1024;  // initial payload size; REALLOC memory mode grows it
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, rtps::SerializedPayload_t* payload) override {
+    const auto& b = static_cast<RawBuffer*>(data)->bytes;
+    if (b.size() < 4) return false;
+    if (payload->max_size < b.size()) payload->reserve(static_cast<std::uint32_t>(b.size()));
+    std::memcpy(payload->data, b.data(), b.size());
+    payload->length = static_cast<std::uint32_t>(b.size());
+    payload->encapsulation = b[1] == 0x00 ? CDR_BE : CDR_LE;
+    return true;
+  }
+  bool deserialize(rtps::SerializedPayload_t* payload, void* data) override {
+    auto& b = static_cast<RawBuffer*>(data)->bytes;
+    b.assign(payload->data, payload->data + payload->length);
+    return true;
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    const auto n = static_cast<std::uint32_t>(static_cast<RawBuffer*>(data)->bytes.size());
+    return [n] { return n; };
+  }
+  void* createData() override { return new RawBuffer(); }
+  void deleteData(void* data) override { delete static_cast<RawBuffer*>(data); }
+  bool getKey(void*, rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
 // Owns the DomainParticipant and everything in it; shared by the participant object and its
 // readers and writers so that none of them can outlive the entities they use.
 class Core {
@@ -68,7 +222,8 @@ class Core {
     pq.transport().user_transports.push_back(udp);
     pq.transport().send_socket_buffer_size = kSocketBufferBytes;
     pq.transport().listen_socket_buffer_size = kSocketBufferBytes;
-    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain_id), pq);
+    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain_id), pq,
+                                               &discovery_, dds::StatusMask::none());
     if (participant_ == nullptr)
       fail("create_participant(domain " + std::to_string(o.domain_id) + ")", "");
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
@@ -80,6 +235,7 @@ class Core {
     }
   }
   ~Core() {
+    participant_->set_listener(nullptr);
     participant_->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
@@ -87,6 +243,38 @@ class Core {
   Core& operator=(const Core&) = delete;
 
   dds::Publisher* publisher() const { return publisher_; }
+  const DiscoveryListener& discovery() const { return discovery_; }
+
+  // A topic of the opaque type named `type` (registered on first use; a type registered as
+  // a compiled DVPF type in this participant cannot be used raw too).
+  dds::Topic* acquire_raw_topic(const std::string& name, const std::string& type) {
+    std::lock_guard lock(mutex_);
+    if (registered_.count(type) != 0) {
+      throw TransportError("fastdds: type " + type +
+                           " is already used typed in this participant; use another participant "
+                           "for raw access");
+    }
+    if (raw_registered_.insert(type).second) {
+      dds::TypeSupport ts(new OpaqueType(type));
+      if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+        raw_registered_.erase(type);
+        fail("register_type(raw " + type + ")", name);
+      }
+    }
+    auto it = topics_.find(name);
+    if (it != topics_.end()) {
+      if (it->second.type != type) {
+        throw TransportError("fastdds: topic '" + name + "' has type " + it->second.type +
+                             ", not " + type);
+      }
+      ++it->second.refs;
+      return it->second.topic;
+    }
+    dds::Topic* t = participant_->create_topic(name, type, dds::TOPIC_QOS_DEFAULT);
+    if (t == nullptr) fail("create_topic(raw " + type + ")", name);
+    topics_[name] = {t, type, 1};
+    return t;
+  }
   dds::Subscriber* subscriber() const { return subscriber_; }
 
   // Returns the topic (reference-counted; Fast DDS allows one Topic object per name).
@@ -94,6 +282,9 @@ class Core {
   dds::Topic* acquire_topic(const std::string& name) {
     std::lock_guard lock(mutex_);
     const std::string type = msg::MsgTraits<T>::name;
+    if (raw_registered_.count(type) != 0) {
+      throw TransportError("fastdds: type " + type + " is already used raw in this participant");
+    }
     if (registered_.insert(type).second) {
       dds::TypeSupport ts(new typename FdType<T>::pubsub());
       if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
@@ -134,7 +325,9 @@ class Core {
   dds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::set<std::string> registered_;
+  std::set<std::string> raw_registered_;
   std::map<std::string, TopicEntry> topics_;
+  DiscoveryListener discovery_;  // outlives participant_ (deleted in ~Core first)
 };
 
 template <class T>
@@ -242,6 +435,100 @@ class Reader final : public detail::ErasedReader {
   typename FdType<T>::type sample_;  // reused buffer for take_next_sample
 };
 
+class RawWriterImpl final : public RawWriter {
+ public:
+  RawWriterImpl(std::shared_ptr<Core> core, const std::string& topic, const std::string& type,
+                const Qos& qos)
+      : core_(std::move(core)), topic_name_(topic), topic_(core_->acquire_raw_topic(topic, type)) {
+    dds::DataWriterQos q = core_->publisher()->get_default_datawriter_qos();
+    apply(qos, q);
+    writer_ = core_->publisher()->create_datawriter(topic_, q, nullptr);
+    if (writer_ == nullptr) {
+      core_->release_topic(topic_name_);
+      fail("create_datawriter(raw " + type + ")", topic);
+    }
+  }
+  ~RawWriterImpl() override {
+    core_->publisher()->delete_datawriter(writer_);
+    core_->release_topic(topic_name_);
+  }
+  RawWriterImpl(const RawWriterImpl&) = delete;
+  RawWriterImpl& operator=(const RawWriterImpl&) = delete;
+  bool write(std::span<const std::uint8_t> bytes) override {
+    if (bytes.size() < 4) return false;
+    std::lock_guard lock(mutex_);
+    buffer_.bytes.assign(bytes.begin(), bytes.end());
+    return writer_->write(&buffer_);
+  }
+  int matched() const override {
+    dds::PublicationMatchedStatus st;
+    if (writer_->get_publication_matched_status(st) != ReturnCode_t::RETCODE_OK) return 0;
+    return st.current_count;
+  }
+
+ private:
+  std::shared_ptr<Core> core_;
+  std::string topic_name_;
+  dds::Topic* topic_;
+  dds::DataWriter* writer_ = nullptr;
+  std::mutex mutex_;
+  RawBuffer buffer_;
+};
+
+class RawReaderImpl final : public RawReader {
+ public:
+  RawReaderImpl(std::shared_ptr<Core> core, const std::string& topic, const std::string& type,
+                const Qos& qos, std::function<void()> on_data)
+      : core_(std::move(core)),
+        topic_name_(topic),
+        topic_(core_->acquire_raw_topic(topic, type)),
+        listener_(std::make_unique<Listener>(detail::ReaderHooks{std::move(on_data), {}})) {
+    dds::DataReaderQos q = core_->subscriber()->get_default_datareader_qos();
+    apply(qos, q);
+    reader_ = core_->subscriber()->create_datareader(topic_, q, listener_.get());
+    if (reader_ == nullptr) {
+      core_->release_topic(topic_name_);
+      fail("create_datareader(raw " + type + ")", topic);
+    }
+  }
+  ~RawReaderImpl() override {
+    reader_->set_listener(nullptr);
+    core_->subscriber()->delete_datareader(reader_);
+    core_->release_topic(topic_name_);
+  }
+  RawReaderImpl(const RawReaderImpl&) = delete;
+  RawReaderImpl& operator=(const RawReaderImpl&) = delete;
+  std::optional<RawSample> take() override {
+    std::lock_guard lock(mutex_);
+    dds::SampleInfo info;
+    RawBuffer b;
+    while (reader_->take_next_sample(&b, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      RawSample s;
+      s.bytes = std::move(b.bytes);
+      s.source_timestamp_ns = info.source_timestamp.to_ns();
+      s.received_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::system_clock::now().time_since_epoch())
+                          .count();
+      return s;
+    }
+    return std::nullopt;
+  }
+  int matched() const override {
+    dds::SubscriptionMatchedStatus st;
+    if (reader_->get_subscription_matched_status(st) != ReturnCode_t::RETCODE_OK) return 0;
+    return st.current_count;
+  }
+
+ private:
+  std::shared_ptr<Core> core_;
+  std::string topic_name_;
+  dds::Topic* topic_;
+  std::unique_ptr<Listener> listener_;
+  dds::DataReader* reader_ = nullptr;
+  std::mutex mutex_;
+};
+
 class FastDdsParticipant final : public Participant {
  public:
   explicit FastDdsParticipant(const ParticipantOptions& o)
@@ -262,6 +549,18 @@ class FastDdsParticipant final : public Participant {
       return std::make_unique<Reader<typename decltype(t)::type>>(core_, topic, qos,
                                                                   std::move(hooks));
     });
+  }
+  std::unique_ptr<RawWriter> create_raw_writer(const std::string& topic, const std::string& type,
+                                               const Qos& qos) override {
+    return std::make_unique<RawWriterImpl>(core_, topic, type, qos);
+  }
+  std::unique_ptr<RawReader> create_raw_reader(const std::string& topic, const std::string& type,
+                                               const Qos& qos,
+                                               std::function<void()> on_data) override {
+    return std::make_unique<RawReaderImpl>(core_, topic, type, qos, std::move(on_data));
+  }
+  std::vector<EndpointInfo> discovered_endpoints() const override {
+    return core_->discovery().endpoints();
   }
 
  private:

@@ -15,6 +15,7 @@ limits:
   max_speed_xy_mps: 2.0
   max_speed_z_mps: 1.0
   max_yaw_rate_radps: 2.0
+  saturation_bound: 2.0   # over a limit: saturated (counted); beyond 2x the limit: rejected
 failsafe:
   hold_after_s: 0.5       # no valid command for this long: hold position
   land_after_s: 3.0       # no valid command for this long: land

@@ -7,6 +7,10 @@
 namespace dvpf::vehicle_link {
 namespace {
 
+// Within this relative distance of a limit a command counts as at it (rounding in a sender
+// that shapes to the limit exactly must not count as a saturation).
+constexpr double kLimitTolerance = 1e-9;
+
 std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
 void require(bool ok, const char* field, double value, const char* rule) {
@@ -29,6 +33,8 @@ void WatchdogParams::validate() const {
           max_speed_z_mps, "finite and > 0");
   require(std::isfinite(max_yaw_rate_radps) && max_yaw_rate_radps > 0.0, "max_yaw_rate_radps",
           max_yaw_rate_radps, "finite and > 0");
+  require(std::isfinite(saturation_bound) && saturation_bound >= 1.0 && saturation_bound < 1e6,
+          "saturation_bound", saturation_bound, "finite, >= 1 and < 1e6");
 }
 
 std::string_view to_string(FailsafeState state) {
@@ -54,11 +60,13 @@ std::string_view to_string(CommandVerdict verdict) {
     case CommandVerdict::kNotFinite:
       return "not finite";
     case CommandVerdict::kSpeedXyLimit:
-      return "horizontal speed beyond limit";
+      return "horizontal speed beyond the sanity bound";
     case CommandVerdict::kSpeedZLimit:
-      return "vertical speed beyond limit";
+      return "vertical speed beyond the sanity bound";
     case CommandVerdict::kYawRateLimit:
-      return "yaw rate beyond limit";
+      return "yaw rate beyond the sanity bound";
+    case CommandVerdict::kSaturated:
+      return "saturated";
   }
   return "unknown";
 }
@@ -74,29 +82,66 @@ CommandVerdict CommandWatchdog::check(const Command& c, const WatchdogParams& p)
       !std::isfinite(c.yaw_rate_radps)) {
     return CommandVerdict::kNotFinite;
   }
-  if (std::hypot(c.vx_mps, c.vy_mps) > p.max_speed_xy_mps) return CommandVerdict::kSpeedXyLimit;
-  if (std::abs(c.vz_mps) > p.max_speed_z_mps) return CommandVerdict::kSpeedZLimit;
-  if (std::abs(c.yaw_rate_radps) > p.max_yaw_rate_radps) return CommandVerdict::kYawRateLimit;
-  return CommandVerdict::kAccepted;
+  const double xy = std::hypot(c.vx_mps, c.vy_mps);
+  const double z = std::abs(c.vz_mps);
+  const double yaw = std::abs(c.yaw_rate_radps);
+  const double k = p.saturation_bound * (1.0 + kLimitTolerance);
+  if (xy > k * p.max_speed_xy_mps) return CommandVerdict::kSpeedXyLimit;
+  if (z > k * p.max_speed_z_mps) return CommandVerdict::kSpeedZLimit;
+  if (yaw > k * p.max_yaw_rate_radps) return CommandVerdict::kYawRateLimit;
+  Saturation which;
+  (void)saturate(c, p, &which);
+  return which.any() ? CommandVerdict::kSaturated : CommandVerdict::kAccepted;
+}
+
+Command CommandWatchdog::saturate(const Command& c, const WatchdogParams& p, Saturation* which) {
+  Command out = c;
+  Saturation s;
+  const double xy = std::hypot(c.vx_mps, c.vy_mps);
+  if (xy > p.max_speed_xy_mps * (1.0 + kLimitTolerance)) {
+    const double k = p.max_speed_xy_mps / xy;
+    out.vx_mps *= k;
+    out.vy_mps *= k;
+    s.xy = true;
+  }
+  if (std::abs(c.vz_mps) > p.max_speed_z_mps * (1.0 + kLimitTolerance)) {
+    out.vz_mps = std::copysign(p.max_speed_z_mps, c.vz_mps);
+    s.z = true;
+  }
+  if (std::abs(c.yaw_rate_radps) > p.max_yaw_rate_radps * (1.0 + kLimitTolerance)) {
+    out.yaw_rate_radps = std::copysign(p.max_yaw_rate_radps, c.yaw_rate_radps);
+    s.yaw_rate = true;
+  }
+  if (which != nullptr) *which = s;
+  return out;
 }
 
 CommandVerdict CommandWatchdog::on_command(const Command& command, std::int64_t now_ns) {
   const CommandVerdict verdict = check(command, params_);
-  if (verdict != CommandVerdict::kAccepted) {
+  if (!is_accepted(verdict)) {
     ++rejected_;
     ++rejected_by_reason_[static_cast<int>(verdict)];
     return verdict;
   }
   ++accepted_;
+  Command applied = command;
+  if (verdict == CommandVerdict::kSaturated) {
+    Saturation which;
+    applied = saturate(command, params_, &which);
+    ++saturated_;
+    if (which.xy) ++saturated_by_limit_[static_cast<int>(CommandVerdict::kSpeedXyLimit)];
+    if (which.z) ++saturated_by_limit_[static_cast<int>(CommandVerdict::kSpeedZLimit)];
+    if (which.yaw_rate) ++saturated_by_limit_[static_cast<int>(CommandVerdict::kYawRateLimit)];
+  }
   if (state_ == FailsafeState::kLanding) {
     ++ignored_;
     return verdict;
   }
-  last_command_ = command;
+  last_command_ = applied;
   last_command_ns_ = now_ns;
   have_command_ = true;
   enter(FailsafeState::kTracking);
-  setpoint_ = {Setpoint::Kind::kVelocity, command};
+  setpoint_ = {Setpoint::Kind::kVelocity, applied};
   return verdict;
 }
 
@@ -149,14 +194,20 @@ double CommandWatchdog::command_age_s(std::int64_t now_ns) const {
   return static_cast<double>(now_ns - last_command_ns_) * 1e-9;
 }
 
+std::uint64_t CommandWatchdog::saturated(CommandVerdict limit) const {
+  return saturated_by_limit_[static_cast<int>(limit)];
+}
+
 std::uint64_t CommandWatchdog::rejected(CommandVerdict reason) const {
   return rejected_by_reason_[static_cast<int>(reason)];
 }
 
 void CommandWatchdog::enter(FailsafeState s) {
   if (s == state_) return;
+  const bool was_active = failsafe_active();
   state_ = s;
   ++transitions_;
+  if (!was_active && failsafe_active()) ++failsafe_events_;
 }
 
 }  // namespace dvpf::vehicle_link

@@ -115,10 +115,11 @@ int run(int argc, char** argv) {
                ", longest cloud render ", s.max_cloud_render_ms, " ms / publish ",
                s.max_cloud_publish_ms, " ms); poses ", s.poses_published, ", statuses ",
                s.statuses_published, ", clouds ", s.clouds_published, " (", s.clouds_skipped,
-               " skipped), commands ", s.commands_accepted, " accepted / ", s.commands_rejected,
-               " rejected / ", s.commands_ignored, " ignored / ", s.commands_dropped,
-               " dropped, command deadlines missed ", s.command_deadlines_missed,
-               ", publish failures ", s.publish_failures, ", backend errors ", s.backend_errors);
+               " skipped), commands ", s.commands_accepted, " accepted (", s.commands_saturated,
+               " saturated) / ", s.commands_rejected, " rejected / ", s.commands_ignored,
+               " ignored / ", s.commands_dropped, " dropped, failsafe events ", s.failsafe_events,
+               ", command deadlines missed ", s.command_deadlines_missed, ", publish failures ",
+               s.publish_failures, ", backend errors ", s.backend_errors);
   return 0;
 }
 

@@ -126,10 +126,12 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
     r.get(n, "rates", "camera_hz", &p.camera_rate_hz);
   }
   if (const YAML::Node n = root["limits"]) {
-    r.check_keys(n, "limits", {"max_speed_xy_mps", "max_speed_z_mps", "max_yaw_rate_radps"});
+    r.check_keys(n, "limits",
+                 {"max_speed_xy_mps", "max_speed_z_mps", "max_yaw_rate_radps", "saturation_bound"});
     r.get(n, "limits", "max_speed_xy_mps", &p.watchdog.max_speed_xy_mps);
     r.get(n, "limits", "max_speed_z_mps", &p.watchdog.max_speed_z_mps);
     r.get(n, "limits", "max_yaw_rate_radps", &p.watchdog.max_yaw_rate_radps);
+    r.get(n, "limits", "saturation_bound", &p.watchdog.saturation_bound);
   }
   if (const YAML::Node n = root["failsafe"]) {
     r.check_keys(n, "failsafe", {"hold_after_s", "land_after_s"});
@@ -202,7 +204,8 @@ std::string to_yaml(const VehicleLinkParams& p) {
     << ", camera_hz: " << p.camera_rate_hz << "}\n"
     << "limits: {max_speed_xy_mps: " << p.watchdog.max_speed_xy_mps
     << ", max_speed_z_mps: " << p.watchdog.max_speed_z_mps
-    << ", max_yaw_rate_radps: " << p.watchdog.max_yaw_rate_radps << "}\n"
+    << ", max_yaw_rate_radps: " << p.watchdog.max_yaw_rate_radps
+    << ", saturation_bound: " << p.watchdog.saturation_bound << "}\n"
     << "failsafe: {hold_after_s: " << p.watchdog.hold_after_s
     << ", land_after_s: " << p.watchdog.land_after_s << "}\n"
     << "mocap: {rate_hz: " << p.mocap.rate_hz

@@ -32,8 +32,9 @@ std::string describe(const Command& c) {
   return o.str();
 }
 
-// Rejections logged individually before switching to every 100th.
+// Rejections (saturations) logged individually before switching to every 100th (1000th).
 constexpr std::uint64_t kRejectionsLoggedInFull = 10;
+constexpr std::uint64_t kSaturationsLoggedInFull = 5;
 
 }  // namespace
 
@@ -74,7 +75,11 @@ VehicleLinkNode::VehicleLinkNode(const VehicleLinkParams& params,
   io::log_info("vehicle link '", params_.node_name, "' on ", participant.vendor(), " domain ",
                participant.domain_id(), ": pose on ", topics::kPose, ", commands on ",
                topics::kVelocityCommand, ", failsafe hold after ", params_.watchdog.hold_after_s,
-               " s, land after ", params_.watchdog.land_after_s, " s");
+               " s, land after ", params_.watchdog.land_after_s, " s; limits (advertised in ",
+               topics::kVehicleStatus, ") xy ", params_.watchdog.max_speed_xy_mps, " m/s, z ",
+               params_.watchdog.max_speed_z_mps, " m/s, yaw rate ",
+               params_.watchdog.max_yaw_rate_radps, " rad/s, saturated up to ",
+               params_.watchdog.saturation_bound, "x, rejected beyond");
 }
 
 VehicleLinkNode::~VehicleLinkNode() {
@@ -152,8 +157,17 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
   for (const Queued& q : commands) {
     const Command& c = q.command;
     const CommandVerdict v = watchdog_.on_command(c, now_ns);
-    if (v == CommandVerdict::kAccepted) {
+    if (is_accepted(v)) {
       accepted_at_ns.push_back(q.received_steady_ns);
+      if (v == CommandVerdict::kSaturated) {
+        const std::uint64_t n = watchdog_.saturated_commands();
+        if (n <= kSaturationsLoggedInFull || n % 1000 == 0) {
+          io::log_warn("saturated velocity command ", describe(c), " to ",
+                       describe(CommandWatchdog::saturate(c, params_.watchdog)), " (", n,
+                       " saturated so far",
+                       n == kSaturationsLoggedInFull ? "; logging every 1000th from now on)" : ")");
+        }
+      }
     } else {
       const std::uint64_t n = watchdog_.rejected_commands();
       if (n <= kRejectionsLoggedInFull || n % 100 == 0) {
@@ -213,6 +227,8 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
   stats_.commands_dropped = dropped;
   stats_.commands_accepted = watchdog_.accepted_commands();
   stats_.commands_rejected = watchdog_.rejected_commands();
+  stats_.commands_saturated = watchdog_.saturated_commands();
+  stats_.failsafe_events = watchdog_.failsafe_events();
   stats_.commands_ignored = watchdog_.ignored_commands();
   stats_.sim_time_ns = t;
   stats_.failsafe = watchdog_.state();
@@ -249,6 +265,14 @@ msg::VehicleStatus VehicleLinkNode::make_status() const {
   m.last_command_age_s = watchdog_.command_age_s(b.t_ns);
   m.rejected_commands = static_cast<std::uint32_t>(
       std::min<std::uint64_t>(watchdog_.rejected_commands(), UINT32_MAX));
+  m.saturated_commands = static_cast<std::uint32_t>(
+      std::min<std::uint64_t>(watchdog_.saturated_commands(), UINT32_MAX));
+  const WatchdogParams& lim = watchdog_.params();
+  m.max_speed_xy_mps = lim.max_speed_xy_mps;
+  m.max_speed_z_mps = lim.max_speed_z_mps;
+  m.max_yaw_rate_radps = lim.max_yaw_rate_radps;
+  m.max_accel_mps2 = 0.0;  // the link does not limit acceleration (the controller does)
+  m.saturation_bound = lim.saturation_bound;
   msg::VehicleMode mode = msg::VehicleMode::kIdle;
   if (b.collided) {
     mode = msg::VehicleMode::kError;
@@ -311,8 +335,8 @@ void VehicleLinkNode::publish_heartbeat() {
   NodeStats s = stats();
   std::ostringstream detail;
   detail << "failsafe " << to_string(watchdog_.state()) << ", poses " << s.poses_published
-         << ", commands " << s.commands_accepted << " accepted / " << rejected << " rejected, rtf "
-         << s.real_time_factor;
+         << ", commands " << s.commands_accepted << " accepted (" << s.commands_saturated
+         << " saturated) / " << rejected << " rejected, rtf " << s.real_time_factor;
   msg::Health h = msg::Health::kOk;
   if (b.collided || s.backend_errors != backend_errors_at_last_heartbeat_) {
     h = msg::Health::kError;

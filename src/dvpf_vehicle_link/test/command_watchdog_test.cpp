@@ -111,21 +111,31 @@ struct VerdictCase {
   CommandVerdict verdict;
 };
 
-// Tests that each command is judged against the limits (NaN, Inf, beyond or at each limit).
+// Tests that each command is judged against the limits: NaN/Inf and beyond twice a limit are
+// rejected; over a limit but within the sanity bound is saturated (accepted); at a limit is
+// accepted as it is.
 TEST(CommandWatchdogTest, ChecksEveryComponentAgainstItsLimit) {
   WatchdogParams p;
   p.max_speed_xy_mps = 2.0;
   p.max_speed_z_mps = 1.0;
   p.max_yaw_rate_radps = 1.5;
+  p.saturation_bound = 2.0;
   const std::vector<VerdictCase> cases = {
       {{0, 0, 0, 0}, CommandVerdict::kAccepted},
-      {{2.0, 0, 0, 0}, CommandVerdict::kAccepted},        // at the limit
-      {{1.4, 1.4, 0, 0}, CommandVerdict::kAccepted},      // norm 1.98
-      {{1.5, 1.5, 0, 0}, CommandVerdict::kSpeedXyLimit},  // norm 2.12: each axis is fine
-      {{-2.01, 0, 0, 0}, CommandVerdict::kSpeedXyLimit},
+      {{2.0, 0, 0, 0}, CommandVerdict::kAccepted},                  // at the limit
+      {{2.0 * (1.0 + 1e-12), 0, 0, 0}, CommandVerdict::kAccepted},  // rounding, not over
+      {{1.4, 1.4, 0, 0}, CommandVerdict::kAccepted},                // norm 1.98
+      {{1.5, 1.5, 0, 0}, CommandVerdict::kSaturated},               // norm 2.12: each axis fine
+      {{-2.01, 0, 0, 0}, CommandVerdict::kSaturated},
       {{0, 0, -1.0, 0}, CommandVerdict::kAccepted},
-      {{0, 0, 1.01, 0}, CommandVerdict::kSpeedZLimit},
-      {{0, 0, 0, -1.6}, CommandVerdict::kYawRateLimit},
+      {{0, 0, 1.01, 0}, CommandVerdict::kSaturated},
+      {{0, 0, 0, -1.6}, CommandVerdict::kSaturated},
+      {{0, 0, 0, 3.0}, CommandVerdict::kSaturated},       // exactly at the bound
+      {{-4.0, 0, 0, 0}, CommandVerdict::kSaturated},      // exactly at the bound
+      {{3.0, 3.0, 0, 0}, CommandVerdict::kSpeedXyLimit},  // norm 4.24 > 2 x 2.0
+      {{-4.01, 0, 0, 0}, CommandVerdict::kSpeedXyLimit},
+      {{0, 0, 2.01, 0}, CommandVerdict::kSpeedZLimit},
+      {{0, 0, 0, -3.01}, CommandVerdict::kYawRateLimit},
       {{kNaN, 0, 0, 0}, CommandVerdict::kNotFinite},
       {{0, kNaN, 0, 0}, CommandVerdict::kNotFinite},
       {{0, 0, kNaN, 0}, CommandVerdict::kNotFinite},
@@ -136,11 +146,13 @@ TEST(CommandWatchdogTest, ChecksEveryComponentAgainstItsLimit) {
   };
   CommandWatchdog w(p);
   std::uint64_t expected_rejected = 0;
+  std::uint64_t expected_saturated = 0;
   for (const VerdictCase& c : cases) {
     SCOPED_TRACE(std::string(to_string(c.verdict)));
     EXPECT_EQ(CommandWatchdog::check(c.command, p), c.verdict);
     EXPECT_EQ(w.on_command(c.command, 0), c.verdict);
-    if (c.verdict != CommandVerdict::kAccepted) ++expected_rejected;
+    if (!is_accepted(c.verdict)) ++expected_rejected;
+    if (c.verdict == CommandVerdict::kSaturated) ++expected_saturated;
   }
   EXPECT_EQ(w.rejected_commands(), expected_rejected);
   EXPECT_EQ(w.rejected(CommandVerdict::kNotFinite), 6U);
@@ -148,6 +160,62 @@ TEST(CommandWatchdogTest, ChecksEveryComponentAgainstItsLimit) {
   EXPECT_EQ(w.rejected(CommandVerdict::kSpeedZLimit), 1U);
   EXPECT_EQ(w.rejected(CommandVerdict::kYawRateLimit), 1U);
   EXPECT_EQ(w.accepted_commands(), cases.size() - expected_rejected);
+  EXPECT_EQ(w.saturated_commands(), expected_saturated);
+  EXPECT_EQ(w.saturated(CommandVerdict::kSpeedXyLimit), 3U);
+  EXPECT_EQ(w.saturated(CommandVerdict::kSpeedZLimit), 1U);
+  EXPECT_EQ(w.saturated(CommandVerdict::kYawRateLimit), 2U);
+}
+
+// Tests that saturation keeps the horizontal direction, clamps vz and the yaw rate on their
+// own, keeps signs, and that the tracked set point is the saturated command.
+TEST(CommandWatchdogTest, SaturatesToTheLimitsKeepingTheHorizontalDirection) {
+  WatchdogParams p;  // 2.0 m/s xy, 1.0 m/s z, 2.0 rad/s yaw, bound 2
+  Saturation which;
+  const Command out = CommandWatchdog::saturate({3.0, -1.5, -1.5, -2.9}, p, &which);
+  EXPECT_TRUE(which.xy && which.z && which.yaw_rate);
+  EXPECT_NEAR(std::hypot(out.vx_mps, out.vy_mps), 2.0, 1e-12);
+  EXPECT_NEAR(std::atan2(out.vy_mps, out.vx_mps), std::atan2(-1.5, 3.0), 1e-12);
+  EXPECT_DOUBLE_EQ(out.vz_mps, -1.0);
+  EXPECT_DOUBLE_EQ(out.yaw_rate_radps, -2.0);
+  const Command inside{1.0, 0.5, 0.2, 1.9};
+  EXPECT_EQ(CommandWatchdog::saturate(inside, p, &which), inside);
+  EXPECT_FALSE(which.any());
+
+  CommandWatchdog w(p);
+  EXPECT_EQ(w.on_command({0.0, 0.0, 0.0, 2.9}, 0), CommandVerdict::kSaturated);
+  const Setpoint sp = w.update(kMs, false);
+  ASSERT_EQ(sp.kind, Kind::kVelocity);
+  EXPECT_DOUBLE_EQ(sp.velocity.yaw_rate_radps, 2.0);
+}
+
+// Tests that a valid but saturated command stream never triggers the failsafe, while a stream
+// beyond the sanity bound does (hold after 0.5 s), and that failsafe events are counted.
+TEST(CommandWatchdogTest, SaturatedStreamNeverTriggersTheFailsafe) {
+  WatchdogParams p;
+  CommandWatchdog w(p);
+  const Command eager{0.0, 2.5, 0.0, 2.9};  // over the xy and yaw limits, within 2x
+  for (std::int64_t t = 0; t <= 5000; t += 20) {
+    ASSERT_EQ(w.on_command(eager, t * kMs), CommandVerdict::kSaturated);
+    w.update(t * kMs + kMs, false);
+    ASSERT_EQ(w.state(), S::kTracking) << "at " << t << " ms";
+  }
+  EXPECT_EQ(w.failsafe_events(), 0U);
+  EXPECT_EQ(w.saturated_commands(), 251U);
+  EXPECT_EQ(w.rejected_commands(), 0U);
+  const Command broken{0.0, 0.0, 0.0, 4.5};  // beyond 2 x 2.0 rad/s
+  for (std::int64_t t = 5020; t <= 6000; t += 20) {
+    ASSERT_EQ(w.on_command(broken, t * kMs), CommandVerdict::kYawRateLimit);
+    w.update(t * kMs + kMs, false);
+  }
+  EXPECT_EQ(w.state(), S::kHold);
+  EXPECT_EQ(w.failsafe_events(), 1U);
+  w.on_command(eager, 6100 * kMs);
+  w.update(6101 * kMs, false);
+  EXPECT_EQ(w.state(), S::kTracking);
+  w.update(9000 * kMs, false);  // hold, then land
+  w.update(9500 * kMs, false);
+  EXPECT_EQ(w.state(), S::kLanding);
+  EXPECT_EQ(w.failsafe_events(), 2U);  // hold -> landing is the same event
 }
 
 // Tests that custom timings are honoured and that ignored commands are counted.
@@ -188,6 +256,8 @@ TEST(CommandWatchdogTest, RejectsInvalidParametersNamingTheField) {
       {"max_speed_xy_mps", with([](WatchdogParams& p) { p.max_speed_xy_mps = 0.0; })},
       {"max_speed_z_mps", with([](WatchdogParams& p) { p.max_speed_z_mps = kNaN; })},
       {"max_yaw_rate_radps", with([](WatchdogParams& p) { p.max_yaw_rate_radps = -2.0; })},
+      {"saturation_bound", with([](WatchdogParams& p) { p.saturation_bound = 0.9; })},
+      {"saturation_bound", with([](WatchdogParams& p) { p.saturation_bound = kNaN; })},
   };
   for (const BadParams& c : cases) {
     SCOPED_TRACE(c.field);

@@ -135,6 +135,38 @@ TEST_F(VehicleLinkNodeTest, TracksCommandsThenHoldsThenLandsWhenTheyStop) {
   EXPECT_LT(pose_log_.back().z_m, 0.2);
 }
 
+// Tests that the status advertises the limits, that commands over a limit (within 2x) are
+// saturated, counted and flown at the limit, and that the failsafe stays off meanwhile.
+TEST_F(VehicleLinkNodeTest, AdvertisesLimitsAndSaturatesOverLimitCommands) {
+  params_.watchdog.max_speed_xy_mps = 1.0;
+  make_node();
+  msg::VelocityCommand eager = command(0.0, 1.8);  // 1.8x the horizontal limit
+  eager.yaw_rate_radps = 3.0;                      // 1.5x the yaw-rate limit
+  run_ms(3000, &eager);
+  const NodeStats s = node_->stats();
+  EXPECT_EQ(s.commands_rejected, 0U);
+  EXPECT_EQ(s.commands_saturated, s.commands_accepted);
+  EXPECT_GE(s.commands_saturated, 149U);
+  EXPECT_EQ(s.failsafe_events, 0U);
+  EXPECT_EQ(s.failsafe, FailsafeState::kTracking);
+  ASSERT_FALSE(status_log_.empty());
+  const msg::VehicleStatus& st = status_log_.back();
+  EXPECT_GE(st.saturated_commands, 140U);
+  EXPECT_DOUBLE_EQ(st.max_speed_xy_mps, 1.0);
+  EXPECT_DOUBLE_EQ(st.max_speed_z_mps, params_.watchdog.max_speed_z_mps);
+  EXPECT_DOUBLE_EQ(st.max_yaw_rate_radps, 2.0);
+  EXPECT_DOUBLE_EQ(st.saturation_bound, 2.0);
+  EXPECT_DOUBLE_EQ(st.max_accel_mps2, 0.0);
+  EXPECT_FALSE(st.failsafe_active);
+  // Flown at the limit (1 m/s), not at the commanded 1.8 m/s: over the last second.
+  ASSERT_GT(pose_log_.size(), 100U);
+  const auto& a = pose_log_[pose_log_.size() - 101];
+  const auto& b = pose_log_.back();
+  const double v =
+      (b.y_m - a.y_m) / (static_cast<double>(b.header.stamp_ns - a.header.stamp_ns) * 1e-9);
+  EXPECT_NEAR(v, 1.0, 0.15);
+}
+
 // Tests that NaN and out-of-limit commands are counted, reported in the status, and survived.
 TEST_F(VehicleLinkNodeTest, CountsAndSurvivesBadCommands) {
   make_node();

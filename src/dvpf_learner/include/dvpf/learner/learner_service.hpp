@@ -15,7 +15,12 @@
 //   |                   | policy.dvpf + reward.json, publishes  | default: this node's last     |
 //   |                   | the PolicyField                       | model), epochs, seed,        |
 //   |                   |                                       | temperature, gamma,          |
-//   |                   |                                       | learning_rate, field         |
+//   |                   |                                       | learning_rate, field,        |
+//   |                   |                                       | max_speed_xy_mps,            |
+//   |                   |                                       | max_speed_z_mps,             |
+//   |                   |                                       | max_yaw_rate_radps,          |
+//   |                   |                                       | max_accel_mps2 (vehicle      |
+//   |                   |                                       | limits; see the parameters)  |
 //   | 3 plan / evaluate | publishes the PolicyField of a policy;| policy (DVPF-POLICY file;     |
 //   |                   | with demonstration files also Table 2 | default: this node's last     |
 //   |                   | (evaluate_table2), writes table2.json | policy), field, seeds, seed   |
@@ -27,7 +32,10 @@
 // success, metrics (name / value) and result_path (the model, the policy, or table2.json; the
 // policy file for a plan without demonstrations). Metrics: kind 1 `table1_all`,
 // `table1_<action>` (actions with samples), `training_samples`, `final_loss`, `seconds`;
-// kind 2 `dvpf_final_loss`, `vanilla_final_loss`, `samples`, `seconds`; kind 3
+// kind 2 `dvpf_final_loss`, `vanilla_final_loss`, `samples`, `seconds`, and the vehicle limits
+// the speed model was fitted within: `limit_xy_mps`, `limit_z_mps`, `limit_yaw_rate_radps`,
+// `limits_from_vehicle` (1: advertised by the vehicle), `demo_steps_over_limits`,
+// `demo_fraction_over_limits`, `demo_max_xy_mps`, `demo_max_yaw_rate_radps`; kind 3
 // `field_version` and, with demonstrations, `dvpf_deviation`, `dvpf_max_accel`,
 // `vanilla_deviation`, `vanilla_max_accel`, `rollouts`, `seconds`.
 // Failures: success = false, error_code kBadRequest (unknown kind, unknown or malformed
@@ -91,6 +99,12 @@ inline constexpr std::int32_t kInterrupted = 3;
 ///   publish_field: dvpf        # dvpf | vanilla
 ///   reward: {epochs: 20, seed: 1, temperature: 1.0, gamma: 0.9, learning_rate: 0.05}
 ///   evaluate: {seeds: 5, seed: 1, start_noise_m: 0.05}
+///   vehicle_limits: {max_speed_xy_mps: 0.0, max_speed_z_mps: 0.0, max_yaw_rate_radps: 0.0,
+///                    max_accel_mps2: 0.0, from_vehicle: true}
+///     # the reward job's speed model is fitted within these (0: none); from_vehicle: the
+///     # limits the vehicle advertises in dvpf/vehicle/status win when one is on the bus; a
+///     # learn-reward request's parameters max_speed_xy_mps, max_speed_z_mps,
+///     # max_yaw_rate_radps, max_accel_mps2 win over both
 struct LearnerServiceParams {
   node::CommonParams common = node::CommonParams::named("dvpf_learner_service");
   std::filesystem::path config_file;  ///< empty: built-in DvpfConfig defaults
@@ -99,6 +113,8 @@ struct LearnerServiceParams {
   core::PolicyKind publish_field = core::PolicyKind::kDvpf;
   RewardJobOptions reward;
   EvaluateJobOptions evaluate;
+  /// Take the vehicle limits from dvpf/vehicle/status when a vehicle is on the bus.
+  bool limits_from_vehicle = true;
 };
 
 /// Parses YAML over the defaults; relative `config` paths are resolved against base_dir and
@@ -117,6 +133,8 @@ struct LearnerServiceStats {
   std::uint64_t models_published = 0;
   std::uint64_t fields_published = 0;
   std::uint64_t invalid_requests = 0;  ///< dropped by the transport's validation
+  /// The limits the vehicle advertised last (zero when none seen).
+  core::VehicleLimits vehicle_limits;
   bool busy = false;
   std::string stage;  ///< of the running request, or the last one
   std::string last_error;
@@ -163,11 +181,12 @@ class LearnerService {
   std::unique_ptr<transport::Publisher<msg::LearnerProgress>> progress_pub_;
   std::unique_ptr<transport::Publisher<msg::TransitionModel>> model_pub_;
   std::unique_ptr<transport::Publisher<msg::PolicyField>> field_pub_;
+  std::unique_ptr<transport::Subscriber<msg::VehicleStatus>> status_sub_;
   std::optional<core::DynamicsModel> last_model_;
   std::optional<io::PolicyBundle> last_policy_;
   std::uint64_t model_version_ = 0;
   std::uint64_t field_version_ = 0;
-  mutable std::mutex mutex_;  // guards stats_
+  mutable std::mutex mutex_;  // guards stats_ (and its vehicle_limits, set from the status)
   LearnerServiceStats stats_;
 };
 

@@ -14,7 +14,9 @@
 #include "dvpf/core/demonstration.hpp"
 #include "dvpf/core/qmdp_policy.hpp"
 #include "dvpf/core/reward_learner.hpp"
+#include "dvpf/core/step_selection.hpp"
 #include "dvpf/core/transition_model.hpp"
+#include "dvpf/core/vehicle_limits.hpp"
 #include "dvpf/io/policy_file.hpp"
 
 namespace dvpf::learner {
@@ -30,6 +32,10 @@ struct RewardJobOptions {
   /// core::SpeedModel prior weight (fitted on the demonstrations, hover steps left out with
   /// train.steps).
   double speed_prior_weight = 1.0;
+  /// The vehicle's limits (0: none). When set, the speed model is fitted on the demonstrated
+  /// actions shaped to them (core::shape_to_limits, the planner's rule), so the learned field
+  /// asks for speeds the vehicle can fly; the reward (directions) is learned as before.
+  core::VehicleLimits vehicle_limits;
 
   /// The defaults of dvpf_learn reward: 20 epochs, gamma 0.9, plain SGD at 0.05, 128-step
   /// chunks, teacher-forced memberships, seed 1; moving steps only (net speed >= 0.2 m/s over
@@ -42,6 +48,27 @@ struct RewardJobOptions {
 /// Which policy a progress report is about.
 using RewardProgress = std::function<void(core::PolicyKind kind, const core::RewardEpochReport&)>;
 
+/// How much of the demonstrations (the steps the speed model is fitted on) exceeded the
+/// vehicle limits.
+struct LimitReport {
+  std::size_t steps = 0;        ///< selected steps (as the speed model's)
+  std::size_t over_limits = 0;  ///< of those: over any limit
+  std::size_t over_xy = 0;      ///< over the horizontal speed limit
+  std::size_t over_z = 0;       ///< over the vertical speed limit
+  std::size_t over_yaw_rate = 0;
+  double max_xy_mps = 0.0;  ///< largest demonstrated |(vx, vy)|, |vz|, |yaw rate| on those steps
+  double max_z_mps = 0.0;
+  double max_yaw_rate_radps = 0.0;
+  double fraction_over() const {
+    return steps > 0 ? static_cast<double>(over_limits) / static_cast<double>(steps) : 0.0;
+  }
+};
+
+/// The LimitReport of `demos` against `limits`, on the steps `selection` keeps.
+LimitReport check_demo_limits(std::span<const core::Demonstration> demos,
+                              const core::ActionBasis& basis, const core::StepSelection& selection,
+                              const core::VehicleLimits& limits);
+
 struct RewardJobResult {
   io::PolicyBundle policy;
   std::vector<core::RewardEpochReport> dvpf_epochs;
@@ -51,6 +78,7 @@ struct RewardJobResult {
   std::size_t dvpf_samples = 0;     ///< training steps (hover steps skipped)
   std::size_t vanilla_samples = 0;
   std::size_t demonstrations = 0;
+  LimitReport limits;  ///< of the demonstrations against options.vehicle_limits
 };
 
 /// Trains DVPF, then vanilla, on `demos` (resampled to model.dt_s) with `model` frozen.
@@ -67,7 +95,11 @@ void check_demo_steps(std::span<const core::Demonstration> demos, double dt_s);
 /// The metrics JSON of the reward job:
 ///   {"dvpf": {"final_loss": x, "samples": n, "epoch_loss": [x, ...]},
 ///    "vanilla": {...same...}, "demonstrations": n, "epochs": n, "seed": n,
-///    "temperature": x, "gamma": x, "learning_rate": x, "dt_s": x, "lattice": {...}}
+///    "temperature": x, "gamma": x, "learning_rate": x, "dt_s": x, "lattice": {...},
+///    "vehicle_limits": {"max_speed_xy_mps": x, "max_speed_z_mps": x, "max_yaw_rate_radps": x,
+///      "max_accel_mps2": x, "steps": n, "over_limits": n, "fraction_over": x, "over_xy": n,
+///      "over_z": n, "over_yaw_rate": n, "max_xy_mps": x, "max_z_mps": x,
+///      "max_yaw_rate_radps_seen": x}}
 void write_reward_metrics_json(std::ostream& out, const RewardJobResult& result,
                                const RewardJobOptions& options);
 

@@ -8,6 +8,10 @@
 //   demo_file: ""             # expert: write the flown demonstration (CSV) here
 //   policy: {temperature: 1.0, min_direction_l1: 0.001, vanilla_scaled_speed: 1.0,
 //            dt_s: 0.0625, speed_prior_weight: 1.0, fallback_scaled_speed: 1.0}
+//   limits: {max_speed_xy_mps: 0.0, max_speed_z_mps: 0.0, max_yaw_rate_radps: 0.0,
+//            max_accel_mps2: 0.0, from_vehicle: true}   # 0 = none; commands are shaped to
+//            # them; from_vehicle: the limits the vehicle advertises in dvpf/vehicle/status
+//            # replace these as soon as a status arrives
 //   expert: {plane: horizontal, center_m: [-0.1, -0.1, 0.77], radius_m: 1.75, speed_mps: 1.4,
 //            laps: 2, clockwise: true, yaw: tangent, fixed_yaw_rad: 0.0, climb_speed_mps: 0.5,
 //            position_gain_1ps: 1.5, lookahead_s: 0.2, yaw_gain_1ps: 2.0, max_speed_mps: 2.0,
@@ -31,6 +35,8 @@ struct PlannerParams {
   PlannerInput input = PlannerInput::kBelief;
   double control_rate_hz = 50.0;
   std::filesystem::path demo_file;
+  /// Take the limits from the vehicle's status (they replace planner.limits).
+  bool limits_from_vehicle = true;
 };
 
 /// Throws node::ParamsError.

@@ -8,16 +8,24 @@
 //
 // Inputs are a belief (with its mean) or a pose; each decide_* call returns the command for
 // that input, or nothing (no field yet, bad input), with the reason counted.
+//
+// Every command (all modes) is shaped to the vehicle's limits (core::shape_to_limits:
+// translation scaled to the tighter of the horizontal and vertical limits, direction kept; yaw
+// rate clamped on its own; the change of translation limited by the acceleration limit if
+// any), and each shaping is counted. The limits come from the options until the vehicle
+// advertises its own (set_vehicle_limits, from dvpf/vehicle/status in the node).
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "dvpf/core/belief.hpp"
 #include "dvpf/core/lattice.hpp"
 #include "dvpf/core/qmdp_policy.hpp"
+#include "dvpf/core/vehicle_limits.hpp"
 #include "dvpf/planner/circle_expert.hpp"
 #include "dvpf/planner/policy_field_codec.hpp"
 
@@ -45,6 +53,8 @@ struct PlannerOptions {
   /// Scaled speed when the field carries no speed model (values_per_cell = 8).
   double fallback_scaled_speed = 1.0;
   CircleExpertOptions expert;
+  /// The vehicle's limits until it advertises its own (0: none).
+  core::VehicleLimits limits;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -56,6 +66,10 @@ struct PlannerCounters {
   std::uint64_t belief_fallbacks = 0;   ///< belief unusable (other lattice...): mean state used
   std::uint64_t fields_accepted = 0;
   std::uint64_t fields_rejected = 0;
+  std::uint64_t commands_shaped = 0;     ///< commands changed by the limits (any rule)
+  std::uint64_t translation_scaled = 0;  ///< of those: translation scaled (speed limits)
+  std::uint64_t yaw_clamped = 0;         ///< of those: yaw rate clamped
+  std::uint64_t accel_limited = 0;       ///< of those: change limited by the acceleration limit
 };
 
 class Planner {
@@ -82,6 +96,10 @@ class Planner {
   /// The command for an observed state at t_ns (a pose).
   std::optional<core::Velocity4> decide_state(std::int64_t t_ns, const core::State4& observed);
 
+  /// The limits commands are shaped to from now on (validated: throws std::invalid_argument).
+  void set_vehicle_limits(const core::VehicleLimits& limits);
+  const core::VehicleLimits& vehicle_limits() const { return limits_; }
+
   /// Expert only: the expert's latest output (reference, in_laps, done); nullopt before start.
   const std::optional<ExpertCommand>& last_expert_command() const { return last_expert_; }
   /// Expert only: the time of the expert's first input (flight start), if started.
@@ -90,6 +108,8 @@ class Planner {
 
  private:
   std::optional<core::Velocity4> expert(std::int64_t t_ns, const core::State4& observed);
+  std::optional<core::Velocity4> decide_raw(std::int64_t t_ns, const core::State4& observed);
+  std::optional<core::Velocity4> shape(std::int64_t t_ns, std::optional<core::Velocity4> v);
 
   PlannerOptions options_;
   std::unique_ptr<core::VectorPolicyField> field_;
@@ -99,6 +119,8 @@ class Planner {
   std::optional<std::int64_t> expert_t0_ns_;
   std::optional<ExpertCommand> last_expert_;
   PlannerCounters counters_;
+  core::VehicleLimits limits_;
+  std::optional<std::pair<std::int64_t, core::Velocity4>> last_command_;
 };
 
 }  // namespace dvpf::planner

@@ -1,6 +1,7 @@
 // The planner node: Planner (planner.hpp) behind DDS topics (topics.hpp).
 //
-// Subscribes topics::kPolicyField (latched model QoS) and, by `input`, topics::kBelief or
+// Subscribes topics::kPolicyField (latched model QoS), topics::kVehicleStatus (the vehicle's
+// advertised limits, unless limits.from_vehicle is false) and, by `input`, topics::kBelief or
 // topics::kPose (sensor QoS); publishes topics::kVelocityCommand (command QoS) for each input,
 // at most control_rate_hz. Every command's header.stamp_ns is the stamp of the input it was
 // computed from (the belief's stamp is the stamp of the pose it corrected with), so
@@ -36,6 +37,8 @@ struct PlannerNodeStats {
   std::uint64_t publish_failures = 0;
   std::uint64_t demo_rows = 0;
   std::uint64_t field_version = 0;
+  std::uint64_t limit_updates = 0;  ///< times the vehicle's advertised limits were taken
+  core::VehicleLimits limits;       ///< in use
   PlannerCounters planner;
   bool expert_in_laps = false;
   bool expert_done = false;
@@ -56,6 +59,7 @@ class PlannerNode {
   void on_belief(const msg::SparseBelief& m);
   void on_pose(const msg::PoseStamped& m);
   void on_field(const msg::PolicyField& m);
+  void on_status(const msg::VehicleStatus& m);
   void on_rejected(const std::string& topic, const std::string& problem);
 
  private:
@@ -77,6 +81,7 @@ class PlannerNode {
   std::unique_ptr<transport::Subscriber<msg::PolicyField>> field_sub_;
   std::unique_ptr<transport::Subscriber<msg::SparseBelief>> belief_sub_;
   std::unique_ptr<transport::Subscriber<msg::PoseStamped>> pose_sub_;
+  std::unique_ptr<transport::Subscriber<msg::VehicleStatus>> status_sub_;
 };
 
 }  // namespace dvpf::planner

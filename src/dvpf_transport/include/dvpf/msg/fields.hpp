@@ -37,15 +37,18 @@
 #define DVPF_FIELDS_Metric(F) F(name) F(value)
 #define DVPF_FIELDS_PoseStamped(F) \
   F(header) F(x_m) F(y_m) F(z_m) F(roll_rad) F(pitch_rad) F(yaw_rad)
-#define DVPF_FIELDS_Odometry(F)                                                                  \
-  F(header)                                                                                      \
-  F(child_frame_id) F(x_m) F(y_m) F(z_m) F(roll_rad) F(pitch_rad) F(yaw_rad) F(vx_mps) F(vy_mps) \
-      F(vz_mps) F(yaw_rate_radps) F(covariance)
+#define DVPF_FIELDS_Odometry(F)                                                          \
+  F(header)                                                                              \
+  F(child_frame_id)                                                                      \
+  F(x_m) F(y_m) F(z_m) F(roll_rad) F(pitch_rad) F(yaw_rad) F(vx_mps) F(vy_mps) F(vz_mps) \
+      F(yaw_rate_radps) F(covariance)
 #define DVPF_FIELDS_VelocityCommand(F) F(header) F(vx_mps) F(vy_mps) F(vz_mps) F(yaw_rate_radps)
-#define DVPF_FIELDS_VehicleStatus(F)                                            \
-  F(header)                                                                     \
-  F(mode) F(armed) F(failsafe_active) F(battery_fraction) F(last_command_age_s) \
-      F(rejected_commands) F(message)
+#define DVPF_FIELDS_VehicleStatus(F)                                                         \
+  F(header)                                                                                  \
+  F(mode)                                                                                    \
+  F(armed) F(failsafe_active) F(battery_fraction) F(last_command_age_s) F(rejected_commands) \
+      F(message) F(saturated_commands) F(max_speed_xy_mps) F(max_speed_z_mps)                \
+          F(max_yaw_rate_radps) F(max_accel_mps2) F(saturation_bound)
 #define DVPF_FIELDS_Heartbeat(F) F(header) F(node_name) F(counter) F(health) F(detail)
 #define DVPF_FIELDS_PointCloud(F) F(header) F(xyz_m) F(rgb)
 #define DVPF_FIELDS_VoxelGrid(F) F(header) F(lattice) F(indices) F(occupancy)
@@ -53,9 +56,10 @@
   F(header)                         \
   F(lattice) F(indices) F(probabilities) F(mean_x_m) F(mean_y_m) F(mean_z_m) F(mean_yaw_rad)
 #define DVPF_FIELDS_TransitionModel(F) F(header) F(lattice) F(dt_s) F(version) F(kernels)
-#define DVPF_FIELDS_PolicyField(F)                                                       \
-  F(header) F(lattice) F(version) F(values_per_cell) F(values) F(dt_s) F(temperature) \
-      F(speed_prior_weight) F(action_scale)
+#define DVPF_FIELDS_PolicyField(F)                                                                \
+  F(header)                                                                                       \
+  F(lattice) F(version) F(values_per_cell) F(values) F(dt_s) F(temperature) F(speed_prior_weight) \
+      F(action_scale)
 #define DVPF_FIELDS_LearnerRequest(F) \
   F(correlation) F(header) F(kind) F(demonstration_files) F(output_dir) F(parameters)
 #define DVPF_FIELDS_LearnerReply(F) \

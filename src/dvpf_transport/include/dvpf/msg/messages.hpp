@@ -111,6 +111,13 @@ struct VehicleStatus {
   double last_command_age_s = 0.0;
   std::uint32_t rejected_commands = 0;
   std::string message;
+  /// Limits the vehicle flies (0: no such limit advertised); see Vehicle.idl.
+  std::uint32_t saturated_commands = 0;
+  double max_speed_xy_mps = 0.0;
+  double max_speed_z_mps = 0.0;
+  double max_yaw_rate_radps = 0.0;
+  double max_accel_mps2 = 0.0;
+  double saturation_bound = 0.0;
   bool operator==(const VehicleStatus&) const = default;
 };
 

@@ -30,7 +30,8 @@ std::uint64_t cell_count_xyz(const LatticeSpec& spec);
 
 // Checks per type. Rules beyond "every floating-point field is finite":
 // - LatticeSpec: max > min, bins >= 2 on x, y, z, yaw_bins >= 3, at most 2^32 cells.
-// - VehicleStatus: mode <= kVehicleModeMax, battery_fraction in [0, 1]. Heartbeat: health known.
+// - VehicleStatus: mode <= kVehicleModeMax, battery_fraction in [0, 1], limits >= 0 (0: none).
+//   Heartbeat: health known.
 // - PointCloud: xyz_m.size() % 3 == 0; rgb empty or the same size as xyz_m.
 // - VoxelGrid: indices.size() == occupancy.size(), indices < 3D cells, occupancy in [0, 1].
 // - SparseBelief: indices.size() == probabilities.size(), indices < cells, masses >= 0 and

@@ -20,15 +20,18 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "dvpf/msg/fields.hpp"
 #include "dvpf/msg/messages.hpp"
 #include "dvpf/msg/validation.hpp"
 #include "dvpf/transport/error.hpp"
 #include "dvpf/transport/qos.hpp"
+#include "dvpf/transport/raw.hpp"
 
 namespace dvpf::transport {
 
@@ -154,6 +157,50 @@ class Participant {
   template <msg::TopicType T>
   std::unique_ptr<Subscriber<T>> create_subscriber(const std::string& topic, const Qos& qos,
                                                    SubscriberOptions<T> options = {});
+
+  // ---- Raw access and discovery (raw.hpp): tools, record / replay. The in-process transport
+  // has none (TransportError).
+
+  /// A writer of serialized samples of `type_name` on `topic`. Throws TransportError.
+  virtual std::unique_ptr<RawWriter> create_raw_writer(const std::string& topic,
+                                                       const std::string& type_name,
+                                                       const Qos& qos) {
+    (void)topic, (void)type_name, (void)qos;
+    throw TransportError(vendor() + ": raw writers are not supported");
+  }
+  /// A reader of serialized samples; `on_data` (optional) is called on a middleware thread
+  /// when samples arrive. Throws TransportError.
+  virtual std::unique_ptr<RawReader> create_raw_reader(const std::string& topic,
+                                                       const std::string& type_name, const Qos& qos,
+                                                       std::function<void()> on_data = {}) {
+    (void)topic, (void)type_name, (void)qos, (void)on_data;
+    throw TransportError(vendor() + ": raw readers are not supported");
+  }
+  /// Every writer and reader discovered so far (all participants of the domain).
+  virtual std::vector<EndpointInfo> discovered_endpoints() const {
+    throw TransportError(vendor() + ": discovery is not supported");
+  }
+  /// Decodes serialized bytes of a DVPF message of `kind` into *msg (a T of that kind) with
+  /// the vendor's generated code. Throws TransportError for bytes that do not decode.
+  virtual void decode_raw(msg::MsgKind kind, std::span<const std::uint8_t> bytes, void* msg) const {
+    (void)kind, (void)bytes, (void)msg;
+    throw TransportError(vendor() + ": raw decoding is not supported");
+  }
+  /// Serializes a DVPF message (a `const T*` of `kind`) as a raw sample's bytes.
+  virtual std::vector<std::uint8_t> encode_raw(msg::MsgKind kind, const void* msg) const {
+    (void)kind, (void)msg;
+    throw TransportError(vendor() + ": raw encoding is not supported");
+  }
+  template <msg::TopicType T>
+  T decode(std::span<const std::uint8_t> bytes) const {
+    T m;
+    decode_raw(msg::MsgTraits<T>::kind, bytes, &m);
+    return m;
+  }
+  template <msg::TopicType T>
+  std::vector<std::uint8_t> encode(const T& m) const {
+    return encode_raw(msg::MsgTraits<T>::kind, &m);
+  }
 
   // Backend interface (used by the templates above; not for node code).
   virtual std::unique_ptr<detail::ErasedWriter> create_writer(msg::MsgKind kind,

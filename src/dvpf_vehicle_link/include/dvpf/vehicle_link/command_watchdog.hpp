@@ -16,8 +16,13 @@
 // - In kLanding, commands are checked and counted but ignored (`ignored_commands()`): a
 //   failsafe landing is latched until touchdown, so a stuttering command source cannot
 //   bounce the vehicle between landing and flight.
-// - Rejected commands (NaN/Inf, or beyond a speed limit) never refresh t_cmd: a stream of bad
-//   commands triggers the failsafe like no commands at all.
+// - Limits (what a flight stack does: PX4 constrains velocity set points to its maxima): a
+//   finite command over a limit but within `saturation_bound` times it is SATURATED (the
+//   horizontal velocity scaled back to max_speed_xy_mps along its direction, vz and the yaw
+//   rate clamped, each on its own) and accepted: it refreshes t_cmd, so a valid but saturated
+//   stream never triggers the failsafe. Saturations are counted per limit.
+// - Rejected commands (NaN/Inf, or beyond saturation_bound times a limit) never refresh t_cmd:
+//   a stream of bad commands triggers the failsafe like no commands at all.
 // - Time going backwards (now_ns < t_cmd) is treated as age 0 (never a spurious failsafe).
 #pragma once
 
@@ -42,10 +47,13 @@ struct WatchdogParams {
   /// No accepted command for this long (from the last command, not from the hold): land.
   /// >= hold_after_s.
   double land_after_s = 3.0;
-  /// Limits; a command beyond one is rejected (not clipped). > 0.
+  /// Limits; a command beyond one is saturated to it (up to saturation_bound). > 0.
   double max_speed_xy_mps = 2.0;  ///< on the horizontal norm sqrt(vx^2 + vy^2)
   double max_speed_z_mps = 1.0;   ///< on |vz|
   double max_yaw_rate_radps = 2.0;
+  /// Sanity bound, a factor of each limit: beyond saturation_bound * limit a command is
+  /// rejected (a sender that far off is broken, not eager). >= 1 (1: reject every excess).
+  double saturation_bound = 2.0;
 
   /// Throws std::invalid_argument naming the field and the value when a value is non-finite
   /// or out of range.
@@ -56,10 +64,30 @@ enum class FailsafeState { kWaiting, kTracking, kHold, kLanding, kLanded };
 /// "waiting", "tracking", "hold", "landing", "landed".
 std::string_view to_string(FailsafeState state);
 
-/// Why a command was rejected (kAccepted when it was not).
-enum class CommandVerdict { kAccepted, kNotFinite, kSpeedXyLimit, kSpeedZLimit, kYawRateLimit };
+/// Why a command was rejected (kAccepted when it was not; kSaturated: accepted after
+/// saturation). The limit verdicts mean "beyond saturation_bound times that limit".
+enum class CommandVerdict {
+  kAccepted,
+  kNotFinite,
+  kSpeedXyLimit,
+  kSpeedZLimit,
+  kYawRateLimit,
+  kSaturated,
+};
 /// "accepted", "not finite", ...
 std::string_view to_string(CommandVerdict verdict);
+/// True for kAccepted and kSaturated.
+inline bool is_accepted(CommandVerdict v) {
+  return v == CommandVerdict::kAccepted || v == CommandVerdict::kSaturated;
+}
+
+/// Which limits a command was saturated on (from saturate()).
+struct Saturation {
+  bool xy = false;
+  bool z = false;
+  bool yaw_rate = false;
+  bool any() const { return xy || z || yaw_rate; }
+};
 
 /// What the vehicle should do now.
 struct Setpoint {
@@ -79,9 +107,9 @@ class CommandWatchdog {
   /// Validates `params` (throws std::invalid_argument).
   explicit CommandWatchdog(WatchdogParams params);
 
-  /// Checks `command` (received at `now_ns`). When accepted, it becomes the tracked command
-  /// and refreshes the timer (unless in kLanding, where it is ignored and counted). Rejected
-  /// commands are counted per reason and change nothing else.
+  /// Checks `command` (received at `now_ns`). When accepted (saturated if over a limit), it
+  /// becomes the tracked command and refreshes the timer (unless in kLanding, where it is
+  /// ignored and counted). Rejected commands are counted per reason and change nothing else.
   CommandVerdict on_command(const Command& command, std::int64_t now_ns);
 
   /// Advances the state machine to `now_ns`; `landed` is the vehicle's touchdown flag (used
@@ -96,18 +124,32 @@ class CommandWatchdog {
   /// The current set point (as returned by the last update()).
   const Setpoint& setpoint() const { return setpoint_; }
 
+  /// Accepted commands, saturated ones included.
   std::uint64_t accepted_commands() const { return accepted_; }
+  /// Accepted commands that were saturated on at least one limit.
+  std::uint64_t saturated_commands() const { return saturated_; }
+  /// Saturations per limit: kSpeedXyLimit, kSpeedZLimit or kYawRateLimit (0 for the others).
+  std::uint64_t saturated(CommandVerdict limit) const;
   std::uint64_t rejected_commands() const { return rejected_; }
   std::uint64_t rejected(CommandVerdict reason) const;
   /// Valid commands that arrived during a failsafe landing.
   std::uint64_t ignored_commands() const { return ignored_; }
+  /// Times the failsafe became active (entered kHold or kLanding from a tracking or waiting
+  /// state).
+  std::uint64_t failsafe_events() const { return failsafe_events_; }
   /// Number of state changes so far (to detect them cheaply).
   std::uint64_t transitions() const { return transitions_; }
 
   const WatchdogParams& params() const { return params_; }
 
-  /// The verdict for `command` under `params`, without any state.
+  /// The verdict for `command` under `params`, without any state (kSaturated when a finite
+  /// command is over a limit but within the sanity bound).
   static CommandVerdict check(const Command& command, const WatchdogParams& params);
+  /// `command` saturated to the limits of `params` (horizontal norm scaled along its
+  /// direction, vz and yaw rate clamped); `which` tells which limits applied. Within a relative
+  /// 1e-9 of a limit counts as at it (no saturation for rounding).
+  static Command saturate(const Command& command, const WatchdogParams& params,
+                          Saturation* which = nullptr);
 
  private:
   void enter(FailsafeState s);
@@ -122,9 +164,12 @@ class CommandWatchdog {
   std::int64_t last_command_ns_ = 0;
   std::uint64_t accepted_ = 0;
   std::uint64_t rejected_ = 0;
-  std::uint64_t rejected_by_reason_[5] = {0, 0, 0, 0, 0};
+  std::uint64_t rejected_by_reason_[6] = {0, 0, 0, 0, 0, 0};
+  std::uint64_t saturated_ = 0;
+  std::uint64_t saturated_by_limit_[6] = {0, 0, 0, 0, 0, 0};
   std::uint64_t ignored_ = 0;
   std::uint64_t transitions_ = 0;
+  std::uint64_t failsafe_events_ = 0;
 };
 
 }  // namespace dvpf::vehicle_link

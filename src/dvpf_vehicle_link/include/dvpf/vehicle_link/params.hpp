@@ -12,7 +12,8 @@
 //   time_scale: 1.0                # simulated seconds per wall second (> 0)
 //   step_period_s: 0.002           # wall period of the vehicle thread's loop
 //   rates: {status_hz: 10.0, heartbeat_hz: 1.0, camera_hz: 0.0}   # 0 = off
-//   limits: {max_speed_xy_mps: 2.0, max_speed_z_mps: 1.0, max_yaw_rate_radps: 2.0}
+//   limits: {max_speed_xy_mps: 2.0, max_speed_z_mps: 1.0, max_yaw_rate_radps: 2.0,
+//            saturation_bound: 2.0}   # over a limit: saturated; beyond bound x limit: rejected
 //   failsafe: {hold_after_s: 0.5, land_after_s: 3.0}
 //   mocap: {rate_hz: 100.0, position_noise_std_m: 0.0003, yaw_noise_std_rad: 0.002,
 //           dropout_probability: 0.005, dropout_mean_length_samples: 3.0}

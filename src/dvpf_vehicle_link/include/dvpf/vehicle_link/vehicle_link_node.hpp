@@ -35,9 +35,11 @@ struct NodeStats {
   std::uint64_t clouds_published = 0;
   std::uint64_t commands_received = 0;
   std::uint64_t commands_accepted = 0;
-  std::uint64_t commands_rejected = 0;         ///< by the watchdog (NaN/Inf, limits)
-  std::uint64_t commands_ignored = 0;          ///< valid, during a failsafe landing
-  std::uint64_t commands_dropped = 0;          ///< queue overflow (more than 64 between two steps)
+  std::uint64_t commands_rejected = 0;   ///< by the watchdog (NaN/Inf, beyond the sanity bound)
+  std::uint64_t commands_saturated = 0;  ///< accepted after saturation to a limit
+  std::uint64_t failsafe_events = 0;     ///< times the failsafe became active (hold or land)
+  std::uint64_t commands_ignored = 0;    ///< valid, during a failsafe landing
+  std::uint64_t commands_dropped = 0;    ///< queue overflow (more than 64 between two steps)
   std::uint64_t command_deadlines_missed = 0;  ///< command QoS deadline missed (no sender)
   std::uint64_t backend_errors = 0;            ///< exceptions from the backend, caught and logged
   std::uint64_t lagging_steps = 0;             ///< steps where the loop fell behind real time
@@ -127,6 +129,7 @@ class VehicleLinkNode {
   std::int64_t next_cloud_ns_ = 0;
   std::uint64_t heartbeat_counter_ = 0;
   std::uint64_t rejected_logged_ = 0;
+  std::uint64_t saturated_at_last_heartbeat_ = 0;
   std::uint64_t rejected_at_last_heartbeat_ = 0;
   std::uint64_t backend_errors_at_last_heartbeat_ = 0;
   std::uint64_t lagging_at_last_heartbeat_ = 0;
