@@ -219,14 +219,13 @@ TEST_P(TopicCliTest, PubCommandsTheVehicleWithAWarning) {
   EXPECT_NE(out.find("speed: no such field in VelocityCommand"), std::string::npos) << out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Vendors, TopicCliTest,
-                         ::testing::Values(Case{transport::Vendor::kCycloneDds,
-                                                transport::Vendor::kCycloneDds, 157, "cyclone"},
-                                           Case{transport::Vendor::kFastDds,
-                                                transport::Vendor::kFastDds, 158, "fastdds"},
-                                           Case{transport::Vendor::kCycloneDds,
-                                                transport::Vendor::kFastDds, 159, "mixed"}),
-                         [](const auto& tp) { return std::string(tp.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    Vendors, TopicCliTest,
+    ::testing::Values(Case{transport::Vendor::kCycloneDds, transport::Vendor::kCycloneDds,
+                           "cyclone"},
+                      Case{transport::Vendor::kFastDds, transport::Vendor::kFastDds, "fastdds"},
+                      Case{transport::Vendor::kCycloneDds, transport::Vendor::kFastDds, "mixed"}),
+    [](const auto& tp) { return std::string(tp.param.name); });
 
 }  // namespace
 }  // namespace dvpf
