@@ -107,6 +107,7 @@ struct Session {
   Params params;
   std::unique_ptr<tr::Participant> participant;
   double wait_s = 2.0;
+  bool wait_given = false;  ///< --wait-s on the command line
 };
 
 Session open_session(const Common& c, std::span<const std::string> all_args) {
@@ -122,6 +123,7 @@ Session open_session(const Common& c, std::span<const std::string> all_args) {
       tr::participant_options_from(static_cast<int>(argv.size()), argv.data(), defaults);
   s.participant = tr::make_participant(o);
   s.wait_s = c.wait_s >= 0.0 ? c.wait_s : s.params.wait_s;
+  s.wait_given = c.wait_s >= 0.0;
   return s;
 }
 
@@ -149,7 +151,10 @@ std::string topic_type(const Session& s, const std::string& topic, const std::st
                        bool want_writer) {
   if (!given.empty()) return given;
   std::string type;
-  wait_discovery(s.wait_s, [&] {
+  // Looking up a type stops as soon as it is found, so it may wait longer than list / info do
+  // (Fast DDS can take a few seconds to announce a remote writer): 10 s unless --wait-s.
+  const double wait_s = s.wait_given ? s.wait_s : std::max(s.wait_s, 10.0);
+  wait_discovery(wait_s, [&] {
     for (const auto& e : endpoints_on(*s.participant, topic)) {
       if (e.is_writer || !want_writer) {
         type = e.type_name;
@@ -176,7 +181,7 @@ std::string topic_type(const Session& s, const std::string& topic, const std::st
   }
   throw std::runtime_error(
       "no " + std::string(want_writer ? "publisher" : "publisher or subscriber") + " of '" + topic +
-      "' discovered within " + std::to_string(s.wait_s) + " s (give --type, or --wait-s longer)");
+      "' discovered within " + std::to_string(wait_s) + " s (give --type, or --wait-s longer)");
 }
 
 // A reader QoS that matches the topic's writers: their reliability and durability (a
