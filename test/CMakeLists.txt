@@ -24,6 +24,9 @@ if(BUILD_TESTING)
   if(dvpf_vehicle_link_FOUND)
     include(vehicle_link/vehicle_link_tests.cmake)
   endif()
+  # dvpf_topic subcommands against a running vehicle link: topic/.
+  find_package(dvpf_topic QUIET)
+  include(topic/topic_tests.cmake)
   # Closed loop (vehicle link + belief tracker + planner processes): closed_loop/.
   find_package(dvpf_estimator QUIET)
   find_package(dvpf_planner QUIET)

@@ -12,7 +12,6 @@
   <depend>dvpf_node</depend>
   <depend>yaml-cpp</depend>
   <test_depend>gtest</test_depend>
-  <test_depend>dvpf_vehicle_link</test_depend>
   <export>
     <build_type>cmake</build_type>
   </export>

@@ -17,7 +17,7 @@
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/topics.hpp"
-#include "node_process.hpp"
+#include "../common/node_process.hpp"
 
 namespace dvpf {
 namespace {
