@@ -34,9 +34,9 @@ if(dvpf_learner_FOUND)
     SOURCES ${_DVPF_CL_DIR}/vehicle_limits_test.cpp
     LIBS dvpf_transport::dvpf_transport dvpf_transport_dds::dvpf_transport_dds)
   target_compile_definitions(dvpf_vehicle_limits_loop_test PRIVATE
-    DVPF_VEHICLE_LINK_EXE="${DVPF_VEHICLE_LINK_EXE}"
-    DVPF_BELIEF_TRACKER_EXE="${dvpf_estimator_BELIEF_TRACKER_EXECUTABLE}"
+    DVPF_VEHICLE_LINK_EXE="${dvpf_vehicle_link_EXECUTABLE}"
+    DVPF_BELIEF_TRACKER_EXE="${dvpf_belief_tracker_EXECUTABLE}"
     DVPF_PLANNER_EXE="${dvpf_planner_EXECUTABLE}"
-    DVPF_LEARNER_SERVICE_EXE="${dvpf_learner_SERVICE_EXECUTABLE}"
+    DVPF_LEARNER_SERVICE_EXE="${dvpf_learner_service_EXECUTABLE}"
     DVPF_REAL_FLIGHTS_DIR="${_DVPF_CL_DIR}/../../../shared/data/real_flights")
 endif()

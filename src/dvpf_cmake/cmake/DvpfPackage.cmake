@@ -43,6 +43,7 @@ endmacro()
 #                  [GENERATED])
 # SHARED is the default. The alias is <project>::<export name> (default: the target name).
 # GENERATED: code generated from IDL; built without the project warning flags.
+# INTERFACE: header-only; no flags of its own (its consumers are project targets).
 function(dvpf_add_library name)
   cmake_parse_arguments(ARG "SHARED;STATIC;INTERFACE;NO_INSTALL;GENERATED" "EXPORT_NAME"
                         "SOURCES;PUBLIC;PRIVATE;SYSTEM_INCLUDES" ${ARGN})
@@ -63,7 +64,9 @@ function(dvpf_add_library name)
   add_library(${name} ${_type} ${ARG_SOURCES})
   add_library(${PROJECT_NAME}::${ARG_EXPORT_NAME} ALIAS ${name})
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${ARG_EXPORT_NAME})
-  if(NOT ARG_GENERATED)
+  # The project flags are build settings of compiled code; an INTERFACE (header-only) library
+  # has none, its consumers' own flags apply.
+  if(NOT ARG_GENERATED AND NOT ARG_INTERFACE)
     dvpf_project_target(${name})
   endif()
   if(EXISTS ${PROJECT_SOURCE_DIR}/include)
