@@ -14,10 +14,10 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/node_process.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/topics.hpp"
-#include "../common/node_process.hpp"
 
 namespace dvpf {
 namespace {
