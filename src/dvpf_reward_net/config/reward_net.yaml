@@ -1,0 +1,21 @@
+# dvpf_reward_net parameters (--params). Every key is optional; these are the defaults.
+# Command-line flags override them.
+train:
+  epochs: 10
+  learning_rate: 0.003
+  hidden: 8
+  temperature: 1.0
+  chunk_steps: 64
+  sweeps_per_trajectory: 1
+  gamma: 0.95
+  seed: 1
+task:
+  dt_s: 0.24
+  move_probability: 0.9
+  clouds_per_world: 1
+  map_resolution_m: 0.1
+  downsample_leaf_m: 0.05
+evaluate:
+  starts: 4
+  solve_sweeps: 300
+  vanilla_epochs: 20

@@ -1,0 +1,207 @@
+// Tests of Algorithm 1 with the reward network: the gradient of the whole chain against finite
+// differences, and learning on small synthetic goal worlds that must beat a constant reward.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "dvpf/core/qmdp_policy.hpp"
+#include "dvpf/reward_net/goal_task.hpp"
+#include "dvpf/reward_net/net_trainer.hpp"
+
+namespace dvpf::reward_net {
+namespace {
+
+FeatureGrid random_features(const core::Lattice& lattice, std::uint64_t seed) {
+  FeatureGrid g;
+  g.nx = lattice.nx();
+  g.ny = lattice.ny();
+  g.nz = lattice.nz();
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u(0.0F, 1.0F);
+  const std::size_t n = static_cast<std::size_t>(kFeatureChannels) * g.cells();
+  g.data.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) g.data.push_back(u(rng));
+  return g;
+}
+
+double chain_loss(RewardNet& net, const torch::Tensor& x, core::ValueIteration& vi,
+                  const std::vector<float>& v0, const std::vector<NetSample>& samples,
+                  std::vector<double>* grad4) {
+  const auto r3 = net->forward(x);
+  vi.set_value(v0);
+  broadcast_reward(r3, vi.lattice(), vi.reward());
+  vi.sweep();
+  std::vector<double> g(grad4 != nullptr ? 8 * vi.lattice().size() : 0, 0.0);
+  const double loss = trajectory_loss(vi.q(), vi.lattice().size(), samples, 1.0, g);
+  if (grad4 != nullptr) {
+    r3.backward(reduce_reward_gradient(g, vi.lattice()));
+    *grad4 = std::move(g);
+  }
+  return loss;
+}
+
+// Tests that the shipped gradient (dL/dR with V held fixed, summed over yaw, through the
+// network's backward pass) matches central finite differences of network weight -> R -> Q ->
+// loss on a tiny lattice, for weights of every layer.
+TEST(NetTrainerTest, WholeChainGradientMatchesFiniteDifferences) {
+  torch::set_num_threads(2);
+  torch::manual_seed(5);
+  const core::Lattice lattice(core::LatticeSpec{{0.0, 1.0, 5}, {0.0, 1.0, 4}, {0.0, 1.0, 3}, 3});
+  GoalTaskOptions task;
+  core::ValueIteration vi(lattice, goal_transition_model(task));
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<float> v0(lattice.size());
+  for (auto& v : v0) v = static_cast<float>(u(rng));
+  std::vector<NetSample> samples;
+  for (int t = 0; t < 12; ++t) {
+    NetSample s;
+    s.belief = core::SparseBelief::from_memberships(
+        lattice.memberships(core::State4(u(rng), u(rng), u(rng), 6.0 * u(rng) - 3.0)));
+    double sum = 0.0;
+    for (auto& b : s.target) sum += (b = u(rng));
+    for (auto& b : s.target) b /= sum;
+    samples.push_back(s);
+  }
+  RewardNetOptions o;
+  o.hidden = 4;
+  RewardNet net(o);
+  net->to(torch::kFloat64);
+  const auto x = features_tensor(random_features(lattice, 3)).to(torch::kFloat64);
+  net->zero_grad();
+  std::vector<double> g4;
+  chain_loss(net, x, vi, v0, samples, &g4);
+  int checked = 0;
+  for (auto& p : net->parameters()) {
+    const auto grad = p.grad().clone();
+    auto flat = p.data().view({-1});
+    for (std::int64_t i = 0; i < flat.numel(); i += std::max<std::int64_t>(1, flat.numel() / 5)) {
+      const double eps = 1e-3;
+      torch::NoGradGuard ng;
+      const double w = flat[i].item<double>();
+      flat[i] = w + eps;
+      const double lp = chain_loss(net, x, vi, v0, samples, nullptr);
+      flat[i] = w - eps;
+      const double lm = chain_loss(net, x, vi, v0, samples, nullptr);
+      flat[i] = w;
+      const double fd = (lp - lm) / (2.0 * eps);
+      const double an = grad.view({-1})[i].item<double>();
+      EXPECT_NEAR(an, fd, 2e-3 + 2e-2 * std::abs(fd)) << "parameter entry " << i;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 20);
+}
+
+// A synthetic goal world on a small lattice: free known space, a red goal cell, a few blue
+// obstacle cells, and a demonstration that steps cell by cell to the goal.
+struct SynthWorld {
+  FeatureGrid features;
+  core::Demonstration demo;
+};
+
+SynthWorld synth_world(const core::Lattice& lattice, double dt_s, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  SynthWorld w;
+  FeatureGrid& g = w.features;
+  g.nx = lattice.nx();
+  g.ny = lattice.ny();
+  g.nz = lattice.nz();
+  g.data.assign(static_cast<std::size_t>(kFeatureChannels) * g.cells(), 0.0F);
+  for (int iz = 0; iz < g.nz; ++iz)
+    for (int iy = 0; iy < g.ny; ++iy)
+      for (int ix = 0; ix < g.nx; ++ix) g.data[g.offset(kKnown, ix, iy, iz)] = 1.0F;
+  std::uniform_int_distribution<int> ux(0, g.nx - 1), uy(0, g.ny - 1);
+  const int gx = ux(rng), gy = uy(rng), gz = 1;
+  g.data[g.offset(kOccupancy, gx, gy, gz)] = 1.0F;
+  g.data[g.offset(kRed, gx, gy, gz)] = 1.0F;
+  for (int k = 0; k < 3; ++k) {
+    const int ox = ux(rng), oy = uy(rng);
+    if (ox == gx && oy == gy) continue;
+    g.data[g.offset(kOccupancy, ox, oy, 0)] = 1.0F;
+    g.data[g.offset(kBlue, ox, oy, 0)] = 0.8F;
+  }
+  int x = ux(rng), y = uy(rng);
+  while (std::abs(x - gx) + std::abs(y - gy) < 4) {
+    x = ux(rng);
+    y = uy(rng);
+  }
+  w.demo.dt_s = dt_s;
+  std::bernoulli_distribution coin(0.5);
+  while (true) {
+    w.demo.state.push_back(lattice.point(core::Coord4{x, y, gz, 1}));
+    if (x == gx && y == gy) break;
+    const bool move_x = (y == gy) || (x != gx && coin(rng));
+    core::Velocity4 v = core::Velocity4::Zero();
+    if (move_x) {
+      const int d = gx > x ? 1 : -1;
+      v[0] = d * lattice.cell(0) / dt_s;
+      x += d;
+    } else {
+      const int d = gy > y ? 1 : -1;
+      v[1] = d * lattice.cell(1) / dt_s;
+      y += d;
+    }
+    w.demo.action.push_back(v);
+  }
+  return w;
+}
+
+double action_accuracy(const std::vector<float>& q, const core::Lattice& lattice,
+                       const core::ActionBasis& basis, const core::Demonstration& demo,
+                       int* steps) {
+  int right = 0;
+  for (std::size_t t = 0; t < demo.steps(); ++t) {
+    const auto b = core::SparseBelief::from_memberships(lattice.memberships(demo.state[t]));
+    const auto qb = core::belief_q(q, lattice.size(), b);
+    const int best = static_cast<int>(std::max_element(qb.begin(), qb.end()) - qb.begin());
+    right += best == core::ActionBasis::dominant(basis.beta(demo.action[t])) ? 1 : 0;
+    ++*steps;
+  }
+  return right;
+}
+
+// Tests that the network trained on some small worlds predicts the expert's actions in novel
+// worlds (disjoint seeds) far better than a constant reward does: replacing the network by a
+// constant R makes this test fail.
+TEST(NetTrainerTest, LearnsGoalDirectedRewardThatGeneralisesToNovelWorlds) {
+  torch::set_num_threads(2);
+  const core::Lattice lattice(core::LatticeSpec{{0.0, 1.8, 10}, {0.0, 1.8, 10}, {0.0, 0.6, 4}, 3});
+  GoalTaskOptions task;
+  task.dt_s = 0.25;
+  const auto model = goal_transition_model(task);
+  const core::ActionBasis basis(core::ActionScale::from_lattice(lattice, task.dt_s));
+  NetTrainOptions o;
+  o.epochs = 40;
+  o.learning_rate = 1e-2;
+  o.seed = 3;
+  std::vector<TrainWorld> train;
+  for (std::uint64_t s = 100; s < 112; ++s) {
+    const auto w = synth_world(lattice, task.dt_s, s);
+    train.push_back(make_train_world(lattice, basis, w.features, std::span(&w.demo, 1), o));
+  }
+  RewardNetTrainer trainer(lattice, model, o, std::move(train));
+  const auto reports = trainer.train({});
+  ASSERT_EQ(reports.size(), 40U);
+  EXPECT_LT(reports.back().mean_loss, reports.front().mean_loss);
+
+  core::ValueIteration vi(lattice, model);
+  int steps_net = 0, steps_const = 0;
+  double right_net = 0.0, right_const = 0.0;
+  for (std::uint64_t s = 900; s < 906; ++s) {
+    const auto w = synth_world(lattice, task.dt_s, s);
+    solve_with_network(trainer.net(), w.features, vi, 200);
+    const std::vector<float> q(vi.q().begin(), vi.q().end());
+    right_net += action_accuracy(q, lattice, basis, w.demo, &steps_net);
+    const std::vector<float> constant(8 * lattice.size(), 0.5F);
+    right_const += action_accuracy(constant, lattice, basis, w.demo, &steps_const);
+  }
+  const double acc_net = right_net / steps_net, acc_const = right_const / steps_const;
+  RecordProperty("novel_accuracy_net", std::to_string(acc_net));
+  RecordProperty("novel_accuracy_constant", std::to_string(acc_const));
+  EXPECT_GT(acc_net, 0.75) << "constant reward: " << acc_const;
+  EXPECT_GT(acc_net, acc_const + 0.3);
+}
+
+}  // namespace
+}  // namespace dvpf::reward_net
