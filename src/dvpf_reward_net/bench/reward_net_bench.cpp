@@ -12,8 +12,8 @@ using dvpf::reward_net::RewardNetOptions;
 
 torch::Tensor input() {
   const dvpf::core::Lattice lattice(dvpf::reward_net::GoalTaskOptions{}.lattice);
-  return torch::rand({1, dvpf::reward_net::kFeatureChannels, lattice.nz(), lattice.ny(),
-                      lattice.nx()});
+  return torch::rand(
+      {1, dvpf::reward_net::kFeatureChannels, lattice.nz(), lattice.ny(), lattice.nx()});
 }
 
 void BM_Forward(benchmark::State& state) {

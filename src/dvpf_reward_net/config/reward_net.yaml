@@ -2,8 +2,9 @@
 # Command-line flags override them.
 train:
   epochs: 10
-  learning_rate: 0.003
+  learning_rate: 0.01
   hidden: 8
+  reward_bound: 5.0
   temperature: 1.0
   chunk_steps: 64
   sweeps_per_trajectory: 1

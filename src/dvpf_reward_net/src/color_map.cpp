@@ -4,6 +4,9 @@
 #include <stdexcept>
 #include <string>
 
+// The voxel grid is instantiated here, with this target's Eigen and -march flags, not taken
+// from libpcl_filters (built with other flags; mixing them corrupted the heap).
+#define PCL_NO_PRECOMPILE
 #include <octomap/ColorOcTree.h>
 #include <pcl/filters/voxel_grid.h>
 

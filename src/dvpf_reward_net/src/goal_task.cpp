@@ -18,7 +18,9 @@ sim::RgbdCameraParams GoalTaskOptions::default_camera() {
   return p;
 }
 
-core::Lattice goal_lattice(const GoalTaskOptions& options) { return core::Lattice(options.lattice); }
+core::Lattice goal_lattice(const GoalTaskOptions& options) {
+  return core::Lattice(options.lattice);
+}
 
 core::TransitionModel goal_transition_model(const GoalTaskOptions& options) {
   std::array<core::Kernel, core::kNumActions> kernels{};
@@ -152,7 +154,8 @@ GoalScore evaluate_goal_policy(core::VelocityPolicy& policy, const GoalWorld& wo
   const Eigen::Vector3d goal = world.world.goal->center_m;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, options.start_noise_m);
-  const auto steps = static_cast<std::size_t>(std::lround(options.rollout_duration_s / options.dt_s));
+  const auto steps =
+      static_cast<std::size_t>(std::lround(options.rollout_duration_s / options.dt_s));
   const auto dt_ns = static_cast<std::int64_t>(std::llround(options.dt_s * 1e9));
   GoalScore score;
   for (int k = 0; k < starts; ++k) {

@@ -43,15 +43,20 @@ void load_params(const std::string& path, Params& p) {
   if (const auto t = root["train"]) {
     r.check_keys(t, "train",
                  {"epochs", "learning_rate", "hidden", "temperature", "chunk_steps",
-                  "sweeps_per_trajectory", "gamma", "seed"});
+                  "sweeps_per_trajectory", "gamma", "seed", "reward_bound"});
+    if (t["reward_bound"])
+      p.train.net.reward_bound =
+          r.value<double>(t["reward_bound"], "train.reward_bound", "a number");
     if (t["epochs"]) p.train.epochs = r.value<int>(t["epochs"], "train.epochs", "an integer");
     if (t["learning_rate"])
-      p.train.learning_rate = r.value<double>(t["learning_rate"], "train.learning_rate", "a number");
+      p.train.learning_rate =
+          r.value<double>(t["learning_rate"], "train.learning_rate", "a number");
     if (t["hidden"]) p.train.net.hidden = r.value<int>(t["hidden"], "train.hidden", "an integer");
     if (t["temperature"])
       p.train.temperature = r.value<double>(t["temperature"], "train.temperature", "a number");
     if (t["chunk_steps"])
-      p.train.chunk_steps = r.value<std::size_t>(t["chunk_steps"], "train.chunk_steps", "an integer");
+      p.train.chunk_steps =
+          r.value<std::size_t>(t["chunk_steps"], "train.chunk_steps", "an integer");
     if (t["sweeps_per_trajectory"])
       p.train.sweeps_per_trajectory =
           r.value<int>(t["sweeps_per_trajectory"], "train.sweeps_per_trajectory", "an integer");
@@ -59,9 +64,9 @@ void load_params(const std::string& path, Params& p) {
     if (t["seed"]) p.train.seed = r.value<std::uint64_t>(t["seed"], "train.seed", "an integer");
   }
   if (const auto t = root["task"]) {
-    r.check_keys(t, "task",
-                 {"dt_s", "move_probability", "clouds_per_world", "map_resolution_m",
-                  "downsample_leaf_m"});
+    r.check_keys(
+        t, "task",
+        {"dt_s", "move_probability", "clouds_per_world", "map_resolution_m", "downsample_leaf_m"});
     if (t["dt_s"]) p.task.dt_s = r.value<double>(t["dt_s"], "task.dt_s", "a number");
     if (t["move_probability"])
       p.task.move_probability =
@@ -106,8 +111,8 @@ std::vector<std::uint64_t> parse_seeds(const std::string& flag, const std::strin
 std::vector<GoalWorld> load_or_make_worlds(const GoalTaskOptions& task,
                                            const std::vector<std::string>& world_files,
                                            const std::vector<std::string>& demo_files,
-                                           const std::vector<std::uint64_t>& seeds,
-                                           bool with_demo, const std::string& what) {
+                                           const std::vector<std::uint64_t>& seeds, bool with_demo,
+                                           const std::string& what) {
   std::vector<GoalWorld> worlds;
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t total = world_files.empty() ? seeds.size() : world_files.size();
@@ -120,10 +125,9 @@ std::vector<GoalWorld> load_or_make_worlds(const GoalTaskOptions& task,
       if (with_demo) {
         sim::Demonstration d;
         d.samples = sim::load_demonstration_csv(demo_files[i]);
-        d.rate_hz = d.samples.size() > 1
-                        ? (static_cast<double>(d.samples.size()) - 1.0) /
-                              (d.samples.back().t_s - d.samples.front().t_s)
-                        : 50.0;
+        d.rate_hz = d.samples.size() > 1 ? (static_cast<double>(d.samples.size()) - 1.0) /
+                                               (d.samples.back().t_s - d.samples.front().t_s)
+                                         : 50.0;
         w.demos.push_back(to_core_demonstration(d, task.dt_s));
       }
       w.features = world_features(task, w.world, 1000 + i);
@@ -191,12 +195,13 @@ int run_train(std::span<const std::string> args) {
   trainer.train(
       [&](const NetEpochReport& r) {
         io::log_info("epoch ", r.epoch, "/", params.train.epochs, ": loss ", std::setprecision(5),
-                     r.mean_loss, " over ", r.steps, " steps, ", r.trajectories,
-                     " trajectories, ", std::setprecision(3), r.seconds, " s");
+                     r.mean_loss, " over ", r.steps, " steps, ", r.trajectories, " trajectories, ",
+                     std::setprecision(3), r.seconds, " s");
       },
       [] { return io::stop_requested(); });
   check_stop();
-  io::log_info("trained in ", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+  io::log_info("trained in ",
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
                " s; loss with converged V: ", trainer.evaluate_loss(params.solve_sweeps));
   save_reward_net(trainer.net(), out_path);
   io::log_info("wrote ", out_path);
@@ -208,15 +213,15 @@ struct Scores {
 };
 
 Scores evaluate_worlds(const std::vector<GoalWorld>& worlds, RewardNet& net,
-                       const std::vector<float>& vanilla_q, const Params& params,
-                       double mean_speed, const std::string& what) {
+                       const std::vector<float>& vanilla_q, const Params& params, double mean_speed,
+                       const std::string& what) {
   const auto& task = params.task;
   const core::Lattice lattice = goal_lattice(task);
   const core::ActionBasis basis = goal_basis(task);
   core::ValueIteration vi(lattice, goal_transition_model(task), params.train.vi);
-  const auto speed = core::SpeedModel::from_parts(lattice, std::vector<double>(lattice.size(), 0.0),
-                                                  std::vector<double>(lattice.size(), 0.0),
-                                                  mean_speed, 1.0);
+  const auto speed =
+      core::SpeedModel::from_parts(lattice, std::vector<double>(lattice.size(), 0.0),
+                                   std::vector<double>(lattice.size(), 0.0), mean_speed, 1.0);
   core::PolicyOptions po;
   po.temperature = params.train.temperature;
   Scores s;
@@ -257,8 +262,7 @@ void write_score(io::JsonWriter& j, const GoalScore& s) {
 
 int run_evaluate(std::span<const std::string> args) {
   std::vector<std::string> world_files, demo_files;
-  std::string train_seeds = "1000:30", novel_seeds = "500000:20", net_path, json_path,
-              params_path;
+  std::string train_seeds = "1000:30", novel_seeds = "500000:20", net_path, json_path, params_path;
   int starts = -1;
   io::ArgParser p("dvpf_reward_net evaluate-goal",
                   "Paper Table 3: flies the network's DVPF field, the tabular vanilla QMDP-RCNN\n"

@@ -12,8 +12,7 @@
 namespace dvpf::reward_net {
 
 TrainWorld make_train_world(const core::Lattice& lattice, const core::ActionBasis& basis,
-                            const FeatureGrid& features,
-                            std::span<const core::Demonstration> demos,
+                            const FeatureGrid& features, std::span<const core::Demonstration> demos,
                             const NetTrainOptions& options) {
   if (options.chunk_steps == 0) throw std::invalid_argument("chunk_steps must be >= 1");
   TrainWorld w;
@@ -43,8 +42,8 @@ double trajectory_loss(std::span<const float> q, std::size_t cells,
   double loss = 0.0;
   for (const auto& s : samples) {
     core::ActionValues dq{};
-    loss += core::qmdp_loss(q, cells, s.belief, s.target, temperature,
-                            grad4.empty() ? nullptr : &dq);
+    loss +=
+        core::qmdp_loss(q, cells, s.belief, s.target, temperature, grad4.empty() ? nullptr : &dq);
     if (grad4.empty()) continue;
     for (std::size_t i = 0; i < s.belief.size(); ++i) {
       const double b = s.belief.prob[i];
@@ -66,8 +65,7 @@ void solve_with_network(RewardNet& net, const FeatureGrid& features, core::Value
   vi.solve(max_sweeps);
 }
 
-RewardNetTrainer::RewardNetTrainer(const core::Lattice& lattice,
-                                   const core::TransitionModel& model,
+RewardNetTrainer::RewardNetTrainer(const core::Lattice& lattice, const core::TransitionModel& model,
                                    const NetTrainOptions& options, std::vector<TrainWorld> worlds)
     : lattice_(lattice),
       options_(options),
@@ -135,14 +133,12 @@ NetEpochReport RewardNetTrainer::train_epoch() {
     ++report.trajectories;
   }
   report.mean_loss = report.steps > 0 ? loss_sum / static_cast<double>(report.steps) : 0.0;
-  report.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }
 
 std::vector<NetEpochReport> RewardNetTrainer::train(
-    const std::function<void(const NetEpochReport&)>& progress,
-    const std::function<bool()>& stop) {
+    const std::function<void(const NetEpochReport&)>& progress, const std::function<bool()>& stop) {
   std::vector<NetEpochReport> reports;
   for (int e = 0; e < options_.epochs; ++e) {
     if (stop && stop()) break;

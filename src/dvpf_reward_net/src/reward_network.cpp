@@ -12,8 +12,9 @@ torch::nn::Conv3dOptions conv(int in, int out, int k, int dilation) {
 }  // namespace
 
 RewardNetImpl::RewardNetImpl(const RewardNetOptions& options) : options_(options) {
-  if (options_.in_channels < 1 || options_.hidden < 1) {
-    throw std::invalid_argument("RewardNetOptions: in_channels and hidden must be >= 1");
+  if (options_.in_channels < 1 || options_.hidden < 1 || !(options_.reward_bound >= 0.0)) {
+    throw std::invalid_argument(
+        "RewardNetOptions: in_channels and hidden must be >= 1, reward_bound >= 0");
   }
   c1_ = register_module("c1", torch::nn::Conv3d(conv(options_.in_channels, options_.hidden, 3, 1)));
   c2_ = register_module("c2", torch::nn::Conv3d(conv(options_.hidden, options_.hidden, 3, 2)));
@@ -22,10 +23,15 @@ RewardNetImpl::RewardNetImpl(const RewardNetOptions& options) : options_(options
 }
 
 torch::Tensor RewardNetImpl::forward(const torch::Tensor& features) {
-  auto h = torch::relu(c1_->forward(features));
-  h = torch::relu(c2_->forward(h));
-  h = torch::relu(c3_->forward(h));
-  return out_->forward(h);
+  const auto act = torch::nn::functional::LeakyReLUFuncOptions().negative_slope(0.1);
+  auto h = torch::nn::functional::leaky_relu(c1_->forward(features), act);
+  h = torch::nn::functional::leaky_relu(c2_->forward(h), act);
+  h = torch::nn::functional::leaky_relu(c3_->forward(h), act);
+  auto r = out_->forward(h);
+  if (options_.reward_bound > 0.0) {
+    r = options_.reward_bound * torch::tanh(r / options_.reward_bound);
+  }
+  return r;
 }
 
 torch::Tensor features_tensor(const FeatureGrid& grid) {
@@ -83,6 +89,7 @@ void save_reward_net(RewardNet& net, const std::filesystem::path& path) {
   torch::serialize::OutputArchive archive;
   archive.write("dvpf_in_channels", torch::tensor({net->options().in_channels}));
   archive.write("dvpf_hidden", torch::tensor({net->options().hidden}));
+  archive.write("dvpf_reward_bound", torch::tensor({net->options().reward_bound}));
   net->save(archive);
   archive.save_to(path.string());
 }
@@ -94,9 +101,12 @@ RewardNet load_reward_net(const std::filesystem::path& path) {
     torch::Tensor in, hidden;
     archive.read("dvpf_in_channels", in);
     archive.read("dvpf_hidden", hidden);
+    torch::Tensor bound;
+    archive.read("dvpf_reward_bound", bound);
     RewardNetOptions o;
     o.in_channels = static_cast<int>(in.item<std::int64_t>());
     o.hidden = static_cast<int>(hidden.item<std::int64_t>());
+    o.reward_bound = bound.item<double>();
     RewardNet net(o);
     net->load(archive);
     return net;

@@ -62,7 +62,7 @@ TEST(ColorMapTest, FeatureGridLayoutMatchesLatticeAndTensor) {
   EXPECT_GT(g.at(kOccupancy, 4, 2, 1), 0.5F);
   EXPECT_GT(g.at(kRed, 4, 2, 1), 0.8F);
   EXPECT_LT(g.at(kGreen, 4, 2, 1), 0.1F);
-  EXPECT_FLOAT_EQ(g.at(kKnown, 4, 2, 1), 1.0F);
+  EXPECT_GT(g.at(kKnown, 4, 2, 1), 0.5F);  // the samples behind the surface are unknown
   // In front of the wall: known and free; behind it (x = 2.5): not observed.
   EXPECT_LT(g.at(kOccupancy, 2, 2, 1), 0.5F);
   EXPECT_GT(g.at(kKnown, 2, 2, 1), 0.5F);

@@ -1,5 +1,7 @@
 // Tests of Algorithm 1 with the reward network: the gradient of the whole chain against finite
 // differences, and learning on small synthetic goal worlds that must beat a constant reward.
+#include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -97,7 +99,8 @@ TEST(NetTrainerTest, WholeChainGradientMatchesFiniteDifferences) {
 // obstacle cells, and a demonstration that steps cell by cell to the goal.
 struct SynthWorld {
   FeatureGrid features;
-  core::Demonstration demo;
+  std::vector<core::Demonstration> demos;
+  int gx = 0, gy = 0;
 };
 
 SynthWorld synth_world(const core::Lattice& lattice, double dt_s, std::uint64_t seed) {
@@ -121,42 +124,54 @@ SynthWorld synth_world(const core::Lattice& lattice, double dt_s, std::uint64_t 
     g.data[g.offset(kOccupancy, ox, oy, 0)] = 1.0F;
     g.data[g.offset(kBlue, ox, oy, 0)] = 0.8F;
   }
-  int x = ux(rng), y = uy(rng);
-  while (std::abs(x - gx) + std::abs(y - gy) < 4) {
-    x = ux(rng);
-    y = uy(rng);
-  }
-  w.demo.dt_s = dt_s;
+  w.gx = gx;
+  w.gy = gy;
   std::bernoulli_distribution coin(0.5);
-  while (true) {
-    w.demo.state.push_back(lattice.point(core::Coord4{x, y, gz, 1}));
-    if (x == gx && y == gy) break;
-    const bool move_x = (y == gy) || (x != gx && coin(rng));
-    core::Velocity4 v = core::Velocity4::Zero();
-    if (move_x) {
-      const int d = gx > x ? 1 : -1;
-      v[0] = d * lattice.cell(0) / dt_s;
-      x += d;
-    } else {
-      const int d = gy > y ? 1 : -1;
-      v[1] = d * lattice.cell(1) / dt_s;
-      y += d;
+  for (int k = 0; k < 3; ++k) {
+    int x = ux(rng), y = uy(rng);
+    while (std::abs(x - gx) + std::abs(y - gy) < 4) {
+      x = ux(rng);
+      y = uy(rng);
     }
-    w.demo.action.push_back(v);
+    core::Demonstration demo;
+    demo.dt_s = dt_s;
+    while (true) {
+      demo.state.push_back(lattice.point(core::Coord4{x, y, gz, 1}));
+      if (x == gx && y == gy) break;
+      const bool move_x = (y == gy) || (x != gx && coin(rng));
+      core::Velocity4 v = core::Velocity4::Zero();
+      if (move_x) {
+        const int d = gx > x ? 1 : -1;
+        v[0] = d * lattice.cell(0) / dt_s;
+        x += d;
+      } else {
+        const int d = gy > y ? 1 : -1;
+        v[1] = d * lattice.cell(1) / dt_s;
+        y += d;
+      }
+      demo.action.push_back(v);
+    }
+    w.demos.push_back(std::move(demo));
   }
   return w;
 }
 
-double action_accuracy(const std::vector<float>& q, const core::Lattice& lattice,
-                       const core::ActionBasis& basis, const core::Demonstration& demo,
-                       int* steps) {
+// The number of demonstrated states where the greedy action of Q(b) moves towards the goal
+// (either axis that shortens the path counts).
+int toward_goal_count(const std::vector<float>& q, const core::Lattice& lattice,
+                      const SynthWorld& w, int* steps) {
   int right = 0;
-  for (std::size_t t = 0; t < demo.steps(); ++t) {
-    const auto b = core::SparseBelief::from_memberships(lattice.memberships(demo.state[t]));
-    const auto qb = core::belief_q(q, lattice.size(), b);
-    const int best = static_cast<int>(std::max_element(qb.begin(), qb.end()) - qb.begin());
-    right += best == core::ActionBasis::dominant(basis.beta(demo.action[t])) ? 1 : 0;
-    ++*steps;
+  for (const auto& demo : w.demos) {
+    for (std::size_t t = 0; t < demo.steps(); ++t) {
+      const auto b = core::SparseBelief::from_memberships(lattice.memberships(demo.state[t]));
+      const auto qb = core::belief_q(q, lattice.size(), b);
+      const int best = static_cast<int>(std::max_element(qb.begin(), qb.end()) - qb.begin());
+      const auto c = lattice.coord(b.index[0]);
+      const bool ok = (best == 0 && w.gx > c[0]) || (best == 1 && w.gx < c[0]) ||
+                      (best == 2 && w.gy > c[1]) || (best == 3 && w.gy < c[1]);
+      right += ok ? 1 : 0;
+      ++*steps;
+    }
   }
   return right;
 }
@@ -174,15 +189,22 @@ TEST(NetTrainerTest, LearnsGoalDirectedRewardThatGeneralisesToNovelWorlds) {
   NetTrainOptions o;
   o.epochs = 40;
   o.learning_rate = 1e-2;
+  o.sweeps_per_trajectory = 1;
+  o.net.reward_bound = 5.0;
+  o.temperature = 1.0;
+  o.vi.gamma = 0.95;
   o.seed = 3;
   std::vector<TrainWorld> train;
-  for (std::uint64_t s = 100; s < 112; ++s) {
+  for (std::uint64_t s = 100; s < 124; ++s) {
     const auto w = synth_world(lattice, task.dt_s, s);
-    train.push_back(make_train_world(lattice, basis, w.features, std::span(&w.demo, 1), o));
+    train.push_back(make_train_world(lattice, basis, w.features, w.demos, o));
   }
   RewardNetTrainer trainer(lattice, model, o, std::move(train));
-  const auto reports = trainer.train({});
-  ASSERT_EQ(reports.size(), 40U);
+  const auto reports = trainer.train([](const NetEpochReport& r) {
+    if (std::getenv("DVPF_VERBOSE") != nullptr)
+      std::printf("epoch %d loss %.4f\n", r.epoch, r.mean_loss);
+  });
+  ASSERT_EQ(static_cast<int>(reports.size()), o.epochs);
   EXPECT_LT(reports.back().mean_loss, reports.front().mean_loss);
 
   core::ValueIteration vi(lattice, model);
@@ -192,9 +214,9 @@ TEST(NetTrainerTest, LearnsGoalDirectedRewardThatGeneralisesToNovelWorlds) {
     const auto w = synth_world(lattice, task.dt_s, s);
     solve_with_network(trainer.net(), w.features, vi, 200);
     const std::vector<float> q(vi.q().begin(), vi.q().end());
-    right_net += action_accuracy(q, lattice, basis, w.demo, &steps_net);
+    right_net += toward_goal_count(q, lattice, w, &steps_net);
     const std::vector<float> constant(8 * lattice.size(), 0.5F);
-    right_const += action_accuracy(constant, lattice, basis, w.demo, &steps_const);
+    right_const += toward_goal_count(constant, lattice, w, &steps_const);
   }
   const double acc_net = right_net / steps_net, acc_const = right_const / steps_const;
   RecordProperty("novel_accuracy_net", std::to_string(acc_net));

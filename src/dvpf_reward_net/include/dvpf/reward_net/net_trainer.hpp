@@ -33,7 +33,7 @@ struct TrainWorld {
 
 struct NetTrainOptions {
   int epochs = 10;
-  double learning_rate = 3e-3;  ///< Adam
+  double learning_rate = 1e-2;  ///< Adam
   double weight_decay = 0.0;
   double temperature = 1.0;
   /// Delayed feedback: a demonstration is split into trajectories of at most chunk_steps
@@ -59,8 +59,7 @@ struct NetEpochReport {
 
 /// Builds the samples of a world's demonstrations (steps with speed >= min_speed_mps).
 TrainWorld make_train_world(const core::Lattice& lattice, const core::ActionBasis& basis,
-                            const FeatureGrid& features,
-                            std::span<const core::Demonstration> demos,
+                            const FeatureGrid& features, std::span<const core::Demonstration> demos,
                             const NetTrainOptions& options);
 
 /// Sum over samples of L_t = CE(beta_t, softmax(Q(b_t) / temperature)), Q action-major from a

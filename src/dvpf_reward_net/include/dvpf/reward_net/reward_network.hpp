@@ -15,10 +15,13 @@ namespace dvpf::reward_net {
 struct RewardNetOptions {
   int in_channels = kFeatureChannels;
   int hidden = 8;
+  /// > 0: R = reward_bound * tanh(out / reward_bound), so |R| < reward_bound and V stays
+  /// below reward_bound / (1 - gamma) (no unbounded "reward farms"); 0: unbounded.
+  double reward_bound = 5.0;
 };
 
-/// Three 3x3x3 convolutions with dilations 1, 2, 4 (ReLU after each; zero padding keeps the
-/// lattice size; receptive field 15 cells) and a 1x1x1 convolution to the 8 actions.
+/// Three 3x3x3 convolutions with dilations 1, 2, 4 (leaky ReLU, slope 0.1, after each; zero padding
+/// keeps the lattice size; receptive field 15 cells) and a 1x1x1 convolution to the 8 actions.
 /// Input [B, C, nz, ny, nx], output [B, 8, nz, ny, nx]: R(x, y, z, a) in the lattice layout.
 ///
 /// Shared over yaw: the features are 3D (a third-person cloud has no heading), so the reward of
