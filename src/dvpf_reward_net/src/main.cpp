@@ -212,6 +212,27 @@ struct Scores {
   GoalScore dvpf, vanilla, handcrafted;
 };
 
+/// The vanilla QMDP-RCNN's tabular reward learned from `demos` (one-hot targets, nearest-cell
+/// beliefs), its Q after the learner's final sweeps.
+std::vector<float> train_vanilla(std::span<const core::Demonstration> demos, const Params& params) {
+  const auto& task = params.task;
+  core::RewardTrainOptions vo;
+  vo.target = core::RewardTrainOptions::Target::kOneHot;
+  vo.belief = core::RewardTrainOptions::BeliefSource::kNearestCell;
+  vo.epochs = params.vanilla_epochs;
+  vo.vi = params.train.vi;
+  vo.steps.min_window_speed_mps = task.min_speed_mps;
+  vo.steps.speed_window_s = task.dt_s;
+  core::RewardLearner vanilla(goal_lattice(task), goal_transition_model(task), goal_basis(task),
+                              vo);
+  vanilla.add_demonstrations(demos);
+  vanilla.train();
+  return {vanilla.planner().q().begin(), vanilla.planner().q().end()};
+}
+
+/// vanilla_q empty: the vanilla reward is learned per world from the world's own
+/// demonstrations (training worlds, as the paper's tabular baseline); otherwise vanilla_q
+/// (learned from every training world) flies every world.
 Scores evaluate_worlds(const std::vector<GoalWorld>& worlds, RewardNet& net,
                        const std::vector<float>& vanilla_q, const Params& params, double mean_speed,
                        const std::string& what) {
@@ -233,8 +254,9 @@ Scores evaluate_worlds(const std::vector<GoalWorld>& worlds, RewardNet& net,
     core::VectorPolicyField dvpf(lattice, basis, {vi.q().begin(), vi.q().end()}, speed,
                                  core::PolicyKind::kDvpf, po);
     s.dvpf.add(evaluate_goal_policy(dvpf, w, task, params.starts, seed));
-    core::VectorPolicyField vanilla(lattice, basis, vanilla_q, speed, core::PolicyKind::kVanilla,
-                                    po);
+    core::VectorPolicyField vanilla(lattice, basis,
+                                    vanilla_q.empty() ? train_vanilla(w.demos, params) : vanilla_q,
+                                    speed, core::PolicyKind::kVanilla, po);
     s.vanilla.add(evaluate_goal_policy(vanilla, w, task, params.starts, seed));
     vi.reset();
     const auto hr = handcrafted_reward(w.features, lattice);
@@ -266,8 +288,9 @@ int run_evaluate(std::span<const std::string> args) {
   int starts = -1;
   io::ArgParser p("dvpf_reward_net evaluate-goal",
                   "Paper Table 3: flies the network's DVPF field, the tabular vanilla QMDP-RCNN\n"
-                  "(trained here on the training worlds' demonstrations, one-hot targets,\n"
-                  "nearest-cell beliefs) and a hand-written reward (red goal attracts, occupied\n"
+                  "(trained here: per training world on its demonstration, in novel worlds on\n"
+                  "all of them; one-hot targets, nearest-cell beliefs) and a hand-written reward "
+                  "(red goal attracts, occupied\n"
                   "voxels repel; same VI, same field) on the simulator from several starts per\n"
                   "world, in the training worlds and in novel worlds from disjoint seeds.\n"
                   "Success: ending within 0.5 m (0.1 of the 5 m arena) of the goal centre; the\n"
@@ -304,16 +327,9 @@ int run_evaluate(std::span<const std::string> args) {
   const auto train = load_or_make_worlds(task, world_files, demo_files, train_list, true, "train");
   const auto novel = load_or_make_worlds(task, {}, {}, novel_list, false, "novel");
 
-  // The vanilla QMDP-RCNN: one tabular reward from every training demonstration.
-  const core::Lattice lattice = goal_lattice(task);
+  // The vanilla QMDP-RCNN: in each training world a tabular reward from that world's
+  // demonstration; in novel worlds (no demonstrations) the tabular reward from all of them.
   const core::ActionBasis basis = goal_basis(task);
-  core::RewardTrainOptions vo;
-  vo.target = core::RewardTrainOptions::Target::kOneHot;
-  vo.belief = core::RewardTrainOptions::BeliefSource::kNearestCell;
-  vo.epochs = params.vanilla_epochs;
-  vo.vi = params.train.vi;
-  vo.steps.min_window_speed_mps = task.min_speed_mps;
-  vo.steps.speed_window_s = task.dt_s;
   std::vector<core::Demonstration> demos;
   double speed_sum = 0.0;
   std::size_t speed_n = 0;
@@ -327,15 +343,10 @@ int run_evaluate(std::span<const std::string> args) {
       }
     }
   }
-  core::RewardLearner vanilla(lattice, goal_transition_model(task), basis, vo);
-  vanilla.add_demonstrations(demos);
-  vanilla.train([](const core::RewardEpochReport& r) {
-    io::log_info("vanilla epoch ", r.epoch, ": loss ", r.mean_loss);
-  });
-  const std::vector<float> vanilla_q(vanilla.planner().q().begin(), vanilla.planner().q().end());
+  const std::vector<float> vanilla_q = train_vanilla(demos, params);
   const double mean_speed = speed_n > 0 ? speed_sum / static_cast<double>(speed_n) : 1.0;
 
-  const Scores st = evaluate_worlds(train, net, vanilla_q, params, mean_speed, "train");
+  const Scores st = evaluate_worlds(train, net, {}, params, mean_speed, "train");
   const Scores sn = evaluate_worlds(novel, net, vanilla_q, params, mean_speed, "novel");
   std::ostringstream out;
   io::JsonWriter j(out);
