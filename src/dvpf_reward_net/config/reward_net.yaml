@@ -14,6 +14,7 @@ task:
   dt_s: 0.24
   move_probability: 0.9
   clouds_per_world: 1
+  demos_per_world: 1
   map_resolution_m: 0.1
   downsample_leaf_m: 0.05
 evaluate:

@@ -94,7 +94,28 @@ GoalWorld make_goal_world(const GoalTaskOptions& options, std::uint64_t seed, bo
     sim::Simulator simulator(sim_config(w.world, *w.world.start_m, s));
     const auto demo = sim::fly_to_goal(simulator, gp);
     if (!demo || !demo->completed || demo->collided) continue;
-    if (with_demo) w.demos.push_back(to_core_demonstration(*demo, options.dt_s));
+    if (with_demo) {
+      w.demos.push_back(to_core_demonstration(*demo, options.dt_s));
+      std::mt19937_64 rng(s ^ 0x9e3779b97f4a7c15ULL);
+      const auto& a = w.world.arena;
+      std::uniform_real_distribution<double> ux(a.min_m.x() + 0.6, a.max_m.x() - 0.6);
+      std::uniform_real_distribution<double> uy(a.min_m.y() + 0.6, a.max_m.y() - 0.6);
+      std::uniform_real_distribution<double> uz(options.generator.min_altitude_m,
+                                                options.generator.max_altitude_m);
+      for (int k = 1, tries = 0;
+           k < options.demos_per_world && tries < 20 * options.demos_per_world; ++tries) {
+        const Eigen::Vector3d start(ux(rng), uy(rng), uz(rng));
+        if (w.world.obstacle_distance_m(start) < 0.5 ||
+            (start - w.world.goal->center_m).norm() < 1.5) {
+          continue;
+        }
+        sim::Simulator extra(sim_config(w.world, start, s + static_cast<std::uint64_t>(k)));
+        const auto d = sim::fly_to_goal(extra, gp);
+        if (!d || !d->completed || d->collided) continue;
+        w.demos.push_back(to_core_demonstration(*d, options.dt_s));
+        ++k;
+      }
+    }
     w.features = world_features(options, w.world, s);
     return w;
   }

@@ -64,9 +64,12 @@ void load_params(const std::string& path, Params& p) {
     if (t["seed"]) p.train.seed = r.value<std::uint64_t>(t["seed"], "train.seed", "an integer");
   }
   if (const auto t = root["task"]) {
-    r.check_keys(
-        t, "task",
-        {"dt_s", "move_probability", "clouds_per_world", "map_resolution_m", "downsample_leaf_m"});
+    r.check_keys(t, "task",
+                 {"dt_s", "move_probability", "clouds_per_world", "map_resolution_m",
+                  "downsample_leaf_m", "demos_per_world"});
+    if (t["demos_per_world"])
+      p.task.demos_per_world =
+          r.value<int>(t["demos_per_world"], "task.demos_per_world", "an integer");
     if (t["dt_s"]) p.task.dt_s = r.value<double>(t["dt_s"], "task.dt_s", "a number");
     if (t["move_probability"])
       p.task.move_probability =

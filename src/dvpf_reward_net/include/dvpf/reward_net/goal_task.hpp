@@ -34,6 +34,9 @@ struct GoalTaskOptions {
   int clouds_per_world = 1;
   /// Demonstration steps slower than this [m/s] are not trained on.
   double min_speed_mps = 0.05;
+  /// Expert demonstrations per world: the first from the world's start, the others from
+  /// random collision-free starts (seeded by the world's seed).
+  int demos_per_world = 1;
   /// Expert cruise speed [m/s].
   double cruise_speed_mps = 0.6;
   /// Success radii around the goal centre [m] (0.1 and 0.05 of the 5 m arena).
@@ -71,7 +74,8 @@ FeatureGrid world_features(const GoalTaskOptions& options, const sim::World& wor
                            std::uint64_t seed, ColorMap* map_out = nullptr);
 
 /// A world from `seed`: redraws (seed, seed + 1'000'003, ...) until the expert reaches the
-/// goal, flies one demonstration (when with_demo) and builds the features. Deterministic.
+/// goal, flies demos_per_world demonstrations (when with_demo) and builds the features.
+/// Deterministic.
 GoalWorld make_goal_world(const GoalTaskOptions& options, std::uint64_t seed, bool with_demo);
 
 /// The baseline a roboticist would write first: R(s, a) = goal_reward where the cell looks red
