@@ -1,6 +1,7 @@
 // dvpf_reward_net: paper Table 3. `reward-net` trains the reward network on goal-directed
 // demonstrations in many worlds; `evaluate-goal` flies DVPF (network reward), the tabular
 // vanilla QMDP-RCNN and a hand-written reward in training and novel worlds.
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <iomanip>
@@ -249,11 +250,19 @@ Scores evaluate_worlds(const std::vector<GoalWorld>& worlds, RewardNet& net,
   core::PolicyOptions po;
   po.temperature = params.train.temperature;
   Scores s;
+  double peak_distance_sum = 0.0;
   for (std::size_t i = 0; i < worlds.size(); ++i) {
     check_stop();
     const auto& w = worlds[i];
     const std::uint64_t seed = 77 + i;
     solve_with_network(net, w.features, vi, params.solve_sweeps);
+    {
+      // Diagnostic: where the network's value peaks, against the goal.
+      const auto v = vi.value();
+      const auto best = static_cast<std::size_t>(std::max_element(v.begin(), v.end()) - v.begin());
+      const core::State4 p = lattice.point(best);
+      peak_distance_sum += (p.head<3>() - w.world.goal->center_m).norm();
+    }
     core::VectorPolicyField dvpf(lattice, basis, {vi.q().begin(), vi.q().end()}, speed,
                                  core::PolicyKind::kDvpf, po);
     s.dvpf.add(evaluate_goal_policy(dvpf, w, task, params.starts, seed));
@@ -271,6 +280,9 @@ Scores evaluate_worlds(const std::vector<GoalWorld>& worlds, RewardNet& net,
     io::log_info(what, " world ", i + 1, "/", worlds.size(), ": success dvpf ", s.dvpf.success,
                  " vanilla ", s.vanilla.success, " hand-written ", s.handcrafted.success);
   }
+  io::log_info(what, ": the network's V peaks on average ",
+               peak_distance_sum / static_cast<double>(std::max<std::size_t>(1, worlds.size())),
+               " m from the goal centre");
   return s;
 }
 
