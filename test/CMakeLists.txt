@@ -32,6 +32,9 @@ if(BUILD_TESTING)
   find_package(dvpf_planner QUIET)
   find_package(dvpf_learner QUIET)
   include(closed_loop/closed_loop_tests.cmake)
+  # Two hosts (network namespaces) with a deployment file: two_host/.
+  find_package(dvpf_launch QUIET)
+  include(two_host/two_host_tests.cmake)
   # Malformed samples on every node input (both vendors on the rogue side): malformed/.
   include(malformed/malformed_tests.cmake)
 endif()

@@ -7,13 +7,14 @@ dvpf_find_package(dvpf_io)
 dvpf_find_package(yaml-cpp)
 
 dvpf_add_library(dvpf_launch_lib STATIC NO_INSTALL
-  SOURCES src/launch_file.cpp src/launcher.cpp
+  SOURCES src/launch_file.cpp src/launcher.cpp src/deployment.cpp
   PUBLIC dvpf_io::dvpf_io PRIVATE yaml-cpp)
 dvpf_add_executable(dvpf_launch SOURCES src/main.cpp LIBS dvpf_launch_lib dvpf_io::dvpf_io)
 
 include(CTest)
 if(BUILD_TESTING)
-  dvpf_add_gtest(dvpf_launch_file_test SOURCES test/launch_file_test.cpp LIBS dvpf_launch_lib)
+  dvpf_add_gtest(dvpf_launch_file_test SOURCES test/launch_file_test.cpp test/deployment_test.cpp
+    LIBS dvpf_launch_lib)
   target_compile_definitions(dvpf_launch_file_test PRIVATE
     DVPF_LAUNCH_REPO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
   dvpf_add_gtest(dvpf_launch_process_test SOURCES test/launcher_test.cpp LIBS dvpf_launch_lib)

@@ -1,9 +1,12 @@
 // dvpf_launch FILE.yaml: starts the nodes of a launch file and supervises them (launcher.hpp).
 #include <signal.h>
+#include <unistd.h>
 
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <system_error>
 #include <set>
 #include <string>
 #include <vector>
@@ -11,6 +14,7 @@
 #include "dvpf/io/args.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
+#include "dvpf/launch/deployment.hpp"
 #include "dvpf/launch/launch_file.hpp"
 #include "dvpf/launch/launcher.hpp"
 
@@ -20,12 +24,24 @@ namespace dl = dvpf::launch;
 
 namespace {
 
-constexpr const char* kUsage = "dvpf_launch FILE.yaml";
+constexpr const char* kUsage =
+    "dvpf_launch FILE.yaml [--deployment DEPLOY.yaml --host NAME]\n"
+    "       dvpf_launch --deployment DEPLOY.yaml --host NAME --dds-config-dir DIR --print-dds-env";
+
+// Removes a folder this process made when it goes out of scope.
+struct OwnedDir {
+  fs::path path;
+  ~OwnedDir() {
+    std::error_code ec;
+    if (!path.empty()) fs::remove_all(path, ec);
+  }
+};
 
 int run(int argc, char** argv) {
   std::vector<std::string> all(argv + 1, argv + argc);
   // The one positional argument: the first one that is neither an option nor its value.
-  const std::set<std::string> with_value = {"--stop-timeout", "--prefix", "--log-level"};
+  const std::set<std::string> with_value = {"--stop-timeout", "--prefix", "--log-level",
+                                            "--deployment", "--host", "--dds-config-dir"};
   std::string file;
   std::vector<std::string> options;
   for (std::size_t i = 0; i < all.size(); ++i) {
@@ -43,6 +59,8 @@ int run(int argc, char** argv) {
   double stop_timeout_s = -1.0;
   std::vector<std::string> prefixes;
   bool check = false;
+  std::string deployment_file, host, dds_config_dir;
+  bool print_dds_env = false;
   io::ArgParser parser(
       std::string(kUsage),
       "Starts the nodes of a launch file (YAML), prefixes their output with their "
@@ -54,14 +72,50 @@ int run(int argc, char** argv) {
                 &stop_timeout_s);
   parser.list("--prefix", "DIR", "extra install prefixes to search for executables", &prefixes);
   parser.flag("--check", "resolve every executable, print the command lines and exit", &check);
+  parser.option("--deployment", "FILE",
+                "deployment file (deployment.hpp): the nodes get DDS configuration generated "
+                "for --host (unicast peers, its address, both vendors)",
+                &deployment_file);
+  parser.option("--host", "NAME", "this host's name in the deployment file", &host);
+  parser.option("--dds-config-dir", "DIR",
+                "where the generated DDS configuration is written (default: a temporary "
+                "folder removed on exit)",
+                &dds_config_dir);
+  parser.flag("--print-dds-env",
+              "write the DDS configuration for --host into --dds-config-dir, print the "
+              "environment (export lines) that makes tools on this host use it, and exit",
+              &print_dds_env);
   io::add_log_level_option(parser);
   if (!parser.parse(options)) {
     std::cout << parser.help();
     return 0;
   }
+  if (deployment_file.empty() != host.empty()) {
+    throw io::UsageError("--deployment and --host go together");
+  }
+  std::map<std::string, std::string> dds_env;
+  OwnedDir owned;
+  if (!deployment_file.empty()) {
+    const dl::Deployment deployment = dl::load_deployment(deployment_file);
+    deployment.host(host);  // names the known hosts when it is not one of them
+    if (dds_config_dir.empty()) {
+      if (print_dds_env) throw io::UsageError("--print-dds-env needs --dds-config-dir");
+      owned.path = fs::temp_directory_path() /
+                   ("dvpf_dds_" + host + "_" + std::to_string(::getpid()));
+      dds_config_dir = owned.path.string();
+    }
+    dds_env = dl::write_dds_config(deployment, host, dds_config_dir);
+    if (print_dds_env) {
+      for (const auto& [k, v] : dds_env) std::cout << "export " << k << "='" << v << "'\n";
+      return 0;
+    }
+  } else if (print_dds_env) {
+    throw io::UsageError("--print-dds-env needs --deployment and --host");
+  }
   if (file.empty()) throw io::UsageError("missing the launch file (FILE.yaml)");
 
-  const dl::LaunchFile launch = dl::load_launch_file(file);
+  dl::LaunchFile launch = dl::load_launch_file(file);
+  for (const auto& [k, v] : dds_env) launch.env[k] = v;
   std::vector<fs::path> extra(prefixes.begin(), prefixes.end());
   const dl::SearchPath search = dl::SearchPath::from_environment(extra);
   std::vector<fs::path> executables;

@@ -22,6 +22,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <map>
@@ -219,6 +220,16 @@ class Core {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->sendBufferSize = kSocketBufferBytes;
     udp->receiveBufferSize = kSocketBufferBytes;
+    // Unicast discovery (a deployment's generated profile, dvpf_launch --deployment): initial
+    // peers without a port are announced to this many participant ids per host (default 4).
+    if (const char* range = std::getenv("DVPF_FASTDDS_PEERS_RANGE"); range != nullptr) {
+      const long n = std::strtol(range, nullptr, 10);
+      if (n < 1 || n > 100) {
+        throw TransportError(std::string("fastdds: DVPF_FASTDDS_PEERS_RANGE='") + range +
+                             "' is not an integer in [1, 100]");
+      }
+      udp->maxInitialPeersRange = static_cast<std::uint32_t>(n);
+    }
     pq.transport().user_transports.push_back(udp);
     pq.transport().send_socket_buffer_size = kSocketBufferBytes;
     pq.transport().listen_socket_buffer_size = kSocketBufferBytes;

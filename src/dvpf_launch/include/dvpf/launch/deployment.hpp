@@ -1,0 +1,66 @@
+// Deployment files: which hosts run DVPF and how their DDS participants find each other.
+// From one file, every host gets generated DDS configuration (unicast peers, no multicast,
+// its own address), for both vendors; nothing is hand-edited per host.
+//
+//   name: lab                        # optional, shown in messages
+//   multicast: false                 # default false: discovery by unicast peers only
+//   participants_per_host: 32        # default 32: DDS participants (nodes and tools) one host
+//                                    # may run; sizes the unicast discovery port range
+//   hosts:
+//     - name: drone                  # required, unique, [A-Za-z0-9_.-]+
+//       address: 198.18.0.1          # required: the IPv4 address the others reach it at
+//       role: drone                  # optional: drone | ground_station (documentation)
+//     - name: ground
+//       address: 198.18.0.2
+//       role: ground_station
+//
+// Unknown keys and wrong types are errors naming the file and the key path.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace dvpf::launch {
+
+struct DeploymentHost {
+  std::string name;
+  std::string address;  ///< dotted IPv4
+  std::string role;     ///< may be empty
+};
+
+struct Deployment {
+  std::string name;
+  std::filesystem::path source;
+  bool multicast = false;
+  int participants_per_host = 32;
+  std::vector<DeploymentHost> hosts;
+
+  /// The host called `name`. Throws LaunchError naming the file and the known hosts.
+  const DeploymentHost& host(std::string_view name) const;
+};
+
+/// Parses YAML text (`source` names it in errors). Throws LaunchError.
+Deployment parse_deployment(std::string_view yaml, const std::filesystem::path& source);
+/// Reads and parses a file. Throws LaunchError.
+Deployment load_deployment(const std::filesystem::path& path);
+
+/// Cyclone DDS configuration (XML) for the participants on `host`: its address as the one
+/// interface, every host of the deployment as a unicast peer, multicast as the file says,
+/// automatic participant indices up to participants_per_host. Cyclone applies it after the
+/// transport's built-in settings (CYCLONEDDS_URI is appended to them).
+std::string cyclonedds_config(const Deployment& d, std::string_view host);
+
+/// Fast DDS XML profile (the default participant profile) for `host`: every host as an
+/// initial peer over the participants_per_host port range, metatraffic and user data on the
+/// host's address (unicast, so no multicast).
+std::string fastdds_profile(const Deployment& d, std::string_view host);
+
+/// Writes both files into `dir` (created) and returns the environment that makes every DVPF
+/// node and tool on that host use them: CYCLONEDDS_URI, FASTRTPS_DEFAULT_PROFILES_FILE.
+std::map<std::string, std::string> write_dds_config(const Deployment& d, std::string_view host,
+                                                    const std::filesystem::path& dir);
+
+}  // namespace dvpf::launch

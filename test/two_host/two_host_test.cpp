@@ -1,0 +1,233 @@
+// Two hosts (network namespaces joined by a veth pair with multicast off): the drone runs the
+// vehicle link (simulator) and the planner on board (the circle expert) under dvpf_launch
+// with DDS configuration generated from a deployment file; the ground station watches the
+// pose and the vehicle status with dvpf_topic, configured from the same file. Only unicast
+// discovery can work across this link. Per vendor; each case leases its DDS domain id.
+//
+// The link-cut drill (issue 14, planner on board): the link is cut for 5 s in mid-flight.
+// The ground sees the loss (a gap of about 5 s in the poses it receives) and the recovery;
+// the flight is not disturbed (no failsafe event on the drone, the vehicle kept flying the
+// circle: it moved during the cut).
+//
+// Needs root for the namespaces; skips with the reason otherwise.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "../common/netns.hpp"
+#include "../common/node_process.hpp"
+#include "dvpf/transport/domain_lease.hpp"
+#include "dvpf/transport/factory.hpp"
+
+namespace dvpf {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using testing::NetnsPair;
+using testing::NodeProcess;
+using testing::wait_until;
+
+struct PoseRow {
+  std::int64_t stamp_ns = 0;
+  double x = 0.0, y = 0.0;
+};
+
+// Rows of `dvpf_topic echo --csv --field header.stamp_ns x_m y_m` (header line skipped).
+std::vector<PoseRow> pose_rows(const std::string& log) {
+  std::vector<PoseRow> rows;
+  static const std::regex kRow("^(-?[0-9]+),(-?[0-9.eE+-]+),(-?[0-9.eE+-]+)$");
+  std::istringstream in(log);
+  std::string line;
+  std::smatch m;
+  while (std::getline(in, line)) {
+    if (std::regex_match(line, m, kRow)) {
+      rows.push_back({std::stoll(m[1]), std::stod(m[2]), std::stod(m[3])});
+    }
+  }
+  return rows;
+}
+
+class TwoHostTest : public ::testing::TestWithParam<transport::Vendor> {
+ protected:
+  void SetUp() override {
+    vendor_ = transport::to_string(GetParam());
+    net_ = std::make_unique<NetnsPair>(GetParam() == transport::Vendor::kCycloneDds ? "c" : "f");
+    if (!net_->available()) {
+      GTEST_SKIP() << "two-host tests need network namespaces: " << net_->why_not();
+    }
+    dir_ = fs::temp_directory_path() /
+           ("dvpf_two_host_" + std::to_string(::getpid()) + "_" + vendor_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "deployment.yaml")
+        << "name: two_host_test\nparticipants_per_host: 8\nhosts:\n"
+        << "  - {name: drone, address: " << net_->a().address << ", role: drone}\n"
+        << "  - {name: ground, address: " << net_->b().address << ", role: ground_station}\n";
+    std::ofstream(dir_ / "vehicle_link.yaml")
+        << "mocap: {dropout_probability: 0.0}\nrates: {status_hz: 10, heartbeat_hz: 5}\n";
+    std::ofstream(dir_ / "planner.yaml")
+        << "mode: expert\ninput: pose\nheartbeat_hz: 5.0\n"
+        << "expert: {center_m: [0.0, 0.0, 1.0], radius_m: 0.8, speed_mps: 0.35, laps: 20,"
+           " land_at_end: false}\n";
+    std::ofstream(dir_ / "drone.yaml")
+        << "name: drone_test\ndds: " << vendor_ << "\ndomain_id: " << lease_.id()
+        << "\nstop_timeout_s: 10\nnodes:\n"
+        << "  - {name: vehicle_link, executable: " << DVPF_VEHICLE_LINK_EXE
+        << ", params: vehicle_link.yaml}\n"
+        << "  - {name: planner, executable: " << DVPF_PLANNER_EXE << ", params: planner.yaml}\n";
+    // The ground station's environment, from the same deployment file.
+    NodeProcess env_cmd("dds_env",
+                        {DVPF_LAUNCH_EXE, "--deployment", (dir_ / "deployment.yaml").string(),
+                         "--host", "ground", "--dds-config-dir", (dir_ / "ground").string(),
+                         "--print-dds-env"},
+                        dir_ / "ground_env.txt");
+    ASSERT_EQ(env_cmd.stop(30s, 0), 0) << env_cmd.log();
+    static const std::regex kExport("^export ([A-Z_]+)='([^']*)'$");
+    std::istringstream in(env_cmd.log());
+    std::string line;
+    std::smatch m;
+    while (std::getline(in, line)) {
+      if (std::regex_match(line, m, kExport)) ground_env_.push_back(m[1].str() + "=" + m[2].str());
+    }
+    ASSERT_EQ(ground_env_.size(), 3U) << env_cmd.log();
+  }
+  void TearDown() override {
+    for (auto it = procs_.rbegin(); it != procs_.rend(); ++it) {
+      if ((*it)->alive()) (*it)->stop(15s);
+    }
+    if (HasFailure()) {
+      for (auto& p : procs_) std::cerr << "---- " << p->name() << " ----\n" << p->log() << "\n";
+    }
+    procs_.clear();
+    net_.reset();
+    if (!HasFailure() && !dir_.empty()) fs::remove_all(dir_);
+  }
+
+  NodeProcess& start_drone() {
+    procs_.push_back(std::make_unique<NodeProcess>(
+        "drone",
+        NetnsPair::in(net_->a(), {DVPF_LAUNCH_EXE, (dir_ / "drone.yaml").string(), "--deployment",
+                                  (dir_ / "deployment.yaml").string(), "--host", "drone",
+                                  "--dds-config-dir", (dir_ / "drone").string()}),
+        dir_ / "drone.log"));
+    return *procs_.back();
+  }
+  /// dvpf_topic on the ground host with the deployment's DDS configuration.
+  NodeProcess& start_ground_topic(const std::string& name, std::vector<std::string> args) {
+    std::vector<std::string> argv{"/usr/bin/env"};
+    argv.insert(argv.end(), ground_env_.begin(), ground_env_.end());
+    argv.push_back(DVPF_TOPIC_EXE);
+    argv.insert(argv.end(), args.begin(), args.end());
+    argv.insert(argv.end(), {"--dds", vendor_, "--domain-id", lease_.id_string()});
+    procs_.push_back(
+        std::make_unique<NodeProcess>(name, NetnsPair::in(net_->b(), argv), dir_ / (name + ".log")));
+    return *procs_.back();
+  }
+
+  std::string vendor_;
+  transport::DomainLease lease_;
+  std::unique_ptr<NetnsPair> net_;
+  fs::path dir_;
+  std::vector<std::string> ground_env_;
+  std::vector<std::unique_ptr<NodeProcess>> procs_;
+};
+
+// Tests that the ground station receives the drone's poses over unicast only, that a 5 s cut
+// of the link shows on the ground as a gap of about 5 s and a recovery, and that the flight
+// on board is not disturbed: the vehicle moved along the circle during the cut and the
+// vehicle link never entered its failsafe.
+TEST_P(TwoHostTest, GroundSeesTheDroneAndACutDoesNotDisturbTheFlight) {
+  NodeProcess& drone = start_drone();
+  NodeProcess& poses = start_ground_topic(
+      "ground_pose", {"echo", "dvpf/vehicle/pose", "--type", "dvpf_msgs::PoseStamped", "--csv",
+                      "--field", "header.stamp_ns", "x_m", "y_m"});
+  // Discovery across the link, by unicast (multicast is off on the veth pair).
+  ASSERT_TRUE(wait_until([&] { return pose_rows(poses.log()).size() > 300; }, 60s))
+      << "no poses from the drone on the ground host";
+  ASSERT_TRUE(drone.alive());
+
+  // The drill: cut the link for 5 s.
+  const auto before_cut = pose_rows(poses.log()).size();
+  ASSERT_TRUE(net_->set_link(false));
+  const auto cut_start = testing::Clock::now();
+  ASSERT_TRUE(wait_until([&] { return testing::Clock::now() - cut_start >= 5s; }, 10s));
+  const auto during_cut = pose_rows(poses.log()).size();
+  ASSERT_TRUE(net_->set_link(true));
+  // Recovery: poses flow again (DDS rediscovers or resumes on its own).
+  ASSERT_TRUE(wait_until([&] { return pose_rows(poses.log()).size() > during_cut + 300; }, 60s))
+      << "the ground did not receive poses again after the link came back";
+  ASSERT_TRUE(drone.alive()) << "the drone's launcher died";
+
+  // The status after the cut, from the ground: not in failsafe.
+  NodeProcess& status = start_ground_topic(
+      "ground_status", {"echo", "dvpf/vehicle/status", "--type", "dvpf_msgs::VehicleStatus",
+                        "--count", "3", "--field", "failsafe_active", "rejected_commands"});
+  ASSERT_TRUE(wait_until([&] { return !status.alive(); }, 30s)) << "no vehicle status";
+  EXPECT_EQ(status.stop(1s), 0) << status.log();
+  EXPECT_EQ(status.log().find("failsafe_active: true"), std::string::npos) << status.log();
+
+  EXPECT_EQ(poses.stop(10s), 0) << "dvpf_topic echo did not exit cleanly";
+  EXPECT_EQ(drone.stop(30s), 0) << "the drone's launcher did not stop cleanly";
+
+  // The gap the ground saw: the largest jump between consecutive received pose stamps.
+  const std::vector<PoseRow> rows = pose_rows(poses.log());
+  std::size_t gap_at = 0;
+  std::int64_t gap_ns = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].stamp_ns - rows[i - 1].stamp_ns > gap_ns) {
+      gap_ns = rows[i].stamp_ns - rows[i - 1].stamp_ns;
+      gap_at = i;
+    }
+  }
+  // Did the vehicle fly on during the cut? On the circle (centre (0, 0), 0.8 m, 0.35 m/s) the
+  // angle advances at 0.4375 rad/s; compare the advance across the gap with that (either
+  // direction). A vehicle that stopped advances 0, which is at least 1 rad off for any gap
+  // in [4, 12] s.
+  constexpr double kOmega = 0.35 / 0.8;
+  auto wrap = [](double a) { return std::remainder(a, 2.0 * std::numbers::pi); };
+  const double advance = wrap(std::atan2(rows[gap_at].y, rows[gap_at].x) -
+                              std::atan2(rows[gap_at - 1].y, rows[gap_at - 1].x));
+  const double expected = kOmega * static_cast<double>(gap_ns) * 1e-9;
+  const double phase_error =
+      std::min(std::abs(wrap(advance - expected)), std::abs(wrap(advance + expected)));
+  const double r_after = std::hypot(rows[gap_at].x, rows[gap_at].y);
+  std::smatch m;
+  const std::string drone_log = drone.log();
+  std::uint64_t failsafe_events = 99;
+  if (std::regex_search(drone_log, m, std::regex("failsafe events ([0-9]+)"))) {
+    failsafe_events = std::stoull(m[1]);
+  }
+  std::cout << "[measured] " << vendor_ << " two hosts: " << rows.size() << " poses on the ground ("
+            << before_cut << " before the cut, " << during_cut - before_cut
+            << " while it began), largest gap " << static_cast<double>(gap_ns) * 1e-9
+            << " s, angle advanced " << advance << " rad across it (flying on: " << expected
+            << " mod 2 pi; phase error " << phase_error << " rad, radius " << r_after
+            << " m); failsafe events on the drone "
+            << failsafe_events << "\n";
+  // The loss shows: a gap of at least 4 s (5 s cut, minus what was in flight), recovered
+  // within 7 s of the link's return; poses after it. The vehicle flew on along the circle.
+  EXPECT_GT(gap_ns, 4'000'000'000LL);
+  EXPECT_LT(gap_ns, 12'000'000'000LL);
+  EXPECT_LT(gap_at + 100, rows.size()) << "no recovery after the gap";
+  EXPECT_NEAR(r_after, 0.8, 0.25) << "not on the circle after the cut";
+  EXPECT_LT(phase_error, 0.5) << "the vehicle did not fly on along the circle during the cut";
+  EXPECT_EQ(failsafe_events, 0U) << "the cut of the ground link disturbed the flight";
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, TwoHostTest,
+                         ::testing::Values(transport::Vendor::kCycloneDds,
+                                           transport::Vendor::kFastDds),
+                         [](const auto& info) { return transport::to_string(info.param); });
+
+}  // namespace
+}  // namespace dvpf

@@ -1,0 +1,18 @@
+# Two-host integration tests (test/two_host): network namespaces joined by a veth pair, the
+# drone's nodes under dvpf_launch with a deployment file in one, dvpf_topic on the ground in
+# the other. Need root (CI runs as root); skip with the reason otherwise.
+include_guard(GLOBAL)
+
+if(NOT dvpf_vehicle_link_FOUND OR NOT dvpf_planner_FOUND OR NOT dvpf_topic_FOUND
+   OR NOT dvpf_launch_FOUND)
+  message(STATUS "two_host tests skipped: dvpf_vehicle_link, dvpf_planner, dvpf_topic or dvpf_launch not found")
+  return()
+endif()
+dvpf_add_gtest(dvpf_two_host_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/two_host_test.cpp
+  LIBS dvpf_transport::dvpf_transport dvpf_transport_dds::dvpf_transport_dds)
+target_compile_definitions(dvpf_two_host_test PRIVATE
+  DVPF_VEHICLE_LINK_EXE="${dvpf_vehicle_link_EXECUTABLE}"
+  DVPF_PLANNER_EXE="${dvpf_planner_EXECUTABLE}"
+  DVPF_TOPIC_EXE="${dvpf_topic_EXECUTABLE}"
+  DVPF_LAUNCH_EXE="${dvpf_launch_EXECUTABLE}")
