@@ -5,9 +5,11 @@
 // when the test fails. Needs root (CAP_NET_ADMIN); `available()` says why not otherwise.
 #pragma once
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -74,13 +76,15 @@ class NetnsPair {
 
   /// Runs a command to completion, output discarded; true when it exited 0.
   static bool run(const std::vector<std::string>& argv) {
+    std::fflush(nullptr);  // the child must not write the parent's buffered output again
     const pid_t pid = ::fork();
     if (pid == 0) {
       std::vector<char*> a;
       for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
       a.push_back(nullptr);
-      std::freopen("/dev/null", "w", stdout);
-      std::freopen("/dev/null", "w", stderr);
+      const int null_fd = ::open("/dev/null", O_WRONLY);
+      ::dup2(null_fd, 1);
+      ::dup2(null_fd, 2);
       ::execvp(a[0], a.data());
       ::_exit(127);
     }

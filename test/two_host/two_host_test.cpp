@@ -74,7 +74,8 @@ class TwoHostTest : public ::testing::TestWithParam<transport::Vendor> {
         << "  - {name: drone, address: " << net_->a().address << ", role: drone}\n"
         << "  - {name: ground, address: " << net_->b().address << ", role: ground_station}\n";
     std::ofstream(dir_ / "vehicle_link.yaml")
-        << "mocap: {dropout_probability: 0.0}\nrates: {status_hz: 10, heartbeat_hz: 5}\n";
+        << "mocap: {dropout_probability: 0.0}\nrates: {status_hz: 10, heartbeat_hz: 5}\n"
+        << "initial_pose: {x_m: 0.8, y_m: 0.0, z_m: 1.0, yaw_rad: 0.0}\n";  // on the circle
     std::ofstream(dir_ / "planner.yaml")
         << "mode: expert\ninput: pose\nheartbeat_hz: 5.0\n"
         << "expert: {center_m: [0.0, 0.0, 1.0], radius_m: 0.8, speed_mps: 0.35, laps: 20,"
@@ -154,6 +155,17 @@ TEST_P(TwoHostTest, GroundSeesTheDroneAndACutDoesNotDisturbTheFlight) {
   // Discovery across the link, by unicast (multicast is off on the veth pair).
   ASSERT_TRUE(wait_until([&] { return pose_rows(poses.log()).size() > 300; }, 60s))
       << "no poses from the drone on the ground host";
+  // Flying the circle (on it, moving) before the cut.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const auto r = pose_rows(poses.log());
+        if (r.size() < 400) return false;
+        const PoseRow& a = r[r.size() - 100];
+        const PoseRow& b = r.back();
+        return std::abs(std::hypot(b.x, b.y) - 0.8) < 0.1 && std::hypot(b.x - a.x, b.y - a.y) > 0.2;
+      },
+      60s))
+      << "the drone does not fly the circle";
   ASSERT_TRUE(drone.alive());
 
   // The drill: cut the link for 5 s.
@@ -227,7 +239,7 @@ TEST_P(TwoHostTest, GroundSeesTheDroneAndACutDoesNotDisturbTheFlight) {
 INSTANTIATE_TEST_SUITE_P(Vendors, TwoHostTest,
                          ::testing::Values(transport::Vendor::kCycloneDds,
                                            transport::Vendor::kFastDds),
-                         [](const auto& info) { return transport::to_string(info.param); });
+                         [](const auto& tp) { return std::string(transport::to_string(tp.param)); });
 
 }  // namespace
 }  // namespace dvpf

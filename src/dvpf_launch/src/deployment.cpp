@@ -36,13 +36,13 @@ bool is_ipv4(const std::string& s) {
 
 }  // namespace
 
-const DeploymentHost& Deployment::host(std::string_view name) const {
+const DeploymentHost& Deployment::host(std::string_view host_name) const {
   for (const DeploymentHost& h : hosts) {
-    if (h.name == name) return h;
+    if (h.name == host_name) return h;
   }
   std::string known;
   for (const DeploymentHost& h : hosts) known += (known.empty() ? "" : ", ") + h.name;
-  throw LaunchError(source.string() + ": no host '" + std::string(name) +
+  throw LaunchError(source.string() + ": no host '" + std::string(host_name) +
                     "' in the deployment (hosts: " + known + ")");
 }
 

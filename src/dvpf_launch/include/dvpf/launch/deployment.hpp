@@ -39,7 +39,7 @@ struct Deployment {
   std::vector<DeploymentHost> hosts;
 
   /// The host called `name`. Throws LaunchError naming the file and the known hosts.
-  const DeploymentHost& host(std::string_view name) const;
+  const DeploymentHost& host(std::string_view host_name) const;
 };
 
 /// Parses YAML text (`source` names it in errors). Throws LaunchError.
