@@ -35,6 +35,13 @@ if(BUILD_TESTING)
   # Two hosts (network namespaces) with a deployment file: two_host/.
   find_package(dvpf_launch QUIET)
   include(two_host/two_host_tests.cmake)
+  # The docker runtime stage's promise, on this install (docker/Dockerfile): every installed
+  # ELF file resolves its libraries with an empty environment, every library it links comes
+  # from a package in docker/runtime-packages.txt, every executable answers --help.
+  add_test(NAME dvpf_runtime_stage_is_complete
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/check_runtime_stage.py
+            ${CMAKE_INSTALL_PREFIX}/.. ${CMAKE_CURRENT_SOURCE_DIR}/../docker/runtime-packages.txt)
+  set_tests_properties(dvpf_runtime_stage_is_complete PROPERTIES TIMEOUT 300)
   # Malformed samples on every node input (both vendors on the rogue side): malformed/.
   include(malformed/malformed_tests.cmake)
 endif()

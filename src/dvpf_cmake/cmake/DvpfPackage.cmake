@@ -121,6 +121,13 @@ function(dvpf_add_executable name)
       set(ARG_DESTINATION ${CMAKE_INSTALL_BINDIR})
       set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY DVPF_EXECUTABLES ${_out})
     endif()
+    # The package's own libraries relative to where the executable is installed (the common
+    # $ORIGIN/../lib only fits bin/; a bench in lib/<package>/ needs $ORIGIN/..).
+    file(RELATIVE_PATH _rel /prefix/${ARG_DESTINATION} /prefix/${CMAKE_INSTALL_LIBDIR})
+    if(_rel STREQUAL "")
+      set(_rel ".")
+    endif()
+    set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/${_rel}")
     install(TARGETS ${name} RUNTIME DESTINATION ${ARG_DESTINATION})
   endif()
 endfunction()
