@@ -10,6 +10,8 @@ dvpf_add_library(dvpf_launch_lib STATIC NO_INSTALL
   SOURCES src/launch_file.cpp src/launcher.cpp src/deployment.cpp
   PUBLIC dvpf_io::dvpf_io PRIVATE yaml-cpp)
 dvpf_add_executable(dvpf_launch SOURCES src/main.cpp LIBS dvpf_launch_lib dvpf_io::dvpf_io)
+# dvpf_keystore (openssl): the DDS Security files for dvpf_launch --security; beside dvpf_launch.
+install(PROGRAMS scripts/dvpf_keystore DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 include(CTest)
 if(BUILD_TESTING)
@@ -21,6 +23,7 @@ if(BUILD_TESTING)
   target_compile_definitions(dvpf_launch_process_test PRIVATE
     DVPF_LAUNCH_EXE="$<TARGET_FILE:dvpf_launch>")
   add_test(NAME dvpf_launch_help COMMAND dvpf_launch --help)
+  add_test(NAME dvpf_keystore_help COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/dvpf_keystore --help)
 endif()
 
 # Fuzz target: the launch-file parser (libFuzzer with -DDVPF_FUZZ=ON and clang, see ./dvpf

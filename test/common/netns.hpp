@@ -11,6 +11,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -72,6 +74,22 @@ class NetnsPair {
     std::vector<std::string> out{"/usr/bin/env", "ip", "netns", "exec", h.netns};
     out.insert(out.end(), argv.begin(), argv.end());
     return out;
+  }
+
+  /// IPv4 multicast packets sent so far in the network namespace of process `pid` (IpExt
+  /// OutMcastPkts of /proc/PID/net/netstat); -1 when unreadable.
+  static long out_multicast_packets(pid_t pid) {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/net/netstat");
+    std::string names, values;
+    while (std::getline(in, names) && std::getline(in, values)) {
+      if (names.rfind("IpExt:", 0) != 0) continue;
+      std::istringstream n(names), v(values);
+      std::string name, value;
+      while (n >> name && v >> value) {
+        if (name == "OutMcastPkts") return std::stol(value);
+      }
+    }
+    return -1;
   }
 
   /// Runs a command to completion, output discarded; true when it exited 0.

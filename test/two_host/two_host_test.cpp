@@ -66,8 +66,8 @@ class TwoHostTest : public ::testing::TestWithParam<transport::Vendor> {
     if (!net_->available()) {
       GTEST_SKIP() << "two-host tests need network namespaces: " << net_->why_not();
     }
-    dir_ = fs::temp_directory_path() /
-           ("dvpf_two_host_" + std::to_string(::getpid()) + "_" + vendor_);
+    dir_ =
+        fs::temp_directory_path() / ("dvpf_two_host_" + std::to_string(::getpid()) + "_" + vendor_);
     fs::create_directories(dir_);
     std::ofstream(dir_ / "deployment.yaml")
         << "name: two_host_test\nparticipants_per_host: 8\nhosts:\n"
@@ -87,20 +87,45 @@ class TwoHostTest : public ::testing::TestWithParam<transport::Vendor> {
         << ", params: vehicle_link.yaml}\n"
         << "  - {name: planner, executable: " << DVPF_PLANNER_EXE << ", params: planner.yaml}\n";
     // The ground station's environment, from the same deployment file.
-    NodeProcess env_cmd("dds_env",
-                        {DVPF_LAUNCH_EXE, "--deployment", (dir_ / "deployment.yaml").string(),
-                         "--host", "ground", "--dds-config-dir", (dir_ / "ground").string(),
-                         "--print-dds-env"},
-                        dir_ / "ground_env.txt");
-    ASSERT_EQ(env_cmd.stop(30s, 0), 0) << env_cmd.log();
+    ground_env_ = dds_env("ground");
+    ASSERT_EQ(ground_env_.size(), 3U);
+  }
+
+  /// `dvpf_launch --print-dds-env` for the ground host (optionally with an identity of a
+  /// keystore) as VAR=value strings; empty when it failed.
+  std::vector<std::string> dds_env(const std::string& tag, const fs::path& keystore = {},
+                                   const std::string& identity = {}) {
+    std::vector<std::string> args{DVPF_LAUNCH_EXE,
+                                  "--deployment",
+                                  (dir_ / "deployment.yaml").string(),
+                                  "--host",
+                                  "ground",
+                                  "--dds-config-dir",
+                                  (dir_ / ("env_" + tag)).string(),
+                                  "--print-dds-env"};
+    if (!keystore.empty())
+      args.insert(args.end(), {"--security", keystore.string(), "--identity", identity});
+    NodeProcess cmd("dds_env", args, dir_ / ("env_" + tag + ".txt"));
+    EXPECT_EQ(cmd.stop(30s, 0), 0) << cmd.log();
     static const std::regex kExport("^export ([A-Z_]+)='([^']*)'$");
-    std::istringstream in(env_cmd.log());
+    std::istringstream in(cmd.log());
     std::string line;
     std::smatch m;
+    std::vector<std::string> env;
     while (std::getline(in, line)) {
-      if (std::regex_match(line, m, kExport)) ground_env_.push_back(m[1].str() + "=" + m[2].str());
+      if (std::regex_match(line, m, kExport)) env.push_back(m[1].str() + "=" + m[2].str());
     }
-    ASSERT_EQ(ground_env_.size(), 3U) << env_cmd.log();
+    return env;
+  }
+  /// Runs dvpf_keystore to completion; true when it exited 0.
+  bool keystore(const std::vector<std::string>& args) {
+    std::vector<std::string> argv{
+        (fs::path(DVPF_LAUNCH_EXE).parent_path() / "dvpf_keystore").string()};
+    argv.insert(argv.end(), args.begin(), args.end());
+    NodeProcess k("keystore", argv, dir_ / "keystore.log");
+    const int rc = k.stop(60s, 0);
+    if (rc != 0) std::cerr << k.log();
+    return rc == 0;
   }
   void TearDown() override {
     for (auto it = procs_.rbegin(); it != procs_.rend(); ++it) {
@@ -114,24 +139,28 @@ class TwoHostTest : public ::testing::TestWithParam<transport::Vendor> {
     if (!HasFailure() && !dir_.empty()) fs::remove_all(dir_);
   }
 
-  NodeProcess& start_drone() {
-    procs_.push_back(std::make_unique<NodeProcess>(
-        "drone",
-        NetnsPair::in(net_->a(), {DVPF_LAUNCH_EXE, (dir_ / "drone.yaml").string(), "--deployment",
-                                  (dir_ / "deployment.yaml").string(), "--host", "drone",
-                                  "--dds-config-dir", (dir_ / "drone").string()}),
-        dir_ / "drone.log"));
+  NodeProcess& start_drone(const fs::path& keystore = {}) {
+    std::vector<std::string> args{DVPF_LAUNCH_EXE,    (dir_ / "drone.yaml").string(),
+                                  "--deployment",     (dir_ / "deployment.yaml").string(),
+                                  "--host",           "drone",
+                                  "--dds-config-dir", (dir_ / "drone").string()};
+    if (!keystore.empty()) args.insert(args.end(), {"--security", keystore.string()});
+    procs_.push_back(
+        std::make_unique<NodeProcess>("drone", NetnsPair::in(net_->a(), args), dir_ / "drone.log"));
     return *procs_.back();
   }
-  /// dvpf_topic on the ground host with the deployment's DDS configuration.
-  NodeProcess& start_ground_topic(const std::string& name, std::vector<std::string> args) {
+  /// dvpf_topic on the ground host with the deployment's DDS configuration (or `env`).
+  NodeProcess& start_ground_topic(const std::string& name, std::vector<std::string> args,
+                                  const std::vector<std::string>* env = nullptr) {
     std::vector<std::string> argv{"/usr/bin/env"};
-    argv.insert(argv.end(), ground_env_.begin(), ground_env_.end());
+    const std::vector<std::string>& e = env != nullptr ? *env : ground_env_;
+    argv.insert(argv.end(), e.begin(), e.end());
     argv.push_back(DVPF_TOPIC_EXE);
     argv.insert(argv.end(), args.begin(), args.end());
-    argv.insert(argv.end(), {"--dds", vendor_, "--domain-id", lease_.id_string()});
-    procs_.push_back(
-        std::make_unique<NodeProcess>(name, NetnsPair::in(net_->b(), argv), dir_ / (name + ".log")));
+    argv.insert(argv.end(), {"--dds", vendor_, "--domain-id",
+                             domain_override_.empty() ? lease_.id_string() : domain_override_});
+    procs_.push_back(std::make_unique<NodeProcess>(name, NetnsPair::in(net_->b(), argv),
+                                                   dir_ / (name + ".log")));
     return *procs_.back();
   }
 
@@ -140,6 +169,7 @@ class TwoHostTest : public ::testing::TestWithParam<transport::Vendor> {
   std::unique_ptr<NetnsPair> net_;
   fs::path dir_;
   std::vector<std::string> ground_env_;
+  std::string domain_override_;  ///< a second lease's id (secure cases need an id <= 230)
   std::vector<std::unique_ptr<NodeProcess>> procs_;
 };
 
@@ -179,6 +209,13 @@ TEST_P(TwoHostTest, GroundSeesTheDroneAndACutDoesNotDisturbTheFlight) {
   ASSERT_TRUE(wait_until([&] { return pose_rows(poses.log()).size() > during_cut + 300; }, 60s))
       << "the ground did not receive poses again after the link came back";
   ASSERT_TRUE(drone.alive()) << "the drone's launcher died";
+
+  // Unicast only: no IPv4 multicast packet left either host (the DDS configuration generated
+  // from the deployment file disables it; the link would carry it).
+  const long mcast_drone = NetnsPair::out_multicast_packets(drone.pid());
+  const long mcast_ground = NetnsPair::out_multicast_packets(poses.pid());
+  EXPECT_EQ(mcast_drone, 0) << "multicast packets sent on the drone";
+  EXPECT_EQ(mcast_ground, 0) << "multicast packets sent on the ground";
 
   // The status after the cut, from the ground: not in failsafe.
   NodeProcess& status = start_ground_topic(
@@ -224,8 +261,9 @@ TEST_P(TwoHostTest, GroundSeesTheDroneAndACutDoesNotDisturbTheFlight) {
             << " while it began), largest gap " << static_cast<double>(gap_ns) * 1e-9
             << " s, angle advanced " << advance << " rad across it (flying on: " << expected
             << " mod 2 pi; phase error " << phase_error << " rad, radius " << r_after
-            << " m); failsafe events on the drone "
-            << failsafe_events << "\n";
+            << " m); failsafe events on the drone " << failsafe_events
+            << "; IPv4 multicast packets sent: drone " << mcast_drone << ", ground " << mcast_ground
+            << "\n";
   // The loss shows: a gap of at least 4 s (5 s cut, minus what was in flight), recovered
   // within 7 s of the link's return; poses after it. The vehicle flew on along the circle.
   EXPECT_GT(gap_ns, 4'000'000'000LL);
@@ -236,10 +274,103 @@ TEST_P(TwoHostTest, GroundSeesTheDroneAndACutDoesNotDisturbTheFlight) {
   EXPECT_EQ(failsafe_events, 0U) << "the cut of the ground link disturbed the flight";
 }
 
+// Tests DDS Security across the two hosts (single vendor: secure Cyclone <-> Fast DDS interop
+// is unreliable with these versions, DDS_NOTES): with the drone's nodes on their identities,
+// a ground tool with an identity of the same CA receives the poses; one without credentials,
+// one with a certificate of a rogue CA and one whose permissions file was tampered with
+// receive none; a tool whose permissions forbid dvpf/vehicle/cmd_vel cannot publish it.
+TEST_P(TwoHostTest, SecurityAdmitsTheDeploymentsIdentitiesOnly) {
+  // Secure deployments use domain ids 0..230 (dvpf_keystore; Cyclone's limit in governance).
+  std::vector<std::unique_ptr<transport::DomainLease>> extra;
+  int domain = lease_.id();
+  while (domain > 230) {
+    extra.push_back(std::make_unique<transport::DomainLease>());
+    domain = extra.back()->id();
+  }
+  if (domain != lease_.id()) {
+    std::ofstream(dir_ / "drone.yaml")
+        << "name: drone_test\ndds: " << vendor_ << "\ndomain_id: " << domain
+        << "\nstop_timeout_s: 10\nnodes:\n"
+        << "  - {name: vehicle_link, executable: " << DVPF_VEHICLE_LINK_EXE
+        << ", params: vehicle_link.yaml}\n"
+        << "  - {name: planner, executable: " << DVPF_PLANNER_EXE << ", params: planner.yaml}\n";
+    domain_override_ = std::to_string(domain);
+  }
+  const fs::path keys = dir_ / "keys", rogue = dir_ / "rogue", tampered = dir_ / "tampered";
+  ASSERT_TRUE(keystore({"init", keys.string()}));
+  ASSERT_TRUE(keystore({"identity", keys.string(), "vehicle_link"}));
+  ASSERT_TRUE(keystore({"identity", keys.string(), "planner", "command"}));
+  ASSERT_TRUE(keystore({"identity", keys.string(), "ground_tool"}));
+  ASSERT_TRUE(keystore({"init", rogue.string()}));
+  ASSERT_TRUE(keystore({"identity", rogue.string(), "ground_tool"}));
+  fs::copy(keys, tampered, fs::copy_options::recursive);
+  {  // grant the tool cmd_vel by editing its signed permissions (the signature breaks)
+    const fs::path p = tampered / "ground_tool" / "permissions.p7s";
+    std::ifstream in(p);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string t = std::regex_replace(text.str(), std::regex("<topic>dvpf/heartbeat</topic>"),
+                                       "<topic>dvpf/vehicle/cmd_vel</topic>");
+    ASSERT_NE(t, text.str());
+    std::ofstream(p) << t;
+  }
+  EXPECT_FALSE(keystore({"check", tampered.string(), "ground_tool"}));
+  EXPECT_TRUE(keystore({"check", keys.string(), "ground_tool"}));
+  // Asked for security without the files: refused, nothing started.
+  {
+    NodeProcess refused("refused",
+                        {DVPF_LAUNCH_EXE, (dir_ / "drone.yaml").string(), "--deployment",
+                         (dir_ / "deployment.yaml").string(), "--host", "drone", "--security",
+                         rogue.string(), "--dds-config-dir", (dir_ / "refused").string()},
+                        dir_ / "refused.log");
+    EXPECT_EQ(refused.stop(30s, 0), 2) << refused.log();
+    EXPECT_NE(refused.log().find("identity 'vehicle_link'"), std::string::npos) << refused.log();
+  }
+
+  NodeProcess& drone = start_drone(keys);
+  const auto secure_env = dds_env("secure", keys, "ground_tool");
+  const auto rogue_env = dds_env("rogue", rogue, "ground_tool");
+  const auto tampered_env = dds_env("tampered", tampered, "ground_tool");
+  ASSERT_EQ(secure_env.size(), 3U);
+  const std::vector<std::string> echo{
+      "echo",  "dvpf/vehicle/pose", "--type",          "dvpf_msgs::PoseStamped",
+      "--csv", "--field",           "header.stamp_ns", "x_m",
+      "y_m"};
+  NodeProcess& secure = start_ground_topic("secure_pose", echo, &secure_env);
+  NodeProcess& plain = start_ground_topic("plain_pose", echo);
+  NodeProcess& rogue_tool = start_ground_topic("rogue_pose", echo, &rogue_env);
+  NodeProcess& tampered_tool = start_ground_topic("tampered_pose", echo, &tampered_env);
+  ASSERT_TRUE(wait_until([&] { return pose_rows(secure.log()).size() > 300; }, 90s))
+      << "the secure ground tool received no poses";
+  // The others had as long as the secure tool needed, plus a 10 s observation window.
+  const auto window = testing::Clock::now();
+  wait_until([&] { return testing::Clock::now() - window > 10s; }, 15s);
+  EXPECT_EQ(pose_rows(plain.log()).size(), 0U) << "a participant without credentials got poses";
+  EXPECT_EQ(pose_rows(rogue_tool.log()).size(), 0U) << "a rogue-CA participant got poses";
+  EXPECT_EQ(pose_rows(tampered_tool.log()).size(), 0U) << "tampered permissions got poses";
+  // Only the planner may command: the ground tool's cmd_vel writer is refused.
+  NodeProcess& pub = start_ground_topic("secure_pub",
+                                        {"pub", "dvpf/vehicle/cmd_vel", "{vx_mps: 0.1}", "--type",
+                                         "dvpf_msgs::VelocityCommand", "--wait-s", "1"},
+                                        &secure_env);
+  ASSERT_TRUE(wait_until([&] { return !pub.alive(); }, 60s));
+  EXPECT_NE(pub.stop(1s), 0) << pub.log();
+  std::cout << "[measured] " << vendor_ << " secure two hosts: " << pose_rows(secure.log()).size()
+            << " poses to the identity of the deployment's CA, " << pose_rows(plain.log()).size()
+            << " without credentials, " << pose_rows(rogue_tool.log()).size() << " rogue CA, "
+            << pose_rows(tampered_tool.log()).size()
+            << " tampered permissions; cmd_vel from a tool without the command role: "
+            << pub.log().substr(pub.log().size() > 200 ? pub.log().size() - 200 : 0) << "\n";
+  EXPECT_TRUE(drone.alive());
+  EXPECT_EQ(drone.stop(30s), 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Vendors, TwoHostTest,
                          ::testing::Values(transport::Vendor::kCycloneDds,
                                            transport::Vendor::kFastDds),
-                         [](const auto& tp) { return std::string(transport::to_string(tp.param)); });
+                         [](const auto& tp) {
+                           return std::string(transport::to_string(tp.param));
+                         });
 
 }  // namespace
 }  // namespace dvpf

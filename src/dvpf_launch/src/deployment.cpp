@@ -34,7 +34,21 @@ bool is_ipv4(const std::string& s) {
   return inet_pton(AF_INET, s.c_str(), &a) == 1;
 }
 
+// The plugins of Debian's Cyclone DDS package (DDS_NOTES: give full paths).
+constexpr const char* kCycloneSecurityDir = "/usr/lib/x86_64-linux-gnu/libddsc0debian/";
+
 }  // namespace
+
+void SecurityIdentity::check() const {
+  for (const fs::path& f : {ca(), governance(), certificate(), private_key(), permissions()}) {
+    std::ifstream in(f);
+    if (!in) {
+      throw LaunchError("security: identity '" + name + "': " + f.string() +
+                        " is missing or unreadable (make it with: dvpf_keystore identity " +
+                        keystore.string() + " " + name + ")");
+    }
+  }
+}
 
 const DeploymentHost& Deployment::host(std::string_view host_name) const {
   for (const DeploymentHost& h : hosts) {
@@ -53,7 +67,8 @@ Deployment parse_deployment(std::string_view yaml, const fs::path& source) {
   d.source = source;
   r.check_keys(root, "", {"name", "multicast", "participants_per_host", "hosts"});
   if (root["name"]) d.name = r.string(root["name"], "name");
-  if (root["multicast"]) d.multicast = r.value<bool>(root["multicast"], "multicast", "true or false");
+  if (root["multicast"])
+    d.multicast = r.value<bool>(root["multicast"], "multicast", "true or false");
   if (root["participants_per_host"]) {
     d.participants_per_host =
         r.value<int>(root["participants_per_host"], "participants_per_host", "an integer");
@@ -79,7 +94,8 @@ Deployment parse_deployment(std::string_view yaml, const fs::path& source) {
     if (!names.insert(h.name).second) r.fail(path + ".name", "'" + h.name + "' appears twice");
     if (!n["address"]) r.fail(path + ".address", "missing");
     h.address = r.string(n["address"], path + ".address");
-    if (!is_ipv4(h.address)) r.fail(path + ".address", "'" + h.address + "' is not an IPv4 address");
+    if (!is_ipv4(h.address))
+      r.fail(path + ".address", "'" + h.address + "' is not an IPv4 address");
     if (!addresses.insert(h.address).second) {
       r.fail(path + ".address", "'" + h.address + "' is used by two hosts");
     }
@@ -102,7 +118,8 @@ Deployment load_deployment(const fs::path& path) {
   return parse_deployment(s.str(), path);
 }
 
-std::string cyclonedds_config(const Deployment& d, std::string_view host) {
+std::string cyclonedds_config(const Deployment& d, std::string_view host,
+                              const SecurityIdentity* security) {
   const DeploymentHost& self = d.host(host);
   std::ostringstream x;
   x << "<CycloneDDS><Domain id=\"any\"><General><Interfaces>"
@@ -112,11 +129,30 @@ std::string cyclonedds_config(const Deployment& d, std::string_view host) {
     << "<MaxAutoParticipantIndex>" << d.participants_per_host - 1 << "</MaxAutoParticipantIndex>"
     << "<Peers>";
   for (const DeploymentHost& h : d.hosts) x << "<Peer address=\"" << h.address << "\"/>";
-  x << "</Peers></Discovery></Domain></CycloneDDS>";
+  x << "</Peers></Discovery>";
+  if (security != nullptr) {
+    auto lib = [](const char* plugin, const char* init, const char* fini) {
+      return std::string("<Library path=\"") + kCycloneSecurityDir + "libdds_security_" + plugin +
+             ".so\" initFunction=\"" + init + "\" finalizeFunction=\"" + fini + "\"/>";
+    };
+    auto file = [](const fs::path& p) { return "file:" + p.string(); };
+    x << "<Security><Authentication>"
+      << lib("auth", "init_authentication", "finalize_authentication") << "<IdentityCA>"
+      << file(security->ca()) << "</IdentityCA><IdentityCertificate>"
+      << file(security->certificate()) << "</IdentityCertificate><PrivateKey>"
+      << file(security->private_key()) << "</PrivateKey></Authentication><AccessControl>"
+      << lib("ac", "init_access_control", "finalize_access_control") << "<PermissionsCA>"
+      << file(security->ca()) << "</PermissionsCA><Governance>" << file(security->governance())
+      << "</Governance><Permissions>" << file(security->permissions())
+      << "</Permissions></AccessControl><Cryptographic>"
+      << lib("crypto", "init_crypto", "finalize_crypto") << "</Cryptographic></Security>";
+  }
+  x << "</Domain></CycloneDDS>";
   return x.str();
 }
 
-std::string fastdds_profile(const Deployment& d, std::string_view host) {
+std::string fastdds_profile(const Deployment& d, std::string_view host,
+                            const SecurityIdentity* security) {
   const DeploymentHost& self = d.host(host);
   auto locator = [](const std::string& address) {
     return "<locator><udpv4><address>" + address + "</address></udpv4></locator>";
@@ -137,20 +173,41 @@ std::string fastdds_profile(const Deployment& d, std::string_view host) {
   }
   x << "</builtin>\n<defaultUnicastLocatorList>" << locator(self.address)
     << "</defaultUnicastLocatorList>\n"
-    << "<participantID>-1</participantID>\n"
-    << "</rtps></participant>\n</profiles></dds>\n";
+    << "<participantID>-1</participantID>\n";
+  if (security != nullptr) {
+    auto prop = [&](const std::string& name, const std::string& value) {
+      x << "<property><name>" << name << "</name><value>" << value << "</value></property>\n";
+    };
+    auto uri = [](const fs::path& p) { return "file://" + p.string(); };  // file:///abs
+    x << "<propertiesPolicy><properties>\n";
+    prop("dds.sec.auth.plugin", "builtin.PKI-DH");
+    prop("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(security->ca()));
+    prop("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(security->certificate()));
+    prop("dds.sec.auth.builtin.PKI-DH.private_key", uri(security->private_key()));
+    prop("dds.sec.access.plugin", "builtin.Access-Permissions");
+    prop("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(security->ca()));
+    prop("dds.sec.access.builtin.Access-Permissions.governance", uri(security->governance()));
+    prop("dds.sec.access.builtin.Access-Permissions.permissions", uri(security->permissions()));
+    prop("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+    x << "</properties></propertiesPolicy>\n";
+  }
+  x << "</rtps></participant>\n</profiles></dds>\n";
   return x.str();
 }
 
 std::map<std::string, std::string> write_dds_config(const Deployment& d, std::string_view host,
-                                                    const fs::path& dir) {
+                                                    const fs::path& dir,
+                                                    const SecurityIdentity* security) {
+  if (security != nullptr) security->check();
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw LaunchError(dir.string() + ": cannot create the DDS configuration folder: " + ec.message());
+  if (ec)
+    throw LaunchError(dir.string() +
+                      ": cannot create the DDS configuration folder: " + ec.message());
   const fs::path cyclone = fs::absolute(dir / "cyclonedds.xml");
   const fs::path fast = fs::absolute(dir / "fastdds.xml");
-  for (const auto& [path, text] :
-       {std::pair{cyclone, cyclonedds_config(d, host)}, std::pair{fast, fastdds_profile(d, host)}}) {
+  for (const auto& [path, text] : {std::pair{cyclone, cyclonedds_config(d, host, security)},
+                                   std::pair{fast, fastdds_profile(d, host, security)}}) {
     std::ofstream out(path);
     out << text << "\n";
     if (!out) throw LaunchError(path.string() + ": cannot write the DDS configuration");

@@ -6,9 +6,10 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <system_error>
+#include <optional>
 #include <set>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "dvpf/io/args.hpp"
@@ -37,11 +38,15 @@ struct OwnedDir {
   }
 };
 
+int start(const dl::LaunchFile& launch, const std::vector<std::string>& prefixes, bool check,
+          double stop_timeout_s);
+
 int run(int argc, char** argv) {
   std::vector<std::string> all(argv + 1, argv + argc);
   // The one positional argument: the first one that is neither an option nor its value.
-  const std::set<std::string> with_value = {"--stop-timeout", "--prefix", "--log-level",
-                                            "--deployment", "--host", "--dds-config-dir"};
+  const std::set<std::string> with_value = {"--stop-timeout", "--prefix",  "--log-level",
+                                            "--deployment",   "--host",    "--dds-config-dir",
+                                            "--security",     "--identity"};
   std::string file;
   std::vector<std::string> options;
   for (std::size_t i = 0; i < all.size(); ++i) {
@@ -59,7 +64,7 @@ int run(int argc, char** argv) {
   double stop_timeout_s = -1.0;
   std::vector<std::string> prefixes;
   bool check = false;
-  std::string deployment_file, host, dds_config_dir;
+  std::string deployment_file, host, dds_config_dir, security_dir, identity;
   bool print_dds_env = false;
   io::ArgParser parser(
       std::string(kUsage),
@@ -85,10 +90,20 @@ int run(int argc, char** argv) {
               "write the DDS configuration for --host into --dds-config-dir, print the "
               "environment (export lines) that makes tools on this host use it, and exit",
               &print_dds_env);
+  parser.option("--security", "DIR",
+                "DDS Security (a dvpf_keystore folder; needs --deployment): each node runs with "
+                "the identity named like the node; a node whose files are missing is an error "
+                "and nothing starts",
+                &security_dir);
+  parser.option("--identity", "NAME",
+                "with --print-dds-env and --security: the identity of the tool", &identity);
   io::add_log_level_option(parser);
   if (!parser.parse(options)) {
     std::cout << parser.help();
     return 0;
+  }
+  if (!security_dir.empty() && deployment_file.empty()) {
+    throw io::UsageError("--security needs --deployment and --host");
   }
   if (deployment_file.empty() != host.empty()) {
     throw io::UsageError("--deployment and --host go together");
@@ -100,22 +115,46 @@ int run(int argc, char** argv) {
     deployment.host(host);  // names the known hosts when it is not one of them
     if (dds_config_dir.empty()) {
       if (print_dds_env) throw io::UsageError("--print-dds-env needs --dds-config-dir");
-      owned.path = fs::temp_directory_path() /
-                   ("dvpf_dds_" + host + "_" + std::to_string(::getpid()));
+      owned.path =
+          fs::temp_directory_path() / ("dvpf_dds_" + host + "_" + std::to_string(::getpid()));
       dds_config_dir = owned.path.string();
     }
-    dds_env = dl::write_dds_config(deployment, host, dds_config_dir);
     if (print_dds_env) {
+      std::optional<dl::SecurityIdentity> sec;
+      if (!security_dir.empty()) {
+        if (identity.empty()) throw io::UsageError("--print-dds-env --security needs --identity");
+        sec = dl::SecurityIdentity{fs::absolute(security_dir), identity};
+      }
+      dds_env = dl::write_dds_config(deployment, host, dds_config_dir, sec ? &*sec : nullptr);
       for (const auto& [k, v] : dds_env) std::cout << "export " << k << "='" << v << "'\n";
       return 0;
     }
+    if (file.empty()) throw io::UsageError("missing the launch file (FILE.yaml)");
+    dl::LaunchFile launch = dl::load_launch_file(file);
+    if (security_dir.empty()) {
+      for (const auto& [k, v] : dl::write_dds_config(deployment, host, dds_config_dir)) {
+        launch.env[k] = v;
+      }
+    } else {
+      // One identity per node, named like the node; every one checked before anything starts.
+      for (dl::NodeSpec& n : launch.nodes) {
+        const dl::SecurityIdentity sec{fs::absolute(security_dir), n.name};
+        for (const auto& [k, v] :
+             dl::write_dds_config(deployment, host, fs::path(dds_config_dir) / n.name, &sec)) {
+          n.env[k] = v;
+        }
+      }
+    }
+    return start(launch, prefixes, check, stop_timeout_s);
   } else if (print_dds_env) {
     throw io::UsageError("--print-dds-env needs --deployment and --host");
   }
   if (file.empty()) throw io::UsageError("missing the launch file (FILE.yaml)");
+  return start(dl::load_launch_file(file), prefixes, check, stop_timeout_s);
+}
 
-  dl::LaunchFile launch = dl::load_launch_file(file);
-  for (const auto& [k, v] : dds_env) launch.env[k] = v;
+int start(const dl::LaunchFile& launch, const std::vector<std::string>& prefixes, bool check,
+          double stop_timeout_s) {
   std::vector<fs::path> extra(prefixes.begin(), prefixes.end());
   const dl::SearchPath search = dl::SearchPath::from_environment(extra);
   std::vector<fs::path> executables;

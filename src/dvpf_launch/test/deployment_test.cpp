@@ -83,8 +83,9 @@ TEST(DeploymentTest, MistakesNameTheKeyAndTheValue) {
     d.host("tower");
     ADD_FAILURE() << "an unknown host was accepted";
   } catch (const LaunchError& e) {
-    EXPECT_NE(std::string(e.what()).find("no host 'tower' in the deployment (hosts: drone, ground)"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("no host 'tower' in the deployment (hosts: drone, ground)"),
+        std::string::npos)
         << e.what();
   }
 }

@@ -214,6 +214,11 @@ class Core {
  public:
   explicit Core(const ParticipantOptions& o) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
+    // The XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE: a deployment's peers, locators and
+    // security) must be loaded before the default QoS is read, or they are silently ignored.
+    if (factory->load_profiles() != ReturnCode_t::RETCODE_OK) {
+      fail("loading the XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE)", "");
+    }
     dds::DomainParticipantQos pq = factory->get_default_participant_qos();
     pq.name(o.name);
     pq.transport().use_builtin_transports = false;

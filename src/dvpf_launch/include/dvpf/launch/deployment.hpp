@@ -47,20 +47,42 @@ Deployment parse_deployment(std::string_view yaml, const std::filesystem::path& 
 /// Reads and parses a file. Throws LaunchError.
 Deployment load_deployment(const std::filesystem::path& path);
 
+/// DDS Security files of one participant, from a dvpf_keystore folder: the CA, the signed
+/// governance, and the identity NAME (certificate, key, signed permissions).
+struct SecurityIdentity {
+  std::filesystem::path keystore;  ///< absolute
+  std::string name;
+
+  std::filesystem::path ca() const { return keystore / "ca" / "ca.pem"; }
+  std::filesystem::path governance() const { return keystore / "governance.p7s"; }
+  std::filesystem::path certificate() const { return keystore / name / "cert.pem"; }
+  std::filesystem::path private_key() const { return keystore / name / "key.pem"; }
+  std::filesystem::path permissions() const { return keystore / name / "permissions.p7s"; }
+  /// Throws LaunchError naming the identity and the first file that is missing or unreadable
+  /// (so a node asked for security never starts without it).
+  void check() const;
+};
+
 /// Cyclone DDS configuration (XML) for the participants on `host`: its address as the one
 /// interface, every host of the deployment as a unicast peer, multicast as the file says,
-/// automatic participant indices up to participants_per_host. Cyclone applies it after the
-/// transport's built-in settings (CYCLONEDDS_URI is appended to them).
-std::string cyclonedds_config(const Deployment& d, std::string_view host);
+/// automatic participant indices up to participants_per_host; with `security`, the DDS
+/// Security plugins with that identity. Cyclone applies it after the transport's built-in
+/// settings (CYCLONEDDS_URI is appended to them).
+std::string cyclonedds_config(const Deployment& d, std::string_view host,
+                              const SecurityIdentity* security = nullptr);
 
 /// Fast DDS XML profile (the default participant profile) for `host`: every host as an
 /// initial peer over the participants_per_host port range, metatraffic and user data on the
-/// host's address (unicast, so no multicast).
-std::string fastdds_profile(const Deployment& d, std::string_view host);
+/// host's address (unicast, so no multicast); with `security`, the builtin PKI-DH,
+/// Access-Permissions and AES-GCM-GMAC plugins with that identity.
+std::string fastdds_profile(const Deployment& d, std::string_view host,
+                            const SecurityIdentity* security = nullptr);
 
-/// Writes both files into `dir` (created) and returns the environment that makes every DVPF
-/// node and tool on that host use them: CYCLONEDDS_URI, FASTRTPS_DEFAULT_PROFILES_FILE.
+/// Writes both files into `dir` (created) and returns the environment that makes a DVPF
+/// node or tool on that host use them: CYCLONEDDS_URI, FASTRTPS_DEFAULT_PROFILES_FILE,
+/// DVPF_FASTDDS_PEERS_RANGE.
 std::map<std::string, std::string> write_dds_config(const Deployment& d, std::string_view host,
-                                                    const std::filesystem::path& dir);
+                                                    const std::filesystem::path& dir,
+                                                    const SecurityIdentity* security = nullptr);
 
 }  // namespace dvpf::launch
