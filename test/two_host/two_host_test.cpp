@@ -58,16 +58,24 @@ std::vector<PoseRow> pose_rows(const std::string& log) {
   return rows;
 }
 
-class TwoHostTest : public ::testing::TestWithParam<transport::Vendor> {
+/// The drone's vendor and the ground's (mixed: both on the wire across the link).
+struct VendorPair {
+  transport::Vendor drone;
+  transport::Vendor ground;
+  const char* name;
+};
+
+class TwoHostTest : public ::testing::TestWithParam<VendorPair> {
  protected:
   void SetUp() override {
-    vendor_ = transport::to_string(GetParam());
-    net_ = std::make_unique<NetnsPair>(GetParam() == transport::Vendor::kCycloneDds ? "c" : "f");
+    vendor_ = transport::to_string(GetParam().drone);
+    ground_vendor_ = transport::to_string(GetParam().ground);
+    net_ = std::make_unique<NetnsPair>(std::string(GetParam().name).substr(0, 3));
     if (!net_->available()) {
       GTEST_SKIP() << "two-host tests need network namespaces: " << net_->why_not();
     }
-    dir_ =
-        fs::temp_directory_path() / ("dvpf_two_host_" + std::to_string(::getpid()) + "_" + vendor_);
+    dir_ = fs::temp_directory_path() /
+           ("dvpf_two_host_" + std::to_string(::getpid()) + "_" + GetParam().name);
     fs::create_directories(dir_);
     std::ofstream(dir_ / "deployment.yaml")
         << "name: two_host_test\nparticipants_per_host: 8\nhosts:\n"
@@ -157,14 +165,15 @@ class TwoHostTest : public ::testing::TestWithParam<transport::Vendor> {
     argv.insert(argv.end(), e.begin(), e.end());
     argv.push_back(DVPF_TOPIC_EXE);
     argv.insert(argv.end(), args.begin(), args.end());
-    argv.insert(argv.end(), {"--dds", vendor_, "--domain-id",
+    argv.insert(argv.end(), {"--dds", ground_vendor_, "--domain-id",
                              domain_override_.empty() ? lease_.id_string() : domain_override_});
     procs_.push_back(std::make_unique<NodeProcess>(name, NetnsPair::in(net_->b(), argv),
                                                    dir_ / (name + ".log")));
     return *procs_.back();
   }
 
-  std::string vendor_;
+  std::string vendor_;         ///< the drone's
+  std::string ground_vendor_;  ///< the ground tools'
   transport::DomainLease lease_;
   std::unique_ptr<NetnsPair> net_;
   fs::path dir_;
@@ -256,12 +265,12 @@ TEST_P(TwoHostTest, GroundSeesTheDroneAndACutDoesNotDisturbTheFlight) {
   if (std::regex_search(drone_log, m, std::regex("failsafe events ([0-9]+)"))) {
     failsafe_events = std::stoull(m[1]);
   }
-  std::cout << "[measured] " << vendor_ << " two hosts: " << rows.size() << " poses on the ground ("
-            << before_cut << " before the cut, " << during_cut - before_cut
-            << " while it began), largest gap " << static_cast<double>(gap_ns) * 1e-9
-            << " s, angle advanced " << advance << " rad across it (flying on: " << expected
-            << " mod 2 pi; phase error " << phase_error << " rad, radius " << r_after
-            << " m); failsafe events on the drone " << failsafe_events
+  std::cout << "[measured] " << GetParam().name << " two hosts: " << rows.size()
+            << " poses on the ground (" << before_cut << " before the cut, "
+            << during_cut - before_cut << " while it began), largest gap "
+            << static_cast<double>(gap_ns) * 1e-9 << " s, angle advanced " << advance
+            << " rad across it (flying on: " << expected << " mod 2 pi; phase error " << phase_error
+            << " rad, radius " << r_after << " m); failsafe events on the drone " << failsafe_events
             << "; IPv4 multicast packets sent: drone " << mcast_drone << ", ground " << mcast_ground
             << "\n";
   // The loss shows: a gap of at least 4 s (5 s cut, minus what was in flight), recovered
@@ -280,6 +289,10 @@ TEST_P(TwoHostTest, GroundSeesTheDroneAndACutDoesNotDisturbTheFlight) {
 // one with a certificate of a rogue CA and one whose permissions file was tampered with
 // receive none; a tool whose permissions forbid dvpf/vehicle/cmd_vel cannot publish it.
 TEST_P(TwoHostTest, SecurityAdmitsTheDeploymentsIdentitiesOnly) {
+  if (GetParam().drone != GetParam().ground) {
+    GTEST_SKIP() << "secure deployments are single-vendor (secure Cyclone <-> Fast DDS interop "
+                    "is unreliable with these versions, ../shared/notes/DDS_NOTES.md)";
+  }
   // Secure deployments use domain ids 0..230 (dvpf_keystore; Cyclone's limit in governance).
   std::vector<std::unique_ptr<transport::DomainLease>> extra;
   int domain = lease_.id();
@@ -366,11 +379,13 @@ TEST_P(TwoHostTest, SecurityAdmitsTheDeploymentsIdentitiesOnly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, TwoHostTest,
-                         ::testing::Values(transport::Vendor::kCycloneDds,
-                                           transport::Vendor::kFastDds),
-                         [](const auto& tp) {
-                           return std::string(transport::to_string(tp.param));
-                         });
+                         ::testing::Values(VendorPair{transport::Vendor::kCycloneDds,
+                                                      transport::Vendor::kCycloneDds, "cyclonedds"},
+                                           VendorPair{transport::Vendor::kFastDds,
+                                                      transport::Vendor::kFastDds, "fastdds"},
+                                           VendorPair{transport::Vendor::kCycloneDds,
+                                                      transport::Vendor::kFastDds, "mixed"}),
+                         [](const auto& tp) { return std::string(tp.param.name); });
 
 }  // namespace
 }  // namespace dvpf
