@@ -47,10 +47,21 @@ bool BeliefTracker::on_command(std::int64_t t_ns, const Velocity4& command) {
 }
 
 bool BeliefTracker::on_pose(std::int64_t t_ns, const State4& pose) {
-  if (!pose.allFinite() || (initialised_ && t_ns < last_pose_ns_)) {
+  if (!pose.allFinite()) {
     ++counters_.rejected_poses;
     return false;
   }
+  if (initialised_ && t_ns < last_pose_ns_) {
+    behind_run_ = (behind_run_ > 0 && t_ns >= behind_last_ns_) ? behind_run_ + 1 : 1;
+    behind_last_ns_ = t_ns;
+    if (options_.timeline_reset_after == 0 || behind_run_ < options_.timeline_reset_after) {
+      ++counters_.rejected_poses;
+      return false;
+    }
+    ++counters_.timeline_resets;  // the newest stamp was the outlier: restart from this pose
+    initialised_ = false;
+  }
+  behind_run_ = 0;
   ++counters_.poses;
   if (!filter_.lattice().contains(pose)) ++counters_.clamped_poses;
   if (!initialised_ || t_ns - last_pose_ns_ > options_.max_gap_ns) {

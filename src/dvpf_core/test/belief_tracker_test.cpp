@@ -1,6 +1,7 @@
 #include "dvpf/core/belief_tracker.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -51,6 +52,37 @@ TEST(BeliefTracker, RejectsAndCountsBadInput) {
   EXPECT_NEAR(tracker.belief().mass(), 1.0, 1e-9);
   EXPECT_TRUE(tracker.on_pose(300 * kMs, State4(9.0, 0.5, 0.4, 0.0)));  // outside: clamped
   EXPECT_EQ(tracker.counters().clamped_poses, 1u);
+}
+
+// Tests that one pose stamped far in the future cannot lock the tracker out: the stream behind
+// it is rejected for timeline_reset_after poses, then taken as the timeline (counted), and
+// filter steps resume; scattered late poses (not an ordered stream) never reset it.
+TEST(BeliefTracker, AFutureStampDoesNotLockTheTrackerOut) {
+  BeliefTracker::Options o;
+  o.timeline_reset_after = 10;
+  BeliefTracker tracker(test_model(), o);
+  for (int k = 0; k <= 20; ++k) tracker.on_pose(k * 10 * kMs, State4(0.5, 0.5, 0.4, 0.0));
+  const auto steps = tracker.counters().filter_steps;
+  EXPECT_TRUE(tracker.on_pose(std::numeric_limits<std::int64_t>::max() - 1,
+                              State4(0.5, 0.5, 0.4, 0.0)));  // a gap: restarts from it
+  std::int64_t t = 210 * kMs;
+  for (int k = 0; k < 9; ++k, t += 10 * kMs) {
+    EXPECT_FALSE(tracker.on_pose(t, State4(0.5, 0.5, 0.4, 0.0))) << k;
+  }
+  EXPECT_EQ(tracker.counters().timeline_resets, 0u);
+  EXPECT_TRUE(tracker.on_pose(t, State4(0.6, 0.5, 0.4, 0.0)));  // the 10th: the timeline
+  EXPECT_EQ(tracker.counters().timeline_resets, 1u);
+  t += 10 * kMs;
+  for (int k = 0; k < 30; ++k, t += 10 * kMs) tracker.on_pose(t, State4(0.6, 0.5, 0.4, 0.0));
+  EXPECT_GE(tracker.counters().filter_steps, steps + 1 + 3);
+  EXPECT_NEAR(tracker.mean()[0], 0.6, 0.05);
+  // Late poses that go back and forth are not a timeline: no reset.
+  const std::int64_t newest = t;
+  for (int k = 0; k < 40; ++k) {
+    EXPECT_FALSE(
+        tracker.on_pose(newest - (k % 2 == 0 ? 500 : 100) * kMs, State4(0.6, 0.5, 0.4, 0.0)));
+  }
+  EXPECT_EQ(tracker.counters().timeline_resets, 1u);
 }
 
 // Tests that a new model on another lattice restarts the belief from the next pose.

@@ -48,13 +48,14 @@ int main(int argc, char** argv) {
             dvpf::io::log_debug("poses ", s.poses_received, ", beliefs ", s.beliefs_published);
           });
           const auto s = node.stats();
-          dvpf::io::log_info(
-              "stopped by signal ", dvpf::io::stop_signal(), ": poses ", s.poses_received,
-              " (rejected ", s.poses_rejected, "), commands ", s.commands_received, " (rejected ",
-              s.commands_rejected, "), models ", s.models_received, " (rejected ",
-              s.models_rejected, "), filter steps ", s.filter_steps, ", reinitialisations ",
-              s.reinitialisations, ", beliefs ", s.beliefs_published, ", publish failures ",
-              s.publish_failures, ", heartbeats ", hb.published());
+          dvpf::io::log_info("stopped by signal ", dvpf::io::stop_signal(), ": poses ",
+                             s.poses_received, " (rejected ", s.poses_rejected, "), commands ",
+                             s.commands_received, " (rejected ", s.commands_rejected, "), models ",
+                             s.models_received, " (rejected ", s.models_rejected,
+                             "), filter steps ", s.filter_steps, ", reinitialisations ",
+                             s.reinitialisations, ", timeline resets ", s.timeline_resets,
+                             ", beliefs ", s.beliefs_published, ", publish failures ",
+                             s.publish_failures, ", heartbeats ", hb.published());
         }
         return 0;
       });

@@ -65,6 +65,7 @@ BeliefTrackerNodeStats BeliefTrackerNode::stats() const {
   if (tracker_) {
     s.filter_steps = tracker_->counters().filter_steps;
     s.reinitialisations = tracker_->counters().reinitialisations;
+    s.timeline_resets = tracker_->counters().timeline_resets;
   }
   return s;
 }

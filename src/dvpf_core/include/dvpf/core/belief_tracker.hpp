@@ -17,7 +17,11 @@ namespace dvpf::core {
 /// as zero velocity (the uniform action mix).
 ///
 /// Bad input (non-finite pose or command, time going backwards) is rejected, counted and
-/// leaves the belief unchanged; it never throws.
+/// leaves the belief unchanged; it never throws. Time going backwards for good (a pose stamped
+/// far in the future was accepted, or the source restarted its clock): after
+/// timeline_reset_after consecutive poses stamped before the newest one, each not before the
+/// one preceding it, the tracker takes them as the timeline and restarts from the latest, so a
+/// single bad stamp cannot lock it out.
 class BeliefTracker {
  public:
   struct Options {
@@ -27,6 +31,9 @@ class BeliefTracker {
     std::int64_t command_timeout_ns = 500'000'000;
     /// After a pose gap longer than this the belief restarts from the next pose.
     std::int64_t max_gap_ns = 1'000'000'000;
+    /// Consecutive, mutually ordered poses stamped before the newest accepted one after which
+    /// they are taken as the timeline (0: never; 50 = 0.5 s of a 100 Hz stream).
+    std::uint32_t timeline_reset_after = 50;
   };
 
   struct Counters {
@@ -36,6 +43,7 @@ class BeliefTracker {
     std::uint64_t rejected_poses = 0;
     std::uint64_t rejected_commands = 0;
     std::uint64_t clamped_poses = 0;
+    std::uint64_t timeline_resets = 0;  ///< restarts on a stream behind the newest stamp
   };
 
   /// Throws std::invalid_argument on an unusable model (see Lattice, ActionBasis).
@@ -68,6 +76,8 @@ class BeliefTracker {
   bool initialised_ = false;
   std::int64_t last_step_ns_ = 0;
   std::int64_t last_pose_ns_ = 0;
+  std::uint32_t behind_run_ = 0;  ///< consecutive ordered poses stamped before last_pose_ns_
+  std::int64_t behind_last_ns_ = 0;
   std::optional<std::int64_t> last_command_ns_;
   Velocity4 command_ = Velocity4::Zero();
   Counters counters_;

@@ -36,7 +36,8 @@ struct BeliefTrackerNodeStats {
   std::uint64_t publish_failures = 0;
   std::uint64_t filter_steps = 0;
   std::uint64_t reinitialisations = 0;
-  std::uint64_t model_version = 0;  ///< of the model in use (0: file / nominal)
+  std::uint64_t timeline_resets = 0;  ///< the pose stream taken as the timeline after a bad stamp
+  std::uint64_t model_version = 0;    ///< of the model in use (0: file / nominal)
   bool has_model = false;
   std::string last_problem;
 };
