@@ -34,4 +34,8 @@ if(BUILD_TESTING)
   include(closed_loop/closed_loop_tests.cmake)
   # Malformed samples on every node input (both vendors on the rogue side): malformed/.
   include(malformed/malformed_tests.cmake)
+  # ./dvpf demo --quick end to end, its report in headless Chromium: demo/.
+  find_package(dvpf_launch QUIET)
+  find_package(dvpf_sim QUIET)
+  include(demo/demo_tests.cmake)
 endif()
