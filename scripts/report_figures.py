@@ -86,7 +86,9 @@ def _slice_panel(ax, p, kind, iz, demo, fig, title):
                       arrowsize=0.6)
     except ValueError:
         pass  # a field without any motion on this slice
-    ax.quiver(X, Y, u, w, color="white", angles="xy", scale_units="xy", scale=3.0, width=0.003)
+    sub = (slice(None, None, 2), slice(None, None, 2))
+    ax.quiver(X[sub], Y[sub], u[sub], w[sub], color="white", angles="xy", scale_units="xy",
+              scale=max(1e-6, float(np.hypot(u, w).max())) / 0.3, width=0.004)
     if demo is not None:
         ax.plot(demo[:, 0], demo[:, 1], color="black", lw=2.0, alpha=0.8, label="demonstration")
         ax.plot(demo[0, 0], demo[0, 1], "o", color="black", ms=5)
@@ -104,8 +106,9 @@ def figure4(h5path, demo, out_png):
     z_demo = float(np.median(demo[:, 2])) if demo is not None else float(np.mean(p["z"]))
     iz = int(np.argmin(np.abs(p["z"] - z_demo)))
     v, V = best_yaw(field(p, "dvpf"), p["dvpf_V"])
-    fig = plt.figure(figsize=(17, 5.6))
-    ax = fig.add_subplot(1, 3, 1, projection="3d")
+    fig = plt.figure(figsize=(19, 6.2))
+    gs = fig.add_gridspec(1, 3, width_ratios=[1.35, 1, 1])
+    ax = fig.add_subplot(gs[0], projection="3d")
     # Subsample: every 2nd cell in x and y, three altitudes around the demonstration's.
     xs = np.arange(0, len(p["x"]), 2)
     ys = np.arange(0, len(p["y"]), 2)
@@ -118,8 +121,9 @@ def figure4(h5path, demo, out_png):
     cmap = plt.get_cmap("coolwarm")
     c = cmap(norm(vel[3]))
     c = np.concatenate([c, np.repeat(c, 2, axis=0)])  # shaft, then the two head lines
-    ax.quiver(pts[0], pts[1], pts[2], vel[0], vel[1], vel[2], length=0.25, normalize=False,
-              colors=c, linewidth=0.8, arrow_length_ratio=0.3)
+    vmax = max(1e-6, float(np.linalg.norm(vel[:3], axis=0).max()))
+    ax.quiver(pts[0], pts[1], pts[2], vel[0], vel[1], vel[2], length=0.4 / vmax,
+              normalize=False, colors=c, linewidth=0.9, arrow_length_ratio=0.3)
     if demo is not None:
         ax.plot(demo[:, 0], demo[:, 1], demo[:, 2], color="black", lw=2.2, label="demonstration")
         ax.legend(loc="upper left", fontsize=7)
@@ -129,14 +133,15 @@ def figure4(h5path, demo, out_png):
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
-    ax.set_title("DVPF vector policy field (arrows: 0.25 s of the commanded velocity;\n"
-                 "every 2nd cell in x, y; 3 altitudes; yaw bin of largest V)", fontsize=9)
+    ax.set_title(f"DVPF vector policy field (arrow length ~ commanded speed, longest "
+                 f"{vmax:.2f} m/s;\nevery 2nd cell in x, y; 3 altitudes; yaw bin of largest V)",
+                 fontsize=9)
     z_level = float(p["z"][iz])
     sl = demo[np.abs(demo[:, 2] - z_level) < 0.5] if demo is not None else None
-    _slice_panel(fig.add_subplot(1, 3, 2), p, "dvpf", iz, demo, fig,
+    _slice_panel(fig.add_subplot(gs[1]), p, "dvpf", iz, demo, fig,
                  f"DVPF: slice at z = {z_level:.2f} m (the demonstration's height)\n"
                  "arrows and stream lines: commanded (vx, vy) over V")
-    _slice_panel(fig.add_subplot(1, 3, 3), p, "vanilla", iz, demo, fig,
+    _slice_panel(fig.add_subplot(gs[2]), p, "vanilla", iz, demo, fig,
                  f"vanilla QMDP-RCNN baseline: same slice\nargmax action at the nominal speed over V")
     fig.tight_layout()
     fig.savefig(out_png, dpi=DPI)
