@@ -162,11 +162,13 @@ stop_bg() {  # pid [timeout_s]: SIGINT to its group, SIGKILL after the timeout; 
 token_orphans() {
   local f pid mine
   mine="$(awk '{print $5}' /proc/$$/stat)"
-  for f in /proc/[0-9]*/environ; do
-    pid="${f#/proc/}"; pid="${pid%/environ}"
-    [ "$(awk '{print $5}' "/proc/$pid/stat" 2>/dev/null)" = "$mine" ] && continue
-    tr '\0' '\n' < "$f" 2>/dev/null | grep -qx "DVPF_DEMO_RUN_ID=$DVPF_DEMO_RUN_ID" && echo "$pid"
-  done
+  {
+    for f in /proc/[0-9]*/environ; do
+      pid="${f#/proc/}"; pid="${pid%/environ}"
+      [ "$(awk '{print $5}' "/proc/$pid/stat")" = "$mine" ] && continue
+      tr '\0' '\n' < "$f" | grep -qx "DVPF_DEMO_RUN_ID=$DVPF_DEMO_RUN_ID" && echo "$pid"
+    done
+  } 2>/dev/null
   return 0
 }
 CLEANED=0
@@ -231,11 +233,12 @@ csv_rows_at_least() { [ -f "$1" ] && [ "$(wc -l < "$1")" -gt "$2" ]; }
 
 # ---------------------------------------------------------------- flights
 # Records a topic from DDS into CSV (dvpf_topic echo).
-record_topic() {  # name topic file fields...
-  local name="$1" topic="$2" file="$3"; shift 3
+# The type is given: the recorder starts before the flight's writers exist.
+record_topic() {  # name topic type file fields...
+  local name="$1" topic="$2" type="$3" file="$4"; shift 4
   start_bg "$name" "$file.err" env DVPF_DDS="$TOOLS_DDS" \
     bash -c 'f="$1"; shift; exec dvpf_topic echo "$@" > "$f"' _ "$file" \
-    "$topic" --wait-s 1 --csv --field "$@"
+    "$topic" --type "dvpf_msgs::$type" --wait-s 1 --csv --field "$@"
   REC_PIDS+=("$LAST_PID")
 }
 
@@ -280,13 +283,13 @@ nodes:
     args: [--log-level, info]
 EOF
   REC_PIDS=()
-  record_topic "pose recorder" dvpf/vehicle/pose "$FLIGHT_DIR/pose.csv" \
+  record_topic "pose recorder" dvpf/vehicle/pose PoseStamped "$FLIGHT_DIR/pose.csv" \
     header.stamp_ns x_m y_m z_m yaw_rad
-  record_topic "status recorder" dvpf/vehicle/status "$FLIGHT_DIR/status.csv" \
+  record_topic "status recorder" dvpf/vehicle/status VehicleStatus "$FLIGHT_DIR/status.csv" \
     header.stamp_ns mode failsafe_active rejected_commands saturated_commands
-  record_topic "command recorder" dvpf/vehicle/cmd_vel "$FLIGHT_DIR/cmd_vel.csv" \
+  record_topic "command recorder" dvpf/vehicle/cmd_vel VelocityCommand "$FLIGHT_DIR/cmd_vel.csv" \
     header.stamp_ns vx_mps vy_mps vz_mps yaw_rate_radps
-  record_topic "estimate recorder" dvpf/belief/estimate "$FLIGHT_DIR/estimate.csv" \
+  record_topic "estimate recorder" dvpf/belief/estimate Odometry "$FLIGHT_DIR/estimate.csv" \
     header.stamp_ns x_m y_m z_m yaw_rad
   sleep 1.5  # the recorders' type lookup (--wait-s 1) and subscriptions
   start_bg "flight $name" "$FLIGHT_DIR/launch.log" \
@@ -358,7 +361,7 @@ if [ "$RUN_DDS" = 1 ]; then
   done
   start_bg "heartbeat monitor" "$DDS_DIR/heartbeat.err" env DVPF_DDS="$TOOLS_DDS" \
     bash -c 'f="$1"; shift; exec dvpf_topic echo "$@" > "$f"' _ "$DDS_DIR/heartbeat.csv" \
-    dvpf/heartbeat --wait-s 1 --csv --field header.stamp_ns node_name health detail
+    dvpf/heartbeat --type dvpf_msgs::Heartbeat --wait-s 1 --csv --field header.stamp_ns node_name health detail
   start_bg "system launch" "$DDS_DIR/system.log" env DVPF_DDS="$SYSTEM_DDS" \
     bash -c 'cd "$0" && exec dvpf_launch "$1"' "$DDS_DIR" "$ROOT/launch/demo_system.yaml"
   SYSTEM_PID=$LAST_PID

@@ -205,3 +205,23 @@ def score(track, times, path):
             "travelled_m": travelled, "mean_dev_m": float(d.mean()), "max_dev_m": float(d.max()),
             "progress": prog, "progress_m": prog * path_arc_length(path),
             "stuck": stuck_fraction(track, max(dt, 1e-3))}
+
+
+def swept_angle(track, centre=(0.0, 0.0, 1.0), radius_m=0.8, tol_m=0.3):
+    """Net angle (rad, signed: counter-clockwise > 0) swept around the circle's centre while
+    within tol_m of the circle (radius and altitude)."""
+    track = np.asarray(track, dtype=float)
+    if len(track) < 2:
+        return 0.0
+    rel = track[:, :2] - np.asarray(centre[:2])
+    r = np.hypot(rel[:, 0], rel[:, 1])
+    th = np.unwrap(np.arctan2(rel[:, 1], rel[:, 0]))
+    on = (np.abs(r - radius_m) < tol_m) & (np.abs(track[:, 2] - centre[2]) < tol_m)
+    valid = on[1:] & on[:-1]
+    return float(np.sum(np.diff(th)[valid]))
+
+
+def laps_on_circle(track, demo_track, **kw):
+    """Laps flown on the demonstrated circle in the demonstration's direction (net, >= 0)."""
+    direction = np.sign(swept_angle(demo_track, **kw)) or 1.0
+    return max(0.0, direction * swept_angle(track, **kw)) / (2.0 * np.pi)

@@ -328,13 +328,15 @@ def dds_sections(args, figdir):
                   f"{LAP_M:.2f} m). Deviation: distance (m) from each flown pose to the "
                   "demonstrated path. Progress: share of the demonstrated path's arc length flown "
                   "along it, in order (a port of `core::path_progress`: a hover or a "
-                  "backwards flight scores about 0). Stuck: share of 2 s windows with net "
+                  "backwards flight scores about 0). Laps on the circle: net angle swept around "
+                  "the circle's centre in the demonstrated direction while within 0.3 m of the "
+                  "0.8 m circle, / 2 pi. Stuck: share of 2 s windows with net "
                   "displacement < 0.3 m. Hover (do nothing) is the baseline a learned field "
                   "has to beat: the vehicle staying at its start.", "",
                   "| flight | time flown s | poses | travelled m | mean dev m | max dev m | "
-                  "progress | along path m | stuck | failsafe events | rejected / saturated "
-                  "commands | modes | latency median / p99 us |",
-                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+                  "progress | along path m | laps on the circle | stuck | failsafe events | "
+                  "rejected / saturated commands | modes | latency median / p99 us |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         order = experts + [n for n in ("dvpf", "vanilla") if n in flights]
         for name in order + ["hover"]:
             if name == "hover":
@@ -354,9 +356,10 @@ def dds_sections(args, figdir):
                 label = name
             s = fm.score(track, times, demo_xyz)
             if s is None:
-                lines.append(f"| {label} | (no poses) |" + " |" * 11)
+                lines.append(f"| {label} | (no poses) |" + " |" * 12)
                 continue
             s.update(st)
+            s["laps"] = fm.laps_on_circle(track, demo_xyz)
             lat = flights.get(name, {}).get("latency") if name != "hover" else None
             s["latency"] = lat
             summary[name] = s
@@ -364,18 +367,20 @@ def dds_sections(args, figdir):
             lines.append(
                 f"| {label} | {s['time_s']:.1f} | {s['poses']} | {s['travelled_m']:.2f} | "
                 f"{s['mean_dev_m']:.3f} | {s['max_dev_m']:.3f} | {100 * s['progress']:.0f} % | "
-                f"{s['progress_m']:.2f} | {100 * s['stuck']:.0f} % | {st['failsafe_events']} | "
+                f"{s['progress_m']:.2f} | {s['laps']:.2f} | {100 * s['stuck']:.0f} % | "
+                f"{st['failsafe_events']} | "
                 f"{st['rejected']} / {st['saturated']} | {' > '.join(st['modes'])} | {lat_text} |")
         lines.append("")
         for name in ("dvpf", "vanilla"):
             s = summary.get(name)
             if not s:
                 continue
-            lap = s["progress_m"] / LAP_M
-            verdict = ("flew at least one lap of the demonstrated circle along the path"
-                       if lap >= 0.95 else
-                       f"did **not** fly a lap: {s['progress_m']:.2f} m along the demonstrated "
-                       f"path ({100 * lap:.0f} % of the {LAP_M:.2f} m lap)")
+            verdict = (f"flew {s['laps']:.2f} lap(s) of the demonstrated circle"
+                       if s["laps"] >= 0.95 else
+                       f"did **not** fly a lap: {s['laps']:.2f} of a lap on the demonstrated "
+                       f"circle (net, in its direction, within 0.3 m of it)")
+            verdict += (f"; {100 * s['progress']:.0f} % of the demonstrated path flown along it "
+                        f"in order ({s['progress_m']:.2f} of {fm.path_arc_length(demo_xyz):.2f} m)")
             lines.append(f"- **{name}**: {verdict}; {s['travelled_m']:.2f} m travelled in "
                          f"{s['time_s']:.1f} s, mean deviation {s['mean_dev_m']:.3f} m, stuck "
                          f"{100 * s['stuck']:.0f} % of the time, {s['failsafe_events']} failsafe "
@@ -427,7 +432,7 @@ def dds_sections(args, figdir):
     if os.path.exists(h5) or reuse(png):
         text = None
         if not reuse(png):
-            text = rf().figure4(h5, demo_xyz, png)
+            text = rf().figure4(h5, demo[:, 1:5] if demo is not None else None, png)
             with open(os.path.join(figdir, "figure4.json"), "w") as f:
                 json.dump(text, f)
         elif os.path.exists(os.path.join(figdir, "figure4.json")):
@@ -634,9 +639,9 @@ def main():
         for name in ("dvpf", "vanilla"):
             s = summary.get(name)
             if s:
-                head.append(f"{name} {100 * s['progress']:.0f} % progress "
-                            f"({s['progress_m']:.2f} m of the {LAP_M:.2f} m lap along the path, "
-                            f"{s['travelled_m']:.1f} m travelled)")
+                head.append(f"{name} flew {s['laps']:.2f} lap(s) of the demonstrated circle, "
+                            f"{100 * s['progress']:.0f} % of the demonstrated path in order "
+                            f"({s['travelled_m']:.1f} m travelled in {s['time_s']:.0f} s)")
         if head:
             lines += ["**Closed loop over DDS:** " + "; ".join(head) + ". Details below.", ""]
     lines += run_section(args)

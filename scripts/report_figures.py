@@ -67,51 +67,88 @@ def field(p, kind):
     return v * scale
 
 
-def best_yaw(v, V):
-    """The field and V at the yaw bin of largest V per (z, y, x) cell."""
-    k = np.argmax(V, axis=0)[None]
-    return np.take_along_axis(v, k[None].repeat(4, axis=0), axis=1)[:, 0], \
-        np.take_along_axis(V, k, axis=0)[0]
+def yaw_index(p, demo):
+    """[nz, ny, nx] yaw bin per cell: the yaw of the nearest demonstrated point (x, y, z);
+    without a demonstration, the bin of largest V (DVPF)."""
+    nz, ny, nx = len(p["z"]), len(p["y"]), len(p["x"])
+    if demo is None or demo.shape[1] < 4:
+        return np.argmax(p["dvpf_V"], axis=0)
+    Z, Y, X = np.meshgrid(p["z"], p["y"], p["x"], indexing="ij")
+    cells = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
+    pts = demo[:: max(1, len(demo) // 400), :4]
+    best = np.full(len(cells), np.inf)
+    yaw = np.zeros(len(cells))
+    for q in pts:
+        d = np.sum((cells - q[:3]) ** 2, axis=1)
+        closer = d < best
+        best[closer] = d[closer]
+        yaw[closer] = q[3]
+    step = 2.0 * np.pi / len(p["yaw"])
+    k = np.round((np.mod(yaw + np.pi, 2.0 * np.pi)) / step).astype(int) % len(p["yaw"])
+    return k.reshape(nz, ny, nx)
 
 
-def _slice_panel(ax, p, kind, iz, demo, fig, title):
-    v, V = best_yaw(field(p, kind), p[kind + "_V"])
-    X, Y = np.meshgrid(p["x"], p["y"])
-    mesh = ax.pcolormesh(X, Y, V[iz], cmap="viridis", shading="auto")
+def at_yaw(v, V, k):
+    """The field [4, nz, ny, nx] and V [nz, ny, nx] at yaw bin k[nz, ny, nx]."""
+    kk = k[None]
+    return np.take_along_axis(v, kk[None].repeat(4, axis=0), axis=1)[:, 0], \
+        np.take_along_axis(V, kk, axis=0)[0]
+
+
+def zoom(p, demo, margin=0.9):
+    """Index ranges (x, y) of the lattice around the demonstration."""
+    if demo is None:
+        return slice(None), slice(None)
+    lo, hi = demo[:, :2].min(axis=0) - margin, demo[:, :2].max(axis=0) + margin
+    ix = np.where((p["x"] >= lo[0]) & (p["x"] <= hi[0]))[0]
+    iy = np.where((p["y"] >= lo[1]) & (p["y"] <= hi[1]))[0]
+    return slice(ix[0], ix[-1] + 1), slice(iy[0], iy[-1] + 1)
+
+
+def _slice_panel(ax, p, kind, iz, demo, fig, title, k):
+    v, V = at_yaw(field(p, kind), p[kind + "_V"], k)
+    sx, sy = zoom(p, demo)
+    xs, ys = p["x"][sx], p["y"][sy]
+    X, Y = np.meshgrid(xs, ys)
+    Vs = V[iz][sy, sx]
+    mesh = ax.pcolormesh(X, Y, Vs, cmap="viridis", shading="auto")
     cb = fig.colorbar(mesh, ax=ax, fraction=0.046, pad=0.04)
-    cb.set_label(f"value V (max over yaw), {kind}")
-    u, w = v[0, iz], v[1, iz]
+    cb.set_label(f"value function V ({kind})")
+    u, w = v[0, iz][sy, sx], v[1, iz][sy, sx]
     try:
-        ax.streamplot(p["x"], p["y"], u, w, color=(1, 1, 1, 0.35), density=1.2, linewidth=0.7,
+        ax.streamplot(xs, ys, u, w, color=(1, 1, 1, 0.35), density=1.0, linewidth=0.7,
                       arrowsize=0.6)
     except ValueError:
         pass  # a field without any motion on this slice
-    sub = (slice(None, None, 2), slice(None, None, 2))
-    ax.quiver(X[sub], Y[sub], u[sub], w[sub], color="white", angles="xy", scale_units="xy",
-              scale=max(1e-6, float(np.hypot(u, w).max())) / 0.3, width=0.004)
+    ax.quiver(X, Y, u, w, color="white", angles="xy", scale_units="xy",
+              scale=max(1e-6, float(np.hypot(u, w).max())) / 0.22, width=0.004)
     if demo is not None:
-        ax.plot(demo[:, 0], demo[:, 1], color="black", lw=2.0, alpha=0.8, label="demonstration")
+        near = np.abs(demo[:, 2] - p["z"][iz]) < 0.3
+        ax.plot(demo[:, 0], demo[:, 1], color="black", lw=1.6, alpha=0.45, label="demonstration")
+        ax.plot(np.where(near, demo[:, 0], np.nan), np.where(near, demo[:, 1], np.nan),
+                color="black", lw=2.0)
         ax.plot(demo[0, 0], demo[0, 1], "o", color="black", ms=5)
         ax.legend(loc="upper right", fontsize=7)
     ax.set_title(title, fontsize=9)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_aspect("equal")
-    return float(np.abs(v[:2, iz]).max())
 
 
 def figure4(h5path, demo, out_png):
-    """demo: [n, >=3] demonstrated path (x, y, z) or None. Returns a short text of what is drawn."""
+    """demo: [n, >=4] demonstrated path (x, y, z, yaw) or None. Returns a short text of what is drawn."""
     p = load_policy(h5path)
     z_demo = float(np.median(demo[:, 2])) if demo is not None else float(np.mean(p["z"]))
     iz = int(np.argmin(np.abs(p["z"] - z_demo)))
-    v, V = best_yaw(field(p, "dvpf"), p["dvpf_V"])
+    k = yaw_index(p, demo)
+    v, V = at_yaw(field(p, "dvpf"), p["dvpf_V"], k)
     fig = plt.figure(figsize=(19, 6.2))
     gs = fig.add_gridspec(1, 3, width_ratios=[1.35, 1, 1])
     ax = fig.add_subplot(gs[0], projection="3d")
-    # Subsample: every 2nd cell in x and y, three altitudes around the demonstration's.
-    xs = np.arange(0, len(p["x"]), 2)
-    ys = np.arange(0, len(p["y"]), 2)
+    # Subsample around the demonstration: every 2nd cell in x and y, three altitudes.
+    sx, sy = zoom(p, demo)
+    xs = np.arange(len(p["x"]))[sx][::2]
+    ys = np.arange(len(p["y"]))[sy][::2]
     zs = sorted({max(0, iz - 3), iz, min(len(p["z"]) - 1, iz + 3)})
     Zi, Yi, Xi = np.meshgrid(zs, ys, xs, indexing="ij")
     vel = v[:, Zi, Yi, Xi].reshape(4, -1)
@@ -134,15 +171,15 @@ def figure4(h5path, demo, out_png):
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
     ax.set_title(f"DVPF vector policy field (arrow length ~ commanded speed, longest "
-                 f"{vmax:.2f} m/s;\nevery 2nd cell in x, y; 3 altitudes; yaw bin of largest V)",
+                 f"{vmax:.2f} m/s;\nevery 2nd cell in x, y; 3 altitudes; yaw of the nearest demonstrated point)",
                  fontsize=9)
     z_level = float(p["z"][iz])
     sl = demo[np.abs(demo[:, 2] - z_level) < 0.5] if demo is not None else None
     _slice_panel(fig.add_subplot(gs[1]), p, "dvpf", iz, demo, fig,
                  f"DVPF: slice at z = {z_level:.2f} m (the demonstration's height)\n"
-                 "arrows and stream lines: commanded (vx, vy) over V")
+                 "arrows and stream lines: commanded (vx, vy) over V", k)
     _slice_panel(fig.add_subplot(gs[2]), p, "vanilla", iz, demo, fig,
-                 f"vanilla QMDP-RCNN baseline: same slice\nargmax action at the nominal speed over V")
+                 "vanilla QMDP-RCNN baseline: same slice\nargmax action at the nominal speed over V", k)
     fig.tight_layout()
     fig.savefig(out_png, dpi=DPI)
     plt.close(fig)
