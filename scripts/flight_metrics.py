@@ -187,7 +187,10 @@ def status_summary(status):
         if not modes or modes[-1] != m:
             modes.append(m)
     last = status[-1] if status else {}
-    return {"failsafe_events": events, "modes": modes,
+    collided = sum(1 for a, b in zip([None] + status[:-1], status)
+                   if int(float(b.get("mode", 0))) == 6 and
+                   (a is None or int(float(a.get("mode", 0))) != 6))
+    return {"failsafe_events": events, "modes": modes, "collisions": collided,
             "rejected": int(float(last.get("rejected_commands", 0) or 0)),
             "saturated": int(float(last.get("saturated_commands", 0) or 0)),
             "status_messages": len(status)}

@@ -59,7 +59,7 @@ def score_cells(score):
 
 def table1_baselines(out):
     """Table 1 beside the nominal and linear baselines, on training and held-out flights."""
-    lines = ["", "### Beside the baselines a sceptic would try", "",
+    lines = ["", "#### Beside the baselines a sceptic would try", "",
              "Every model scored on the same steps: the learned kernels (the paper's model, and "
              "the speed-scaled variant `training.speed_scaled: true`), the nominal model (each "
              "action moves along its axis at the commanded speed, no learning) and a "
@@ -116,7 +116,7 @@ def fmt(v):
 
 def offline_tables(args, figdir):
     lines = []
-    lines += ["## Table 1: learned transition dynamics", "",
+    lines += ["### Table 1: learned transition dynamics", "",
               "Cosine similarity between the expected velocity under the learned kernels, "
               "q_t = sum_k offset_k sum_j beta_j T_j(k) cell/dt, and the executed velocity "
               "(x, y, z), per dominant action and across all samples.", "",
@@ -138,7 +138,7 @@ def offline_tables(args, figdir):
         lines.append(f"- {name}: " + ", ".join(f"{x:.4f}" for x in v[:-1]) + f"; all {v[-1]:.4f}")
     lines += table1_baselines(args.out)
 
-    lines += ["", "## Table 2: reconstructing demonstrations", "",
+    lines += ["", "### Table 2: reconstructing demonstrations", "",
               "Trajectory deviation (mean distance of rollout points to the demonstrated path) "
               "and maximum acceleration, both normalised by the lattice diagonal.", "",
               "| condition | DVPF deviation | DVPF max accel | vanilla deviation | "
@@ -186,8 +186,9 @@ def offline_tables(args, figdir):
     figures = []
     for key, name in TABLE2_ROWS:
         png = os.path.join(figdir, f"offline_{key}.png")
+        dt = (load(os.path.join(args.out, "table2", key + ".train.json")) or {}).get("dt_s", 0.0625)
         if reuse(png) or rf().rollouts_figure(os.path.join(args.out, "table2", key + ".rollouts.csv"),
-                                               name, png):
+                                               name, png, dt):
             figures.append(f"![{name}: demonstrations and offline rollouts (black: demonstrations; "
                            f"blue: DVPF; red: vanilla)](figures/offline_{key}.png)")
     if figures:
@@ -334,7 +335,7 @@ def dds_sections(args, figdir):
                   "displacement < 0.3 m. Hover (do nothing) is the baseline a learned field "
                   "has to beat: the vehicle staying at its start.", "",
                   "| flight | time flown s | poses | travelled m | mean dev m | max dev m | "
-                  "progress | along path m | laps on the circle | stuck | failsafe events | "
+                  "progress | along path m | laps on the circle | stuck | failsafe events / collisions | "
                   "rejected / saturated commands | modes | latency median / p99 us |",
                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         order = experts + [n for n in ("dvpf", "vanilla") if n in flights]
@@ -347,7 +348,8 @@ def dds_sections(args, figdir):
                 if len(track) == 0:
                     continue
                 track = np.repeat(track[:1], len(track), axis=0)  # staying at the start
-                st = {"failsafe_events": 0, "rejected": 0, "saturated": 0, "modes": ["(none)"]}
+                st = {"failsafe_events": 0, "rejected": 0, "saturated": 0, "modes": ["(none)"],
+                      "collisions": 0}
                 label = "hover baseline (computed: stays at the start)"
             else:
                 f = flights[name]
@@ -360,6 +362,7 @@ def dds_sections(args, figdir):
                 continue
             s.update(st)
             s["laps"] = fm.laps_on_circle(track, demo_xyz)
+            s["max_z_m"] = float(track[:, 2].max())
             lat = flights.get(name, {}).get("latency") if name != "hover" else None
             s["latency"] = lat
             summary[name] = s
@@ -368,7 +371,7 @@ def dds_sections(args, figdir):
                 f"| {label} | {s['time_s']:.1f} | {s['poses']} | {s['travelled_m']:.2f} | "
                 f"{s['mean_dev_m']:.3f} | {s['max_dev_m']:.3f} | {100 * s['progress']:.0f} % | "
                 f"{s['progress_m']:.2f} | {s['laps']:.2f} | {100 * s['stuck']:.0f} % | "
-                f"{st['failsafe_events']} | "
+                f"{st['failsafe_events']} / {st['collisions']} | "
                 f"{st['rejected']} / {st['saturated']} | {' > '.join(st['modes'])} | {lat_text} |")
         lines.append("")
         for name in ("dvpf", "vanilla"):
@@ -384,7 +387,9 @@ def dds_sections(args, figdir):
             lines.append(f"- **{name}**: {verdict}; {s['travelled_m']:.2f} m travelled in "
                          f"{s['time_s']:.1f} s, mean deviation {s['mean_dev_m']:.3f} m, stuck "
                          f"{100 * s['stuck']:.0f} % of the time, {s['failsafe_events']} failsafe "
-                         "event(s).")
+                         "event(s)" + (f"; **the vehicle link reported a collision (mode error, "
+                                       f"e.g. leaving the arena)**; highest altitude "
+                                       f"{s['max_z_m']:.1f} m" if s["collisions"] else "") + ".")
         h = summary.get("hover")
         if h and "dvpf" in summary:
             better = summary["dvpf"]["progress"] > h["progress"] + 0.05
@@ -473,8 +478,9 @@ def dds_sections(args, figdir):
                   "0.0319; vanilla 0.2375, 0.1828 (deviation and acceleration / lattice "
                   "diagonal).", ""]
         png = os.path.join(figdir, "dds_policy_offline.png")
+        dt = (load(os.path.join(d, "learner_out", "reward.json")) or {}).get("dt_s", 0.0625)
         if reuse(png) or rf().rollouts_figure(os.path.join(d, "offline_rollouts.csv"),
-                                               "Policy learned over DDS, offline", png):
+                                               "Policy learned over DDS, offline", png, dt):
             lines += ["![Offline rollouts of the policy learned over DDS from the "
                       "demonstration's start](figures/dds_policy_offline.png)", ""]
     bag = os.path.join(d, "bag_info.txt")

@@ -217,6 +217,13 @@ def tracks_figure(series, title, out_png, note=""):
             top.plot(xyz[:, 0], xyz[:, 1], label=lab, **kw)
             top.plot(xyz[0, 0], xyz[0, 1], "o", color=kw["color"], ms=4)
         alt.plot(t, xyz[:, 2], label=lab, **kw)
+    # Altitude: the arena (0 .. 2.5 m); a track that leaves it is clipped and named.
+    gone = [(label, float(xyz[:, 2].max())) for label, _, _, xyz, _ in series
+            if len(xyz) and xyz[:, 2].max() > 2.5]
+    if gone:
+        alt.set_ylim(0.0, 2.5)
+        alt.text(0.02, 0.97, "; ".join(f"{l}: up to {z:.1f} m (clipped)" for l, z in gone),
+                 transform=alt.transAxes, va="top", fontsize=8, color="#aa0000")
     top.set_aspect("equal", adjustable="datalim")
     top.set_xlabel("x (m)")
     top.set_ylabel("y (m)")
@@ -232,7 +239,8 @@ def tracks_figure(series, title, out_png, note=""):
     plt.close(fig)
 
 
-def rollouts_figure(rollouts_csv, title, out_png):
+def rollouts_figure(rollouts_csv, title, out_png, dt_s=0.0625):
+    """The rollouts CSV counts steps in t: times are t * dt_s (the model's filter step)."""
     tracks = load_rollouts(rollouts_csv)
     if not tracks:
         return False
@@ -242,7 +250,7 @@ def rollouts_figure(rollouts_csv, title, out_png):
         for (p, demo, seed), a in sorted(tracks.items()):
             if p != policy or seed != 0:
                 continue
-            series.append((policy, policy, a[:, 0] - a[0, 0], a[:, 1:4], style))
+            series.append((policy, policy, (a[:, 0] - a[0, 0]) * dt_s, a[:, 1:4], style))
     if not series:
         return False
     tracks_figure(series, title, out_png, note="offline rollouts (kinematic point), seed 0 "

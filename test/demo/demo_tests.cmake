@@ -33,3 +33,8 @@ add_test(NAME dvpf_demo_e2e_test
   COMMAND /usr/bin/python3 ${_DVPF_DEMO_DIR}/demo_e2e_test.py --root ${_DVPF_REPO} ${_dirs})
 # The quick demo takes about 2-3 minutes on 2 cores; the budget covers a loaded machine.
 set_tests_properties(dvpf_demo_e2e_test PROPERTIES TIMEOUT 480 RUN_SERIAL TRUE)
+# Ctrl-C during a flight: a clean stop (exit 130, the stage named) and no process left.
+add_test(NAME dvpf_demo_interrupt_test
+  COMMAND /usr/bin/python3 ${_DVPF_DEMO_DIR}/demo_e2e_test.py --root ${_DVPF_REPO} ${_dirs}
+          --interrupt-in demonstrations)
+set_tests_properties(dvpf_demo_interrupt_test PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
