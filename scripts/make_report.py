@@ -538,11 +538,11 @@ def inline(text):
     return t
 
 
-# After load: body[data-images] = "<decoded and non-empty>/<all>" (the browser test reads it).
-IMAGE_CHECK = ("<script>Promise.allSettled([...document.images].map(i => i.decode())).then(() => {"
-               "const ok = [...document.images].filter(i => i.complete && i.naturalWidth > 0)"
-               ".length; document.body.setAttribute('data-images', ok + '/' + "
-               "document.images.length);});</script>\n")
+# On load: body[data-images] = "<decoded and non-empty>/<all>" (the browser test reads it).
+IMAGE_CHECK = ("<script>window.addEventListener('load', () => { const ok = "
+               "[...document.images].filter(i => i.complete && i.naturalWidth > 0).length; "
+               "document.body.setAttribute('data-images', ok + '/' + document.images.length); "
+               "});</script>\n")
 
 
 def to_html(md_lines, out_dir, title):

@@ -26,9 +26,10 @@ foreach(_exe dvpf_launch dvpf_sim dvpf_vehicle_link dvpf_planner dvpf_command_la
     return()
   endif()
   get_filename_component(_d ${${_exe}_EXECUTABLE} DIRECTORY)
-  list(APPEND _dirs --path-dir ${_d})
+  list(APPEND _dirs ${_d})
 endforeach()
 list(REMOVE_DUPLICATES _dirs)
+list(TRANSFORM _dirs PREPEND "--path-dir=")
 add_test(NAME dvpf_demo_e2e_test
   COMMAND /usr/bin/python3 ${_DVPF_DEMO_DIR}/demo_e2e_test.py --root ${_DVPF_REPO} ${_dirs})
 # The quick demo takes about 2-3 minutes on 2 cores; the budget covers a loaded machine.
