@@ -509,7 +509,7 @@ def run_section(args):
         m = re.search(r"model name\s*:\s*(.*)", open("/proc/cpuinfo").read())
         cpu = m.group(1) if m else ""
     lines = ["## This run", "",
-             "| | |", "|---|---|",
+             "| item | value |", "|---|---|",
              f"| mode | {info.get('mode', '?')} |",
              f"| seed | {args.seed} |",
              f"| DDS vendor(s) | {info.get('dds', '?')} (system nodes {info.get('system_dds', '?')}, "
