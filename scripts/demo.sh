@@ -342,6 +342,7 @@ learner() {  # kind args...: dvpf_learner_client with its progress shown
   say "    $(tr '\n' ' ' < "$DDS_DIR/learner_$kind.out" | cut -c1-200)"
 }
 
+rm -rf "$OUT/logs" "$OUT/figures"
 mkdir -p "$OUT/logs"
 : > "$STAGES"
 printf 'mode\t%s\nseed\t%s\ndds\t%s\nsystem_dds\t%s\nflight_dds\t%s\ndomain_id\t%s\ncores\t%s\nstarted\t%s\n' \
@@ -430,6 +431,7 @@ if [ "$RUN_DDS" = 1 ]; then
   for pid in "${BG_PIDS[@]}"; do stop_bg "$pid" 5; done
   end_stage
 else
+  rm -rf "$DDS_DIR"  # no DDS results of an earlier run in this report
   STAGE_NO=9
 fi
 
