@@ -457,6 +457,17 @@ def dds_sections(args, figdir):
             lines += [f"Slice at z = {text['z_m']:.2f} m: mean commanded speed "
                       f"{text['mean_speed_mps']:.2f} m/s; largest commanded yaw rate in the field "
                       f"{text['max_yaw_rate']:.2f} rad/s.", ""]
+        if text and "dvpf_tangential_mps" in text:
+            lines += [f"Does the field circulate like the demonstration? On the "
+                      f"{text['ring_cells']} slice cells within 0.2 m of the 0.8 m circle, the mean "
+                      "commanded horizontal velocity along the demonstrated direction of travel / "
+                      "towards the centre / its mean magnitude: DVPF "
+                      f"{text['dvpf_tangential_mps']:.2f} / {text['dvpf_inward_mps']:.2f} / "
+                      f"{text['dvpf_speed_mps']:.2f} m/s, vanilla "
+                      f"{text['vanilla_tangential_mps']:.2f} / {text['vanilla_inward_mps']:.2f} / "
+                      f"{text['vanilla_speed_mps']:.2f} m/s (a field that flies the circle has "
+                      "the tangential part near its magnitude and the inward part near 0; the "
+                      "paper's Figure 4 shows such circulation).", ""]
         lines += ["![Figure 4: DVPF vector policy field in 3D with the demonstration, the "
                   "constant-altitude slice over the value function, and the vanilla baseline's "
                   "slice](figures/figure4.png)", ""]

@@ -174,7 +174,6 @@ def figure4(h5path, demo, out_png):
                  f"{vmax:.2f} m/s;\nevery 2nd cell in x, y; 3 altitudes; yaw of the nearest demonstrated point)",
                  fontsize=9)
     z_level = float(p["z"][iz])
-    sl = demo[np.abs(demo[:, 2] - z_level) < 0.5] if demo is not None else None
     _slice_panel(fig.add_subplot(gs[1]), p, "dvpf", iz, demo, fig,
                  f"DVPF: slice at z = {z_level:.2f} m (the demonstration's height)\n"
                  "arrows and stream lines: commanded (vx, vy) over V", k)
@@ -184,8 +183,35 @@ def figure4(h5path, demo, out_png):
     fig.savefig(out_png, dpi=DPI)
     plt.close(fig)
     speed = np.linalg.norm(v[:3, iz], axis=0)
-    return {"z_m": z_level, "mean_speed_mps": float(speed.mean()),
-            "max_yaw_rate": float(np.abs(v[3]).max()), "points_in_slice": 0 if sl is None else len(sl)}
+    out = {"z_m": z_level, "mean_speed_mps": float(speed.mean()),
+           "max_yaw_rate": float(np.abs(v[3]).max())}
+    out.update(circulation(p, demo, iz, k))
+    return out
+
+
+def circulation(p, demo, iz, k, radius_m=0.8, band_m=0.2):
+    """On the slice cells within band_m of the demonstrated circle (centre = the mean of the
+    demonstration in x, y): the mean commanded velocity along the demonstrated direction of
+    travel (tangential, m/s) and towards the centre (inward), per policy."""
+    if demo is None:
+        return {}
+    c = demo[:, :2].mean(axis=0)
+    th = np.unwrap(np.arctan2(demo[:, 1] - c[1], demo[:, 0] - c[0]))
+    direction = 1.0 if th[-1] - th[0] >= 0 else -1.0  # counter-clockwise > 0
+    X, Y = np.meshgrid(p["x"], p["y"])
+    rx, ry = X - c[0], Y - c[1]
+    r = np.hypot(rx, ry)
+    ring = np.abs(r - radius_m) < band_m
+    res = {"ring_cells": int(ring.sum())}
+    for kind in ("dvpf", "vanilla"):
+        v, _ = at_yaw(field(p, kind), p[kind + "_V"], k)
+        u, w = v[0, iz], v[1, iz]
+        tang = direction * (-ry * u + rx * w) / np.maximum(r, 1e-9)
+        inward = -(rx * u + ry * w) / np.maximum(r, 1e-9)
+        res[kind + "_tangential_mps"] = float(tang[ring].mean())
+        res[kind + "_inward_mps"] = float(inward[ring].mean())
+        res[kind + "_speed_mps"] = float(np.hypot(u, w)[ring].mean())
+    return res
 
 
 def load_rollouts(path):
