@@ -62,7 +62,7 @@ if [ "$RUN_DDS" = 1 ] && [ -z "${DVPF_DEMO_LEASED:-}" ]; then
     exit 1
   fi
   export DVPF_DEMO_LEASED=1
-  exec dvpf_domain_lease -- "$0" "${ARGS[@]}"
+  exec dvpf_domain_lease -- bash "$ROOT/scripts/demo.sh" "${ARGS[@]}"
 fi
 # Every process the demo starts inherits this token (the orphan check of the end-to-end test
 # and the last-resort cleanup below look for it in /proc/PID/environ).
@@ -97,6 +97,9 @@ begin_stage() {  # name description
   STAGE_LOG="$OUT/logs/$(printf '%02d' "$STAGE_NO")_$1.log"
   : > "$STAGE_LOG"
   say "$STAGE_NO/$N_STAGES $1: $2"
+  # Test hook (test/demo): a stage that fails on purpose, with the system running.
+  [ "${DVPF_DEMO_FAIL_AT:-}" = "$1" ] && fail "injected failure (DVPF_DEMO_FAIL_AT=$1)"
+  return 0
 }
 end_stage() {  # [status]
   local s

@@ -17,7 +17,11 @@ With --interrupt-in STAGE: Ctrl-C (SIGINT to the demo's process group, as a term
 it) a few seconds into that stage; the demo must exit 130 within 30 s, name the stage, and
 leave no process behind.
 
+With --fail-at STAGE: that stage fails on purpose (DVPF_DEMO_FAIL_AT); the demo must exit 1
+naming the stage and the reason, and leave no process behind.
+
 usage: demo_e2e_test.py --root REPO [--path-dir DIR]... [--keep] [--interrupt-in STAGE]
+                        [--fail-at STAGE]
 Exit 0 when every check holds; prints "N passed, M failed".
 """
 import argparse
@@ -93,9 +97,12 @@ def main():
     ap.add_argument("--keep", action="store_true", help="keep the output folder")
     ap.add_argument("--timeout-s", type=float, default=420.0)
     ap.add_argument("--interrupt-in", default="")
+    ap.add_argument("--fail-at", default="")
     args = ap.parse_args()
     if args.interrupt_in:
         return interrupt(args)
+    if args.fail_at:
+        return fail_at(args)
 
     out = tempfile.mkdtemp(prefix="dvpf_demo_e2e_")
     token = "e2e-" + uuid.uuid4().hex
@@ -264,6 +271,38 @@ def interrupt(args):
         time.sleep(0.25)
         left = token_processes(token)
     check("no process of the demo left running after Ctrl-C", not left, f"{left}")
+    for pid, _ in left:
+        try:
+            os.kill(pid, 9)
+        except OSError:
+            pass
+    return finish(out, args.keep)
+
+
+def fail_at(args):
+    """A stage that fails: exit 1, the stage and the reason named, no process left."""
+    out = tempfile.mkdtemp(prefix="dvpf_demo_fail_")
+    token = "fail-" + uuid.uuid4().hex
+    env = demo_env(args, token)
+    env["DVPF_DEMO_FAIL_AT"] = args.fail_at
+    p = subprocess.run(["bash", os.path.join(args.root, "scripts", "demo.sh"), "--quick", "--out",
+                        out], env=env, stdin=subprocess.DEVNULL, capture_output=True, text=True,
+                       timeout=180, start_new_session=True)
+    text = p.stdout + p.stderr
+    print(text)
+    check("the demo exits 1", p.returncode == 1, f"status {p.returncode}")
+    check("it names the stage and the reason",
+          f'FAILED at stage "{args.fail_at}": injected failure' in text)
+    check("the stage is marked failed in stages.tsv",
+          f"\t{args.fail_at}\t" in open(os.path.join(out, "stages.tsv")).read() and
+          "failed" in open(os.path.join(out, "stages.tsv")).read())
+    left = token_processes(token)
+    for _ in range(20):
+        if not left:
+            break
+        time.sleep(0.25)
+        left = token_processes(token)
+    check("no process of the demo left running after the failure", not left, f"{left}")
     for pid, _ in left:
         try:
             os.kill(pid, 9)

@@ -39,3 +39,8 @@ add_test(NAME dvpf_demo_interrupt_test
   COMMAND /usr/bin/python3 ${_DVPF_DEMO_DIR}/demo_e2e_test.py --root ${_DVPF_REPO} ${_dirs}
           --interrupt-in demonstrations)
 set_tests_properties(dvpf_demo_interrupt_test PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+# A stage that fails with the system up: exit 1, the stage and the reason named, no process left.
+add_test(NAME dvpf_demo_failing_stage_test
+  COMMAND /usr/bin/python3 ${_DVPF_DEMO_DIR}/demo_e2e_test.py --root ${_DVPF_REPO} ${_dirs}
+          --fail-at learn_transition)
+set_tests_properties(dvpf_demo_failing_stage_test PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
