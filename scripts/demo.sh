@@ -381,7 +381,7 @@ if [ "$RUN_DDS" = 1 ]; then
   # is the expected one; adjust it when dvpf_bag lands.
   if command -v dvpf_bag >/dev/null 2>&1; then
     start_bg "bag recorder" "$DDS_DIR/bag_record.log" env DVPF_DDS="$TOOLS_DDS" \
-      dvpf_bag record --all --out "$DDS_DIR/bag"
+      dvpf_bag record --all -o "$DDS_DIR/bag"
     BAG_PID=$LAST_PID
     end_stage
   else
