@@ -300,6 +300,19 @@ def dds_sections(args, figdir):
             lines.append(f"| {n} | {e['count']} | {e['detail'][:160]} |")
         lines.append("")
 
+    # How each launch stopped (dvpf_launch: 0 when every node exited by itself on SIGINT).
+    stops = []
+    for label, log in [("system", os.path.join(d, "system.log"))] + [
+            (n, os.path.join(fdir, n, "launch.log")) for n in flights]:
+        if os.path.exists(log):
+            m = re.findall(r"\[launch\] exiting with status (\d+)", open(log, errors="replace").read())
+            stops.append((label, m[-1] if m else "?"))
+    if stops:
+        clean = all(st == "0" for _, st in stops)
+        lines += [("Clean stop: " if clean else "**Not a clean stop:** ") + "dvpf_launch exit "
+                  "status per launch (0: every node exited by itself on SIGINT): " +
+                  ", ".join(f"{n} {st}" for n, st in stops) + ".", ""]
+
     # Learner service.
     lines += ["### Learning over DDS (dvpf_learner_client -> dvpf_learner_service)", ""]
     lt = reply_metrics(os.path.join(d, "learner_transition.out"))
