@@ -1,7 +1,8 @@
 # The nodes of `./dvpf demo` that stay up for the whole run (scripts/demo.sh starts this with
 # dvpf_launch and stops it at the end or on Ctrl-C): belief tracker, perception, learner
-# service. The vehicle link and the planner fly in launch/demo_flight.yaml, started once per
-# flight, so that every flight starts from the same vehicle state.
+# service. The vehicle link and the planner fly in a launch file that scripts/demo.sh writes
+# per flight (OUT/dds/flights/NAME/flight.launch.yaml), so every flight starts from the same
+# vehicle state.
 #
 # No dds / domain_id here: the nodes take DVPF_DDS and DVPF_DOMAIN_ID from the environment
 # (demo.sh runs under dvpf_domain_lease and sets DVPF_DDS from --dds).

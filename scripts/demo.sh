@@ -69,10 +69,10 @@ fi
 export DVPF_DEMO_RUN_ID="${DVPF_DEMO_RUN_ID:-demo-$$-$(date +%s%N)}"
 
 if [ "$QUICK" = 1 ]; then
-  EXPERT_FLIGHTS=1; EXPERT_LAPS=1; REWARD_EPOCHS=10; TRANSITION_EPOCHS=""; FLIGHT_S=12
+  EXPERT_FLIGHTS=1; EXPERT_LAPS=1; REWARD_EPOCHS=10; FLIGHT_S=12
   SMALL=(--small); MODE_NAME=quick
 else
-  EXPERT_FLIGHTS=2; EXPERT_LAPS=2; REWARD_EPOCHS=20; TRANSITION_EPOCHS=""; FLIGHT_S=30
+  EXPERT_FLIGHTS=2; EXPERT_LAPS=2; REWARD_EPOCHS=20; FLIGHT_S=30
   SMALL=(); MODE_NAME=full
 fi
 # The demonstrated circle: centre at the vehicle's start (0, 0, 1 m), 0.8 m radius, 1 m/s.
@@ -268,8 +268,9 @@ EOF
   sed "s/^seed: .*/seed: $((SEED * 100 + ${#FLIGHTS[@]}))/" "$ROOT/launch/params/demo_vehicle_link.yaml" \
     > "$FLIGHT_DIR/vehicle_link.yaml"
   cat > "$FLIGHT_DIR/flight.launch.yaml" <<EOF
-# Flight $name of ./dvpf demo (written by scripts/demo.sh from launch/demo_flight.yaml's
-# layout): the vehicle link with the simulator and the planner in mode $mode.
+# Flight $name of ./dvpf demo (written by scripts/demo.sh; vehicle link parameters from
+# launch/params/demo_vehicle_link.yaml): the vehicle link with the simulator and the planner
+# in mode $mode.
 name: flight_$name
 dds: $FLIGHT_DDS
 stop_timeout_s: 10.0
