@@ -44,4 +44,8 @@ if(BUILD_TESTING)
   set_tests_properties(dvpf_runtime_stage_is_complete PROPERTIES TIMEOUT 300)
   # Malformed samples on every node input (both vendors on the rogue side): malformed/.
   include(malformed/malformed_tests.cmake)
+  # ./dvpf demo --quick end to end, its report in headless Chromium: demo/.
+  find_package(dvpf_launch QUIET)
+  find_package(dvpf_sim QUIET)
+  include(demo/demo_tests.cmake)
 endif()
