@@ -1,0 +1,73 @@
+// Plays a bag back onto DDS: one raw writer per topic with the recorded QoS (reliable /
+// transient local as the writers offered), the recorded inter-message timing (receive
+// timestamps) scaled by `rate`, latched topics first (for each transient-local topic its last
+// message before the start offset is published before the timed stream). The vendor that plays
+// is independent of the one that recorded (the bytes are the same CDR). Before playing, the
+// types are checked against this build: a DVPF type whose definition hash in the bag differs
+// from this build's, or a type this build does not know, is a BagError naming the type
+// (leave such topics out with `topics`). A message whose bytes do not decode as its type is
+// skipped and counted, as are rows the reader could not read.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "dvpf/bag/bag_reader.hpp"
+#include "dvpf/transport/participant.hpp"
+
+namespace dvpf::bag {
+
+struct PlayerOptions {
+  double rate = 1.0;                         ///< > 0; 2: twice as fast
+  bool loop = false;                         ///< start over at the end (until stopped)
+  double start_offset_s = 0.0;               ///< skip the first S seconds of the bag
+  std::vector<std::string> topics;           ///< play only these (empty: all)
+  std::map<std::string, std::string> remap;  ///< recorded topic -> topic to publish on
+  /// Wait up to this long, before the first message, for each writer to match the readers
+  /// discovery reports on its topic.
+  double wait_for_readers_s = 2.0;
+  bool ignore_type_hash = false;  ///< play a changed type anyway (warn)
+  /// Called about once a second with (position, duration) in seconds.
+  std::function<void(double, double)> on_progress;
+  /// Stop when it returns true (checked at least every 20 ms; default: SIGINT / SIGTERM).
+  std::function<bool()> should_stop;
+};
+
+struct PlayStats {
+  std::uint64_t published = 0;
+  std::uint64_t failed = 0;           ///< writes the middleware refused
+  std::uint64_t corrupt_skipped = 0;  ///< messages that do not decode, rows not readable
+  std::uint64_t loops = 0;
+  bool stopped = false;  ///< ended by should_stop
+};
+
+class Player {
+ public:
+  /// Checks the types and creates the writers. Throws BagError.
+  Player(transport::Participant& participant, BagReader& reader, PlayerOptions options);
+  ~Player();
+  Player(const Player&) = delete;
+  Player& operator=(const Player&) = delete;
+
+  /// Plays until the end (or, with loop, until stopped). Blocks.
+  PlayStats play();
+
+ private:
+  struct Out;
+  bool wait_until(std::chrono::steady_clock::time_point t);
+  bool publish(const BagMessage& m, PlayStats& st);
+
+  transport::Participant& participant_;
+  BagReader& reader_;
+  PlayerOptions options_;
+  std::map<std::string, std::unique_ptr<Out>> outs_;  // by recorded topic
+};
+
+/// Parses "A:=B" remapping arguments. Throws std::invalid_argument naming the bad one.
+std::map<std::string, std::string> parse_remaps(const std::vector<std::string>& args);
+
+}  // namespace dvpf::bag

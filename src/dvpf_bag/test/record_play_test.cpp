@@ -1,0 +1,618 @@
+// Record and play over DDS, both vendors, on leased domain ids: every message type recorded
+// from writers of both vendors and played back into readers of both (bytes identical), latched
+// topics, play timing at rate 1 and 2 (inter-arrival error measured), a corrupt message skipped,
+// unknown and changed types refused by name, and the kill -9 drill with the dvpf_bag
+// executable (the bag opens, reindex works, at most 100 ms of a 100 Hz stream lost).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <numeric>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "dvpf/bag/bag_reader.hpp"
+#include "dvpf/bag/bag_writer.hpp"
+#include "dvpf/bag/error.hpp"
+#include "dvpf/bag/player.hpp"
+#include "dvpf/bag/recorder.hpp"
+#include "dvpf/bag/type_registry.hpp"
+#include "dvpf/msg/cdr.hpp"
+#include "dvpf/msg/testing.hpp"
+#include "dvpf/transport/domain_lease.hpp"
+#include "dvpf/transport/factory.hpp"
+
+namespace dvpf::bag {
+namespace {
+
+namespace fs = std::filesystem;
+namespace tr = dvpf::transport;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+/// Polls `pred` every 5 ms until it holds or `timeout` passes.
+bool wait_until(const std::function<bool()>& pred, Clock::duration timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (!pred()) {
+    if (Clock::now() >= deadline) return pred();
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
+/// Collects the raw samples of one reader as they arrive.
+class Collector {
+ public:
+  Collector(tr::Participant& p, const std::string& topic, const std::string& type,
+            const tr::Qos& qos) {
+    reader_ = p.create_raw_reader(topic, type, qos, [this] { drain(); });
+    ready_.store(true);
+    drain();
+  }
+  ~Collector() {
+    ready_.store(false);
+    { std::lock_guard g(drain_mutex_); }
+    reader_.reset();
+  }
+  std::size_t size() {
+    drain();
+    std::lock_guard lock(mutex_);
+    return samples_.size();
+  }
+  std::vector<tr::RawSample> samples() {
+    drain();
+    std::lock_guard lock(mutex_);
+    return samples_;
+  }
+  int matched() const { return reader_->matched(); }
+
+ private:
+  void drain() {
+    if (!ready_.load()) return;
+    std::lock_guard guard(drain_mutex_);
+    while (auto s = reader_->take()) {
+      std::lock_guard lock(mutex_);
+      samples_.push_back(std::move(*s));
+    }
+  }
+  std::unique_ptr<tr::RawReader> reader_;
+  std::atomic<bool> ready_{false};
+  std::mutex drain_mutex_, mutex_;
+  std::vector<tr::RawSample> samples_;
+};
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("dvpf_bag_dds_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+const char* vendor_name(tr::Vendor v) {
+  return v == tr::Vendor::kCycloneDds ? "cyclone" : "fastdds";
+}
+
+// ---------------------------------------------------------------- every type, both vendors
+
+struct VendorPair {
+  tr::Vendor recorder;
+  tr::Vendor player;
+  const char* name;
+};
+
+class EveryTypeTest : public ::testing::TestWithParam<VendorPair> {
+ protected:
+  tr::DomainLease lease_;
+};
+
+// Tests that samples of every DVPF type from writers of both vendors are recorded in one run
+// (the bag passes the independent layout check) and played back into readers of both vendors
+// with the recorded bytes (identical bytes: Fast DDS writes them as they are; Cyclone writes
+// them through the compiled type, which gives a Cyclone writer's bytes back exactly and a Fast
+// DDS writer's up to alignment padding, which Fast DDS does not zero), decoding to what was
+// sent.
+TEST_P(EveryTypeTest, RecordedFromBothVendorsPlaysIntoBoth) {
+  const VendorPair vp = GetParam();
+  const fs::path root = fresh_dir(std::string("every_") + vp.name);
+  const fs::path dir = root / "every";
+  auto cyc = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "src_cyclone"});
+  auto fdd = tr::make_participant({tr::Vendor::kFastDds, lease_.id(), "src_fastdds"});
+  auto rec_p = tr::make_participant({vp.recorder, lease_.id(), "recorder"});
+  struct Source {
+    std::string topic, type;
+    tr::Vendor vendor;
+    std::vector<std::vector<std::uint8_t>> sent;  // codec bytes of the messages sent
+    std::function<void()> publish;
+    std::function<int()> matched;
+    std::function<bool(const std::vector<std::uint8_t>&, std::size_t)> decodes_to_sent;
+  };
+  std::vector<Source> sources;
+  std::vector<std::shared_ptr<void>> keep;
+  const tr::Qos qos = tr::Qos::status(10);
+  std::uint64_t seed = 1;
+  const auto add = [&](auto tag, tr::Participant& p, tr::Vendor v) {
+    using T = typename decltype(tag)::type;
+    const std::string type = msg::MsgTraits<T>::name;
+    Source s;
+    s.topic = "dvpf/it/bag/" + type.substr(type.rfind(':') + 1) + "/" + vendor_name(v);
+    s.type = type;
+    s.vendor = v;
+    std::shared_ptr<tr::Publisher<T>> pub = p.create_publisher<T>(s.topic, qos);
+    keep.push_back(pub);
+    auto msgs = std::make_shared<std::vector<T>>();
+    for (int k = 0; k < 2; ++k) {
+      msgs->push_back(msg::testing::random_message<T>(seed++, 3));
+      s.sent.push_back(msg::cdr::encode(msgs->back()));
+    }
+    s.publish = [pub, msgs] {
+      for (const T& m : *msgs) pub->publish(m);
+    };
+    s.matched = [pub] { return pub->matched_subscribers(); };
+    s.decodes_to_sent = [msgs](const std::vector<std::uint8_t>& b, std::size_t k) {
+      return msg::testing::first_difference((*msgs)[k], msg::cdr::decode<T>(b)).empty();
+    };
+    sources.push_back(std::move(s));
+  };
+#define DVPF_ADD_SOURCES(T)                                         \
+  add(std::type_identity<msg::T>{}, *cyc, tr::Vendor::kCycloneDds); \
+  add(std::type_identity<msg::T>{}, *fdd, tr::Vendor::kFastDds);
+  DVPF_MSG_TOPIC_TYPES(DVPF_ADD_SOURCES)
+#undef DVPF_ADD_SOURCES
+  ASSERT_EQ(sources.size(), 26U);
+
+  RecorderOptions ro;
+  ro.all = true;
+  ro.exclude_regex = "^dvpf/heartbeat$";
+  {
+    Recorder rec(*rec_p, dir, ro);
+    ASSERT_TRUE(wait_until(
+        [&] {
+          return std::all_of(sources.begin(), sources.end(),
+                             [](const Source& s) { return s.matched() >= 1; });
+        },
+        60s))
+        << "the recorder did not subscribe to every topic";
+    for (auto& s : sources) s.publish();
+    ASSERT_TRUE(wait_until([&] { return rec.stats().received >= 52; }, 30s))
+        << rec.stats().received;
+    rec.stop();
+    EXPECT_EQ(rec.stats().written, 52U);
+  }
+  std::string args = " " + dir.string();
+  for (const auto& s : sources) args += " --expect-topic " + s.topic + "=2";
+  const int rc = std::system((std::string(DVPF_PYTHON) + " " + DVPF_CHECK_SCRIPT + args).c_str());
+  EXPECT_EQ(rc, 0) << "the independent layout check failed";
+
+  // The bag: every type, by ROS name, with the recorded bytes.
+  BagReader reader(dir);
+  std::map<std::string, std::vector<std::vector<std::uint8_t>>> recorded;
+  {
+    BagMessage m;
+    while (reader.next(m)) recorded[m.topic].push_back(m.data);
+  }
+  for (const auto& s : sources) {
+    ASSERT_EQ(recorded[s.topic].size(), 2U) << s.topic;
+    EXPECT_EQ(reader.topics().at(s.topic).type, ros_type_name(s.type));
+    for (std::size_t k = 0; k < 2; ++k) {
+      EXPECT_TRUE(s.decodes_to_sent(recorded[s.topic][k], k)) << s.topic;
+    }
+  }
+
+  // Play into readers of both vendors.
+  auto play_p = tr::make_participant({vp.player, lease_.id(), "player"});
+  std::vector<std::unique_ptr<Collector>> cols;  // per source: cyclone, fastdds
+  for (const auto& s : sources) {
+    cols.push_back(std::make_unique<Collector>(*cyc, s.topic, s.type, qos));
+    cols.push_back(std::make_unique<Collector>(*fdd, s.topic, s.type, qos));
+  }
+  PlayerOptions po;
+  po.rate = 4.0;
+  po.wait_for_readers_s = 0.0;
+  Player player(*play_p, reader, po);
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return std::all_of(cols.begin(), cols.end(), [](auto& c) { return c->matched() >= 1; });
+      },
+      60s))
+      << "readers did not match the player";
+  const PlayStats st = player.play();
+  EXPECT_EQ(st.published, 52U);
+  EXPECT_EQ(st.corrupt_skipped, 0U);
+  ASSERT_TRUE(wait_until(
+      [&] { return std::all_of(cols.begin(), cols.end(), [](auto& c) { return c->size() >= 2; }); },
+      30s));
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    const Source& s = sources[i];
+    const bool identical = vp.player == tr::Vendor::kFastDds || s.vendor == tr::Vendor::kCycloneDds;
+    for (std::size_t r = 0; r < 2; ++r) {
+      const auto got = cols[2 * i + r]->samples();
+      ASSERT_EQ(got.size(), 2U) << s.topic;
+      for (std::size_t k = 0; k < 2; ++k) {
+        EXPECT_TRUE(s.decodes_to_sent(got[k].bytes, k)) << s.topic << " reader " << r;
+        if (identical) {
+          EXPECT_EQ(got[k].bytes, recorded[s.topic][k]) << s.topic << " reader " << r;
+        }
+      }
+    }
+  }
+  fs::remove_all(root);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, EveryTypeTest,
+                         ::testing::Values(VendorPair{tr::Vendor::kCycloneDds, tr::Vendor::kFastDds,
+                                                      "record_cyclone_play_fastdds"},
+                                           VendorPair{tr::Vendor::kFastDds, tr::Vendor::kCycloneDds,
+                                                      "record_fastdds_play_cyclone"}),
+                         [](const auto& tp) { return std::string(tp.param.name); });
+
+// ---------------------------------------------------------------- latched topics
+
+class LatchedTest : public ::testing::TestWithParam<tr::Vendor> {
+ protected:
+  tr::DomainLease lease_;
+};
+
+// Tests that a latched (transient-local) sample published before the recorder started is
+// recorded, and that play publishes it first (even with a start offset past it) so that a
+// reader joining late gets it.
+TEST_P(LatchedTest, LatchedSampleRecordedAndReplayedToALateReader) {
+  const fs::path root = fresh_dir(std::string("latched_") + vendor_name(GetParam()));
+  const fs::path dir = root / "latched";
+  auto src = tr::make_participant({GetParam(), lease_.id(), "src"});
+  auto model_pub =
+      src->create_publisher<msg::TransitionModel>("dvpf/it/model", tr::Qos::latched_model());
+  const auto model = msg::testing::random_message<msg::TransitionModel>(11, 5);
+  ASSERT_TRUE(model_pub->publish(model));
+  auto pose_pub = src->create_publisher<msg::PoseStamped>("dvpf/it/pose", tr::Qos::status(10));
+  auto rec_p = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "recorder"});
+  {
+    RecorderOptions ro;
+    ro.topics = {"dvpf/it/model", "dvpf/it/pose"};
+    Recorder rec(*rec_p, dir, ro);
+    ASSERT_TRUE(wait_until([&] { return pose_pub->matched_subscribers() >= 1; }, 30s));
+    ASSERT_TRUE(wait_until([&] { return rec.stats().per_topic["dvpf/it/model"] >= 1; }, 30s))
+        << "the latched sample was not recorded";
+    for (int i = 0; i < 50; ++i) {  // 1 s of poses at 50 Hz
+      pose_pub->publish(msg::testing::random_message<msg::PoseStamped>(100 + i));
+      std::this_thread::sleep_for(20ms);  // the publishing rate of the recorded stream
+    }
+    ASSERT_TRUE(wait_until([&] { return rec.stats().per_topic["dvpf/it/pose"] >= 50; }, 30s));
+  }
+  BagReader reader(dir);
+  ASSERT_TRUE(reader.topics().at("dvpf/it/model").latched());
+  EXPECT_FALSE(reader.topics().at("dvpf/it/pose").latched());
+  model_pub.reset();
+  pose_pub.reset();
+
+  auto play_p = tr::make_participant({GetParam(), lease_.id(), "player"});
+  auto obs = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "observer"});
+  Collector poses(*obs, "dvpf/it/pose", "dvpf_msgs::PoseStamped", tr::Qos::status(100));
+  PlayerOptions po;
+  po.start_offset_s = 0.3;
+  po.wait_for_readers_s = 0.0;
+  Player player(*play_p, reader, po);
+  ASSERT_TRUE(wait_until([&] { return poses.matched() >= 1; }, 30s));
+  PlayStats st;
+  std::thread t([&] { st = player.play(); });
+  // A reader of the model that joins while the poses play still gets the latched model.
+  ASSERT_TRUE(wait_until([&] { return poses.size() >= 5; }, 30s));
+  Collector late(*obs, "dvpf/it/model", "dvpf_msgs::TransitionModel", tr::Qos::latched_model());
+  EXPECT_TRUE(wait_until([&] { return late.size() >= 1; }, 20s)) << "late reader got no model";
+  t.join();
+  ASSERT_GE(late.size(), 1U);
+  EXPECT_TRUE(msg::testing::first_difference(
+                  model, msg::cdr::decode<msg::TransitionModel>(late.samples()[0].bytes))
+                  .empty());
+  EXPECT_EQ(st.published, 1U + static_cast<std::uint64_t>(poses.size()));
+  EXPECT_LT(poses.size(), 50U);  // the offset skipped the first poses
+  fs::remove_all(root);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, LatchedTest,
+                         ::testing::Values(tr::Vendor::kCycloneDds, tr::Vendor::kFastDds),
+                         [](const auto& tp) { return std::string(vendor_name(tp.param)); });
+
+// ---------------------------------------------------------------- timing
+
+class PlayTest : public ::testing::Test {
+ protected:
+  tr::DomainLease lease_;
+  fs::path make_pose_bag(const std::string& name, int n, std::int64_t period_ns) {
+    root_ = fresh_dir(name);
+    const fs::path dir = root_ / name;
+    BagWriter w(dir);
+    w.add_topic({"dvpf/it/pose", "dvpf_msgs/msg/PoseStamped", "cdr", {tr::Qos::status(10)}});
+    for (int i = 0; i < n; ++i) {
+      auto p = msg::testing::random_message<msg::PoseStamped>(static_cast<std::uint64_t>(i));
+      p.x_m = i;
+      w.write("dvpf/it/pose", 1'765'800'000'000'000'000 + i * period_ns, msg::cdr::encode(p));
+    }
+    return dir;
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  fs::path root_;
+};
+
+// Tests that play keeps the recorded inter-message timing, scaled by the rate: 100 poses 20 ms
+// apart arrive 20 ms (rate 1) and 10 ms (rate 2) apart; the mean absolute error of the
+// inter-arrival times and the total span are bounded (generously: a loaded 2-core host).
+TEST_F(PlayTest, TimingAtRate1And2) {
+  const fs::path dir = make_pose_bag("timing", 100, 20'000'000);
+  auto play_p = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "player"});
+  auto obs = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "observer"});
+  for (double rate : {1.0, 2.0}) {
+    BagReader reader(dir);
+    Collector col(*obs, "dvpf/it/pose", "dvpf_msgs::PoseStamped", tr::Qos::status(200));
+    PlayerOptions po;
+    po.rate = rate;
+    po.wait_for_readers_s = 0.0;
+    Player player(*play_p, reader, po);
+    ASSERT_TRUE(wait_until([&] { return col.matched() >= 1; }, 30s));
+    const PlayStats st = player.play();
+    EXPECT_EQ(st.published, 100U);
+    ASSERT_TRUE(wait_until([&] { return col.size() >= 100; }, 20s));
+    const auto s = col.samples();
+    const double expected_ms = 20.0 / rate;
+    std::vector<double> err;
+    for (std::size_t i = 1; i < s.size(); ++i) {
+      err.push_back(std::abs(static_cast<double>(s[i].received_ns - s[i - 1].received_ns) * 1e-6 -
+                             expected_ms));
+    }
+    const double mean =
+        std::accumulate(err.begin(), err.end(), 0.0) / static_cast<double>(err.size());
+    std::sort(err.begin(), err.end());
+    const double p95 = err[err.size() * 95 / 100];
+    const double span_ms = static_cast<double>(s.back().received_ns - s.front().received_ns) * 1e-6;
+    std::printf(
+        "rate %.0f: inter-arrival |error| mean %.3f ms, p95 %.3f ms, max %.3f ms; span %.1f "
+        "ms (expected %.1f)\n",
+        rate, mean, p95, err.back(), span_ms, 99 * expected_ms);
+    EXPECT_LT(mean, 3.0) << "rate " << rate;
+    EXPECT_NEAR(span_ms, 99 * expected_ms, 0.05 * 99 * expected_ms + 30.0) << "rate " << rate;
+  }
+}
+
+// Tests that a message whose bytes do not decode as its type is skipped and counted, and the
+// rest is played.
+TEST_F(PlayTest, CorruptMessageIsSkippedAndCounted) {
+  const fs::path dir = make_pose_bag("corrupt", 10, 5'000'000);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "corrupt_0.db3").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE messages SET data = x'0001000001020304' WHERE id = 4", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  auto play_p = tr::make_participant({tr::Vendor::kFastDds, lease_.id(), "player"});
+  auto obs = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "observer"});
+  Collector col(*obs, "dvpf/it/pose", "dvpf_msgs::PoseStamped", tr::Qos::status(100));
+  BagReader reader(dir);
+  PlayerOptions po;
+  po.wait_for_readers_s = 0.0;
+  Player player(*play_p, reader, po);
+  ASSERT_TRUE(wait_until([&] { return col.matched() >= 1; }, 30s));
+  const PlayStats st = player.play();
+  EXPECT_EQ(st.published, 9U);
+  EXPECT_EQ(st.corrupt_skipped, 1U);
+  ASSERT_TRUE(wait_until([&] { return col.size() >= 9; }, 20s));
+  for (const auto& s : col.samples()) {
+    EXPECT_NE(msg::cdr::decode<msg::PoseStamped>(s.bytes).x_m, 3.0);  // row 4 = pose 3
+  }
+}
+
+// Tests that play refuses, naming it, a type this build does not know, a changed type (its
+// definition hash differs), and a topic that is not in the bag.
+TEST_F(PlayTest, UnknownChangedTypesAndMissingTopicsAreRefusedByName) {
+  root_ = fresh_dir("types");
+  {
+    BagWriter w(root_ / "unknown");
+    w.add_topic({"chatter", "std_msgs/msg/String", "cdr", {tr::Qos::status(10)}});
+    w.write("chatter", 1, std::vector<std::uint8_t>{0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0});
+  }
+  auto play_p = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "player"});
+  {
+    BagReader reader(root_ / "unknown");
+    try {
+      Player player(*play_p, reader, {});
+      FAIL() << "played an unknown type";
+    } catch (const BagError& e) {
+      EXPECT_TRUE(std::regex_search(
+          e.what(), std::regex("topic 'chatter': type 'std_msgs/msg/String' \\(DDS "
+                               "'std_msgs::String'\\) is not a message type of this build")))
+          << e.what();
+    }
+  }
+  const fs::path changed = make_pose_bag("changed", 3, 1'000'000);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((changed / "changed_0.db3").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE message_definitions SET type_description_hash = 'DVPF01_00'",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  {
+    BagReader reader(changed);
+    try {
+      Player player(*play_p, reader, {});
+      FAIL() << "played a changed type";
+    } catch (const BagError& e) {
+      EXPECT_TRUE(std::regex_search(
+          e.what(), std::regex("type 'dvpf_msgs/msg/PoseStamped' changed: the bag's definition "
+                               "hash DVPF01_00, this build's DVPF01_[0-9a-f]{64}")))
+          << e.what();
+    }
+    PlayerOptions po;
+    po.ignore_type_hash = true;
+    EXPECT_NO_THROW(Player(*play_p, reader, po));
+    po.topics = {"dvpf/it/nothing"};
+    EXPECT_THROW(
+        {
+          try {
+            Player player(*play_p, reader, po);
+          } catch (const BagError& e) {
+            EXPECT_NE(std::string(e.what()).find("topic 'dvpf/it/nothing' is not in the bag"),
+                      std::string::npos)
+                << e.what();
+            throw;
+          }
+        },
+        BagError);
+  }
+}
+
+// ---------------------------------------------------------------- kill -9 drill
+
+/// The dvpf_bag executable as a child process (stdout + stderr to `log`).
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const fs::path& log) : log_(log) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      std::vector<char*> argv;
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0 && !done_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  /// Sends `sig` and waits; the exit status (128 + signal when killed by one), -1 on timeout.
+  int stop(int sig, Clock::duration timeout) {
+    kill(pid_, sig);
+    int status = 0;
+    const bool ok = wait_until(
+        [&] {
+          if (done_) return true;
+          if (waitpid(pid_, &status, WNOHANG) == pid_) {
+            done_ = true;
+            status_ = status;
+          }
+          return done_;
+        },
+        timeout);
+    if (!ok) return -1;
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
+  }
+  std::string log() const {
+    std::ifstream in(log_);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+ private:
+  fs::path log_;
+  pid_t pid_ = -1;
+  bool done_ = false;
+  int status_ = 0;
+};
+
+std::string run_capture(const std::string& cmd) {
+  std::string out;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof(buf), p)) out += buf;
+  pclose(p);
+  return out;
+}
+
+class KillDrillTest : public ::testing::Test {
+ protected:
+  tr::DomainLease lease_;
+};
+
+// Tests the crash drill: `dvpf_bag record` killed with SIGKILL while a 100 Hz pose stream
+// runs leaves a bag that opens, that `dvpf_bag reindex` makes whole and `dvpf_bag info` lists,
+// holding a gap-free prefix of the stream that misses at most 100 ms (10 messages, + 1 in
+// flight) of what was published before the kill. Then SIGINT: a clean stop with exit 0.
+TEST_F(KillDrillTest, KilledRecorderLosesAtMost100Ms) {
+  const fs::path root = fresh_dir("kill");
+  const fs::path dir = root / "flight";
+  auto src = tr::make_participant({tr::Vendor::kFastDds, lease_.id(), "vehicle"});
+  auto pub = src->create_publisher<msg::PoseStamped>("dvpf/it/pose", tr::Qos::status(10));
+  Child rec({DVPF_BAG_EXE, "record", "-o", dir.string(), "dvpf/it/pose", "--dds", "cyclonedds",
+             "--domain-id", lease_.id_string()},
+            root / "record.log");
+  ASSERT_TRUE(wait_until([&] { return pub->matched_subscribers() >= 1; }, 30s)) << rec.log();
+  int sent = 0;
+  auto next = Clock::now();
+  const auto publish_for = [&](Clock::duration d) {
+    const auto end = Clock::now() + d;
+    while (Clock::now() < end) {
+      msg::PoseStamped p;
+      p.header.stamp_ns = sent;
+      p.x_m = sent;
+      pub->publish(p);
+      ++sent;
+      next += 10ms;
+      std::this_thread::sleep_until(next);  // the 100 Hz stream
+    }
+  };
+  publish_for(2s);
+  const int sent_before_kill = sent;
+  EXPECT_EQ(rec.stop(SIGKILL, 10s), 128 + SIGKILL);
+  publish_for(200ms);  // the stream goes on; nobody records it
+  // The bag opens (metadata.yaml was written when recording began) ...
+  {
+    BagReader r(dir);
+    EXPECT_GT(r.count_messages()["dvpf/it/pose"], 0U);
+  }
+  // ... and reindex makes it whole.
+  const std::string re = run_capture(std::string(DVPF_BAG_EXE) + " reindex " + dir.string());
+  EXPECT_NE(re.find("reindexed"), std::string::npos) << re;
+  BagReader r(dir);
+  const std::uint64_t n = r.metadata().message_count;
+  std::vector<double> xs;
+  BagMessage m;
+  while (r.next(m)) xs.push_back(msg::cdr::decode<msg::PoseStamped>(m.data).x_m);
+  ASSERT_EQ(xs.size(), n);
+  ASSERT_FALSE(xs.empty());
+  for (std::size_t i = 1; i < xs.size(); ++i) ASSERT_EQ(xs[i], xs[i - 1] + 1.0) << "gap at " << i;
+  EXPECT_EQ(xs.front(), 0.0);
+  const int lost = sent_before_kill - static_cast<int>(n);
+  std::printf("kill -9 drill: published %d before the kill, %llu in the bag, lost %d (%.0f ms)\n",
+              sent_before_kill, static_cast<unsigned long long>(n), lost, lost * 10.0);
+  EXPECT_LE(lost, 11) << "more than 100 ms lost";
+  const std::string info = run_capture(std::string(DVPF_BAG_EXE) + " info " + dir.string());
+  EXPECT_NE(info.find("Topic: dvpf/it/pose | Type: dvpf_msgs/msg/PoseStamped | Count: " +
+                      std::to_string(n)),
+            std::string::npos)
+      << info;
+
+  // A clean stop: SIGINT, exit 0, a bag whose metadata needs no reindex.
+  const fs::path dir2 = root / "clean";
+  Child rec2(
+      {DVPF_BAG_EXE, "record", "-o", dir2.string(), "--all", "--domain-id", lease_.id_string()},
+      root / "record2.log");
+  ASSERT_TRUE(wait_until([&] { return pub->matched_subscribers() >= 1; }, 30s)) << rec2.log();
+  publish_for(300ms);
+  EXPECT_EQ(rec2.stop(SIGINT, 20s), 0) << rec2.log();
+  BagReader r2(dir2);
+  EXPECT_GT(r2.metadata().message_count, 20U);
+  EXPECT_EQ(r2.metadata().message_count, r2.count_messages()["dvpf/it/pose"]);
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace dvpf::bag
