@@ -121,6 +121,15 @@ Player::Player(tr::Participant& participant, BagReader& reader, PlayerOptions op
 
 Player::~Player() = default;
 
+int Player::min_matched_readers() const {
+  int m = -1;
+  for (const auto& [name, o] : outs_) {
+    const int n = o->writer->matched();
+    m = m < 0 ? n : std::min(m, n);
+  }
+  return std::max(m, 0);
+}
+
 bool Player::wait_until(Clock::time_point t) {
   for (;;) {
     if (options_.should_stop && options_.should_stop()) return false;

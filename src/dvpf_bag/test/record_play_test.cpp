@@ -214,10 +214,13 @@ TEST_P(EveryTypeTest, RecordedFromBothVendorsPlaysIntoBoth) {
 
   // Play into readers of both vendors.
   auto play_p = tr::make_participant({vp.player, lease_.id(), "player"});
+  // Raw readers on their own participants (Fast DDS keeps typed and raw use of a type apart).
+  auto obs_cyc = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "obs_cyclone"});
+  auto obs_fdd = tr::make_participant({tr::Vendor::kFastDds, lease_.id(), "obs_fastdds"});
   std::vector<std::unique_ptr<Collector>> cols;  // per source: cyclone, fastdds
   for (const auto& s : sources) {
-    cols.push_back(std::make_unique<Collector>(*cyc, s.topic, s.type, qos));
-    cols.push_back(std::make_unique<Collector>(*fdd, s.topic, s.type, qos));
+    cols.push_back(std::make_unique<Collector>(*obs_cyc, s.topic, s.type, qos));
+    cols.push_back(std::make_unique<Collector>(*obs_fdd, s.topic, s.type, qos));
   }
   PlayerOptions po;
   po.rate = 4.0;
@@ -225,7 +228,8 @@ TEST_P(EveryTypeTest, RecordedFromBothVendorsPlaysIntoBoth) {
   Player player(*play_p, reader, po);
   ASSERT_TRUE(wait_until(
       [&] {
-        return std::all_of(cols.begin(), cols.end(), [](auto& c) { return c->matched() >= 1; });
+        return player.min_matched_readers() >= 2 &&
+               std::all_of(cols.begin(), cols.end(), [](auto& c) { return c->matched() >= 1; });
       },
       60s))
       << "readers did not match the player";
@@ -317,7 +321,8 @@ TEST_P(LatchedTest, LatchedSampleRecordedAndReplayedToALateReader) {
   EXPECT_TRUE(msg::testing::first_difference(
                   model, msg::cdr::decode<msg::TransitionModel>(late.samples()[0].bytes))
                   .empty());
-  EXPECT_EQ(st.published, 1U + static_cast<std::uint64_t>(poses.size()));
+  // All played (the first poses may reach the reader before its writer matched: not counted).
+  EXPECT_GE(st.published, 1U + static_cast<std::uint64_t>(poses.size()));
   EXPECT_LT(poses.size(), 50U);  // the offset skipped the first poses
   fs::remove_all(root);
 }
@@ -361,7 +366,8 @@ TEST_F(PlayTest, TimingAtRate1And2) {
     po.rate = rate;
     po.wait_for_readers_s = 0.0;
     Player player(*play_p, reader, po);
-    ASSERT_TRUE(wait_until([&] { return col.matched() >= 1; }, 30s));
+    ASSERT_TRUE(
+        wait_until([&] { return col.matched() >= 1 && player.min_matched_readers() >= 1; }, 30s));
     const PlayStats st = player.play();
     EXPECT_EQ(st.published, 100U);
     ASSERT_TRUE(wait_until([&] { return col.size() >= 100; }, 20s));
@@ -403,7 +409,8 @@ TEST_F(PlayTest, CorruptMessageIsSkippedAndCounted) {
   PlayerOptions po;
   po.wait_for_readers_s = 0.0;
   Player player(*play_p, reader, po);
-  ASSERT_TRUE(wait_until([&] { return col.matched() >= 1; }, 30s));
+  ASSERT_TRUE(
+      wait_until([&] { return col.matched() >= 1 && player.min_matched_readers() >= 1; }, 30s));
   const PlayStats st = player.play();
   EXPECT_EQ(st.published, 9U);
   EXPECT_EQ(st.corrupt_skipped, 1U);
@@ -600,17 +607,22 @@ TEST_F(KillDrillTest, KilledRecorderLosesAtMost100Ms) {
             std::string::npos)
       << info;
 
-  // A clean stop: SIGINT, exit 0, a bag whose metadata needs no reindex.
+  // A clean stop: SIGINT, exit 0, a bag whose metadata needs no reindex. (A new topic: the
+  // killed recorder may still count as matched until its lease expires.)
   const fs::path dir2 = root / "clean";
+  auto pub2 = src->create_publisher<msg::PoseStamped>("dvpf/it/pose2", tr::Qos::status(10));
   Child rec2(
       {DVPF_BAG_EXE, "record", "-o", dir2.string(), "--all", "--domain-id", lease_.id_string()},
       root / "record2.log");
-  ASSERT_TRUE(wait_until([&] { return pub->matched_subscribers() >= 1; }, 30s)) << rec2.log();
-  publish_for(300ms);
+  ASSERT_TRUE(wait_until([&] { return pub2->matched_subscribers() >= 1; }, 30s)) << rec2.log();
+  for (int i = 0; i < 30; ++i) {
+    pub2->publish(msg::testing::random_message<msg::PoseStamped>(static_cast<std::uint64_t>(i)));
+    std::this_thread::sleep_for(10ms);  // a 100 Hz stream
+  }
   EXPECT_EQ(rec2.stop(SIGINT, 20s), 0) << rec2.log();
   BagReader r2(dir2);
-  EXPECT_GT(r2.metadata().message_count, 20U);
-  EXPECT_EQ(r2.metadata().message_count, r2.count_messages()["dvpf/it/pose"]);
+  EXPECT_EQ(r2.metadata().message_count, 30U) << rec2.log();
+  EXPECT_EQ(r2.count_messages()["dvpf/it/pose2"], 30U);
   fs::remove_all(root);
 }
 

@@ -65,7 +65,7 @@ class StorageTest : public ::testing::Test {
     for (int i = 0; i < n; ++i) {
       sent.push_back(msg::cdr::encode(
           msg::testing::random_message<msg::PoseStamped>(static_cast<std::uint64_t>(i) + 1)));
-      w.write("dvpf/vehicle/pose", t0 + (i + 1) * 10'000'000, sent.back());
+      w.write("dvpf/vehicle/pose", t0 + (std::int64_t{i} + 1) * 10'000'000, sent.back());
     }
     return sent;
   }

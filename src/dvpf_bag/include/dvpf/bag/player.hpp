@@ -55,6 +55,9 @@ class Player {
 
   /// Plays until the end (or, with loop, until stopped). Blocks.
   PlayStats play();
+  /// The fewest readers any of the writers has matched (a volatile reader gets only what is
+  /// written after both ends matched: tests wait for this before play()).
+  int min_matched_readers() const;
 
  private:
   struct Out;
