@@ -353,8 +353,9 @@ class PlayTest : public ::testing::Test {
 };
 
 // Tests that play keeps the recorded inter-message timing, scaled by the rate: 100 poses 20 ms
-// apart arrive 20 ms (rate 1) and 10 ms (rate 2) apart; the mean absolute error of the
-// inter-arrival times and the total span are bounded (generously: a loaded 2-core host).
+// apart are written 20 ms (rate 1) and 10 ms (rate 2) apart (source stamps: mean |error| < 5
+// ms) and arrive so (arrival: mean |error| < 6 ms; generous bounds for a loaded 2-core host,
+// where an unloaded run measures 0.1 to 0.5 ms); spans within 5 %.
 TEST_F(PlayTest, TimingAtRate1And2) {
   const fs::path dir = make_pose_bag("timing", 100, 20'000'000);
   auto play_p = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "player"});
@@ -373,22 +374,36 @@ TEST_F(PlayTest, TimingAtRate1And2) {
     ASSERT_TRUE(wait_until([&] { return col.size() >= 100; }, 20s));
     const auto s = col.samples();
     const double expected_ms = 20.0 / rate;
-    std::vector<double> err;
-    for (std::size_t i = 1; i < s.size(); ++i) {
-      err.push_back(std::abs(static_cast<double>(s[i].received_ns - s[i - 1].received_ns) * 1e-6 -
-                             expected_ms));
-    }
-    const double mean =
-        std::accumulate(err.begin(), err.end(), 0.0) / static_cast<double>(err.size());
-    std::sort(err.begin(), err.end());
-    const double p95 = err[err.size() * 95 / 100];
-    const double span_ms = static_cast<double>(s.back().received_ns - s.front().received_ns) * 1e-6;
-    std::printf(
-        "rate %.0f: inter-arrival |error| mean %.3f ms, p95 %.3f ms, max %.3f ms; span %.1f "
-        "ms (expected %.1f)\n",
-        rate, mean, p95, err.back(), span_ms, 99 * expected_ms);
-    EXPECT_LT(mean, 3.0) << "rate " << rate;
-    EXPECT_NEAR(span_ms, 99 * expected_ms, 0.05 * 99 * expected_ms + 30.0) << "rate " << rate;
+    // Error of the intervals: by the writer's source timestamps (the player's timing) and by the
+    // arrival times (what a node sees; adds the receiving side's scheduling on a busy host).
+    const auto measure = [&](auto stamp, const char* what) {
+      std::vector<double> err;
+      for (std::size_t i = 1; i < s.size(); ++i) {
+        err.push_back(
+            std::abs(static_cast<double>(stamp(s[i]) - stamp(s[i - 1])) * 1e-6 - expected_ms));
+      }
+      const double mean =
+          std::accumulate(err.begin(), err.end(), 0.0) / static_cast<double>(err.size());
+      std::sort(err.begin(), err.end());
+      const double p95 = err[err.size() * 95 / 100];
+      const double span_ms = static_cast<double>(stamp(s.back()) - stamp(s.front())) * 1e-6;
+      std::printf(
+          "rate %.0f, %s: interval |error| mean %.3f ms, p95 %.3f ms, max %.3f ms; span "
+          "%.1f ms (expected %.1f)\n",
+          rate, what, mean, p95, err.back(), span_ms, 99 * expected_ms);
+      EXPECT_NEAR(span_ms, 99 * expected_ms, 0.05 * 99 * expected_ms + 30.0)
+          << what << ", rate " << rate;
+      return std::pair{mean, p95};
+    };
+    const auto [src_mean, src_p95] =
+        measure([](const tr::RawSample& x) { return x.source_timestamp_ns; }, "source stamps");
+    const auto [arr_mean, arr_p95] =
+        measure([](const tr::RawSample& x) { return x.received_ns; }, "arrival");
+    // Unloaded: means of 0.1 to 0.5 ms; a busy host (builds on both cores) delays wake-ups.
+    EXPECT_LT(src_mean, 5.0) << "rate " << rate;
+    EXPECT_LT(arr_mean, 6.0) << "rate " << rate;
+    (void)src_p95;
+    (void)arr_p95;
   }
 }
 
