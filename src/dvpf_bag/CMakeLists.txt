@@ -46,7 +46,7 @@ include(CTest)
 if(BUILD_TESTING)
   find_program(DVPF_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
   dvpf_add_gtest(dvpf_bag_storage_test SOURCES test/storage_test.cpp
-    LIBS dvpf_bag SQLite::SQLite3)
+    LIBS dvpf_bag dvpf_io::dvpf_io SQLite::SQLite3)
   target_compile_definitions(dvpf_bag_storage_test PRIVATE
     DVPF_PYTHON="${DVPF_SYSTEM_PYTHON}" DVPF_CHECK_SCRIPT="${PROJECT_SOURCE_DIR}/test/check_rosbag2_layout.py")
   dvpf_add_gtest(dvpf_bag_dds_test SOURCES test/record_play_test.cpp

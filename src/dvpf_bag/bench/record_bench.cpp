@@ -6,7 +6,7 @@
 //   dvpf_bag_bench --storage-only --size 100 --count 500000 # BagWriter alone
 //
 // A child process publishes PointCloud samples of about --size bytes (raw, reliable,
-// keep-last 1000) at --rate on a leased DDS domain; this process records them with
+// keep-last --writer-depth) at --rate on a leased DDS domain; this process records them with
 // bag::Recorder and reports what arrived, the loss, the rate, MB/s and the recorder's CPU share
 // (this process only: the publisher runs in the child).
 #include <signal.h>
@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
     std::uint64_t count = 200000;
     std::string writer_vendor = "cyclonedds", recorder_vendor = "cyclonedds", out;
     bool storage = false;
+    int writer_depth = 1000, reader_depth = 1000;
     io::ArgParser p("dvpf_bag_bench", "Sustained record rate of dvpf_bag (see the file header).");
     p.option("--size", "BYTES", "serialized sample size (default 100)", &size_d);
     p.option("--rate", "HZ", "samples per second the publisher sends (default 1000)", &rate);
@@ -91,6 +92,8 @@ int main(int argc, char** argv) {
     p.option("--out", "DIR", "bag folder (default: a temporary one, removed)", &out);
     p.flag("--storage-only", "BagWriter alone, --count messages", &storage);
     p.option("--count", "N", "with --storage-only (default 200000)", &count);
+    p.option("--writer-depth", "N", "publisher's keep-last depth (default 1000)", &writer_depth);
+    p.option("--reader-depth", "N", "recorder's reader depth (default 1000)", &reader_depth);
     io::add_log_level_option(p);
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (!p.parse(args)) {
@@ -117,7 +120,7 @@ int main(int argc, char** argv) {
     if (child == 0) {  // the publisher
       close(pipe_fd[0]);
       auto pp = tr::make_participant({tr::parse_vendor(writer_vendor), lease.id(), "bench_pub"});
-      tr::Qos q = tr::Qos::status(1000);
+      tr::Qos q = tr::Qos::status(writer_depth);
       auto w = pp->create_raw_writer(kTopic, "dvpf_msgs::PointCloud", q);
       const auto deadline = Clock::now() + std::chrono::seconds(30);
       while (w->matched() < 1 && Clock::now() < deadline) {
@@ -142,6 +145,7 @@ int main(int argc, char** argv) {
     auto rp = tr::make_participant({tr::parse_vendor(recorder_vendor), lease.id(), "bench_rec"});
     bag::RecorderOptions ro;
     ro.topics = {kTopic};
+    ro.reader_depth = reader_depth;
     bag::Recorder rec(*rp, dir, ro);
     double msg[2] = {0, 0};
     // Wait for the first sample, then measure the recorder's CPU from there.

@@ -25,6 +25,7 @@
 #include "dvpf/bag/export_csv.hpp"
 #include "dvpf/bag/metadata.hpp"
 #include "dvpf/bag/type_registry.hpp"
+#include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/msg/cdr.hpp"
 #include "dvpf/msg/testing.hpp"
 
@@ -461,7 +462,8 @@ TEST_F(StorageTest, ReadOnlyOrNonEmptyFolderIsAClearError) {
       BagError);
 }
 
-// Tests that export --csv writes one row per pose with the commanded velocity in effect.
+// Tests that export --csv writes one row per pose with the commanded velocity in effect, in
+// the demonstration CSV that dvpf_io (the learner) parses.
 TEST_F(StorageTest, ExportCsvHoldsPosesWithTheCommandInEffect) {
   {
     BagWriter w(root_ / "e");
@@ -494,6 +496,12 @@ TEST_F(StorageTest, ExportCsvHoldsPosesWithTheCommandInEffect) {
   EXPECT_EQ(line, "0.000000,0,0,0,0.5,0,0,0,0");
   for (int i = 0; i < 3; ++i) std::getline(in, line);
   EXPECT_EQ(line, "0.300000,0.3,0,0,0.5,0.25,0,0,0");
+  // The learner's reader takes it: commanded velocities as actions.
+  const io::RawTrajectory traj = io::parse_demonstration_csv(csv, "export");
+  ASSERT_EQ(traj.t_s.size(), 10U);
+  EXPECT_TRUE(traj.has_command());
+  EXPECT_DOUBLE_EQ(traj.command[3][0], 0.25);
+  EXPECT_DOUBLE_EQ(traj.command[2][0], 0.0);
   CsvExportOptions bad;
   bad.pose_topic = "dvpf/vehicle/cmd_vel";
   EXPECT_THROW(export_demonstration_csv(r, bad), BagError);
