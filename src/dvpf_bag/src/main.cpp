@@ -263,7 +263,9 @@ int cmd_play(std::span<const std::string> args) {
   p.list("--topics", "TOPIC", "play only these topics", &po.topics);
   p.list("--remap", "FROM:=TO", "publish a recorded topic on another name", &remaps);
   p.option("--wait-for-readers-s", "S",
-           "wait up to S for discovered readers to match (default wait_for_readers_s, 2)", &wait_s);
+           "wait up to S for each topic to match a reader and every discovered one (default "
+           "wait_for_readers_s, 2)",
+           &wait_s);
   p.flag("--ignore-type-hash", "play types whose definition changed (warning only)",
          &po.ignore_type_hash);
   add_common(p, c, true);

@@ -169,7 +169,8 @@ bool Player::publish(const BagMessage& m, PlayStats& st) {
 PlayStats Player::play() {
   PlayStats st;
   const auto stop = [&] { return options_.should_stop && options_.should_stop(); };
-  // Discovery: each writer matches the readers that discovery reports on its topic.
+  // Discovery: each writer matches at least one reader and all that discovery reports on its
+  // topic (nobody listening: the whole wait).
   const auto wait_deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(
                          std::chrono::duration<double>(options_.wait_for_readers_s));
@@ -184,7 +185,7 @@ PlayStats Player::play() {
     for (const auto& [name, o] : outs_) {
       int readers = 0;
       for (const auto& e : eps) readers += (!e.is_writer && e.topic == o->topic) ? 1 : 0;
-      if (o->writer->matched() < readers) all = false;
+      if (o->writer->matched() < std::max(1, readers)) all = false;
     }
     if (all) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));  // discovery polling

@@ -141,18 +141,26 @@ void Recorder::subscribe(const std::string& topic, const std::string& type,
     pending_topics_.push_back(TopicInfo{topic, ros_type_name(type), "cdr", offered});
   }
   Subscription* raw = s.get();
-  s->reader = participant_.create_raw_reader(topic, type, q, [this, raw] { drain(raw); });
+  s->reader = participant_.create_raw_reader(topic, type, q, [this, raw] { drain(raw, true); });
   {
     std::lock_guard lock(subs_mutex_);
     subs_.push_back(std::move(s));
   }
   raw->ready.store(true);
-  drain(raw);  // samples that arrived before `ready`
+  drain(raw, false);  // samples that arrived before `ready`
 }
 
-void Recorder::drain(Subscription* s) {
+void Recorder::drain(Subscription* s, bool from_middleware) {
   if (!s->ready.load()) return;
-  std::lock_guard guard(s->drain_mutex);
+  // Fast DDS calls on_data_available holding the reader's lock, which take() needs: the
+  // middleware thread never waits for drain_mutex (another thread draining takes its sample;
+  // the writer thread's periodic drain picks up what a skipped callback left).
+  std::unique_lock guard(s->drain_mutex, std::defer_lock);
+  if (from_middleware) {
+    if (!guard.try_lock()) return;
+  } else {
+    guard.lock();
+  }
   std::vector<Item> items;
   while (auto sample = s->reader->take()) {
     items.push_back(Item{s->index, sample->received_ns, std::move(sample->bytes)});
@@ -167,6 +175,10 @@ void Recorder::drain(Subscription* s) {
 void Recorder::writer_loop() {
   bool failed = false;
   for (;;) {
+    {
+      std::lock_guard lock(subs_mutex_);
+      for (auto& sub : subs_) drain(sub.get(), false);
+    }
     std::deque<Item> items;
     std::vector<TopicInfo> topics;
     std::vector<std::string> names;
@@ -215,7 +227,7 @@ void Recorder::stop() {
       subs.swap(subs_);
     }
     for (auto& s : subs) {
-      drain(s.get());
+      drain(s.get(), false);
       s->ready.store(false);
       { std::lock_guard guard(s->drain_mutex); }  // a drain in progress finishes
       s->reader.reset();  // not under drain_mutex: the middleware waits for its callbacks

@@ -58,9 +58,9 @@ class Collector {
  public:
   Collector(tr::Participant& p, const std::string& topic, const std::string& type,
             const tr::Qos& qos) {
-    reader_ = p.create_raw_reader(topic, type, qos, [this] { drain(); });
+    reader_ = p.create_raw_reader(topic, type, qos, [this] { drain(true); });
     ready_.store(true);
-    drain();
+    drain(false);
   }
   ~Collector() {
     ready_.store(false);
@@ -68,21 +68,28 @@ class Collector {
     reader_.reset();
   }
   std::size_t size() {
-    drain();
+    drain(false);
     std::lock_guard lock(mutex_);
     return samples_.size();
   }
   std::vector<tr::RawSample> samples() {
-    drain();
+    drain(false);
     std::lock_guard lock(mutex_);
     return samples_;
   }
   int matched() const { return reader_->matched(); }
 
  private:
-  void drain() {
+  // The middleware thread never waits for drain_mutex_ (Fast DDS calls back holding the
+  // reader's lock, which take() on this thread needs).
+  void drain(bool from_middleware) {
     if (!ready_.load()) return;
-    std::lock_guard guard(drain_mutex_);
+    std::unique_lock guard(drain_mutex_, std::defer_lock);
+    if (from_middleware) {
+      if (!guard.try_lock()) return;
+    } else {
+      guard.lock();
+    }
     while (auto s = reader_->take()) {
       std::lock_guard lock(mutex_);
       samples_.push_back(std::move(*s));
@@ -93,6 +100,17 @@ class Collector {
   std::mutex drain_mutex_, mutex_;
   std::vector<tr::RawSample> samples_;
 };
+
+/// Runs a shell command; its stdout and stderr.
+std::string run_capture(const std::string& cmd) {
+  std::string out;
+  FILE* p = popen(("(" + cmd + ") 2>&1").c_str(), "r");
+  if (!p) return out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof(buf), p)) out += buf;
+  pclose(p);
+  return out;
+}
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d =
@@ -494,6 +512,28 @@ TEST_F(PlayTest, UnknownChangedTypesAndMissingTopicsAreRefusedByName) {
   }
 }
 
+// Tests the play command line: --topics picks topics, --remap renames them, --rate and --dds
+// are taken, and the process exits 0 after publishing.
+TEST_F(PlayTest, CommandLinePlaysSelectedTopicsRemapped) {
+  const fs::path dir = make_pose_bag("cli", 20, 5'000'000);
+  auto obs = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "observer"});
+  Collector renamed(*obs, "dvpf/it/renamed", "dvpf_msgs::PoseStamped", tr::Qos::status(100));
+  Collector original(*obs, "dvpf/it/pose", "dvpf_msgs::PoseStamped", tr::Qos::status(100));
+  const std::string out = run_capture(
+      std::string(DVPF_BAG_EXE) + " play " + dir.string() +
+      " --topics dvpf/it/pose --remap dvpf/it/pose:=dvpf/it/renamed --rate 2 --dds fastdds" +
+      " --wait-for-readers-s 10 --domain-id " + lease_.id_string() + "; echo exit=$?");
+  EXPECT_NE(out.find("published 20 messages"), std::string::npos) << out;
+  EXPECT_NE(out.find("exit=0"), std::string::npos) << out;
+  EXPECT_TRUE(wait_until([&] { return renamed.size() >= 20; }, 20s)) << renamed.size() << out;
+  EXPECT_EQ(original.size(), 0U);
+  const std::string bad =
+      run_capture(std::string(DVPF_BAG_EXE) + " play " + dir.string() +
+                  " --remap nonsense --domain-id " + lease_.id_string() + "; echo exit=$?");
+  EXPECT_NE(bad.find("--remap 'nonsense': expected FROM:=TO"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("exit=2"), std::string::npos) << bad;
+}
+
 // ---------------------------------------------------------------- kill -9 drill
 
 /// The dvpf_bag executable as a child process (stdout + stderr to `log`).
@@ -548,16 +588,6 @@ class Child {
   bool done_ = false;
   int status_ = 0;
 };
-
-std::string run_capture(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof(buf), p)) out += buf;
-  pclose(p);
-  return out;
-}
 
 class KillDrillTest : public ::testing::Test {
  protected:

@@ -27,8 +27,8 @@ struct PlayerOptions {
   double start_offset_s = 0.0;               ///< skip the first S seconds of the bag
   std::vector<std::string> topics;           ///< play only these (empty: all)
   std::map<std::string, std::string> remap;  ///< recorded topic -> topic to publish on
-  /// Wait up to this long, before the first message, for each writer to match the readers
-  /// discovery reports on its topic.
+  /// Wait up to this long, before the first message, for each writer to match at least one
+  /// reader and every reader discovery reports on its topic.
   double wait_for_readers_s = 2.0;
   bool ignore_type_hash = false;  ///< play a changed type anyway (warn)
   /// Called about once a second with (position, duration) in seconds.

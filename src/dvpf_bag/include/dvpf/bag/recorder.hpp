@@ -75,7 +75,7 @@ class Recorder {
   void writer_loop();
   void subscribe(const std::string& topic, const std::string& type,
                  const std::vector<transport::Qos>& offered);
-  void drain(Subscription* s);
+  void drain(Subscription* s, bool from_middleware);
 
   transport::Participant& participant_;
   std::filesystem::path dir_;
