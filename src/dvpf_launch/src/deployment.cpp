@@ -10,24 +10,15 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "dvpf/io/yaml_reader.hpp"
 #include "dvpf/launch/launch_file.hpp"
+#include "launch_reader.hpp"
 
 namespace dvpf::launch {
 namespace {
 
 namespace fs = std::filesystem;
 
-class Reader : public io::YamlReader {
- public:
-  explicit Reader(std::string source)
-      : io::YamlReader(std::move(source), io::throw_as<LaunchError>,
-                       io::NonScalarText::kNotAScalar) {}
-  std::string string(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(path, "expected a string");
-    return n.Scalar();
-  }
-};
+using detail::Reader;
 
 bool is_ipv4(const std::string& s) {
   in_addr a{};
