@@ -35,11 +35,9 @@ inline float fmadd(float a, float b, float c) {
 #if defined(__GNUC__) && (defined(__AVX512F__) || defined(__AVX2__))
 // GCC/Clang vector extensions: one 16-float vector per action (one zmm with AVX-512).
 typedef float Vec16 __attribute__((vector_size(64)));
-inline Vec16 load16(const float* p) {
-  Vec16 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
+// Loads through an out-parameter: a 64-byte vector returned by value has no AVX2 register
+// ABI (GCC's -Wpsabi, an error here) on machines without AVX-512.
+inline void load16(Vec16& v, const float* p) { std::memcpy(&v, p, sizeof v); }
 inline void accumulate_block(const float* const* src, const float* const* wsrc, std::size_t ngroups,
                              std::size_t xb, float (&out)[kNumActions][kBlock]) {
   static_assert(kBlock == 16);
@@ -47,7 +45,10 @@ inline void accumulate_block(const float* const* src, const float* const* wsrc, 
   for (std::size_t gi = 0; gi < ngroups; ++gi) {
     const float* p = src[gi] + xb;
     const float* w = wsrc[gi];
-    const Vec16 pm = load16(p), p0 = load16(p + 1), pp = load16(p + 2);
+    Vec16 pm, p0, pp;
+    load16(pm, p);
+    load16(p0, p + 1);
+    load16(pp, p + 2);
     for (int a = 0; a < kNumActions; ++a) {
       // Same association as the scalar path: ((acc + wm pm) + w0 p0) + wp pp.
       acc[a] = acc[a] + w[3 * a] * pm;
