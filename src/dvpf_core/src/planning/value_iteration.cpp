@@ -1,16 +1,15 @@
 #include "dvpf/core/value_iteration.hpp"
 
+#include "../worker_pool.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
 #include <cstdint>
 #include <cstring>
 #include <iterator>
 #include <limits>
-#include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 namespace dvpf::core {
@@ -35,11 +34,9 @@ inline float fmadd(float a, float b, float c) {
 #if defined(__GNUC__) && (defined(__AVX512F__) || defined(__AVX2__))
 // GCC/Clang vector extensions: one 16-float vector per action (one zmm with AVX-512).
 typedef float Vec16 __attribute__((vector_size(64)));
-inline Vec16 load16(const float* p) {
-  Vec16 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
+// Loads through a reference: a function returning a 64-byte vector by value changes the ABI
+// without AVX-512 (GCC -Wpsabi, an error here) on AVX2-only hosts.
+inline void load16(Vec16& v, const float* p) { std::memcpy(&v, p, sizeof v); }
 inline void accumulate_block(const float* const* src, const float* const* wsrc, std::size_t ngroups,
                              std::size_t xb, float (&out)[kNumActions][kBlock]) {
   static_assert(kBlock == 16);
@@ -47,7 +44,10 @@ inline void accumulate_block(const float* const* src, const float* const* wsrc, 
   for (std::size_t gi = 0; gi < ngroups; ++gi) {
     const float* p = src[gi] + xb;
     const float* w = wsrc[gi];
-    const Vec16 pm = load16(p), p0 = load16(p + 1), pp = load16(p + 2);
+    Vec16 pm, p0, pp;
+    load16(pm, p);
+    load16(p0, p + 1);
+    load16(pp, p + 2);
     for (int a = 0; a < kNumActions; ++a) {
       // Same association as the scalar path: ((acc + wm pm) + w0 p0) + wp pp.
       acc[a] = acc[a] + w[3 * a] * pm;
@@ -74,80 +74,6 @@ inline void accumulate_block(const float* const* src, const float* const* wsrc, 
   }
 }
 #endif
-
-// A fixed set of persistent workers. run() executes fn(ctx, w) for w in [0, threads) with
-// w = 0 on the calling thread, and returns when every worker has finished. No allocation.
-class WorkerPool {
- public:
-  explicit WorkerPool(int threads) : threads_(threads) {
-    workers_.reserve(static_cast<std::size_t>(threads - 1));
-    for (int w = 1; w < threads; ++w) workers_.emplace_back([this, w] { loop(w); });
-  }
-  ~WorkerPool() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    start_.notify_all();
-    for (auto& t : workers_) t.join();
-  }
-  WorkerPool(const WorkerPool&) = delete;
-  WorkerPool& operator=(const WorkerPool&) = delete;
-
-  int threads() const { return threads_; }
-
-  void run(void (*fn)(void*, int), void* ctx) {
-    if (threads_ == 1) {
-      fn(ctx, 0);
-      return;
-    }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      fn_ = fn;
-      ctx_ = ctx;
-      pending_ = threads_ - 1;
-      ++generation_;
-    }
-    start_.notify_all();
-    fn(ctx, 0);
-    std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [this] { return pending_ == 0; });
-  }
-
- private:
-  void loop(int worker) {
-    std::uint64_t seen = 0;
-    for (;;) {
-      void (*fn)(void*, int) = nullptr;
-      void* ctx = nullptr;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        start_.wait(lock, [&] { return stop_ || generation_ != seen; });
-        if (stop_) return;
-        seen = generation_;
-        fn = fn_;
-        ctx = ctx_;
-      }
-      fn(ctx, worker);
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        --pending_;
-      }
-      done_.notify_one();
-    }
-  }
-
-  int threads_;
-  std::mutex mutex_;
-  std::condition_variable start_;
-  std::condition_variable done_;
-  std::uint64_t generation_ = 0;
-  int pending_ = 0;
-  bool stop_ = false;
-  void (*fn_)(void*, int) = nullptr;
-  void* ctx_ = nullptr;
-  std::vector<std::thread> workers_;
-};
 
 void validate(const ValueIterationOptions& o) {
   const auto fail = [](const char* field, double value, const char* want) {
@@ -189,7 +115,7 @@ struct ValueIteration::Impl {
   std::array<std::vector<float>, 2> vpad;
   int cur = 0;
   std::vector<double> worker_residual;
-  WorkerPool pool;
+  detail::WorkerPool pool;
 
   void init_storage() {
     n = lattice.size();
