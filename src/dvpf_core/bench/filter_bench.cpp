@@ -79,5 +79,18 @@ void BM_PredictDense(benchmark::State& state) {
 }
 BENCHMARK(BM_PredictDense)->Unit(benchmark::kMicrosecond);
 
+// The same prediction on a DensePredictor's workers. Arg: threads.
+void BM_PredictDenseThreads(benchmark::State& state) {
+  const Lattice l(bench_spec());
+  std::vector<double> b(l.size(), 1.0 / static_cast<double>(l.size())), pred(l.size(), 0.0);
+  const Kernel k = bench_kernel(l, 0);
+  DensePredictor predictor(l, static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    predictor.predict(k, b, pred);
+    benchmark::DoNotOptimize(pred.data());
+  }
+}
+BENCHMARK(BM_PredictDenseThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace dvpf::core

@@ -1,13 +1,22 @@
 #include "dvpf/core/belief_filter.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+
+#if defined(__FMA__)
+#include <immintrin.h>
+#endif
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+
+#include "worker_pool.hpp"
 
 namespace dvpf::core {
 
@@ -69,39 +78,291 @@ inline double mahalanobis2(const Eigen::Matrix4d& P, double d0, double d1, doubl
 
 }  // namespace
 
-void predict_dense(const Lattice& lattice, const Kernel& kernel, std::span<const double> in,
-                   std::span<double> out) {
-  check_size(lattice, in.size(), "predict_dense input");
-  check_size(lattice, out.size(), "predict_dense output");
-  if (in.data() == out.data()) throw std::invalid_argument("predict_dense: out aliases in");
-  std::fill(out.begin(), out.end(), 0.0);
-  const int nx = lattice.nx();
-  for (int iyaw = 0; iyaw < lattice.nyaw(); ++iyaw) {
-    for (int iz = 0; iz < lattice.nz(); ++iz) {
-      for (int iy = 0; iy < lattice.ny(); ++iy) {
-        const Coord4 c{0, iy, iz, iyaw};
-        const double* s = in.data() + lattice.index(c);
-        for (int dyaw = -1; dyaw <= 1; ++dyaw) {
-          for (int dz = -1; dz <= 1; ++dz) {
-            for (int dy = -1; dy <= 1; ++dy) {
-              const double wm = kernel[static_cast<std::size_t>(tap_index(-1, dy, dz, dyaw))];
-              const double w0 = kernel[static_cast<std::size_t>(tap_index(0, dy, dz, dyaw))];
-              const double wp = kernel[static_cast<std::size_t>(tap_index(1, dy, dz, dyaw))];
-              if (wm == 0.0 && w0 == 0.0 && wp == 0.0) continue;
-              double* o = out.data() + lattice.neighbour(c, 0, dy, dz, dyaw);
-              // Target x receives w0 from x, wm from x+1 (moving -x) and wp from x-1 (+x);
-              // the edges also keep what would leave the lattice (fold).
-              o[0] += (w0 + wm) * s[0] + wm * s[1];
-              for (int ix = 1; ix < nx - 1; ++ix) {
-                o[ix] += w0 * s[ix] + wm * s[ix + 1] + wp * s[ix - 1];
-              }
-              o[nx - 1] += (w0 + wp) * s[nx - 1] + wp * s[nx - 2];
-            }
+namespace {
+
+// Dense prediction, gathered per target row (one (y, z, yaw) row of nx cells along x).
+//
+// Push form with the fold: target y receives from every source sy with clamp(sy + dy) = y, so
+// at an edge one (dy) group has two source rows and the opposite group none; yaw wraps. Over
+// the 3 x 3 x 3 (dy, dz, dyaw) groups a target row always has exactly 27 (group, source row)
+// pairs. Along x the three taps of a group are gathered as three partial sums over the pairs,
+//   A_m[x] = sum_p wm_p s_p[x],  A_0[x] = sum_p w0_p s_p[x],  A_p[x] = sum_p wp_p s_p[x],
+// and out[x] = A_0[x] + A_m[x + 1] + A_p[x - 1] (A_m[nx] = A_p[-1] = 0), plus the x fold:
+// out[0] += A_m[0], out[nx - 1] += A_p[nx - 1]. Every load is a plain (unshifted) row load and
+// every output cell is written once, by one thread, in a fixed order of operations: the result
+// is bit-identical for every thread count and every split of the rows.
+constexpr int kRowPairs = 27;
+
+// x cells per chunk of the partial sums (stack buffers); rows longer than this are done in
+// several chunks with one halo cell of A_m / A_p at each inner chunk boundary.
+constexpr int kChunk = 256;
+
+#if defined(__GNUC__) && defined(__AVX512F__)
+constexpr int kLanes = 8;
+#elif defined(__GNUC__) && defined(__AVX__)
+constexpr int kLanes = 4;
+#elif defined(__GNUC__)
+constexpr int kLanes = 2;
+#endif
+
+#if defined(__GNUC__)
+// GCC/Clang vector extensions: kLanes doubles, the native register width (no -Wpsabi issue).
+typedef double VecD __attribute__((vector_size(kLanes * sizeof(double))));
+inline VecD load_vec(const double* p) {
+  VecD v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline VecD splat(double w) { return VecD{} + w; }
+// acc + w * p, fused where the target has FMA (the scalar tail uses std::fma then too, so both
+// paths round the same way).
+inline VecD madd(VecD acc, VecD w, VecD p) {
+#if defined(__FMA__) && defined(__AVX512F__)
+  return _mm512_fmadd_pd(w, p, acc);
+#elif defined(__FMA__)
+  return _mm256_fmadd_pd(w, p, acc);
+#else
+  return acc + w * p;
+#endif
+}
+#endif
+
+inline double madd(double acc, double w, double p) {
+#if defined(__FMA__)
+  return std::fma(w, p, acc);
+#else
+  return acc + w * p;
+#endif
+}
+
+// The 27 pairs of one target row: source row pointers and the (wm, w0, wp) of each pair's group.
+struct RowPairs {
+  std::array<const double*, kRowPairs> src{};
+  std::array<const double*, kRowPairs> w{};  // 3 weights: wm, w0, wp
+};
+
+// Per-group x-tap weights of a kernel: weights[g] = {wm, w0, wp},
+// g = ((dyaw + 1) * 3 + (dz + 1)) * 3 + (dy + 1).
+using GroupWeights = std::array<std::array<double, 3>, 27>;
+
+GroupWeights group_weights(const Kernel& kernel) {
+  GroupWeights gw{};
+  for (int g = 0; g < 27; ++g) {
+    const int dy = g % 3 - 1, dz = (g / 3) % 3 - 1, dyaw = g / 9 - 1;
+    for (int dx = -1; dx <= 1; ++dx) {
+      gw[static_cast<std::size_t>(g)][static_cast<std::size_t>(dx + 1)] =
+          kernel[static_cast<std::size_t>(tap_index(dx, dy, dz, dyaw))];
+    }
+  }
+  return gw;
+}
+
+// Source coordinates s in [0, n) with clamp(s + d) = t, in increasing order (0, 1 or 2).
+inline int fold_sources(int t, int d, int n, int (&s)[2]) {
+  int count = 0;
+  for (int c = t - d - 1; c <= t - d + 1; ++c) {
+    if (c < 0 || c >= n) continue;
+    const int to = std::clamp(c + d, 0, n - 1);
+    if (to == t) s[count++] = c;
+  }
+  return count;
+}
+
+RowPairs row_pairs(const Lattice& l, const GroupWeights& gw, const double* in, int iy, int iz,
+                   int iyaw) {
+  RowPairs rp;
+  int count = 0;
+  const std::size_t nx = static_cast<std::size_t>(l.nx());
+  for (int dyaw = -1; dyaw <= 1; ++dyaw) {
+    int syaw = iyaw - dyaw;
+    syaw = syaw < 0 ? syaw + l.nyaw() : (syaw >= l.nyaw() ? syaw - l.nyaw() : syaw);
+    for (int dz = -1; dz <= 1; ++dz) {
+      int sz[2];
+      const int nzs = fold_sources(iz, dz, l.nz(), sz);
+      for (int dy = -1; dy <= 1; ++dy) {
+        int sy[2];
+        const int nys = fold_sources(iy, dy, l.ny(), sy);
+        const auto g = static_cast<std::size_t>(((dyaw + 1) * 3 + (dz + 1)) * 3 + (dy + 1));
+        for (int a = 0; a < nzs; ++a) {
+          for (int b = 0; b < nys; ++b) {
+            const std::size_t row =
+                (static_cast<std::size_t>(syaw) * static_cast<std::size_t>(l.nz()) +
+                 static_cast<std::size_t>(sz[a])) *
+                    static_cast<std::size_t>(l.ny()) +
+                static_cast<std::size_t>(sy[b]);
+            rp.src[static_cast<std::size_t>(count)] = in + row * nx;
+            rp.w[static_cast<std::size_t>(count)] = gw[g].data();
+            ++count;
           }
         }
       }
     }
   }
+  // Every source row reaches exactly one target row per group: 3 sources per axis and target.
+  assert(count == kRowPairs);
+  return rp;
+}
+
+// Partial sums of one x range [x0, x0 + len) into am, a0, ap (len <= kChunk).
+void partial_sums(const RowPairs& rp, int x0, int len, double* am, double* a0, double* ap) {
+  int x = 0;
+#if defined(__GNUC__)
+  // Blocks of kVecs vectors: 3 * kVecs accumulators + 3 weights + 1 load fit in 16 registers.
+  constexpr int kVecs = kLanes == 8 ? 4 : 3;
+  for (; x + kVecs * kLanes <= len; x += kVecs * kLanes) {
+    VecD vm[kVecs] = {}, v0[kVecs] = {}, vp[kVecs] = {};
+    for (int p = 0; p < kRowPairs; ++p) {
+      const double* s = rp.src[static_cast<std::size_t>(p)] + x0 + x;
+      const double* w = rp.w[static_cast<std::size_t>(p)];
+      const VecD wm = splat(w[0]), w0 = splat(w[1]), wp = splat(w[2]);
+      for (int v = 0; v < kVecs; ++v) {
+        const VecD sv = load_vec(s + v * kLanes);
+        vm[v] = madd(vm[v], wm, sv);
+        v0[v] = madd(v0[v], w0, sv);
+        vp[v] = madd(vp[v], wp, sv);
+      }
+    }
+    for (int v = 0; v < kVecs; ++v) {
+      std::memcpy(am + x + v * kLanes, &vm[v], sizeof(VecD));
+      std::memcpy(a0 + x + v * kLanes, &v0[v], sizeof(VecD));
+      std::memcpy(ap + x + v * kLanes, &vp[v], sizeof(VecD));
+    }
+  }
+  for (; x + kLanes <= len; x += kLanes) {
+    VecD vm = {}, v0 = {}, vp = {};
+    for (int p = 0; p < kRowPairs; ++p) {
+      const double* w = rp.w[static_cast<std::size_t>(p)];
+      const VecD sv = load_vec(rp.src[static_cast<std::size_t>(p)] + x0 + x);
+      vm = madd(vm, splat(w[0]), sv);
+      v0 = madd(v0, splat(w[1]), sv);
+      vp = madd(vp, splat(w[2]), sv);
+    }
+    std::memcpy(am + x, &vm, sizeof(VecD));
+    std::memcpy(a0 + x, &v0, sizeof(VecD));
+    std::memcpy(ap + x, &vp, sizeof(VecD));
+  }
+#endif
+  for (; x < len; ++x) {
+    double sm = 0.0, s0 = 0.0, sp = 0.0;
+    for (int p = 0; p < kRowPairs; ++p) {
+      const double* w = rp.w[static_cast<std::size_t>(p)];
+      const double sv = rp.src[static_cast<std::size_t>(p)][x0 + x];
+      sm = madd(sm, w[0], sv);
+      s0 = madd(s0, w[1], sv);
+      sp = madd(sp, w[2], sv);
+    }
+    am[x] = sm;
+    a0[x] = s0;
+    ap[x] = sp;
+  }
+}
+
+// One partial sum at a single cell x (halo cells of inner chunk boundaries); tap 0 = wm, 2 = wp.
+double partial_sum_at(const RowPairs& rp, int x, int tap) {
+  double s = 0.0;
+  for (int p = 0; p < kRowPairs; ++p) {
+    s = madd(s, rp.w[static_cast<std::size_t>(p)][tap], rp.src[static_cast<std::size_t>(p)][x]);
+  }
+  return s;
+}
+
+// Target rows [row_begin, row_end) of out (rows in layout order: (yaw, z, y)).
+void predict_rows(const Lattice& l, const GroupWeights& gw, const double* in, double* out,
+                  std::size_t row_begin, std::size_t row_end) {
+  const int nx = l.nx(), ny = l.ny(), nz = l.nz();
+  // am_buf[1 + i] = A_m[x0 + i] for i in [0, len] (A_m[x1] at len); ap_buf[i] = A_p[x0 - 1 + i]
+  // for i in [0, len] (A_p[x0 - 1] at 0).
+  alignas(64) double am_buf[kChunk + 2];
+  alignas(64) double a0_buf[kChunk];
+  alignas(64) double ap_buf[kChunk + 1];
+  for (std::size_t row = row_begin; row < row_end; ++row) {
+    const int iy = static_cast<int>(row % static_cast<std::size_t>(ny));
+    const int iz =
+        static_cast<int>((row / static_cast<std::size_t>(ny)) % static_cast<std::size_t>(nz));
+    const int iyaw = static_cast<int>(row / (static_cast<std::size_t>(ny) * nz));
+    const RowPairs rp = row_pairs(l, gw, in, iy, iz, iyaw);
+    double* o = out + row * static_cast<std::size_t>(nx);
+    for (int x0 = 0; x0 < nx; x0 += kChunk) {
+      const int len = std::min(kChunk, nx - x0);
+      partial_sums(rp, x0, len, am_buf + 1, a0_buf, ap_buf + 1);
+      // am_buf[1 + i] now holds A_m[x0 + i]; shift the view: A_m[x + 1] = am_buf[2 + i].
+      am_buf[1 + len] = x0 + len < nx ? partial_sum_at(rp, x0 + len, 0) : 0.0;
+      ap_buf[0] = x0 > 0 ? partial_sum_at(rp, x0 - 1, 2) : 0.0;
+      for (int i = 0; i < len; ++i) o[x0 + i] = (a0_buf[i] + am_buf[2 + i]) + ap_buf[i];
+      if (x0 == 0) o[0] += am_buf[1];
+      if (x0 + len == nx) o[nx - 1] += ap_buf[len];
+    }
+  }
+}
+
+void check_predict_args(const Lattice& lattice, std::span<const double> in, std::span<double> out) {
+  check_size(lattice, in.size(), "predict_dense input");
+  check_size(lattice, out.size(), "predict_dense output");
+  const double* ib = in.data();
+  const double* ie = ib + in.size();
+  const double* ob = out.data();
+  const double* oe = ob + out.size();
+  if (!(oe <= ib || ie <= ob)) throw std::invalid_argument("predict_dense: out aliases in");
+}
+
+std::size_t row_count(const Lattice& l) {
+  return static_cast<std::size_t>(l.ny()) * static_cast<std::size_t>(l.nz()) *
+         static_cast<std::size_t>(l.nyaw());
+}
+
+}  // namespace
+
+void predict_dense(const Lattice& lattice, const Kernel& kernel, std::span<const double> in,
+                   std::span<double> out) {
+  check_predict_args(lattice, in, out);
+  const GroupWeights gw = group_weights(kernel);
+  predict_rows(lattice, gw, in.data(), out.data(), 0, row_count(lattice));
+}
+
+struct DensePredictor::Impl {
+  Impl(const Lattice& l, int threads) : lattice(l), pool(threads) {}
+
+  Lattice lattice;
+  detail::WorkerPool pool;
+  // The arguments of the running predict() (valid while the pool runs).
+  GroupWeights weights{};
+  const double* in = nullptr;
+  double* out = nullptr;
+
+  static void worker(void* ctx, int w) {
+    auto& self = *static_cast<Impl*>(ctx);
+    const std::size_t rows = row_count(self.lattice);
+    const auto threads = static_cast<std::size_t>(self.pool.threads());
+    const std::size_t begin = rows * static_cast<std::size_t>(w) / threads;
+    const std::size_t end = rows * (static_cast<std::size_t>(w) + 1) / threads;
+    predict_rows(self.lattice, self.weights, self.in, self.out, begin, end);
+  }
+};
+
+DensePredictor::DensePredictor(const Lattice& lattice, int threads) {
+  if (threads < 1) {
+    throw std::invalid_argument("DensePredictor: threads = " + std::to_string(threads) +
+                                ": must be >= 1");
+  }
+  impl_ = std::make_unique<Impl>(lattice, threads);
+}
+
+DensePredictor::~DensePredictor() = default;
+DensePredictor::DensePredictor(DensePredictor&&) noexcept = default;
+DensePredictor& DensePredictor::operator=(DensePredictor&&) noexcept = default;
+
+const Lattice& DensePredictor::lattice() const { return impl_->lattice; }
+int DensePredictor::threads() const { return impl_->pool.threads(); }
+
+void DensePredictor::predict(const Kernel& kernel, std::span<const double> in,
+                             std::span<double> out) {
+  check_predict_args(impl_->lattice, in, out);
+  impl_->weights = group_weights(kernel);
+  impl_->in = in.data();
+  impl_->out = out.data();
+  impl_->pool.run(&Impl::worker, impl_.get());
+  impl_->in = nullptr;
+  impl_->out = nullptr;
 }
 
 CorrectionResult correct_dense(const Lattice& lattice, const ObservationModel& model,

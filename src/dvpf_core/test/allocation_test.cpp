@@ -102,6 +102,22 @@ TEST(Allocation, BeliefTrackerPoseAllocatesNothing) {
   EXPECT_GE(tracker.counters().reinitialisations, 1u);
 }
 
+// Tests that a dense prediction on two worker threads allocates nothing.
+TEST(Allocation, DensePredictionAllocatesNothing) {
+  const Lattice l(test_spec(20, 20, 8, 16));
+  DensePredictor predictor(l, 2);
+  const Kernel k = axis_kernels(0.6, 0.1).kernel(0);
+  std::vector<double> b(l.size(), 1.0 / static_cast<double>(l.size())), out(l.size(), 0.0);
+  predictor.predict(k, b, out);
+  predict_dense(l, k, out, b);
+  const long before = g_allocations.load();
+  for (int i = 0; i < 10; ++i) {
+    predictor.predict(k, b, out);
+    predict_dense(l, k, out, b);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
 // Tests that a value-iteration sweep (two worker threads) allocates nothing.
 TEST(Allocation, ValueIterationSweepAllocatesNothing) {
   const Lattice l(test_spec(16, 16, 8, 8));

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <regex>
 
 #include <gtest/gtest.h>
 
@@ -76,6 +77,79 @@ TEST(PredictDense, MatchesNaiveReferenceAndConservesMass) {
   const auto ref = naive_predict(l, k, b);
   for (std::size_t i = 0; i < l.size(); ++i) ASSERT_NEAR(out[i], ref[i], 1e-14) << "cell " << i;
   EXPECT_NEAR(std::accumulate(out.begin(), out.end(), 0.0), 1.0, 1e-12);
+}
+
+// Tests the vectorised dense prediction against the naive reference on lattices whose x
+// length is shorter than, not a multiple of, and longer than the vector block and the x chunk
+// (2, 3, 5, 13, 34, 300 cells), with every edge at a fold.
+TEST(PredictDense, MatchesNaiveReferenceForEveryRowLength) {
+  const TransitionModel m = TransitionModel::random(7, 1.5);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const auto& dims : {std::array<int, 4>{2, 2, 2, 3}, std::array<int, 4>{3, 4, 2, 3},
+                           std::array<int, 4>{5, 3, 3, 4}, std::array<int, 4>{13, 4, 3, 5},
+                           std::array<int, 4>{34, 5, 4, 3}, std::array<int, 4>{300, 3, 2, 3}}) {
+    const Lattice l(test_spec(dims[0], dims[1], dims[2], dims[3]));
+    std::vector<double> b(l.size());
+    for (double& v : b) v = u(rng);
+    const Kernel k = m.blend(random_beta(rng));
+    std::vector<double> out(l.size());
+    predict_dense(l, k, b, out);
+    const auto ref = naive_predict(l, k, b);
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      ASSERT_NEAR(out[i], ref[i], 1e-14) << l.describe() << " cell " << i;
+    }
+  }
+}
+
+// Tests that the multithreaded prediction is bit-identical to predict_dense for 1, 2, 3 and 5
+// threads (more threads than some lattices have rows), call after call.
+TEST(DensePredictor, BitIdenticalForEveryThreadCount) {
+  const TransitionModel m = TransitionModel::random(9, 1.0);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const auto& dims : {std::array<int, 4>{34, 9, 5, 4}, std::array<int, 4>{7, 2, 2, 3}}) {
+    const Lattice l(test_spec(dims[0], dims[1], dims[2], dims[3]));
+    std::vector<double> b(l.size());
+    for (double& v : b) v = u(rng);
+    std::vector<double> ref(l.size()), out(l.size());
+    for (int threads : {1, 2, 3, 5}) {
+      DensePredictor predictor(l, threads);
+      EXPECT_EQ(predictor.threads(), threads);
+      for (int call = 0; call < 3; ++call) {
+        const Kernel k = m.blend(random_beta(rng));
+        predict_dense(l, k, b, ref);
+        std::fill(out.begin(), out.end(), -1.0);
+        predictor.predict(k, b, out);
+        for (std::size_t i = 0; i < l.size(); ++i) {
+          ASSERT_EQ(out[i], ref[i]) << l.describe() << " threads " << threads << " cell " << i;
+        }
+      }
+    }
+  }
+}
+
+// Tests that the dense prediction rejects bad arguments, naming them.
+TEST(DensePredictor, RejectsBadArguments) {
+  const Lattice l(test_spec(4, 4, 3, 3));
+  const Kernel k = TransitionModel().kernel(0);
+  std::vector<double> b(l.size(), 0.0), out(l.size(), 0.0), small(l.size() - 1, 0.0);
+  EXPECT_THROW(DensePredictor(l, 0), std::invalid_argument);
+  DensePredictor predictor(l, 2);
+  try {
+    predictor.predict(k, small, out);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("input has 143 cells, lattice 144")))
+        << e.what();
+  }
+  EXPECT_THROW(predictor.predict(k, b, small), std::invalid_argument);
+  EXPECT_THROW(predictor.predict(k, b, b), std::invalid_argument);
+  std::vector<double> both(2 * l.size(), 0.0);
+  const std::span<const double> in(both.data(), l.size());
+  const std::span<double> overlapping(both.data() + 1, l.size());
+  EXPECT_THROW(predict_dense(l, k, in, overlapping), std::invalid_argument);
+  EXPECT_NO_THROW(predict_dense(l, k, in, std::span<double>(both.data() + l.size(), l.size())));
 }
 
 // Tests that motion in yaw wraps around the circle.

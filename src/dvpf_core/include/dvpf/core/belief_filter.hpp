@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -29,10 +30,38 @@ struct ObservationModel {
 };
 
 /// Prediction b' = K * b (push form, fold at x/y/z edges, wrap in yaw) on dense arrays of
-/// lattice size. O(N * 81). `out` must not alias `in`. Mass is conserved exactly (up to
-/// rounding).
+/// lattice size. O(N * 81), vectorised along x, on the calling thread; allocates nothing.
+/// `out` must not overlap `in` (std::invalid_argument, as for a size other than the lattice's).
+/// Mass is conserved exactly (up to rounding). The result is bit-identical to
+/// DensePredictor::predict with any number of threads.
 void predict_dense(const Lattice& lattice, const Kernel& kernel, std::span<const double> in,
                    std::span<double> out);
+
+/// predict_dense on `threads` persistent workers (the calling thread is one of them, the
+/// others are started in the constructor): the lattice's (y, z, yaw) rows are split between
+/// them. The result is bit-identical for every thread count (each cell is computed by one
+/// thread in a fixed order). predict() allocates nothing. Not thread-safe: one caller at a
+/// time. Movable, not copyable.
+class DensePredictor {
+ public:
+  /// Throws std::invalid_argument when threads < 1.
+  explicit DensePredictor(const Lattice& lattice, int threads = 2);
+  ~DensePredictor();
+  DensePredictor(DensePredictor&&) noexcept;
+  DensePredictor& operator=(DensePredictor&&) noexcept;
+  DensePredictor(const DensePredictor&) = delete;
+  DensePredictor& operator=(const DensePredictor&) = delete;
+
+  const Lattice& lattice() const;
+  int threads() const;
+
+  /// out = K * in as predict_dense (same checks, same result).
+  void predict(const Kernel& kernel, std::span<const double> in, std::span<double> out);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// Result of a correction step.
 struct CorrectionResult {
