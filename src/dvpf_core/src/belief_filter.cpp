@@ -1,6 +1,7 @@
 #include "dvpf/core/belief_filter.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <cmath>
 #include <cstring>
@@ -322,20 +323,28 @@ void predict_dense(const Lattice& lattice, const Kernel& kernel, std::span<const
 struct DensePredictor::Impl {
   Impl(const Lattice& l, int threads) : lattice(l), pool(threads) {}
 
+  // Rows are handed out in blocks from a shared counter rather than split in fixed halves: on
+  // a shared machine a worker that is descheduled does fewer rows instead of delaying the
+  // step. Which thread computes a row does not change its result (see predict_rows).
+  static constexpr std::size_t kRowsPerGrab = 32;
+
   Lattice lattice;
   detail::WorkerPool pool;
   // The arguments of the running predict() (valid while the pool runs).
   GroupWeights weights{};
   const double* in = nullptr;
   double* out = nullptr;
+  std::atomic<std::size_t> next_row{0};
 
-  static void worker(void* ctx, int w) {
+  static void worker(void* ctx, int /*w*/) {
     auto& self = *static_cast<Impl*>(ctx);
     const std::size_t rows = row_count(self.lattice);
-    const auto threads = static_cast<std::size_t>(self.pool.threads());
-    const std::size_t begin = rows * static_cast<std::size_t>(w) / threads;
-    const std::size_t end = rows * (static_cast<std::size_t>(w) + 1) / threads;
-    predict_rows(self.lattice, self.weights, self.in, self.out, begin, end);
+    for (;;) {
+      const std::size_t begin = self.next_row.fetch_add(kRowsPerGrab, std::memory_order_relaxed);
+      if (begin >= rows) return;
+      predict_rows(self.lattice, self.weights, self.in, self.out, begin,
+                   std::min(rows, begin + kRowsPerGrab));
+    }
   }
 };
 
@@ -360,6 +369,7 @@ void DensePredictor::predict(const Kernel& kernel, std::span<const double> in,
   impl_->weights = group_weights(kernel);
   impl_->in = in.data();
   impl_->out = out.data();
+  impl_->next_row.store(0, std::memory_order_relaxed);
   impl_->pool.run(&Impl::worker, impl_.get());
   impl_->in = nullptr;
   impl_->out = nullptr;

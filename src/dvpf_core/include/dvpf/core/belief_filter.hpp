@@ -38,10 +38,10 @@ void predict_dense(const Lattice& lattice, const Kernel& kernel, std::span<const
                    std::span<double> out);
 
 /// predict_dense on `threads` persistent workers (the calling thread is one of them, the
-/// others are started in the constructor): the lattice's (y, z, yaw) rows are split between
-/// them. The result is bit-identical for every thread count (each cell is computed by one
-/// thread in a fixed order). predict() allocates nothing. Not thread-safe: one caller at a
-/// time. Movable, not copyable.
+/// others are started in the constructor): the workers take the lattice's (y, z, yaw) rows in
+/// blocks of 32 from a shared counter. The result is bit-identical for every thread count (each
+/// cell is computed by one thread in a fixed order). predict() allocates nothing. Not thread-safe:
+/// one caller at a time. Movable, not copyable.
 class DensePredictor {
  public:
   /// Throws std::invalid_argument when threads < 1.
