@@ -1,8 +1,8 @@
 // dvpf_bench: dvpf_core's kernels and their LibTorch peers side by side, in one process, on
 // the same lattice (32 x 32 x 16 x 16), the same inputs and the same thread count. Every peer
 // is checked against the dvpf_core result before it is timed; a case whose peer disagrees is
-// reported as FAILED and the exit status is 1. Timings alternate ours / peer repetition by
-// repetition so that a background load falls on both. See src/dvpf_bench/README.md.
+// reported as FAILED and the exit status is 1. Timings alternate ours / peer in blocks (see
+// time_pair) so that a background load falls on both. See src/dvpf_bench/README.md.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -64,24 +64,37 @@ double time_ms(const std::function<void()>& f) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// Times ours and the peer alternately: 2 warm-up runs each, then at least `reps` runs each
-// and until each side has run for min_time_s.
+// Times ours and the peer in alternating blocks: 2 warm-up runs each, then 5 rounds of (ours
+// block, pause, peer block, pause), each block at least ceil(reps / 5) runs and min_time_s / 5
+// seconds. Blocks rather than single runs: LibTorch's OpenMP workers spin for a while after
+// each parallel region and would take the cores from the dvpf_core run that follows; the
+// 50 ms pause lets them sleep. Rounds rather than one block each: a background load that
+// comes and goes falls on both sides.
 std::pair<Stats, Stats> time_pair(const Settings& s, const std::function<void()>& ours,
                                   const std::function<void()>& peer, int reps) {
+  constexpr int kRounds = 5;
+  const auto pause = [] { std::this_thread::sleep_for(std::chrono::milliseconds(50)); };
   for (int i = 0; i < 2; ++i) {
     ours();
     peer();
     check_stop();
   }
+  pause();
+  const int per_block = (reps + kRounds - 1) / kRounds;
+  const double block_ms = 1e3 * s.min_time_s / kRounds;
   std::vector<double> a, b;
-  double ta = 0.0, tb = 0.0;
-  while (static_cast<int>(a.size()) < reps || ta < 1e3 * s.min_time_s || tb < 1e3 * s.min_time_s) {
-    a.push_back(time_ms(ours));
-    b.push_back(time_ms(peer));
-    ta += a.back();
-    tb += b.back();
-    check_stop();
-    if (a.size() >= 2000) break;
+  const auto block = [&](const std::function<void()>& f, std::vector<double>& out) {
+    double spent = 0.0;
+    for (int n = 0; n < per_block || (spent < block_ms && n < 400); ++n) {
+      out.push_back(time_ms(f));
+      spent += out.back();
+      check_stop();
+    }
+    pause();
+  };
+  for (int round = 0; round < kRounds; ++round) {
+    block(ours, a);
+    block(peer, b);
   }
   return {stats(a), stats(b)};
 }

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#if defined(__FMA__)
+#if defined(__AVX__)
 #include <immintrin.h>
 #endif
 
@@ -114,7 +114,18 @@ inline VecD load_vec(const double* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-inline VecD splat(double w) { return VecD{} + w; }
+// All lanes = *w (one broadcast load).
+inline VecD splat(const double* w) {
+#if defined(__AVX512F__)
+  return _mm512_set1_pd(*w);
+#elif defined(__AVX__)
+  return _mm256_broadcast_sd(w);
+#else
+  VecD v;
+  for (int i = 0; i < kLanes; ++i) v[i] = *w;
+  return v;
+#endif
+}
 // acc + w * p, fused where the target has FMA (the scalar tail uses std::fma then too, so both
 // paths round the same way).
 inline VecD madd(VecD acc, VecD w, VecD p) {
@@ -208,14 +219,16 @@ RowPairs row_pairs(const Lattice& l, const GroupWeights& gw, const double* in, i
 void partial_sums(const RowPairs& rp, int x0, int len, double* am, double* a0, double* ap) {
   int x = 0;
 #if defined(__GNUC__)
-  // Blocks of kVecs vectors: 3 * kVecs accumulators + 3 weights + 1 load fit in 16 registers.
-  constexpr int kVecs = kLanes == 8 ? 4 : 3;
+  // Blocks of kVecs vectors: 3 * kVecs accumulators + 3 broadcast weights + the loads. With
+  // AVX2 (16 ymm registers) 2 vectors measured fastest (3 and 4 spill or fold the loads into
+  // the FMAs); AVX-512 has 32 zmm registers (4 there: not measured on this project's hosts).
+  constexpr int kVecs = kLanes == 8 ? 4 : 2;
   for (; x + kVecs * kLanes <= len; x += kVecs * kLanes) {
     VecD vm[kVecs] = {}, v0[kVecs] = {}, vp[kVecs] = {};
     for (int p = 0; p < kRowPairs; ++p) {
       const double* s = rp.src[static_cast<std::size_t>(p)] + x0 + x;
       const double* w = rp.w[static_cast<std::size_t>(p)];
-      const VecD wm = splat(w[0]), w0 = splat(w[1]), wp = splat(w[2]);
+      const VecD wm = splat(w), w0 = splat(w + 1), wp = splat(w + 2);
       for (int v = 0; v < kVecs; ++v) {
         const VecD sv = load_vec(s + v * kLanes);
         vm[v] = madd(vm[v], wm, sv);
@@ -234,9 +247,9 @@ void partial_sums(const RowPairs& rp, int x0, int len, double* am, double* a0, d
     for (int p = 0; p < kRowPairs; ++p) {
       const double* w = rp.w[static_cast<std::size_t>(p)];
       const VecD sv = load_vec(rp.src[static_cast<std::size_t>(p)] + x0 + x);
-      vm = madd(vm, splat(w[0]), sv);
-      v0 = madd(v0, splat(w[1]), sv);
-      vp = madd(vp, splat(w[2]), sv);
+      vm = madd(vm, splat(w), sv);
+      v0 = madd(v0, splat(w + 1), sv);
+      vp = madd(vp, splat(w + 2), sv);
     }
     std::memcpy(am + x, &vm, sizeof(VecD));
     std::memcpy(a0 + x, &v0, sizeof(VecD));
