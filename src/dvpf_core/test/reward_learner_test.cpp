@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <utility>
 
 #include "dvpf/core/rollout.hpp"
 #include "test_util.hpp"
@@ -75,6 +77,141 @@ TEST_F(RewardLearnerTest, AnalyticGradientMatchesFiniteDifferences) {
       }
     }
   }
+}
+
+// Tests the fixed-point gradient (implicit differentiation through value iteration) against
+// central finite differences of the mean loss at the converged fixed point, on visited cells
+// (direct and through V) and on cells no sample touches (only through V), with the soft
+// backup; and that with gamma = 0 it equals the V-held-fixed gradient.
+TEST(RewardLearnerFixedPointTest, GradientMatchesFiniteDifferencesAtTheFixedPoint) {
+  LatticeSpec spec;
+  spec.x = {0.0, 1.0, 6};
+  spec.y = {0.0, 0.8, 5};
+  spec.z = {0.0, 0.4, 3};
+  spec.yaw_bins = 4;
+  const Lattice lattice(spec);
+  const ActionBasis basis(ActionScale::from_lattice(lattice, 0.1));
+  const TransitionModel model = TransitionModel::random(21, 1.0);
+  const std::size_t n = lattice.size();
+  // A short demonstration through the middle of the lattice.
+  Demonstration d;
+  d.name = "line";
+  d.dt_s = 0.1;
+  for (int t = 0; t <= 12; ++t) {
+    const double f = t / 12.0;
+    d.state.emplace_back(0.1 + 0.7 * f, 0.2 + 0.4 * f, 0.1 + 0.2 * f, 0.3 + 2.0 * f);
+  }
+  for (std::size_t t = 0; t + 1 < d.state.size(); ++t) d.action.push_back(d.executed_velocity(t));
+  const std::vector<Demonstration> demos{d};
+
+  RewardTrainOptions options;
+  options.gradient = RewardTrainOptions::Gradient::kFixedPoint;
+  options.steps.min_window_speed_mps = 0.0;
+  options.vi.gamma = 0.7;
+  options.vi.soft_temperature = 0.5;
+  options.vi.tolerance = 1e-7;
+  options.vi.max_iterations = 2000;
+  RewardLearner learner(lattice, model, basis, options);
+  learner.add_demonstrations(demos);
+  ASSERT_GT(learner.num_samples(), 5u);
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  for (float& r : learner.planner().reward()) r = u(rng);
+  learner.planner().solve();
+  std::vector<float> grad(kNumActions * n);
+  learner.fixed_point_gradient(grad, 300);
+
+  std::vector<bool> visited(n, false);
+  for (const auto& chunk : learner.chunks())
+    for (const RewardSample& s : chunk)
+      for (std::size_t cell : s.belief.index) visited[cell] = true;
+  std::vector<std::size_t> cells;
+  for (std::size_t s = 0; s < n && cells.size() < 4; s += 7) {
+    if (visited[s]) cells.push_back(s);
+  }
+  // The four unvisited cells with the largest gradient (next to the path).
+  std::vector<std::pair<float, std::size_t>> unvisited;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (visited[s]) continue;
+    float m = 0.0f;
+    for (std::size_t a = 0; a < kNumActions; ++a) m = std::max(m, std::abs(grad[a * n + s]));
+    unvisited.emplace_back(m, s);
+  }
+  std::sort(unvisited.rbegin(), unvisited.rend());
+  for (std::size_t i = 0; i < 4 && i < unvisited.size(); ++i)
+    cells.push_back(unvisited[i].second);
+  ASSERT_EQ(cells.size(), 8u);
+  const float eps = 2e-2f;
+  double max_unvisited = 0.0;
+  for (std::size_t s : cells) {
+    for (int a = 0; a < kNumActions; a += 2) {
+      const std::size_t k = static_cast<std::size_t>(a) * n + s;
+      const float r0 = learner.planner().reward()[k];
+      learner.planner().reward()[k] = r0 + eps;
+      learner.planner().solve();
+      const double lp = learner.mean_loss();
+      learner.planner().reward()[k] = r0 - eps;
+      learner.planner().solve();
+      const double lm = learner.mean_loss();
+      learner.planner().reward()[k] = r0;
+      const double fd = (lp - lm) / (2.0 * static_cast<double>(eps));
+      EXPECT_NEAR(grad[k], fd, 2e-5 + 2e-3 * std::abs(fd))
+          << "cell " << s << (visited[s] ? " (visited)" : " (unvisited)") << " action " << a;
+      if (!visited[s]) max_unvisited = std::max(max_unvisited, std::abs(fd));
+    }
+  }
+  learner.planner().solve();
+  // The gradient reaches cells no sample touches: the V-held-fixed gradient is zero there.
+  EXPECT_GT(max_unvisited, 1e-4);
+
+  // gamma = 0: V does not feed back into Q, the gradient is the V-held-fixed one.
+  options.vi.gamma = 0.0;
+  RewardLearner myopic(lattice, model, basis, options);
+  myopic.add_demonstrations(demos);
+  for (float& r : myopic.planner().reward()) r = u(rng);
+  myopic.planner().solve();
+  myopic.fixed_point_gradient(grad, 3);
+  std::vector<double> held(kNumActions * n, 0.0);
+  for (const auto& chunk : myopic.chunks()) {
+    for (const RewardSample& sample : chunk) {
+      ActionValues dq{};
+      qmdp_loss(myopic.planner().q(), n, sample.belief, sample.target, 1.0, &dq);
+      for (std::size_t i = 0; i < sample.belief.size(); ++i)
+        for (std::size_t a = 0; a < kNumActions; ++a)
+          held[a * n + sample.belief.index[i]] +=
+              sample.belief.prob[i] * dq[a] / static_cast<double>(myopic.num_samples());
+    }
+  }
+  for (std::size_t k = 0; k < held.size(); ++k) ASSERT_NEAR(grad[k], held[k], 1e-6) << k;
+}
+
+// Tests that fixed-point training lowers the mean loss at the fixed point (the loss the field
+// is flown with) and is deterministic.
+TEST(RewardLearnerFixedPointTest, TrainingLowersTheFixedPointLoss) {
+  LatticeSpec spec;
+  spec.x = {-2.5, 2.5, 21};
+  spec.y = {-2.5, 2.5, 21};
+  spec.z = {0.25, 1.25, 3};
+  spec.yaw_bins = 8;
+  const Lattice lattice(spec);
+  const ActionBasis basis(ActionScale::from_lattice(lattice, 1.0 / 16.0));
+  RewardTrainOptions options;
+  options.gradient = RewardTrainOptions::Gradient::kFixedPoint;
+  options.optimizer = RewardTrainOptions::Optimizer::kAdam;
+  options.epochs = 30;
+  options.vi.gamma = 0.9;
+  options.vi.soft_temperature = 1.0;
+  std::vector<std::vector<float>> q;
+  for (int run = 0; run < 2; ++run) {
+    RewardLearner learner(lattice, testing::axis_kernels(0.5, 0.0), basis, options);
+    learner.add_demonstrations(std::vector<Demonstration>{circle_demo(1.0)});
+    learner.planner().solve();
+    const double before = learner.mean_loss();
+    learner.train();
+    EXPECT_LT(learner.mean_loss(), 0.8 * before);
+    q.emplace_back(learner.planner().q().begin(), learner.planner().q().end());
+  }
+  EXPECT_EQ(q[0], q[1]);
 }
 
 // Tests that training lowers the loss, is deterministic for a seed, and reports progress.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace dvpf::core {
@@ -136,6 +137,67 @@ TEST_F(ValueIterationTest, SoftBackupMatchesNaiveReference) {
   }
   options.soft_temperature = -1.0;
   EXPECT_THROW(ValueIteration(lattice_, model, options), std::invalid_argument);
+}
+
+// Tests that adjoint() is the exact transpose of the backup's expectation, boundary clamps
+// and yaw wrap included: <adjoint(w), V> = sum_{s, a} w(s, a) (Q(s, a) - R(s, a)) for random
+// w and V, on lattices with two-cell axes (every outward tap folds onto an edge cell), with
+// dense random kernels, sparse axis kernels, and 1 or 2 threads (bit-identical).
+TEST(ValueIterationAdjointTest, IsTheTransposeOfTheBackup) {
+  std::vector<LatticeSpec> specs{small_spec()};
+  LatticeSpec thin;
+  thin.x = {0.0, 0.1, 2};
+  thin.y = {0.0, 0.1, 2};
+  thin.z = {0.0, 0.2, 3};
+  thin.yaw_bins = 3;
+  specs.push_back(thin);
+  LatticeSpec narrow_x = small_spec();
+  narrow_x.x = {0.0, 0.1, 2};
+  specs.push_back(narrow_x);
+  for (const LatticeSpec& spec : specs) {
+    const Lattice lattice(spec);
+    const std::size_t n = lattice.size();
+    for (const TransitionModel& model : {TransitionModel::random(3, 1.0), axis_model(0.7)}) {
+      std::vector<std::vector<float>> outs;
+      for (int threads : {1, 2}) {
+        ValueIterationOptions options;
+        options.gamma = 0.8;
+        options.threads = threads;
+        ValueIteration vi(lattice, model, options);
+        std::mt19937_64 rng(9);
+        std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+        std::vector<float> v(n), w(kNumActions * n), out(n);
+        for (float& x : v) x = u(rng);
+        for (float& x : w) x = u(rng);
+        vi.set_value(v);
+        vi.sweep();  // R = 0: Q(s, a) = gamma (T_a V)(s)
+        double lhs = 0.0, rhs = 0.0, scale = 0.0;
+        for (std::size_t i = 0; i < w.size(); ++i) {
+          rhs += static_cast<double>(w[i]) * static_cast<double>(vi.q()[i]);
+          scale += std::abs(static_cast<double>(w[i]) * static_cast<double>(vi.q()[i]));
+        }
+        vi.adjoint(w, out);
+        for (std::size_t s = 0; s < n; ++s) lhs += static_cast<double>(out[s]) * static_cast<double>(v[s]);
+        EXPECT_NEAR(lhs, rhs, 1e-5 * scale) << "lattice of " << n << " cells, " << threads
+                                            << " threads";
+        outs.push_back(out);
+      }
+      EXPECT_EQ(outs[0], outs[1]);
+    }
+  }
+}
+
+// Tests that adjoint() rejects buffers of the wrong size, naming both sizes.
+TEST_F(ValueIterationTest, AdjointRejectsBadSizes) {
+  ValueIteration vi(lattice_, axis_model(0.5));
+  std::vector<float> w(kNumActions * lattice_.size()), out(lattice_.size() - 1);
+  try {
+    vi.adjoint(w, out);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("out " + std::to_string(out.size())), std::string::npos)
+        << e.what();
+  }
 }
 
 // Tests that the result is bit-identical for 1, 2 and 3 worker threads.

@@ -84,6 +84,25 @@ int run_reward(std::span<const std::string> args) {
       throw io::UsageError("--optimizer: '" + v + "': must be sgd, rmsprop or adam");
     }
   });
+  p.custom("--gradient", "KIND",
+           "held-fixed (the paper's Algorithm 1: per-step updates with V held fixed) or "
+           "fixed-point (the exact gradient through value iteration's fixed point, full batch, "
+           "one update per epoch)",
+           [&](const std::string& v) {
+             using G = core::RewardTrainOptions::Gradient;
+             if (v == "held-fixed") {
+               options.train.gradient = G::kValueHeldFixed;
+             } else if (v == "fixed-point") {
+               options.train.gradient = G::kFixedPoint;
+             } else {
+               throw io::UsageError("--gradient: '" + v + "': must be held-fixed or fixed-point");
+             }
+           });
+  int forward_sweeps = 0, adjoint_sweeps = 0;
+  p.option("--forward-sweeps", "N", "fixed-point: VI sweeps before each update (default 10)",
+           &forward_sweeps);
+  p.option("--adjoint-sweeps", "N", "fixed-point: adjoint iterations per update (default 10)",
+           &adjoint_sweeps);
   p.option("--reward-decay", "D", "decoupled weight decay of R (default 0)", &reward_decay);
   p.flag("--zero-mean-reward", "re-centre R(s, .) to zero mean after every update", &zero_mean);
   p.flag("--no-zero-mean-reward", "do not re-centre R(s, .)", &no_zero_mean);
@@ -126,6 +145,14 @@ int run_reward(std::span<const std::string> args) {
     options.train.vi.soft_temperature = soft_backup;
   }
   if (p.given("--vanilla-speed")) options.policy.vanilla_scaled_speed = vanilla_speed;
+  if (p.given("--forward-sweeps")) {
+    if (forward_sweeps < 1) throw io::UsageError("--forward-sweeps: must be >= 1");
+    options.train.forward_sweeps = forward_sweeps;
+  }
+  if (p.given("--adjoint-sweeps")) {
+    if (adjoint_sweeps < 1) throw io::UsageError("--adjoint-sweeps: must be >= 1");
+    options.train.adjoint_sweeps = adjoint_sweeps;
+  }
   if (p.given("--epochs")) {
     if (epochs < 0) throw io::UsageError("--epochs: must be >= 0");
     options.train.epochs = epochs;

@@ -162,6 +162,10 @@ void write_reward_metrics_json(std::ostream& out, const RewardJobResult& r,
   j.key("temperature").value(options.train.temperature);
   j.key("gamma").value(options.train.vi.gamma);
   j.key("learning_rate").value(options.train.learning_rate);
+  j.key("gradient").value(options.train.gradient == core::RewardTrainOptions::Gradient::kFixedPoint
+                              ? "fixed-point"
+                              : "held-fixed");
+  j.key("soft_backup").value(options.train.vi.soft_temperature);
   j.key("dt_s").value(r.policy.dynamics.dt_s);
   const core::LatticeSpec& l = r.policy.dynamics.lattice;
   const auto axis = [&](const char* name, const core::AxisSpec& a) {

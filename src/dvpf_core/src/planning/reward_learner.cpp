@@ -31,6 +31,15 @@ void validate(const RewardTrainOptions& o) {
   if (o.epochs < 0) fail("epochs", o.epochs, ">= 0");
   if (o.chunk_steps == 0) fail("chunk_steps", 0.0, ">= 1");
   if (o.final_sweeps < 0) fail("final_sweeps", o.final_sweeps, ">= 0");
+  if (o.gradient == RewardTrainOptions::Gradient::kFixedPoint) {
+    if (o.forward_sweeps < 1) fail("forward_sweeps", o.forward_sweeps, ">= 1");
+    if (o.adjoint_sweeps < 1) fail("adjoint_sweeps", o.adjoint_sweeps, ">= 1");
+    if (o.zero_mean_reward) {
+      throw std::invalid_argument(
+          "RewardTrainOptions.zero_mean_reward: only with gradient kValueHeldFixed (a per-state "
+          "shift of R moves V at the fixed point)");
+    }
+  }
   if (!(o.belief_min_prob >= 0.0 && o.belief_min_prob < 1.0))
     fail("belief_min_prob", o.belief_min_prob, "in [0, 1)");
   o.steps.validate();
@@ -133,18 +142,44 @@ std::size_t RewardLearner::num_samples() const {
   return n;
 }
 
+double RewardLearner::update(std::size_t k, double g, double adam_lr) {
+  const double lr = options_.learning_rate;
+  double delta = 0.0;
+  switch (options_.optimizer) {
+    case RewardTrainOptions::Optimizer::kSgd:
+      delta = -lr * g;
+      break;
+    case RewardTrainOptions::Optimizer::kRmsProp: {
+      const double v = options_.rms_decay * m2_[k] + (1.0 - options_.rms_decay) * g * g;
+      m2_[k] = v;
+      delta = -lr * g / (std::sqrt(v) + options_.epsilon);
+      break;
+    }
+    case RewardTrainOptions::Optimizer::kAdam: {
+      const double m = options_.adam_beta1 * m1_[k] + (1.0 - options_.adam_beta1) * g;
+      const double v = options_.adam_beta2 * m2_[k] + (1.0 - options_.adam_beta2) * g * g;
+      m1_[k] = m;
+      m2_[k] = v;
+      delta = -adam_lr * m / (std::sqrt(v) + options_.epsilon);
+      break;
+    }
+  }
+  if (options_.reward_decay > 0.0) {
+    delta -= lr * options_.reward_decay * static_cast<double>(vi_.reward()[k]);
+  }
+  return delta;
+}
+
 double RewardLearner::step(const RewardSample& sample) {
   const std::size_t cells = lattice_.size();
   ActionValues dq{};
   const double loss =
       qmdp_loss(vi_.q(), cells, sample.belief, sample.target, options_.temperature, &dq);
   ++step_count_;
-  const double lr = options_.learning_rate;
-  const double eps = options_.epsilon;
-  double adam_lr = lr;
+  double adam_lr = options_.learning_rate;
   if (options_.optimizer == RewardTrainOptions::Optimizer::kAdam) {
     const double t = static_cast<double>(step_count_);
-    adam_lr = lr * std::sqrt(1.0 - std::pow(options_.adam_beta2, t)) /
+    adam_lr = adam_lr * std::sqrt(1.0 - std::pow(options_.adam_beta2, t)) /
               (1.0 - std::pow(options_.adam_beta1, t));
   }
   for (std::size_t i = 0; i < sample.belief.size(); ++i) {
@@ -153,30 +188,7 @@ double RewardLearner::step(const RewardSample& sample) {
     for (int a = 0; a < kNumActions; ++a) {
       const double g = b * dq[static_cast<std::size_t>(a)];  // dL/dR(s, a), V fixed
       const std::size_t k = static_cast<std::size_t>(a) * cells + s;
-      double delta = 0.0;
-      switch (options_.optimizer) {
-        case RewardTrainOptions::Optimizer::kSgd:
-          delta = -lr * g;
-          break;
-        case RewardTrainOptions::Optimizer::kRmsProp: {
-          const double v = options_.rms_decay * m2_[k] + (1.0 - options_.rms_decay) * g * g;
-          m2_[k] = v;
-          delta = -lr * g / (std::sqrt(v) + eps);
-          break;
-        }
-        case RewardTrainOptions::Optimizer::kAdam: {
-          const double m = options_.adam_beta1 * m1_[k] + (1.0 - options_.adam_beta1) * g;
-          const double v = options_.adam_beta2 * m2_[k] + (1.0 - options_.adam_beta2) * g * g;
-          m1_[k] = m;
-          m2_[k] = v;
-          delta = -adam_lr * m / (std::sqrt(v) + eps);
-          break;
-        }
-      }
-      if (options_.reward_decay > 0.0) {
-        delta -= lr * options_.reward_decay * static_cast<double>(vi_.reward()[k]);
-      }
-      vi_.add_reward(s, a, static_cast<float>(delta));
+      vi_.add_reward(s, a, static_cast<float>(update(k, g, adam_lr)));
     }
     if (options_.zero_mean_reward) {
       double mean = 0.0;
@@ -189,7 +201,112 @@ double RewardLearner::step(const RewardSample& sample) {
   return loss;
 }
 
+void RewardLearner::reset_adjoint() { std::fill(lambda_.begin(), lambda_.end(), 0.0f); }
+
+double RewardLearner::fixed_point_gradient(std::span<float> grad, int adjoint_sweeps) {
+  const std::size_t n = lattice_.size();
+  if (grad.size() != kNumActions * n) {
+    throw std::invalid_argument("RewardLearner::fixed_point_gradient: grad has " +
+                                std::to_string(grad.size()) + " entries, want " +
+                                std::to_string(kNumActions * n));
+  }
+  if (adjoint_sweeps < 1) {
+    throw std::invalid_argument("RewardLearner::fixed_point_gradient: adjoint_sweeps " +
+                                std::to_string(adjoint_sweeps) + " < 1");
+  }
+  if (g_.size() != kNumActions * n) {
+    g_.assign(kNumActions * n, 0.0f);
+    pi_.assign(kNumActions * n, 0.0f);
+    w_.assign(kNumActions * n, 0.0f);
+    lambda_.assign(n, 0.0f);
+  }
+  // g = dL/dQ(s, a) with V fixed, for the mean loss over every sample.
+  std::fill(g_.begin(), g_.end(), 0.0f);
+  const std::size_t samples = num_samples();
+  const double inv = samples > 0 ? 1.0 / static_cast<double>(samples) : 0.0;
+  const std::span<const float> q = vi_.q();
+  double loss = 0.0;
+  for (const auto& chunk : chunks_) {
+    for (const RewardSample& sample : chunk) {
+      ActionValues dq{};
+      loss += qmdp_loss(q, n, sample.belief, sample.target, options_.temperature, &dq);
+      for (std::size_t i = 0; i < sample.belief.size(); ++i) {
+        const std::size_t s = sample.belief.index[i];
+        const double b = sample.belief.prob[i] * inv;
+        for (std::size_t a = 0; a < kNumActions; ++a) {
+          g_[a * n + s] += static_cast<float>(b * dq[a]);
+        }
+      }
+    }
+  }
+  // pi(a | s) = dV(s) / dQ(s, a) of the backup.
+  const double tau = options_.vi.soft_temperature;
+  for (std::size_t s = 0; s < n; ++s) {
+    float m = q[s];
+    std::size_t best = 0;
+    for (std::size_t a = 1; a < kNumActions; ++a) {
+      if (q[a * n + s] > m) {
+        m = q[a * n + s];
+        best = a;
+      }
+    }
+    if (tau > 0.0) {
+      double e[kNumActions];
+      double sum = 0.0;
+      for (std::size_t a = 0; a < kNumActions; ++a) {
+        e[a] = std::exp(static_cast<double>(q[a * n + s] - m) / tau);
+        sum += e[a];
+      }
+      for (std::size_t a = 0; a < kNumActions; ++a)
+        pi_[a * n + s] = static_cast<float>(e[a] / sum);
+    } else {
+      for (std::size_t a = 0; a < kNumActions; ++a) pi_[a * n + s] = a == best ? 1.0f : 0.0f;
+    }
+  }
+  // lambda = gamma sum_a T_a^T (g_a + pi_a lambda), iterated from the previous lambda.
+  const auto weights = [&](std::span<float> out) {
+    for (std::size_t a = 0; a < kNumActions; ++a) {
+      for (std::size_t s = 0; s < n; ++s) out[a * n + s] = g_[a * n + s] + pi_[a * n + s] * lambda_[s];
+    }
+  };
+  for (int it = 0; it < adjoint_sweeps; ++it) {
+    weights(w_);
+    vi_.adjoint(w_, lambda_);
+  }
+  weights(grad);
+  return samples > 0 ? loss * inv : 0.0;
+}
+
+RewardEpochReport RewardLearner::train_epoch_fixed_point() {
+  RewardEpochReport report;
+  report.epoch = ++epoch_;
+  const std::size_t n = lattice_.size();
+  if (grad_.size() != kNumActions * n) grad_.assign(kNumActions * n, 0.0f);
+  report.bellman_residual = vi_.solve(options_.forward_sweeps).residual;
+  report.mean_loss = fixed_point_gradient(grad_, options_.adjoint_sweeps);
+  report.steps = num_samples();
+  report.chunks = chunks_.size();
+  ++step_count_;
+  double adam_lr = options_.learning_rate;
+  if (options_.optimizer == RewardTrainOptions::Optimizer::kAdam) {
+    const double t = static_cast<double>(step_count_);
+    adam_lr = adam_lr * std::sqrt(1.0 - std::pow(options_.adam_beta2, t)) /
+              (1.0 - std::pow(options_.adam_beta1, t));
+  }
+  for (std::size_t a = 0; a < kNumActions; ++a) {
+    for (std::size_t s = 0; s < n; ++s) {
+      const std::size_t k = a * n + s;
+      const double g = grad_[k];
+      if (g == 0.0 && vi_.reward()[k] == 0.0f && m1_[k] == 0.0 && m2_[k] == 0.0) continue;
+      vi_.add_reward(s, static_cast<int>(a), static_cast<float>(update(k, g, adam_lr)));
+    }
+  }
+  return report;
+}
+
 RewardEpochReport RewardLearner::train_epoch() {
+  if (options_.gradient == RewardTrainOptions::Gradient::kFixedPoint)
+    return train_epoch_fixed_point();
   RewardEpochReport report;
   report.epoch = ++epoch_;
   std::vector<std::size_t> order(chunks_.size());

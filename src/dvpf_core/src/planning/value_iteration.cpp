@@ -328,6 +328,88 @@ struct ValueIteration::Impl {
     return residual;
   }
 
+  // Adjoint: action-major padded copies of w (one row of stride floats per (y, z, yaw) and
+  // action: wpad[1 + x] = w[x], zero outside), written by adjoint() before the workers run.
+  std::vector<float> wpad;
+  float* adj_out = nullptr;
+
+  void write_w_pad(std::span<const float> w) {
+    const std::size_t rows = static_cast<std::size_t>(ny) * nz * nyaw;
+    if (wpad.size() != kNumActions * rows * stride) wpad.assign(kNumActions * rows * stride, 0.0f);
+    for (int a = 0; a < kNumActions; ++a) {
+      for (std::size_t row = 0; row < rows; ++row) {
+        float* pad = wpad.data() + (static_cast<std::size_t>(a) * rows + row) * stride;
+        const float* src = w.data() + static_cast<std::size_t>(a) * n + row * nx;
+        pad[0] = 0.0f;
+        std::copy(src, src + nx, pad + 1);
+        std::fill(pad + 1 + nx, pad + stride, 0.0f);
+      }
+    }
+  }
+
+  // Source coordinates s with clamp(s + d) = t on an axis of n cells (at most two).
+  static int sources(int t, int d, int count, int (&out)[2]) {
+    int k = 0;
+    if (t - d >= 0 && t - d < count) out[k++] = t - d;
+    if ((t == 0 && d == -1) || (t == count - 1 && d == 1)) {
+      if (k == 0 || out[0] != t) out[k++] = t;
+    }
+    return k;
+  }
+
+  // out(t) for the target rows of the (yaw, z) slabs [slab_begin, slab_end): a pull over the
+  // sources of every target (the transpose of the sweep's pull), so workers never share a row.
+  void adjoint_slabs(int slab_begin, int slab_end) {
+    const std::size_t rows = static_cast<std::size_t>(ny) * nz * nyaw;
+    for (int slab = slab_begin; slab < slab_end; ++slab) {
+      const int iyaw = slab / nz;
+      const int iz = slab % nz;
+      for (int iy = 0; iy < ny; ++iy) {
+        float* out = adj_out + (static_cast<std::size_t>(slab) * ny + static_cast<std::size_t>(iy)) *
+                                   static_cast<std::size_t>(nx);
+        std::fill(out, out + nx, 0.0f);
+        for (const int g : active) {
+          const int dy = g % 3 - 1, dz = (g / 3) % 3 - 1, dyaw = g / 9 - 1;
+          int sy[2], sz[2];
+          const int ky = sources(iy, dy, ny, sy);
+          const int kz = sources(iz, dz, nz, sz);
+          int syaw = iyaw - dyaw;
+          syaw = syaw < 0 ? syaw + nyaw : (syaw >= nyaw ? syaw - nyaw : syaw);
+          for (int a = 0; a < kNumActions; ++a) {
+            const auto& w = weights[static_cast<std::size_t>(g)][static_cast<std::size_t>(a)];
+            const float wm = w[0], w0 = w[1], wp = w[2];  // dx = -1, 0, +1
+            if (wm == 0.0f && w0 == 0.0f && wp == 0.0f) continue;
+            for (int jz = 0; jz < kz; ++jz) {
+              for (int jy = 0; jy < ky; ++jy) {
+                const std::size_t srow =
+                    (static_cast<std::size_t>(syaw) * nz + static_cast<std::size_t>(sz[jz])) * ny +
+                    static_cast<std::size_t>(sy[jy]);
+                const float* p = wpad.data() + (static_cast<std::size_t>(a) * rows + srow) * stride;
+                // Target x receives w(x - dx): dx = -1 from p[x + 2], 0 from p[x + 1], +1 from
+                // p[x] (zero padding outside the row).
+                for (int x = 0; x < nx; ++x) {
+                  out[x] = fmadd(wp, p[x], fmadd(w0, p[x + 1], fmadd(wm, p[x + 2], out[x])));
+                }
+                // The clamp folds the outward taps of the edge cells back onto themselves.
+                out[0] = fmadd(wm, p[1], out[0]);
+                out[nx - 1] = fmadd(wp, p[nx], out[nx - 1]);
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+
+  static void adjoint_worker(void* ctx, int worker) {
+    auto& self = *static_cast<Impl*>(ctx);
+    const int slabs = self.nz * self.nyaw;
+    const int threads = self.pool.threads();
+    const int begin = static_cast<int>(static_cast<long long>(slabs) * worker / threads);
+    const int end = static_cast<int>(static_cast<long long>(slabs) * (worker + 1) / threads);
+    self.adjoint_slabs(begin, end);
+  }
+
   static void sweep_worker(void* ctx, int worker) {
     auto& self = *static_cast<Impl*>(ctx);
     const int slabs = self.nz * self.nyaw;
@@ -412,6 +494,19 @@ void ValueIteration::reset() {
 }
 
 double ValueIteration::sweep() { return impl_->sweep(); }
+
+void ValueIteration::adjoint(std::span<const float> w, std::span<float> out) {
+  if (w.size() != kNumActions * n_ || out.size() != n_) {
+    throw std::invalid_argument("ValueIteration::adjoint: w has " + std::to_string(w.size()) +
+                                " entries (want " + std::to_string(kNumActions * n_) +
+                                "), out " + std::to_string(out.size()) + " (want " +
+                                std::to_string(n_) + ")");
+  }
+  impl_->write_w_pad(w);
+  impl_->adj_out = out.data();
+  impl_->pool.run(&Impl::adjoint_worker, impl_.get());
+  impl_->adj_out = nullptr;
+}
 
 ValueIteration::SolveResult ValueIteration::solve() { return solve(impl_->options.max_iterations); }
 

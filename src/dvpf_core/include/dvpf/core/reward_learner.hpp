@@ -45,7 +45,24 @@ struct RewardTrainOptions {
   /// frozen).
   enum class BeliefSource { kMemberships, kFilter, kNearestCell };
 
+  /// How dL/dR is computed.
+  /// kValueHeldFixed: the paper's Algorithm 1: per-step updates with V held fixed within a
+  /// chunk (the myopic gradient dL/dR(s, a) = b(s) dL/dQ(b, a)), one VI sweep per chunk.
+  /// kFixedPoint: the exact gradient of the mean loss over all samples with respect to R at
+  /// the fixed point of value iteration (implicit differentiation, the backward pass of the
+  /// VI-RCNN): with g(s, a) = dL/dQ(s, a) at fixed V and pi(a | s) = dV(s)/dQ(s, a) (the
+  /// softmax of the soft backup, or the argmax of the hard one),
+  ///   dL/dR(s, a) = g(s, a) + pi(a | s) lambda(s),
+  ///   lambda = gamma sum_a T_a^T (g_a + pi_a lambda)   (ValueIteration::adjoint),
+  /// so it sees how R(s, a) moves V everywhere, unvisited cells included. Full batch: one
+  /// update per epoch after forward_sweeps VI sweeps and adjoint_sweeps adjoint iterations,
+  /// both warm-started from the previous epoch.
+  enum class Gradient { kValueHeldFixed, kFixedPoint };
+
   Target target = Target::kSoft;
+  Gradient gradient = Gradient::kValueHeldFixed;
+  int forward_sweeps = 10;  ///< kFixedPoint: VI sweeps before each update (>= 1)
+  int adjoint_sweeps = 10;  ///< kFixedPoint: adjoint iterations per update (>= 1)
   Optimizer optimizer = Optimizer::kAdam;
   BeliefSource belief = BeliefSource::kMemberships;
   double temperature = 1.0;
@@ -123,6 +140,17 @@ class RewardLearner {
   /// Mean loss over all samples under the current Q (no update).
   double mean_loss() const;
 
+  /// The mean loss under the current Q and its gradient with respect to R (action-major,
+  /// 8 * N) as RewardTrainOptions::Gradient::kFixedPoint defines it, treating the current V
+  /// as the fixed point (exact once value iteration has converged). Runs adjoint_sweeps
+  /// iterations of the adjoint from the current lambda (warm start across calls;
+  /// reset_adjoint() zeroes it). Throws std::invalid_argument on a size mismatch or
+  /// adjoint_sweeps < 1.
+  double fixed_point_gradient(std::span<float> grad, int adjoint_sweeps);
+  void reset_adjoint();
+  /// lambda = dL/dV of the last fixed_point_gradient() (one lattice array).
+  std::span<const float> adjoint_value() const { return lambda_; }
+
   ValueIteration& planner() { return vi_; }
   const ValueIteration& planner() const { return vi_; }
   const RewardTrainOptions& options() const { return options_; }
@@ -136,6 +164,10 @@ class RewardLearner {
   ValueIteration vi_;
   std::vector<std::vector<RewardSample>> chunks_;
   std::vector<double> m1_, m2_;  // optimiser moments per (s, a), action-major
+  // kFixedPoint buffers: g and pi (8 * N), lambda (N), the gradient (8 * N).
+  std::vector<float> g_, pi_, w_, lambda_, grad_;
+  double update(std::size_t k, double g, double adam_lr);
+  RewardEpochReport train_epoch_fixed_point();
   std::uint64_t step_count_ = 0;
   std::uint64_t shuffle_state_;
   int epoch_ = 0;

@@ -103,6 +103,16 @@ class ValueIteration {
   /// One Bellman backup of every (s, a): Q = R + gamma T V, then V = max_a Q.
   /// Returns the Bellman residual max_s |V_new(s) - V_old(s)|.
   double sweep();
+  /// The adjoint (transpose) of the backup's expectation V -> gamma sum_k T_a(k) V(s + k):
+  ///   out(s') = gamma * sum_a sum_{(s, k): neighbour(s, k) = s'} T_a(k) w(s, a),
+  /// with the sweep's boundary rule (x, y, z clamped, yaw wrapped) and its effective kernels,
+  /// so that <out, V> = gamma * sum_{s, a} w(s, a) (T_a V)(s) for every V. w is action-major
+  /// (8 * N), out one lattice array. This is the backward pass of value iteration (the
+  /// gradient of a loss on Q with respect to V). Same threads and the same determinism as
+  /// sweep(); allocates only on the first call. Throws std::invalid_argument on a size
+  /// mismatch.
+  void adjoint(std::span<const float> w, std::span<float> out);
+
   /// Sweeps until the residual is <= options().tolerance or options().max_iterations sweeps.
   SolveResult solve();
   /// As solve() with an explicit cap (>= 1).
