@@ -169,6 +169,28 @@ TEST_F(PathMetricsTest, SkippedDetourCostsItsLength) {
   EXPECT_NEAR(progress, 10.0 / 14.0, 0.05);  // 10 m of 14 m
 }
 
+// Tests that a brief excursion does not throw the laps away: a rollout that flies the laps
+// but dips 0.45 m (off the laps, onto the descent) towards the demonstrated landing spot each time
+// it passes over it (where the path descends at its end) keeps its progress, while a rollout that
+// flies straight to the landing spot and lands there skips the laps and scores low.
+TEST_F(PathMetricsTest, ADipOverTheLandingSpotKeepsTheLaps) {
+  CircleFlight c;
+  c.laps = 2.3;
+  c.land = false;
+  std::vector<State4> dipping = fly(c);
+  const double end_theta = -2.0 * 2.0 * std::numbers::pi;  // the demonstration lands at 2 laps
+  for (State4& s : dipping) {
+    const double theta = std::atan2(s.y(), s.x());
+    const double d = std::abs(wrap_angle(theta - end_theta)) * kRadius;
+    if (s.z() >= kCruiseZ - 1e-9 && d < 0.3) s.z() -= 0.45 * (1.0 - d / 0.3);
+  }
+  EXPECT_GT(path_progress(dipping, demo_.state), 0.9);
+  // Take off, fly the shortest way to the landing spot at cruise altitude, land.
+  std::vector<State4> shortcut;
+  for (const State4& s : fly({.laps = 0.0})) shortcut.push_back(s);
+  EXPECT_LT(path_progress(shortcut, demo_.state), 0.2);
+}
+
 // Tests that bad input is refused with the field or function named.
 TEST_F(PathMetricsTest, RefusesBadInput) {
   PathMetricOptions o;

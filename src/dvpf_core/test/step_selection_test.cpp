@@ -55,6 +55,39 @@ TEST(StepSelectionTest, AltitudeCruiseBandAndZeroActions) {
 }
 
 // Tests that bad selections are refused with the field named.
+// Tests that skip_landing drops the final hover, the vertical descent and the rest on the
+// floor, and keeps the take-off and the horizontal flight before them, also a vertical climb
+// in the middle of the flight (only the run at the end is the landing).
+TEST(StepSelectionTest, SkipLandingDropsTheFinalDescentOnly) {
+  Demonstration d;
+  d.name = "takeoff_fly_land";
+  d.dt_s = 0.1;
+  for (int t = 0; t < 10; ++t) d.state.emplace_back(0.0, 0.0, 0.1 * t, 0.0);             // climb
+  for (int t = 0; t < 20; ++t) d.state.emplace_back(0.05 * t, 0.0, 1.0, 0.0);            // fly
+  for (int t = 0; t < 10; ++t) d.state.emplace_back(1.0, 0.0, 1.0 + 0.05 * t, 0.0);      // climb
+  for (int t = 0; t < 20; ++t) d.state.emplace_back(1.0 + 0.05 * t, 0.0, 1.5, 0.0);      // fly
+  for (int t = 0; t < 10; ++t) d.state.emplace_back(2.0, t % 2 ? 0.01 : 0.0, 1.5, 0.0);  // hover
+  for (int t = 0; t <= 15; ++t) d.state.emplace_back(2.0, 0.0, 1.5 - 0.1 * t, 0.0);      // descend
+  for (std::size_t t = 0; t + 1 < d.state.size(); ++t) d.action.push_back(d.executed_velocity(t));
+  d.validate();
+  StepSelection sel;
+  sel.speed_window_s = 0.2;  // +-1 step
+  sel.skip_landing = true;
+  const std::vector<bool> keep = select_steps(d, basis(), sel);
+  const std::vector<bool> all = select_steps(d, basis(), StepSelection{});
+  for (std::size_t t = 0; t < 9; ++t) EXPECT_TRUE(keep[t]) << "take-off step " << t;
+  for (std::size_t t = 31; t < 39; ++t) EXPECT_TRUE(keep[t]) << "mid-flight climb step " << t;
+  for (std::size_t t = 41; t < 58; ++t) EXPECT_TRUE(keep[t]) << "flight step " << t;
+  for (std::size_t t = 61; t < d.steps(); ++t) {
+    EXPECT_FALSE(keep[t]) << "landing step " << t;
+    if (t > 70) {
+      EXPECT_TRUE(all[t]) << "descent step " << t << " (selected without skip_landing)";
+    }
+  }
+  sel.landing_max_xy_speed_mps = -1.0;
+  EXPECT_THROW(sel.validate(), std::invalid_argument);
+}
+
 TEST(StepSelectionTest, RejectsBadValues) {
   const auto message = [](const StepSelection& s) {
     try {

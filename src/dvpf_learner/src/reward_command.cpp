@@ -103,6 +103,17 @@ int run_reward(std::span<const std::string> args) {
            &forward_sweeps);
   p.option("--adjoint-sweeps", "N", "fixed-point: adjoint iterations per update (default 10)",
            &adjoint_sweeps);
+  bool skip_landing = false, keep_landing = false;
+  p.flag("--skip-landing",
+         "do not train on each demonstration's landing (final hover, descent, rest): a "
+         "stationary field that learns the landing lands the first time it passes the spot",
+         &skip_landing);
+  p.flag("--keep-landing", "train on the landing too", &keep_landing);
+  double visit_prior = 0.0;
+  p.option("--visit-prior", "P",
+           "fixed-point: the update of R(s, .) is the summed gradient / (belief mass at s + P) "
+           "(default 1; 0: no preconditioning)",
+           &visit_prior);
   p.option("--reward-decay", "D", "decoupled weight decay of R (default 0)", &reward_decay);
   p.flag("--zero-mean-reward", "re-centre R(s, .) to zero mean after every update", &zero_mean);
   p.flag("--no-zero-mean-reward", "do not re-centre R(s, .)", &no_zero_mean);
@@ -145,6 +156,12 @@ int run_reward(std::span<const std::string> args) {
     options.train.vi.soft_temperature = soft_backup;
   }
   if (p.given("--vanilla-speed")) options.policy.vanilla_scaled_speed = vanilla_speed;
+  if (skip_landing) options.train.steps.skip_landing = true;
+  if (keep_landing) options.train.steps.skip_landing = false;
+  if (p.given("--visit-prior")) {
+    if (!(visit_prior >= 0.0)) throw io::UsageError("--visit-prior: must be >= 0");
+    options.train.visit_prior = visit_prior;
+  }
   if (p.given("--forward-sweeps")) {
     if (forward_sweeps < 1) throw io::UsageError("--forward-sweeps: must be >= 1");
     options.train.forward_sweeps = forward_sweeps;

@@ -50,7 +50,6 @@ bool phase_at(std::span<const State4> path, double z_end, const PathMetricOption
 void PathMetricOptions::validate() const {
   require_positive("path_spacing_m", path_spacing_m);
   require_positive("on_path_m", on_path_m);
-  require_positive("search_window_m", search_window_m);
   require_positive("stuck_window_s", stuck_window_s);
   require_positive("stuck_displacement_m", stuck_displacement_m);
   require_positive("phase_floor_m", phase_floor_m);
@@ -95,72 +94,47 @@ double path_progress(std::span<const State4> rollout_states, std::span<const Sta
     }
     return 1.0;
   }
-  std::vector<double> cum(pts.size(), 0.0);
-  for (std::size_t i = 1; i < pts.size(); ++i) cum[i] = cum[i - 1] + (pts[i] - pts[i - 1]).norm();
-  const double total = cum.back();
-  const double window = options.search_window_m;
+  const std::size_t segments = pts.size() - 1;
+  std::vector<double> length(segments);
+  double total = 0.0;
+  for (std::size_t i = 0; i < segments; ++i) {
+    length[i] = (pts[i + 1] - pts[i]).norm();
+    total += length[i];
+  }
   const double tol2 = options.on_path_m * options.on_path_m;
-  // Nearest point of the segments i in [lo, hi) whose arc position s satisfies accept(s).
-  struct Hit {
-    double d2 = std::numeric_limits<double>::infinity();
-    double s = 0.0;
-    Eigen::Vector3d tangent = Eigen::Vector3d::Zero();
-  };
-  const auto nearest = [&](const Eigen::Vector3d& p, std::size_t lo, std::size_t hi,
-                           const auto& accept) {
-    Hit h;
-    for (std::size_t i = lo; i < hi; ++i) {
+  // The longest in-order alignment (a weighted longest common subsequence): best[i] is the
+  // most arc length of segments [0, i) matched, in order, by the rollout steps seen so far.
+  // Step k matches segment i when the step ends within on_path_m of it and moves along it
+  // (positive dot product); each step matches at most one segment and each segment counts
+  // once. Rollout steps longer than half the path spacing are split so a fast rollout is not
+  // undercounted.
+  std::vector<double> best(segments + 1, 0.0), next(segments + 1, 0.0);
+  const double max_step = 0.5 * options.path_spacing_m;
+  const auto match = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& step) {
+    next[0] = 0.0;
+    for (std::size_t i = 0; i < segments; ++i) {
+      double v = std::max(best[i + 1], next[i]);
       const Eigen::Vector3d ab = pts[i + 1] - pts[i];
-      const double len_sq = ab.squaredNorm();
-      const double t = len_sq > 0.0 ? std::clamp((p - pts[i]).dot(ab) / len_sq, 0.0, 1.0) : 0.0;
-      const double s = cum[i] + t * (cum[i + 1] - cum[i]);
-      if (!accept(s)) continue;
-      const double d2 = (pts[i] + t * ab - p).squaredNorm();
-      if (d2 < h.d2) h = {d2, s, ab};
-    }
-    return h;
-  };
-  double s_cur = 0.0, flown = 0.0;
-  Eigen::Vector3d prev = rollout_states.front().head<3>();
-  for (const State4& state : rollout_states) {
-    const Eigen::Vector3d p = state.head<3>();
-    const Eigen::Vector3d step = p - prev;
-    prev = p;
-    // Local: the segments that overlap [s_cur - window, s_cur + window].
-    const auto first = std::lower_bound(cum.begin(), cum.end(), s_cur - window);
-    std::size_t lo = static_cast<std::size_t>(first - cum.begin());
-    lo = lo > 0 ? lo - 1 : 0;
-    const auto last = std::upper_bound(cum.begin(), cum.end(), s_cur + window);
-    const std::size_t hi = std::min(pts.size() - 1, static_cast<std::size_t>(last - cum.begin()));
-    const Hit local = nearest(p, lo, hi, [&](double s) { return std::abs(s - s_cur) <= window; });
-    if (local.d2 <= tol2) {
-      // On the path: a step along its direction moves the projection forward and counts; a
-      // step against it (flying the path backwards) or back behind s_cur does not.
-      if (step.dot(local.tangent) >= 0.0 && local.s > s_cur) {
-        flown += local.s - s_cur;
-        s_cur = local.s;
-      }
-      continue;
-    }
-    // Off the path here: the rollout may re-join it further ahead (it skipped a part of the
-    // demonstration, e.g. a detour or a return to a hover spot), moving in the path's
-    // direction: at the first such point ahead (laps flown again overlap; the first keeps
-    // their order). The jump is not counted.
-    if (step.squaredNorm() > 0.0) {
-      for (std::size_t k = hi; k + 1 < pts.size(); ++k) {
-        const Eigen::Vector3d ab = pts[k + 1] - pts[k];
+      if (step.dot(ab) > 0.0) {
         const double len_sq = ab.squaredNorm();
-        if (len_sq <= 0.0 || step.dot(ab) <= 0.0) continue;
-        const double t = std::clamp((p - pts[k]).dot(ab) / len_sq, 0.0, 1.0);
-        const double s = cum[k] + t * (cum[k + 1] - cum[k]);
-        if (s > s_cur + window && (pts[k] + t * ab - p).squaredNorm() <= tol2) {
-          s_cur = s;
-          break;
-        }
+        const double t = std::clamp((p - pts[i]).dot(ab) / len_sq, 0.0, 1.0);
+        if ((pts[i] + t * ab - p).squaredNorm() <= tol2) v = std::max(v, best[i] + length[i]);
       }
+      next[i + 1] = v;
+    }
+    best.swap(next);
+  };
+  for (std::size_t k = 1; k < rollout_states.size(); ++k) {
+    const Eigen::Vector3d a = rollout_states[k - 1].head<3>();
+    const Eigen::Vector3d b = rollout_states[k].head<3>();
+    const double d = (b - a).norm();
+    if (!(d > 0.0)) continue;
+    const auto pieces = static_cast<int>(std::ceil(d / max_step));
+    for (int j = 1; j <= pieces; ++j) {
+      match(a + (b - a) * (static_cast<double>(j) / pieces), (b - a) / pieces);
     }
   }
-  return std::clamp(flown / total, 0.0, 1.0);
+  return std::clamp(best[segments] / total, 0.0, 1.0);
 }
 
 double stuck_fraction(std::span<const State4> states, double dt_s,

@@ -34,6 +34,8 @@ void validate(const RewardTrainOptions& o) {
   if (o.gradient == RewardTrainOptions::Gradient::kFixedPoint) {
     if (o.forward_sweeps < 1) fail("forward_sweeps", o.forward_sweeps, ">= 1");
     if (o.adjoint_sweeps < 1) fail("adjoint_sweeps", o.adjoint_sweeps, ">= 1");
+    if (!(o.visit_prior >= 0.0) || !std::isfinite(o.visit_prior))
+      fail("visit_prior", o.visit_prior, "finite and >= 0");
     if (o.zero_mean_reward) {
       throw std::invalid_argument(
           "RewardTrainOptions.zero_mean_reward: only with gradient kValueHeldFixed (a per-state "
@@ -257,8 +259,7 @@ double RewardLearner::fixed_point_gradient(std::span<float> grad, int adjoint_sw
         e[a] = std::exp(static_cast<double>(q[a * n + s] - m) / tau);
         sum += e[a];
       }
-      for (std::size_t a = 0; a < kNumActions; ++a)
-        pi_[a * n + s] = static_cast<float>(e[a] / sum);
+      for (std::size_t a = 0; a < kNumActions; ++a) pi_[a * n + s] = static_cast<float>(e[a] / sum);
     } else {
       for (std::size_t a = 0; a < kNumActions; ++a) pi_[a * n + s] = a == best ? 1.0f : 0.0f;
     }
@@ -266,7 +267,8 @@ double RewardLearner::fixed_point_gradient(std::span<float> grad, int adjoint_sw
   // lambda = gamma sum_a T_a^T (g_a + pi_a lambda), iterated from the previous lambda.
   const auto weights = [&](std::span<float> out) {
     for (std::size_t a = 0; a < kNumActions; ++a) {
-      for (std::size_t s = 0; s < n; ++s) out[a * n + s] = g_[a * n + s] + pi_[a * n + s] * lambda_[s];
+      for (std::size_t s = 0; s < n; ++s)
+        out[a * n + s] = g_[a * n + s] + pi_[a * n + s] * lambda_[s];
     }
   };
   for (int it = 0; it < adjoint_sweeps; ++it) {
@@ -286,6 +288,14 @@ RewardEpochReport RewardLearner::train_epoch_fixed_point() {
   report.mean_loss = fixed_point_gradient(grad_, options_.adjoint_sweeps);
   report.steps = num_samples();
   report.chunks = chunks_.size();
+  const double total = static_cast<double>(report.steps);
+  if (visits_.size() != n) {
+    visits_.assign(n, 0.0f);
+    for (const auto& chunk : chunks_)
+      for (const RewardSample& sample : chunk)
+        for (std::size_t i = 0; i < sample.belief.size(); ++i)
+          visits_[sample.belief.index[i]] += static_cast<float>(sample.belief.prob[i]);
+  }
   ++step_count_;
   double adam_lr = options_.learning_rate;
   if (options_.optimizer == RewardTrainOptions::Optimizer::kAdam) {
@@ -296,7 +306,9 @@ RewardEpochReport RewardLearner::train_epoch_fixed_point() {
   for (std::size_t a = 0; a < kNumActions; ++a) {
     for (std::size_t s = 0; s < n; ++s) {
       const std::size_t k = a * n + s;
-      const double g = grad_[k];
+      // The summed loss's gradient (grad_ is the mean's), preconditioned per state.
+      double g = static_cast<double>(grad_[k]) * total;
+      if (options_.visit_prior > 0.0) g /= static_cast<double>(visits_[s]) + options_.visit_prior;
       if (g == 0.0 && vi_.reward()[k] == 0.0f && m1_[k] == 0.0 && m2_[k] == 0.0) continue;
       vi_.add_reward(s, static_cast<int>(a), static_cast<float>(update(k, g, adam_lr)));
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace dvpf::core {
 
@@ -20,6 +21,8 @@ void StepSelection::validate() const {
     fail("speed_window_s", speed_window_s, "finite and >= 0");
   if (std::isnan(min_altitude_m)) fail("min_altitude_m", min_altitude_m, "not NaN");
   if (!(cruise_band_m >= 0.0)) fail("cruise_band_m", cruise_band_m, ">= 0");
+  if (!(landing_max_xy_speed_mps >= 0.0) || !std::isfinite(landing_max_xy_speed_mps))
+    fail("landing_max_xy_speed_mps", landing_max_xy_speed_mps, "finite and >= 0");
 }
 
 std::vector<bool> select_steps(const Demonstration& d, const ActionBasis& basis,
@@ -35,11 +38,25 @@ std::vector<bool> select_steps(const Demonstration& d, const ActionBasis& basis,
   }
   const auto half = static_cast<std::size_t>(std::llround(sel.speed_window_s / (2.0 * d.dt_s)));
   const std::size_t last = d.state.size() - 1;
-  for (std::size_t t = 0; t < n; ++t) {
+  const auto window = [&](std::size_t t) {
+    const std::size_t a = t >= half ? t - half : 0;
+    const std::size_t b = std::min(last, t + std::max<std::size_t>(half, 1));
+    return std::pair{a, b};
+  };
+  std::size_t end = n;  // steps [end, n) are the landing
+  if (sel.skip_landing) {
+    while (end > 0) {
+      const auto [a, b] = window(end - 1);
+      const double xy = (d.state[b].head<2>() - d.state[a].head<2>()).norm() /
+                        (static_cast<double>(b - a) * d.dt_s);
+      if (xy >= sel.landing_max_xy_speed_mps) break;
+      --end;
+    }
+  }
+  for (std::size_t t = 0; t < end; ++t) {
     if (basis.scaled_l1(d.action[t]) < sel.min_scaled_l1 || d.state[t].z() < min_z) continue;
     if (sel.min_window_speed_mps > 0.0) {
-      const std::size_t a = t >= half ? t - half : 0;
-      const std::size_t b = std::min(last, t + std::max<std::size_t>(half, 1));
+      const auto [a, b] = window(t);
       const double speed = (d.state[b].head<3>() - d.state[a].head<3>()).norm() /
                            (static_cast<double>(b - a) * d.dt_s);
       if (speed < sel.min_window_speed_mps) continue;

@@ -19,10 +19,6 @@ struct PathMetricOptions {
   double path_spacing_m = 0.2;
   /// A rollout point advances along the path only when it is within this distance of it.
   double on_path_m = 0.3;
-  /// Per rollout step, the projection onto the path is searched within this arc length of the
-  /// current one (either way): on the path a rollout cannot skip laps or jump to where the
-  /// path passes close by later.
-  double search_window_m = 1.5;
   /// Stuck: a window of stuck_window_s whose net displacement (x, y, z) is below
   /// stuck_displacement_m.
   double stuck_window_s = 2.0;
@@ -52,17 +48,17 @@ std::vector<Eigen::Vector3d> decimate_path(std::span<const State4> path, double 
 double path_arc_length(std::span<const State4> path, const PathMetricOptions& options = {});
 
 /// Fraction of the demonstrated path's (decimated) arc length the rollout flew along it, in
-/// [0, 1]. The rollout's projection onto the path is tracked from the path's start; each step
-/// searches within search_window_m of arc length of the current projection. While the rollout
-/// is within on_path_m of the path, a step along the path's direction (dot product with the
-/// segment >= 0) that moves the projection forward adds that arc length; steps against the
-/// path's direction or back behind the projection add nothing and do not move it. Off the
-/// path, the rollout may re-join it further ahead (moving in its direction): the projection
-/// jumps there uncounted (a skipped detour costs its length, the rest still counts). Stalled
-/// (also oscillating in place): ~0; backwards: ~0; the whole path in order: ~1. A path with
-/// zero length gives 1 when the rollout stays within on_path_m of it, else 0.
-/// O(|rollout| * window / spacing) on the path, O(|rollout| * |path|) off it. Throws
-/// std::invalid_argument on an empty path or rollout.
+/// order and in its direction, in [0, 1]: the longest in-order alignment of rollout steps with
+/// path segments (a weighted longest common subsequence), where a step matches a segment when
+/// it ends within on_path_m of it and moves along it (positive dot product), each step matches
+/// one segment (steps longer than half path_spacing_m are split) and each segment counts once.
+/// Laps flown again cannot count twice, a rollout cannot skip ahead to where the path passes
+/// the same place later and keep the laps in between, and a brief excursion (a dip towards a
+/// landing spot the laps pass over) costs only its own length. Stalled (also oscillating in
+/// place): ~0 (the segments within on_path_m of the spot); backwards: ~0; the whole path in
+/// order: ~1. A path with zero length gives 1 when the rollout stays within on_path_m of it,
+/// else 0. O(|rollout| * |path| / spacing). Throws std::invalid_argument on an empty path or
+/// rollout.
 double path_progress(std::span<const State4> rollout, std::span<const State4> path,
                      const PathMetricOptions& options = {});
 

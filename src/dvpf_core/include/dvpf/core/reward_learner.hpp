@@ -63,6 +63,14 @@ struct RewardTrainOptions {
   Gradient gradient = Gradient::kValueHeldFixed;
   int forward_sweeps = 10;  ///< kFixedPoint: VI sweeps before each update (>= 1)
   int adjoint_sweeps = 10;  ///< kFixedPoint: adjoint iterations per update (>= 1)
+  /// kFixedPoint: the update of R(s, a) is the gradient of the summed loss (the sum of the
+  /// per-step gradients of one held-fixed epoch) divided by (m(s) + visit_prior), m(s) the
+  /// belief mass of all samples at s: a diagonal preconditioner (each visited state's
+  /// cross-entropy curvature grows with m(s)), so a state's logits move by about
+  /// learning_rate * (y - target) per epoch however often it was visited, and states no
+  /// sample touches (moved only through V) by their summed gradient / visit_prior.
+  /// 0: no preconditioning (the plain summed gradient).
+  double visit_prior = 1.0;
   Optimizer optimizer = Optimizer::kAdam;
   BeliefSource belief = BeliefSource::kMemberships;
   double temperature = 1.0;
@@ -166,6 +174,7 @@ class RewardLearner {
   std::vector<double> m1_, m2_;  // optimiser moments per (s, a), action-major
   // kFixedPoint buffers: g and pi (8 * N), lambda (N), the gradient (8 * N).
   std::vector<float> g_, pi_, w_, lambda_, grad_;
+  std::vector<float> visits_;  // belief mass of all samples per cell (kFixedPoint)
   double update(std::size_t k, double g, double adam_lr);
   RewardEpochReport train_epoch_fixed_point();
   std::uint64_t step_count_ = 0;
