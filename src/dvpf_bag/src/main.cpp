@@ -310,10 +310,10 @@ int cmd_play(std::span<const std::string> args) {
                st.failed ? std::to_string(st.failed) : "", ", skipped ", st.corrupt_skipped,
                " corrupt", st.loops ? ", loops " + std::to_string(st.loops) : "",
                st.stopped ? " (stopped)" : "");
-  // Linger so that reliable samples reach late readers before the writers go.
-  const auto linger = Clock::now() + std::chrono::milliseconds(300);
-  while (Clock::now() < linger && !io::stop_requested()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (st.unacknowledged_topics > 0) {
+    io::log_warn(st.unacknowledged_topics,
+                 " topic(s): not every reliable reader acknowledged the last samples within ",
+                 po.wait_for_readers_s, " s");
   }
   return st.failed == 0 ? 0 : 1;
 }

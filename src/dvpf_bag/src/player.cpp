@@ -230,6 +230,19 @@ PlayStats Player::play() {
   }
   st.stopped = st.stopped || stop();
   st.corrupt_skipped += reader_.corrupt_rows() - corrupt_before;
+  // Reliable readers get the last samples before the writers go (a short bag is otherwise
+  // over, and the process gone, before discovery on the reader's side has caught up).
+  if (!st.stopped) {
+    const auto ack_deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(options_.wait_for_readers_s));
+    for (const auto& [name, o] : outs_) {
+      const auto left = ack_deadline - Clock::now();
+      if (left <= Clock::duration::zero()) break;
+      if (!o->writer->wait_for_acknowledgments(std::chrono::duration_cast<tr::Duration>(left)))
+        ++st.unacknowledged_topics;
+    }
+  }
   return st;
 }
 

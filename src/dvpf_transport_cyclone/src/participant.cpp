@@ -122,6 +122,10 @@ class Writer final : public detail::ErasedWriter {
     if (dds_get_publication_matched_status(writer_, &st) < 0) return 0;
     return static_cast<int>(st.current_count);
   }
+  bool wait_for_acks(Duration timeout) {
+    return dds_wait_for_acks(writer_, static_cast<dds_duration_t>(timeout.count())) ==
+           DDS_RETCODE_OK;
+  }
 
  private:
   dds_entity_t topic_;
@@ -314,6 +318,9 @@ class RawWriterImpl final : public RawWriter {
     return writer_.write(&m);
   }
   int matched() const override { return writer_.matched(); }
+  bool wait_for_acknowledgments(Duration timeout) override {
+    return writer_.wait_for_acks(timeout);
+  }
 
  private:
   Writer<T> writer_;

@@ -481,6 +481,13 @@ class RawWriterImpl final : public RawWriter {
     if (writer_->get_publication_matched_status(st) != ReturnCode_t::RETCODE_OK) return 0;
     return st.current_count;
   }
+  bool wait_for_acknowledgments(Duration timeout) override {
+    const auto s = std::chrono::duration_cast<std::chrono::seconds>(timeout);
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout - s);
+    const eprosima::fastrtps::Duration_t d(static_cast<std::int32_t>(s.count()),
+                                           static_cast<std::uint32_t>(ns.count()));
+    return writer_->wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK;
+  }
 
  private:
   std::shared_ptr<Core> core_;

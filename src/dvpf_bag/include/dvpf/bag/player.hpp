@@ -28,7 +28,8 @@ struct PlayerOptions {
   std::vector<std::string> topics;           ///< play only these (empty: all)
   std::map<std::string, std::string> remap;  ///< recorded topic -> topic to publish on
   /// Wait up to this long, before the first message, for each writer to match at least one
-  /// reader and every reader discovery reports on its topic.
+  /// reader and every reader discovery reports on its topic; and, after the last message, for
+  /// the matched reliable readers to acknowledge every sample.
   double wait_for_readers_s = 2.0;
   bool ignore_type_hash = false;  ///< play a changed type anyway (warn)
   /// Called about once a second with (position, duration) in seconds.
@@ -43,6 +44,9 @@ struct PlayStats {
   std::uint64_t corrupt_skipped = 0;  ///< messages that do not decode, rows not readable
   std::uint64_t loops = 0;
   bool stopped = false;  ///< ended by should_stop
+  /// Topics whose matched reliable readers had not acknowledged every sample within
+  /// wait_for_readers_s after the last one (wait_for_acknowledgments).
+  std::uint64_t unacknowledged_topics = 0;
 };
 
 class Player {

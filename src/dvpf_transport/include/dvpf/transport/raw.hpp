@@ -50,6 +50,11 @@ class RawWriter {
   /// refused them (bad header, queue full).
   virtual bool write(std::span<const std::uint8_t> bytes) = 0;
   virtual int matched() const = 0;
+  /// Blocks until every matched reliable reader has acknowledged every sample written so far,
+  /// or `timeout` passed (the vendor's wait_for_acknowledgments). True when all were
+  /// acknowledged. A writer that is about to be destroyed (a player at the end of a bag) calls
+  /// it so the last samples are not lost with the process.
+  virtual bool wait_for_acknowledgments(Duration timeout) = 0;
 };
 
 class RawReader {
