@@ -111,4 +111,40 @@ void BM_RewardLearnerEpoch(benchmark::State& state) {
 }
 BENCHMARK(BM_RewardLearnerEpoch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// One fixed-point epoch (the exact gradient: 10 forward sweeps, 10 adjoint iterations, the
+// soft backup, one full-batch update) on the same lattice and demonstration, 2 threads, beside
+// the held-fixed epoch above. Arg: 0 sparse axis kernels, 1 dense kernels.
+void BM_RewardLearnerEpochFixedPoint(benchmark::State& state) {
+  const Lattice lattice(bench_spec());
+  const ActionBasis basis(ActionScale::from_lattice(lattice, 1.0 / 16.0));
+  const TransitionModel model =
+      state.range(0) == 0 ? sparse_axis_model() : TransitionModel::random(1, 0.5);
+  RewardTrainOptions options;
+  options.gradient = RewardTrainOptions::Gradient::kFixedPoint;
+  options.vi.soft_temperature = 1.0;
+  options.vi.threads = 2;
+  RewardLearner learner(lattice, model, basis, options);
+  const std::vector<Demonstration> demos{long_circle_demo()};
+  learner.add_demonstrations(demos);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(learner.train_epoch().mean_loss);
+  }
+  state.counters["steps"] = static_cast<double>(learner.num_samples());
+}
+BENCHMARK(BM_RewardLearnerEpochFixedPoint)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// One adjoint iteration of value iteration (the backward pass) beside one sweep (above).
+void BM_ValueIterationAdjoint(benchmark::State& state) {
+  const Lattice lattice(bench_spec());
+  ValueIterationOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  ValueIteration vi(lattice, TransitionModel::random(1, 0.5), options);
+  std::vector<float> w(kNumActions * lattice.size(), 0.25f), out(lattice.size());
+  for (auto _ : state) {
+    vi.adjoint(w, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_ValueIterationAdjoint)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
 }  // namespace

@@ -138,8 +138,7 @@ TEST(RewardLearnerFixedPointTest, GradientMatchesFiniteDifferencesAtTheFixedPoin
     unvisited.emplace_back(m, s);
   }
   std::sort(unvisited.rbegin(), unvisited.rend());
-  for (std::size_t i = 0; i < 4 && i < unvisited.size(); ++i)
-    cells.push_back(unvisited[i].second);
+  for (std::size_t i = 0; i < 4 && i < unvisited.size(); ++i) cells.push_back(unvisited[i].second);
   ASSERT_EQ(cells.size(), 8u);
   const float eps = 2e-2f;
   double max_unvisited = 0.0;
@@ -183,6 +182,47 @@ TEST(RewardLearnerFixedPointTest, GradientMatchesFiniteDifferencesAtTheFixedPoin
     }
   }
   for (std::size_t k = 0; k < held.size(); ++k) ASSERT_NEAR(grad[k], held[k], 1e-6) << k;
+}
+
+// Tests that with update_unvisited = false fixed-point training changes R only at states some
+// sample's belief touches, and that with the default it also changes states no sample touches.
+TEST(RewardLearnerFixedPointTest, VisitedOnlyLeavesOtherRewardsAtZero) {
+  LatticeSpec spec;
+  spec.x = {-2.5, 2.5, 21};
+  spec.y = {-2.5, 2.5, 21};
+  spec.z = {0.25, 1.25, 3};
+  spec.yaw_bins = 8;
+  const Lattice lattice(spec);
+  const ActionBasis basis(ActionScale::from_lattice(lattice, 1.0 / 16.0));
+  const std::size_t n = lattice.size();
+  for (bool all : {false, true}) {
+    RewardTrainOptions options;
+    options.gradient = RewardTrainOptions::Gradient::kFixedPoint;
+    options.epochs = 3;
+    options.learning_rate = 0.5;
+    options.vi.soft_temperature = 1.0;
+    options.update_unvisited = all;
+    RewardLearner learner(lattice, testing::axis_kernels(0.5, 0.0), basis, options);
+    learner.add_demonstrations(std::vector<Demonstration>{circle_demo(0.5)});
+    learner.train();
+    std::vector<bool> visited(n, false);
+    for (const auto& chunk : learner.chunks())
+      for (const RewardSample& s : chunk)
+        for (std::size_t cell : s.belief.index) visited[cell] = true;
+    std::size_t changed_unvisited = 0, changed_visited = 0;
+    for (std::size_t a = 0; a < kNumActions; ++a) {
+      for (std::size_t s = 0; s < n; ++s) {
+        if (learner.planner().reward()[a * n + s] == 0.0f) continue;
+        ++(visited[s] ? changed_visited : changed_unvisited);
+      }
+    }
+    EXPECT_GT(changed_visited, 0u);
+    if (all) {
+      EXPECT_GT(changed_unvisited, 0u);
+    } else {
+      EXPECT_EQ(changed_unvisited, 0u);
+    }
+  }
 }
 
 // Tests that fixed-point training lowers the mean loss at the fixed point (the loss the field

@@ -109,6 +109,11 @@ int run_reward(std::span<const std::string> args) {
          "stationary field that learns the landing lands the first time it passes the spot",
          &skip_landing);
   p.flag("--keep-landing", "train on the landing too", &keep_landing);
+  bool visited_only = false;
+  p.flag("--visited-only",
+         "fixed-point: update R only at states the demonstrations' beliefs touch (R stays 0 "
+         "elsewhere)",
+         &visited_only);
   double visit_prior = 0.0;
   p.option("--visit-prior", "P",
            "fixed-point: the update of R(s, .) is the summed gradient / (belief mass at s + P) "
@@ -158,6 +163,7 @@ int run_reward(std::span<const std::string> args) {
   if (p.given("--vanilla-speed")) options.policy.vanilla_scaled_speed = vanilla_speed;
   if (skip_landing) options.train.steps.skip_landing = true;
   if (keep_landing) options.train.steps.skip_landing = false;
+  if (visited_only) options.train.update_unvisited = false;
   if (p.given("--visit-prior")) {
     if (!(visit_prior >= 0.0)) throw io::UsageError("--visit-prior: must be >= 0");
     options.train.visit_prior = visit_prior;

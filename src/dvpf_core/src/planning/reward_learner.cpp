@@ -307,6 +307,7 @@ RewardEpochReport RewardLearner::train_epoch_fixed_point() {
     for (std::size_t s = 0; s < n; ++s) {
       const std::size_t k = a * n + s;
       // The summed loss's gradient (grad_ is the mean's), preconditioned per state.
+      if (!options_.update_unvisited && visits_[s] <= 0.0f) continue;
       double g = static_cast<double>(grad_[k]) * total;
       if (options_.visit_prior > 0.0) g /= static_cast<double>(visits_[s]) + options_.visit_prior;
       if (g == 0.0 && vi_.reward()[k] == 0.0f && m1_[k] == 0.0 && m2_[k] == 0.0) continue;

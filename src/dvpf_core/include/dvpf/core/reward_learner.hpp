@@ -71,6 +71,10 @@ struct RewardTrainOptions {
   /// sample touches (moved only through V) by their summed gradient / visit_prior.
   /// 0: no preconditioning (the plain summed gradient).
   double visit_prior = 1.0;
+  /// kFixedPoint: false updates R only at states some sample's belief touches (the exact
+  /// gradient with respect to those rewards; R stays 0 elsewhere, so off the demonstrations
+  /// the field follows V as with the held-fixed gradient). true: every state.
+  bool update_unvisited = true;
   Optimizer optimizer = Optimizer::kAdam;
   BeliefSource belief = BeliefSource::kMemberships;
   double temperature = 1.0;
