@@ -144,6 +144,14 @@ std::size_t RewardLearner::num_samples() const {
   return n;
 }
 
+double RewardLearner::next_step_rate() {
+  ++step_count_;
+  if (options_.optimizer != RewardTrainOptions::Optimizer::kAdam) return options_.learning_rate;
+  const double t = static_cast<double>(step_count_);
+  return options_.learning_rate * std::sqrt(1.0 - std::pow(options_.adam_beta2, t)) /
+         (1.0 - std::pow(options_.adam_beta1, t));
+}
+
 double RewardLearner::update(std::size_t k, double g, double adam_lr) {
   const double lr = options_.learning_rate;
   double delta = 0.0;
@@ -177,13 +185,7 @@ double RewardLearner::step(const RewardSample& sample) {
   ActionValues dq{};
   const double loss =
       qmdp_loss(vi_.q(), cells, sample.belief, sample.target, options_.temperature, &dq);
-  ++step_count_;
-  double adam_lr = options_.learning_rate;
-  if (options_.optimizer == RewardTrainOptions::Optimizer::kAdam) {
-    const double t = static_cast<double>(step_count_);
-    adam_lr = adam_lr * std::sqrt(1.0 - std::pow(options_.adam_beta2, t)) /
-              (1.0 - std::pow(options_.adam_beta1, t));
-  }
+  const double adam_lr = next_step_rate();
   for (std::size_t i = 0; i < sample.belief.size(); ++i) {
     const std::size_t s = sample.belief.index[i];
     const double b = sample.belief.prob[i];
@@ -296,13 +298,7 @@ RewardEpochReport RewardLearner::train_epoch_fixed_point() {
         for (std::size_t i = 0; i < sample.belief.size(); ++i)
           visits_[sample.belief.index[i]] += static_cast<float>(sample.belief.prob[i]);
   }
-  ++step_count_;
-  double adam_lr = options_.learning_rate;
-  if (options_.optimizer == RewardTrainOptions::Optimizer::kAdam) {
-    const double t = static_cast<double>(step_count_);
-    adam_lr = adam_lr * std::sqrt(1.0 - std::pow(options_.adam_beta2, t)) /
-              (1.0 - std::pow(options_.adam_beta1, t));
-  }
+  const double adam_lr = next_step_rate();
   for (std::size_t a = 0; a < kNumActions; ++a) {
     for (std::size_t s = 0; s < n; ++s) {
       const std::size_t k = a * n + s;

@@ -179,6 +179,8 @@ class RewardLearner {
   // kFixedPoint buffers: g and pi (8 * N), lambda (N), the gradient (8 * N).
   std::vector<float> g_, pi_, w_, lambda_, grad_;
   std::vector<float> visits_;  // belief mass of all samples per cell (kFixedPoint)
+  /// Counts one optimiser step; its learning rate (Adam: with the bias correction).
+  double next_step_rate();
   double update(std::size_t k, double g, double adam_lr);
   RewardEpochReport train_epoch_fixed_point();
   std::uint64_t step_count_ = 0;
