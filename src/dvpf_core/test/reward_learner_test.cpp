@@ -187,12 +187,7 @@ TEST(RewardLearnerFixedPointTest, GradientMatchesFiniteDifferencesAtTheFixedPoin
 // Tests that with update_unvisited = false fixed-point training changes R only at states some
 // sample's belief touches, and that with the default it also changes states no sample touches.
 TEST(RewardLearnerFixedPointTest, VisitedOnlyLeavesOtherRewardsAtZero) {
-  LatticeSpec spec;
-  spec.x = {-2.5, 2.5, 21};
-  spec.y = {-2.5, 2.5, 21};
-  spec.z = {0.25, 1.25, 3};
-  spec.yaw_bins = 8;
-  const Lattice lattice(spec);
+  const Lattice lattice(circle_spec());
   const ActionBasis basis(ActionScale::from_lattice(lattice, 1.0 / 16.0));
   const std::size_t n = lattice.size();
   for (bool all : {false, true}) {
@@ -228,12 +223,7 @@ TEST(RewardLearnerFixedPointTest, VisitedOnlyLeavesOtherRewardsAtZero) {
 // Tests that fixed-point training lowers the mean loss at the fixed point (the loss the field
 // is flown with) and is deterministic.
 TEST(RewardLearnerFixedPointTest, TrainingLowersTheFixedPointLoss) {
-  LatticeSpec spec;
-  spec.x = {-2.5, 2.5, 21};
-  spec.y = {-2.5, 2.5, 21};
-  spec.z = {0.25, 1.25, 3};
-  spec.yaw_bins = 8;
-  const Lattice lattice(spec);
+  const Lattice lattice(circle_spec());
   const ActionBasis basis(ActionScale::from_lattice(lattice, 1.0 / 16.0));
   RewardTrainOptions options;
   options.gradient = RewardTrainOptions::Gradient::kFixedPoint;
