@@ -4,8 +4,11 @@
 # through the tracker) and the learner service retraining the transition model every
 # RETRAIN_S seconds (the tracker swaps models while flying), for DURATION_S at the normal rates.
 #
-#   scripts/soak.sh [--duration-s 1800] [--window-s 300] [--retrain-s 300] [--out DIR]
-#                   [--install-base install] [--check]
+#   scripts/soak.sh [--duration-s 1800] [--window-s 300] [--retrain-s 300] [--warmup-s 30]
+#                   [--out DIR] [--install-base install] [--check]
+#
+# The 2-minute version runs in ./dvpf test (ctest dvpf_soak_2min: --duration-s 120 --window-s 60
+# --retrain-s 60 --warmup-s 15 --check).
 #
 # Reports (DIR/report.txt): resident memory, open file descriptors and threads of every process
 # at the start (after the warm-up) and at the end, pose -> command latency per window (median,
@@ -22,6 +25,7 @@ set -euo pipefail
 duration=1800
 window=300
 retrain=300
+warmup=30
 out=""
 base="install"
 check=0
@@ -30,10 +34,11 @@ while [ $# -gt 0 ]; do
     --duration-s) duration="$2"; shift 2 ;;
     --window-s) window="$2"; shift 2 ;;
     --retrain-s) retrain="$2"; shift 2 ;;
+    --warmup-s) warmup="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --install-base) base="$2"; shift 2 ;;
     --check) check=1; shift ;;
-    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "soak.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -46,7 +51,7 @@ for b in "dvpf_transport dvpf_domain_lease" "dvpf_vehicle_link dvpf_vehicle_link
          "dvpf_estimator dvpf_belief_tracker" "dvpf_estimator dvpf_perception" \
          "dvpf_planner dvpf_planner" "dvpf_planner dvpf_command_latency" \
          "dvpf_learner dvpf_learner_service" "dvpf_learner dvpf_learner_client" \
-         "dvpf_sim dvpf_sim"; do
+         "dvpf_sim dvpf_sim" "dvpf_topic dvpf_topic"; do
   # shellcheck disable=SC2086
   [ -x "$(bin $b)" ] || { echo "soak.sh: $(bin $b) missing (./dvpf build)" >&2; exit 2; }
 done
@@ -55,7 +60,8 @@ done
 if [ -z "${DVPF_SOAK_LEASED:-}" ]; then
   export DVPF_SOAK_LEASED=1
   exec "$(bin dvpf_transport dvpf_domain_lease)" -- "$0" --duration-s "$duration" \
-    --window-s "$window" --retrain-s "$retrain" --out "$out" --install-base "$base" \
+    --window-s "$window" --retrain-s "$retrain" --warmup-s "$warmup" --out "$out" \
+    --install-base "$base" \
     $([ "$check" -eq 1 ] && echo --check)
 fi
 dom="$DVPF_DOMAIN_ID"
@@ -79,7 +85,7 @@ cat > "$out/planner.yaml" <<YAML
 node_name: planner
 mode: expert
 input: belief
-expert: {center_m: [0.0, 0.0, 1.0], radius_m: 0.8, speed_mps: 1.0, laps: 100000, land_at_end: false}
+expert: {center_m: [0.0, 0.0, 1.0], radius_m: 0.8, speed_mps: 1.0, laps: 1000, land_at_end: false}
 YAML
 cat > "$out/learner.yaml" <<YAML
 node_name: learner_service
@@ -114,8 +120,18 @@ sample() {
   echo "$rss $fds $thr"
 }
 
-warmup=30
-log "warm-up ${warmup} s"
+# Ready: commands flow (20 of them through tracker and planner, at most 60 s), then a settling
+# time before the start figures (caches, DDS discovery of the probe's readers, first model).
+if ! "$(bin dvpf_topic dvpf_topic)" echo dvpf/vehicle/cmd_vel --domain-id "$dom" --wait-s 60 \
+     --count 20 --timeout-s 60 --field header.stamp_ns > "$out/ready.log" 2>&1; then
+  log "FAILED: no commands within 60 s (see $out/*.log)"
+  for i in "${!pids[@]}"; do
+    kill -0 "${pids[$i]}" 2>/dev/null ||
+      log "${names[$i]} exited: $(tail -n 1 "$out/${names[$i]}.log")"
+  done
+  exit 1
+fi
+log "commands flow; settling ${warmup} s"
 sleep "$warmup"
 declare -A start_rss start_fds start_thr
 for i in "${!pids[@]}"; do

@@ -44,6 +44,9 @@ if(BUILD_TESTING)
   set_tests_properties(dvpf_runtime_stage_is_complete PROPERTIES TIMEOUT 300)
   # Malformed samples on every node input (both vendors on the rogue side): malformed/.
   include(malformed/malformed_tests.cmake)
+  # The 2-minute soak of the full closed loop (scripts/soak.sh --check): soak/.
+  find_package(dvpf_sim QUIET)
+  include(soak/soak_tests.cmake)
   # ./dvpf demo --quick end to end, its report in headless Chromium: demo/.
   find_package(dvpf_launch QUIET)
   find_package(dvpf_sim QUIET)

@@ -43,6 +43,11 @@ dvpf_add_executable(dvpf_bag_bench SOURCES bench/record_bench.cpp DT_RPATH
   LIBS dvpf_bag dvpf_transport_dds::dvpf_transport_dds dvpf_io::dvpf_io dvpf_node::dvpf_node)
 
 include(CTest)
+# The bag reader's libFuzzer target (./dvpf fuzz bag with -DDVPF_FUZZ=ON; otherwise a replay test
+# of its checked-in inputs).
+if(DVPF_FUZZ OR BUILD_TESTING)
+  dvpf_add_fuzzer(dvpf_fuzz_bag CORPUS bag SOURCES fuzz/bag_fuzz.cpp LIBS dvpf_bag)
+endif()
 if(BUILD_TESTING)
   find_program(DVPF_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
   dvpf_add_gtest(dvpf_bag_storage_test SOURCES test/storage_test.cpp

@@ -9,23 +9,34 @@
 //
 // (The planner flies the expert here, which takes no policy field; bad policy fields are covered
 // by the planner's own tests and the fuzz targets.)
-// Byte-level corruption (random bytes, truncation, bit flips, lying CDR lengths) goes through
-// the same deserialization a reader runs in the vendor fuzz targets (./dvpf fuzz cyclone_msg,
-// fastdds_msg); this test covers what decodes fine but must still be refused.
+// Then byte-level corruption on the wire (raw writers: no encoder on the way): random bytes,
+// a valid encapsulation header with a random body, truncated samples, single bit flips and
+// every 4-byte word of a valid sample replaced by 0x7fffffff (lying sequence and string
+// lengths), on every input topic. Such bytes are mostly dropped by the vendor's decoder before a
+// node sees them (the vendor fuzz targets, ./dvpf fuzz cyclone_msg | fastdds_msg, run the same
+// decoding with sanitizers); what decodes is validated. Every node must stay up and keep
+// serving. (A random body can decode into a well-formed command the vehicle then flies for a
+// moment: the bus is open to any participant without DDS Security, docs/ARCHITECTURE.md.)
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
+#include <random>
 #include <regex>
 #include <set>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "../common/node_process.hpp"
+#include "dvpf/msg/cdr.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
+#include "dvpf/transport/raw.hpp"
 #include "dvpf/transport/topics.hpp"
 
 namespace dvpf {
@@ -47,6 +58,40 @@ const double kInf = std::numeric_limits<double>::infinity();
 constexpr double kHuge = 1e30;
 // The default planning lattice (dvpf_io defaults): 34 x 34 x 21 x 16 over 5 x 5 x 2 m.
 const msg::LatticeSpec kLattice{-2.5, 2.5, 34, -2.5, 2.5, 34, 0.0, 2.0, 21, 16};
+
+// Corrupted byte strings from one valid serialized sample (seeded: the same every run).
+std::vector<std::vector<std::uint8_t>> corrupted(const std::vector<std::uint8_t>& valid,
+                                                 std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<std::vector<std::uint8_t>> out;
+  const auto random_bytes = [&](std::size_t n) {
+    std::vector<std::uint8_t> b(n);
+    for (auto& x : b) x = static_cast<std::uint8_t>(rng());
+    return b;
+  };
+  for (std::size_t n : {1U, 3U, 4U, 7U, 16U, 64U, 200U}) out.push_back(random_bytes(n));
+  for (std::size_t n : {1U, 8U, 24U, 64U, 256U}) {  // a valid header, a random body
+    auto b = random_bytes(n + 4);
+    std::copy_n(valid.begin(), 4, b.begin());
+    out.push_back(b);
+  }
+  for (std::size_t n = 4; n + 1 < valid.size(); n += std::max<std::size_t>(1, valid.size() / 12)) {
+    out.emplace_back(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(n));  // truncated
+  }
+  for (int i = 0; i < 24; ++i) {  // one bit flipped
+    auto b = valid;
+    const std::size_t bit = rng() % (b.size() * 8);
+    b[bit / 8] = static_cast<std::uint8_t>(b[bit / 8] ^ (1U << (bit % 8)));
+    out.push_back(b);
+  }
+  for (std::size_t at = 4; at + 4 <= valid.size() && at < 4 + 4 * 40; at += 4) {
+    auto b = valid;  // a lying length wherever the word is one
+    const std::uint32_t lie = 0x7fffffffU;
+    std::memcpy(b.data() + at, &lie, 4);
+    out.push_back(b);
+  }
+  return out;
+}
 
 class MalformedSamplesTest : public ::testing::TestWithParam<transport::Vendor> {
  protected:
@@ -281,9 +326,11 @@ TEST_P(MalformedSamplesTest, NodesRejectCountAndKeepServingAndNoBadSampleBecomes
   const long tracker_poses0 = counter("belief_tracker", "rejected poses");
   const long tracker_models0 = counter("belief_tracker", "models");
   const long planner_inputs0 = counter("planner", "rejected inputs");
+  const long planner_gated0 = counter("planner", "gated inputs");
   const long clouds0 = counter("perception", "rejected");
   ASSERT_GE(tracker_poses0, 0) << heartbeat("belief_tracker");
   ASSERT_GE(planner_inputs0, 0) << heartbeat("planner");
+  ASSERT_GE(planner_gated0, 0) << heartbeat("planner");
   ASSERT_GE(clouds0, 0) << heartbeat("perception");
   const std::uint32_t rejected_commands0 = [&] {
     std::lock_guard lock(mutex_);
@@ -359,6 +406,11 @@ TEST_P(MalformedSamplesTest, NodesRejectCountAndKeepServingAndNoBadSampleBecomes
   EXPECT_TRUE(wait_until(
       [&] { return counter("planner", "rejected inputs") >= planner_inputs0 + 10; }, 20s))
       << heartbeat("planner");
+  // The well-formed belief of another lattice and the one stamped near INT64_MAX pass
+  // validation; the planner's input gate refuses them (not of the stream it follows).
+  EXPECT_TRUE(
+      wait_until([&] { return counter("planner", "gated inputs") >= planner_gated0 + 2; }, 20s))
+      << heartbeat("planner");
   EXPECT_TRUE(wait_until([&] { return counter("perception", "rejected") >= clouds0 + 2; }, 20s))
       << heartbeat("perception");
   EXPECT_TRUE(wait_until(
@@ -413,7 +465,94 @@ TEST_P(MalformedSamplesTest, NodesRejectCountAndKeepServingAndNoBadSampleBecomes
             << "', planner '" << heartbeat("planner") << "', perception '"
             << heartbeat("perception") << "'\n";
 
-  // 6. Clean exits.
+  // 6. Byte-level corruption through raw writers on every input topic.
+  {
+    msg::PoseStamped pose;
+    pose.header.stamp_ns = bad_stamp(true);
+    pose.header.frame_id = "world";
+    pose.z_m = 1.0;
+    msg::VelocityCommand cmd;
+    cmd.header.stamp_ns = bad_stamp();
+    cmd.header.frame_id = "world";
+    msg::SparseBelief belief;
+    belief.header.stamp_ns = bad_stamp();
+    belief.header.frame_id = "world";
+    belief.lattice = kLattice;
+    belief.indices = {1000, 1001};
+    belief.probabilities = {0.5, 0.5};
+    belief.mean_z_m = 1.0;
+    msg::PointCloud cloud;
+    cloud.header.stamp_ns = bad_stamp();
+    cloud.header.frame_id = "world";
+    cloud.xyz_m = {0.1F, 0.2F, 0.3F, 0.4F, 0.5F, 0.6F};
+    cloud.rgb = {1, 2, 3, 4, 5, 6};
+    msg::TransitionModel model;
+    model.lattice = kLattice;
+    model.dt_s = 0.0625;
+    model.version = 990010;
+    model.kernels.fill(1.0 / 81.0);
+    struct Target {
+      const char* topic;
+      const char* type;
+      transport::Qos qos;
+      std::vector<std::uint8_t> valid;
+    };
+    const std::vector<Target> targets = {
+        {topics::kPose, msg::MsgTraits<msg::PoseStamped>::name, topics::pose_qos(),
+         msg::cdr::encode(pose)},
+        {topics::kVelocityCommand, msg::MsgTraits<msg::VelocityCommand>::name,
+         topics::command_qos(), msg::cdr::encode(cmd)},
+        {topics::kBelief, msg::MsgTraits<msg::SparseBelief>::name, topics::pose_qos(),
+         msg::cdr::encode(belief)},
+        {topics::kCameraCloud, msg::MsgTraits<msg::PointCloud>::name, topics::cloud_qos(),
+         msg::cdr::encode(cloud)},
+        {topics::kTransitionModel, msg::MsgTraits<msg::TransitionModel>::name, topics::model_qos(),
+         msg::cdr::encode(model)},
+    };
+    // A participant of its own: Fast DDS refuses raw access to a type used typed in the same
+    // participant (the rogue's typed writers above).
+    auto raw = transport::make_participant({GetParam(), lease_.id(), "rogue_raw"});
+    std::vector<std::unique_ptr<transport::RawWriter>> writers;
+    for (const auto& t : targets) {
+      writers.push_back(raw->create_raw_writer(t.topic, t.type, t.qos));
+    }
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      ASSERT_TRUE(wait_until([&] { return writers[i]->matched() >= 1; }, 20s))
+          << "no reader matched the raw writer of " << targets[i].topic;
+    }
+    std::size_t written = 0;
+    std::size_t refused = 0;
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      for (const auto& bytes : corrupted(targets[i].valid, 1000 + i)) {
+        ++(writers[i]->write(bytes) ? written : refused);
+        std::this_thread::sleep_for(1ms);  // pacing, as a sensor (nothing is waited for)
+      }
+    }
+    for (auto& w : writers) (void)w->wait_for_acknowledgments(5s);
+    std::cout << "[measured] raw corruption: " << written << " samples written, " << refused
+              << " refused by the rogue's own middleware\n";
+    EXPECT_GT(written, 100U);
+  }
+  const std::size_t commands_after_raw = command_count();
+  const std::size_t beliefs_after_raw = [&] {
+    std::lock_guard lock(mutex_);
+    return belief_stamps_.size();
+  }();
+  EXPECT_TRUE(wait_until([&] { return command_count() > commands_after_raw + 30; }, 20s))
+      << "commands stopped after the byte-level corruption";
+  EXPECT_TRUE(wait_until(
+      [&] {
+        std::lock_guard lock(mutex_);
+        return belief_stamps_.size() > beliefs_after_raw + 30;
+      },
+      20s))
+      << "beliefs stopped after the byte-level corruption";
+  for (auto& n : nodes_) EXPECT_TRUE(n->alive()) << n->name() << " died";
+  std::cout << "[measured] after raw corruption: tracker '" << heartbeat("belief_tracker")
+            << "', planner '" << heartbeat("planner") << "', perception '"
+            << heartbeat("perception") << "'\n";
+
+  // 7. Clean exits.
   for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
     EXPECT_EQ((*it)->stop(15s), 0) << (*it)->name() << " did not exit cleanly on SIGINT";
   }

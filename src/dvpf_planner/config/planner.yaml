@@ -19,6 +19,9 @@ limits:                    # every command is shaped to these (0 = no limit)
   max_yaw_rate_radps: 0.0
   max_accel_mps2: 0.0
   from_vehicle: true       # use the limits the vehicle advertises in dvpf/vehicle/status
+input_gate:                # which belief / pose stream is followed (input_gate.hpp)
+  max_stamp_jump_s: 5.0    # a sample stamped further from the stream's latest is refused...
+  confirm_after: 8         # ...unless this many in a row agree: then they are the stream
 expert:
   plane: horizontal        # horizontal | vertical
   center_m: [-0.1, -0.1, 0.77]

@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
                              std::string("mode ") + pl::to_string(p.planner.mode) +
                                  (waiting ? ", waiting for a policy field" : "") + ", commands " +
                                  std::to_string(s.commands_published) + ", rejected inputs " +
-                                 std::to_string(s.inputs_rejected) + ", fields " +
+                                 std::to_string(s.inputs_rejected) + ", gated inputs " +
+                                 std::to_string(s.planner.inputs_gated) + ", fields " +
                                  std::to_string(s.fields_rejected) +
                                  (s.expert_done ? ", expert flight done" : "")};
           });
@@ -68,11 +69,12 @@ int main(int argc, char** argv) {
               s.fields_received, " (rejected ", s.fields_rejected, "), commands ",
               s.commands_published, ", publish failures ", s.publish_failures,
               ", waiting for a field ", s.planner.waiting_for_field, ", belief fallbacks ",
-              s.planner.belief_fallbacks, ", bad inputs ", s.planner.bad_inputs, ", demo rows ",
-              s.demo_rows, ", heartbeats ", hb.published(), "; shaped to the vehicle limits ",
-              s.planner.commands_shaped, " (translation scaled ", s.planner.translation_scaled,
-              ", yaw rate clamped ", s.planner.yaw_clamped, ", acceleration limited ",
-              s.planner.accel_limited, ")");
+              s.planner.belief_fallbacks, ", bad inputs ", s.planner.bad_inputs, ", gated inputs ",
+              s.planner.inputs_gated, " (stream switches ", s.planner.input_switches,
+              "), demo rows ", s.demo_rows, ", heartbeats ", hb.published(),
+              "; shaped to the vehicle limits ", s.planner.commands_shaped, " (translation scaled ",
+              s.planner.translation_scaled, ", yaw rate clamped ", s.planner.yaw_clamped,
+              ", acceleration limited ", s.planner.accel_limited, ")");
         }
         return 0;
       },

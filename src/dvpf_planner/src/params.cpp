@@ -17,7 +17,8 @@ PlannerParams parse_planner_params(std::string_view yaml, const std::string& sou
   std::string demo;
   if (!root.IsNull()) {
     auto keys = YamlReader::common_keys();
-    keys.insert({"mode", "input", "control_rate_hz", "demo_file", "policy", "expert", "limits"});
+    keys.insert({"mode", "input", "control_rate_hz", "demo_file", "policy", "expert", "limits",
+                 "input_gate"});
     r.check_keys(root, "", keys);
     r.get_common(root, &p.common);
     r.get(root, "", "mode", &mode);
@@ -34,6 +35,17 @@ PlannerParams parse_planner_params(std::string_view yaml, const std::string& sou
       r.get(n, "limits", "max_yaw_rate_radps", &l.max_yaw_rate_radps);
       r.get(n, "limits", "max_accel_mps2", &l.max_accel_mps2);
       r.get(n, "limits", "from_vehicle", &p.limits_from_vehicle);
+    }
+    if (const YAML::Node n = root["input_gate"]) {
+      r.check_keys(n, "input_gate", {"max_stamp_jump_s", "confirm_after"});
+      InputGateOptions& g = p.planner.input_gate;
+      r.get(n, "input_gate", "max_stamp_jump_s", &g.max_stamp_jump_s);
+      int confirm = static_cast<int>(g.confirm_after);
+      r.get(n, "input_gate", "confirm_after", &confirm);
+      if (confirm < 1 || confirm > 100000) {
+        r.fail("input_gate.confirm_after", "must be in [1, 100000]");
+      }
+      g.confirm_after = static_cast<std::uint32_t>(confirm);
     }
     if (const YAML::Node n = root["policy"]) {
       r.check_keys(n, "policy",
@@ -138,6 +150,8 @@ std::string to_yaml(const PlannerParams& p) {
     << ", max_yaw_rate_radps: " << o.limits.max_yaw_rate_radps
     << ", max_accel_mps2: " << o.limits.max_accel_mps2
     << ", from_vehicle: " << (p.limits_from_vehicle ? "true" : "false") << "}\n"
+    << "input_gate: {max_stamp_jump_s: " << o.input_gate.max_stamp_jump_s
+    << ", confirm_after: " << o.input_gate.confirm_after << "}\n"
     << "expert: {plane: " << (e.vertical ? "vertical" : "horizontal") << ", center_m: ["
     << e.center_m[0] << ", " << e.center_m[1] << ", " << e.center_m[2]
     << "], radius_m: " << e.radius_m << ", speed_mps: " << e.speed_mps << ", laps: " << e.laps

@@ -47,9 +47,14 @@ void PlannerOptions::validate() const {
   require(std::isfinite(fallback_scaled_speed) && fallback_scaled_speed >= 0.0,
           "fallback_scaled_speed", fallback_scaled_speed, ">= 0");
   limits.validate();
+  input_gate.validate();
 }
 
-Planner::Planner(const PlannerOptions& options) : options_(options), limits_(options.limits) {
+Planner::Planner(const PlannerOptions& options)
+    : options_(options),
+      belief_gate_(options.input_gate),
+      pose_gate_(options.input_gate),
+      limits_(options.limits) {
   options_.validate();
   if (options_.mode == PlannerMode::kExpert) {
     // Validates the expert options now; the real expert starts with the first input's yaw.
@@ -138,15 +143,25 @@ std::optional<core::Velocity4> Planner::shape(std::int64_t t_ns, std::optional<c
   return s.velocity;
 }
 
-std::optional<core::Velocity4> Planner::decide_state(std::int64_t t_ns, const core::State4& s) {
-  return shape(t_ns, decide_raw(t_ns, s));
+bool Planner::admit(std::int64_t t_ns, const std::optional<msg::LatticeSpec>& lattice) {
+  InputGate& gate = lattice ? belief_gate_ : pose_gate_;
+  const bool ok = gate.admit(t_ns, lattice);
+  counters_.inputs_gated = belief_gate_.counters().refused + pose_gate_.counters().refused;
+  counters_.input_switches = belief_gate_.counters().switches + pose_gate_.counters().switches;
+  return ok;
 }
 
-std::optional<core::Velocity4> Planner::decide_raw(std::int64_t t_ns, const core::State4& s) {
+std::optional<core::Velocity4> Planner::decide_state(std::int64_t t_ns, const core::State4& s) {
   if (!s.allFinite()) {
     ++counters_.bad_inputs;
     return std::nullopt;
   }
+  if (!admit(t_ns, std::nullopt)) return std::nullopt;
+  return shape(t_ns, decide_raw(t_ns, s));
+}
+
+// s is finite (checked by the callers).
+std::optional<core::Velocity4> Planner::decide_raw(std::int64_t t_ns, const core::State4& s) {
   if (options_.mode == PlannerMode::kExpert) return expert(t_ns, s);
   if (!field_) {
     ++counters_.waiting_for_field;
@@ -163,13 +178,14 @@ std::optional<core::Velocity4> Planner::decide_belief(std::int64_t t_ns,
     ++counters_.bad_inputs;
     return std::nullopt;
   }
-  if (options_.mode != PlannerMode::kDvpf || !field_) return decide_state(t_ns, mean);
+  if (!admit(t_ns, b.lattice)) return std::nullopt;
+  if (options_.mode != PlannerMode::kDvpf || !field_) return shape(t_ns, decide_raw(t_ns, mean));
   core::SparseBelief belief;
   try {
     belief = estimator::to_core_belief(b, *field_lattice_);
   } catch (const estimator::ConversionError&) {
     ++counters_.belief_fallbacks;
-    return decide_state(t_ns, mean);
+    return shape(t_ns, decide_raw(t_ns, mean));
   }
   ++counters_.decisions;
   return shape(t_ns, field_->command(belief));

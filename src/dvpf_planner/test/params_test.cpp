@@ -37,6 +37,23 @@ TEST(PlannerParamsTest, BadValuesNameTheKey) {
   EXPECT_TRUE(std::regex_search(message("policy: {temperature: 0}\n"), std::regex("temperature")));
   EXPECT_TRUE(std::regex_search(message("control_rate_hz: -1\n"), std::regex("control_rate_hz")));
   EXPECT_TRUE(std::regex_search(message("input: magic\n"), std::regex("input")));
+  EXPECT_TRUE(std::regex_search(message("input_gate: {confirm_after: 0}\n"),
+                                std::regex("input_gate.confirm_after")));
+  EXPECT_TRUE(std::regex_search(message("input_gate: {max_stamp_jump_s: -2}\n"),
+                                std::regex("input_gate.max_stamp_jump_s")));
+  EXPECT_TRUE(std::regex_search(message("input_gate: {window: 3}\n"),
+                                std::regex("input_gate.window: unknown key")));
+}
+
+// Tests that the input gate's keys round-trip through to_yaml.
+TEST(PlannerParamsTest, InputGateRoundTrips) {
+  const PlannerParams p = parse_planner_params(
+      "input_gate: {max_stamp_jump_s: 2.5, confirm_after: 3}\n", "p.yaml", ".");
+  EXPECT_DOUBLE_EQ(p.planner.input_gate.max_stamp_jump_s, 2.5);
+  EXPECT_EQ(p.planner.input_gate.confirm_after, 3U);
+  const PlannerParams q = parse_planner_params(to_yaml(p), "again.yaml", ".");
+  EXPECT_DOUBLE_EQ(q.planner.input_gate.max_stamp_jump_s, 2.5);
+  EXPECT_EQ(q.planner.input_gate.confirm_after, 3U);
 }
 
 }  // namespace

@@ -144,6 +144,110 @@ TEST(PlannerTest, RejectsBadInputsAndFields) {
   EXPECT_TRUE(p.has_policy_field());  // the previous field is kept
 }
 
+// Tests that the input gate follows one stream: a sample of another lattice or stamped far from
+// the stream is refused (counted) and does not move the stream; the stream goes on after it.
+TEST(InputGateTest, RefusesMisfitsBetweenTheStreamsSamples) {
+  InputGate g;  // 5 s, confirm after 8
+  msg::LatticeSpec a;
+  msg::LatticeSpec other = a;
+  other.x_bins = 33;
+  constexpr std::int64_t kS = 1'000'000'000;
+  EXPECT_TRUE(g.admit(100 * kS, a));
+  EXPECT_TRUE(g.admit(100 * kS + kS / 16, a));
+  EXPECT_FALSE(g.admit(100 * kS + kS / 8, other));                         // other lattice
+  EXPECT_FALSE(g.admit(std::numeric_limits<std::int64_t>::max() - 1, a));  // far future
+  EXPECT_FALSE(g.admit(std::numeric_limits<std::int64_t>::min() + 1, a));  // far past
+  EXPECT_FALSE(g.admit(100 * kS + 6 * kS, a));                             // a 6 s jump
+  EXPECT_FALSE(g.admit(100 * kS, std::nullopt));                           // a pose
+  EXPECT_TRUE(g.admit(100 * kS + kS / 4, a));                              // the stream goes on
+  EXPECT_TRUE(g.admit(100 * kS - 4 * kS, a));  // late but within the jump: admitted
+  EXPECT_EQ(g.counters().refused, 5U);
+  EXPECT_EQ(g.counters().switches, 0U);
+  // Seven misfits in a row that agree, each broken by one sample of the stream: never taken.
+  for (int round = 0; round < 3; ++round) {
+    for (int i = 0; i < 7; ++i) EXPECT_FALSE(g.admit(900 * kS + i * kS / 16, other));
+    EXPECT_TRUE(g.admit(100 * kS + kS / 2, a));
+  }
+  EXPECT_EQ(g.counters().switches, 0U);
+}
+
+// Tests that confirm_after consecutive, mutually consistent misfits become the stream (a tracker
+// restarted on another lattice, a clock reset), and that the old stream is then refused.
+TEST(InputGateTest, AConfirmedRunBecomesTheStream) {
+  InputGateOptions o;
+  o.confirm_after = 4;
+  InputGate g(o);
+  msg::LatticeSpec a;
+  msg::LatticeSpec other = a;
+  other.z_bins = 7;
+  constexpr std::int64_t kS = 1'000'000'000;
+  EXPECT_TRUE(g.admit(50 * kS, a));
+  for (int i = 0; i < 3; ++i) EXPECT_FALSE(g.admit(10 * kS + i * kS / 16, other)) << i;
+  EXPECT_TRUE(g.admit(10 * kS + 3 * kS / 16, other));  // the fourth in a row
+  EXPECT_EQ(g.counters().switches, 1U);
+  EXPECT_TRUE(g.admit(10 * kS + 4 * kS / 16, other));
+  EXPECT_FALSE(g.admit(50 * kS, a));  // the old stream is now the misfit
+  // Misfits out of order do not confirm each other.
+  for (int i = 0; i < 6; ++i) EXPECT_FALSE(g.admit((i % 2 ? 30 : 29) * kS, other)) << i;
+  EXPECT_EQ(g.counters().switches, 1U);
+}
+
+// Tests that the gate's options are checked with the field named.
+TEST(InputGateTest, RejectsBadOptions) {
+  for (const double jump : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), 1e9}) {
+    InputGateOptions o;
+    o.max_stamp_jump_s = jump;
+    EXPECT_THROW(InputGate{o}, std::invalid_argument) << jump;
+  }
+  InputGateOptions o;
+  o.confirm_after = 0;
+  try {
+    InputGate g{o};
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("confirm_after"), std::string::npos) << e.what();
+  }
+}
+
+// Tests that the planner acts on no belief of another stream: in expert mode a well-formed
+// belief of another lattice, or one stamped near INT64_MAX (which would end the expert's flight),
+// gives no command (counted), and the expert's time law goes on from the real stream.
+TEST(PlannerTest, ExpertActsOnlyOnTheStreamItFollows) {
+  PlannerOptions o;
+  o.mode = PlannerMode::kExpert;
+  Planner p(o);
+  constexpr std::int64_t kS = 1'000'000'000;
+  const msg::SparseBelief real = belief_at(small_spec(), {0.0, 0.0, 1.0, 0.0});
+  msg::SparseBelief at = real;
+  at.header.stamp_ns = 10 * kS;
+  ASSERT_TRUE(p.decide_belief(at.header.stamp_ns, at).has_value());
+  core::LatticeSpec other_spec = small_spec();
+  other_spec.x.bins = 5;
+  const msg::SparseBelief other = belief_at(other_spec, {0.0, 0.0, 1.0, 0.0});
+  EXPECT_FALSE(p.decide_belief(10 * kS + kS / 16, other).has_value());
+  EXPECT_FALSE(p.decide_belief(std::numeric_limits<std::int64_t>::max() - 1, real).has_value());
+  EXPECT_EQ(p.counters().inputs_gated, 2U);
+  ASSERT_TRUE(p.decide_belief(11 * kS, real).has_value());
+  ASSERT_TRUE(p.last_expert_command().has_value());
+  EXPECT_FALSE(p.last_expert_command()->done);
+  EXPECT_EQ(p.expert_start_ns(), 10 * kS);
+  EXPECT_EQ(p.counters().decisions, 2U);
+}
+
+// Tests that poses pass a gate of their own: a pose stamped far from the pose stream is refused.
+TEST(PlannerTest, ExpertOnPosesRefusesAFarStamp) {
+  PlannerOptions o;
+  o.mode = PlannerMode::kExpert;
+  Planner p(o);
+  constexpr std::int64_t kS = 1'000'000'000;
+  ASSERT_TRUE(p.decide_state(10 * kS, {0.0, 0.0, 1.0, 0.0}).has_value());
+  EXPECT_FALSE(p.decide_state(std::numeric_limits<std::int64_t>::max() - 1, {0.0, 0.0, 1.0, 0.0})
+                   .has_value());
+  EXPECT_EQ(p.counters().inputs_gated, 1U);
+  ASSERT_TRUE(p.decide_state(10 * kS + kS / 100, {0.0, 0.0, 1.0, 0.0}).has_value());
+  EXPECT_FALSE(p.last_expert_command()->done);
+}
+
 // Tests that expert mode starts at its first input and commands towards the circle start.
 TEST(PlannerTest, ExpertStartsAtTheFirstInput) {
   PlannerOptions o;

@@ -12,6 +12,7 @@
 //            max_accel_mps2: 0.0, from_vehicle: true}   # 0 = none; commands are shaped to
 //            # them; from_vehicle: the limits the vehicle advertises in dvpf/vehicle/status
 //            # replace these as soon as a status arrives
+//   input_gate: {max_stamp_jump_s: 5.0, confirm_after: 8}   # input_gate.hpp
 //   expert: {plane: horizontal, center_m: [-0.1, -0.1, 0.77], radius_m: 1.75, speed_mps: 1.4,
 //            laps: 2, clockwise: true, yaw: tangent, fixed_yaw_rad: 0.0, climb_speed_mps: 0.5,
 //            position_gain_1ps: 1.5, lookahead_s: 0.2, yaw_gain_1ps: 2.0, max_speed_mps: 2.0,

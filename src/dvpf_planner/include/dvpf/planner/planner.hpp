@@ -7,7 +7,10 @@
 //   expert  : the circle expert (circle_expert.hpp), to collect demonstrations
 //
 // Inputs are a belief (with its mean) or a pose; each decide_* call returns the command for
-// that input, or nothing (no field yet, bad input), with the reason counted.
+// that input, or nothing (no field yet, bad input, not of the stream it follows), with the
+// reason counted. Inputs pass an input gate first (input_gate.hpp; one for beliefs, one for
+// poses): a sample of another lattice or stamped far from the stream's latest stamp is refused
+// unless a run of such samples confirms a new stream.
 //
 // Every command (all modes) is shaped to the vehicle's limits (core::shape_to_limits:
 // translation scaled to the tighter of the horizontal and vertical limits, direction kept; yaw
@@ -27,6 +30,7 @@
 #include "dvpf/core/qmdp_policy.hpp"
 #include "dvpf/core/vehicle_limits.hpp"
 #include "dvpf/planner/circle_expert.hpp"
+#include "dvpf/planner/input_gate.hpp"
 #include "dvpf/planner/policy_field_codec.hpp"
 
 namespace dvpf::planner {
@@ -55,6 +59,8 @@ struct PlannerOptions {
   CircleExpertOptions expert;
   /// The vehicle's limits until it advertises its own (0: none).
   core::VehicleLimits limits;
+  /// Which input stream is followed (lattice, stamps).
+  InputGateOptions input_gate;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -63,6 +69,8 @@ struct PlannerCounters {
   std::uint64_t decisions = 0;          ///< commands returned
   std::uint64_t waiting_for_field = 0;  ///< dvpf / vanilla input before a field
   std::uint64_t bad_inputs = 0;         ///< non-finite state, inconsistent belief
+  std::uint64_t inputs_gated = 0;       ///< not of the followed stream (input_gate.hpp)
+  std::uint64_t input_switches = 0;     ///< times a confirmed new stream was taken
   std::uint64_t belief_fallbacks = 0;   ///< belief unusable (other lattice...): mean state used
   std::uint64_t fields_accepted = 0;
   std::uint64_t fields_rejected = 0;
@@ -107,6 +115,7 @@ class Planner {
   const PlannerCounters& counters() const { return counters_; }
 
  private:
+  bool admit(std::int64_t t_ns, const std::optional<msg::LatticeSpec>& lattice);
   std::optional<core::Velocity4> expert(std::int64_t t_ns, const core::State4& observed);
   std::optional<core::Velocity4> decide_raw(std::int64_t t_ns, const core::State4& observed);
   std::optional<core::Velocity4> shape(std::int64_t t_ns, std::optional<core::Velocity4> v);
@@ -119,6 +128,8 @@ class Planner {
   std::optional<std::int64_t> expert_t0_ns_;
   std::optional<ExpertCommand> last_expert_;
   PlannerCounters counters_;
+  InputGate belief_gate_;
+  InputGate pose_gate_;
   core::VehicleLimits limits_;
   std::optional<std::pair<std::int64_t, core::Velocity4>> last_command_;
 };
