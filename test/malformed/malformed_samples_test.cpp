@@ -193,6 +193,21 @@ class MalformedSamplesTest : public ::testing::TestWithParam<transport::Vendor> 
     std::lock_guard lock(mutex_);
     return commands_.size();
   }
+  // Every node alive, and 30 more commands and beliefs come within 20 s each.
+  void expect_still_serving(const std::string& after) {
+    const std::size_t commands0 = command_count();
+    const auto beliefs = [&] {
+      std::lock_guard lock(mutex_);
+      return belief_stamps_.size();
+    };
+    const std::size_t beliefs0 = beliefs();
+    EXPECT_TRUE(wait_until([&] { return command_count() > commands0 + 30; }, 20s))
+        << "commands stopped after " << after;
+    EXPECT_TRUE(wait_until([&] { return beliefs() > beliefs0 + 30; }, 20s))
+        << "beliefs stopped after " << after;
+    for (auto& n : nodes_) EXPECT_TRUE(n->alive()) << n->name() << " died";
+  }
+
   std::string heartbeat(const std::string& node) {
     std::lock_guard lock(mutex_);
     const auto it = heartbeats_.find(node);
@@ -422,21 +437,7 @@ TEST_P(MalformedSamplesTest, NodesRejectCountAndKeepServingAndNoBadSampleBecomes
       << "the vehicle link did not count the bad commands";
 
   // 4. Valid traffic still served: new beliefs with real stamps and commands keep coming.
-  const std::size_t commands_after = command_count();
-  const std::size_t beliefs_after = [&] {
-    std::lock_guard lock(mutex_);
-    return belief_stamps_.size();
-  }();
-  EXPECT_TRUE(wait_until([&] { return command_count() > commands_after + 30; }, 20s))
-      << "commands stopped after the malformed samples";
-  EXPECT_TRUE(wait_until(
-      [&] {
-        std::lock_guard lock(mutex_);
-        return belief_stamps_.size() > beliefs_after + 30;
-      },
-      20s))
-      << "beliefs stopped after the malformed samples (a future stamp locked the tracker out?)";
-  for (auto& n : nodes_) EXPECT_TRUE(n->alive()) << n->name() << " died";
+  expect_still_serving("the malformed samples (a future stamp locked the tracker out?)");
 
   // 5. No command and no belief came from an injected sample; every command is finite.
   {
@@ -533,21 +534,7 @@ TEST_P(MalformedSamplesTest, NodesRejectCountAndKeepServingAndNoBadSampleBecomes
               << " refused by the rogue's own middleware\n";
     EXPECT_GT(written, 100U);
   }
-  const std::size_t commands_after_raw = command_count();
-  const std::size_t beliefs_after_raw = [&] {
-    std::lock_guard lock(mutex_);
-    return belief_stamps_.size();
-  }();
-  EXPECT_TRUE(wait_until([&] { return command_count() > commands_after_raw + 30; }, 20s))
-      << "commands stopped after the byte-level corruption";
-  EXPECT_TRUE(wait_until(
-      [&] {
-        std::lock_guard lock(mutex_);
-        return belief_stamps_.size() > beliefs_after_raw + 30;
-      },
-      20s))
-      << "beliefs stopped after the byte-level corruption";
-  for (auto& n : nodes_) EXPECT_TRUE(n->alive()) << n->name() << " died";
+  expect_still_serving("the byte-level corruption");
   std::cout << "[measured] after raw corruption: tracker '" << heartbeat("belief_tracker")
             << "', planner '" << heartbeat("planner") << "', perception '"
             << heartbeat("perception") << "'\n";

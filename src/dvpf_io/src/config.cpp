@@ -200,7 +200,7 @@ DvpfConfig parse_config(std::string_view yaml, const std::string& source, const 
 }
 
 DvpfConfig load_config(const std::filesystem::path& path, const DvpfConfig& base) {
-  return parse_config(read_file(path), path.string(), base);
+  return parse_config(read_file(path, kMaxConfigFileBytes), path.string(), base);
 }
 
 std::string to_yaml(const DvpfConfig& c) {

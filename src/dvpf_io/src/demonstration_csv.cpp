@@ -169,7 +169,7 @@ RawTrajectory parse_demonstration_csv(std::string_view text, const std::string& 
 }
 
 RawTrajectory read_demonstration_csv(const std::filesystem::path& path) {
-  return parse_demonstration_csv(read_file(path), path.string());
+  return parse_demonstration_csv(read_file(path, kMaxDemonstrationFileBytes), path.string());
 }
 
 core::Demonstration resample(const RawTrajectory& raw, const CsvImportOptions& options) {

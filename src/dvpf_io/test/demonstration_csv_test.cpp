@@ -1,6 +1,10 @@
 #include "dvpf/io/demonstration_csv.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <regex>
 #include <string>
@@ -8,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/io_error.hpp"
 #include "test_util.hpp"
 
@@ -246,6 +251,29 @@ TEST(DemonstrationCsvTest, RefusesSpansAboveTheResamplingLimit) {
   const RawTrajectory ok = parse_demonstration_csv(
       "t,x,y,z,yaw\n0,0,0,1,0\n" + std::to_string(just_below) + ",1,0,1,0\n", "ok.csv");
   EXPECT_EQ(resample(ok, {}).action.size(), kMaxResampledSteps);
+}
+
+// Tests that a file above kMaxDemonstrationFileBytes is refused before it is read, with the file
+// and the limit named (a sparse file: no disk is used), and one just at the limit is read.
+TEST(DemonstrationCsvTest, RefusesFilesAboveTheSizeLimit) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("dvpf_csv_limit_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path big = dir / "huge.csv";
+  { std::ofstream(big) << "t,x,y,z,yaw\n0,0,0,1,0\n"; }
+  std::filesystem::resize_file(big, kMaxDemonstrationFileBytes + 1);
+  try {
+    (void)read_demonstration_csv(big);
+    FAIL() << "a file above the limit was read";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("huge.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("above the limit of 268435456 bytes"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW((void)read_file(big, 100), IoError);
+  std::filesystem::resize_file(big, 24);
+  EXPECT_EQ(read_file(big, 24).size(), 24U);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -78,6 +79,13 @@ void YamlReader::get_common(const YAML::Node& root, CommonParams* out) const {
 }
 
 std::string read_text_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > io::kMaxConfigFileBytes) {
+    throw ParamsError(path.string() + ": is " + std::to_string(size) +
+                      " bytes, above the limit of " + std::to_string(io::kMaxConfigFileBytes) +
+                      " bytes for a parameter file");
+  }
   std::ifstream in(path);
   if (!in) throw ParamsError(path.string() + ": cannot open the file");
   std::stringstream text;

@@ -1,8 +1,11 @@
 #include "dvpf/node/node_support.hpp"
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
 
@@ -73,6 +76,21 @@ TEST(NodeSupportTest, ResolvesPathsAndNamesMissingFiles) {
             }).find("/no/such/params.yaml: cannot open the file"),
             std::string::npos);
   EXPECT_EQ(read_text_file_or_empty(""), "");
+}
+
+// Tests that a parameter file above 16 MiB is refused before it is read, naming file and limit.
+TEST(NodeSupportTest, RefusesParameterFilesAboveTheSizeLimit) {
+  const std::filesystem::path f = std::filesystem::temp_directory_path() /
+                                  ("dvpf_node_big_params_" + std::to_string(::getpid()) + ".yaml");
+  { std::ofstream(f) << "node_name: n\n"; }
+  std::filesystem::resize_file(f, (std::uint64_t{16} << 20) + 1);  // sparse: no disk used
+  const std::string e = error_of([&] { (void)read_text_file(f); });
+  EXPECT_NE(e.find(f.string() + ": is 16777217 bytes, above the limit of 16777216 bytes"),
+            std::string::npos)
+      << e;
+  std::filesystem::resize_file(f, 12);
+  EXPECT_EQ(read_text_file(f), "node_name: n");
+  std::filesystem::remove(f);
 }
 
 }  // namespace

@@ -68,6 +68,16 @@ Planner& Planner::operator=(Planner&&) noexcept = default;
 
 void Planner::set_policy_field(const DecodedPolicyField& f) {
   try {
+    const core::LatticeSpec& ls = f.lattice;
+    const long double cells = static_cast<long double>(ls.x.bins) * ls.y.bins * ls.z.bins *
+                              ls.yaw_bins;  // before anything is allocated for it
+    if (cells > static_cast<long double>(kMaxFieldCells)) {
+      throw std::invalid_argument("policy field lattice of " + std::to_string(ls.x.bins) + " x " +
+                                  std::to_string(ls.y.bins) + " x " + std::to_string(ls.z.bins) +
+                                  " x " + std::to_string(ls.yaw_bins) +
+                                  " cells: above the limit of " + std::to_string(kMaxFieldCells) +
+                                  " cells");
+    }
     auto lattice = std::make_unique<core::Lattice>(f.lattice);
     // The field's own run-time parameters win over the planner's (they are what it was
     // learned with); a field without them uses the planner's.

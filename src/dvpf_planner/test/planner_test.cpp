@@ -248,6 +248,25 @@ TEST(PlannerTest, ExpertOnPosesRefusesAFarStamp) {
   EXPECT_FALSE(p.last_expert_command()->done);
 }
 
+// Tests that a field above kMaxFieldCells is refused (counted, the previous field kept) before
+// anything is allocated for its lattice.
+TEST(PlannerTest, RefusesAFieldAboveTheSizeLimit) {
+  Planner p(PlannerOptions{});
+  p.set_policy_field(prefer_action(small_spec(), 0));
+  DecodedPolicyField huge = prefer_action(small_spec(), 0);
+  huge.lattice.x.bins = 2048;
+  huge.lattice.y.bins = 2048;  // 2048 x 2048 x z x yaw cells; the values are not even there
+  try {
+    p.set_policy_field(huge);
+    FAIL() << "a field above the limit was installed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("above the limit of 4194304 cells"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(p.counters().fields_rejected, 1U);
+  EXPECT_TRUE(p.has_policy_field());
+}
+
 // Tests that expert mode starts at its first input and commands towards the circle start.
 TEST(PlannerTest, ExpertStartsAtTheFirstInput) {
   PlannerOptions o;

@@ -77,7 +77,8 @@ struct RawTrajectory {
 /// Parses CSV text. `source` names the input in error messages. Throws IoError.
 RawTrajectory parse_demonstration_csv(std::string_view text, const std::string& source);
 
-/// Reads and parses a CSV file. Throws IoError naming the file.
+/// Reads and parses a CSV file. Throws IoError naming the file (also for a file above
+/// kMaxDemonstrationFileBytes, 256 MiB: about 2.5 million rows of 100 bytes).
 RawTrajectory read_demonstration_csv(const std::filesystem::path& path);
 
 /// Unwraps an angle sequence in place: adds multiples of 2 pi so that every consecutive

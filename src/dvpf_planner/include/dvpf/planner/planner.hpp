@@ -36,6 +36,11 @@
 namespace dvpf::planner {
 
 enum class PlannerMode { kDvpf, kVanilla, kExpert };
+
+/// The largest policy field the planner installs: 2^22 lattice cells (about 4.2 million; ten
+/// times the default 34 x 34 x 21 x 16 lattice; Q alone 256 MiB). A larger field is refused
+/// (counted) and the previous one kept.
+inline constexpr std::uint64_t kMaxFieldCells = std::uint64_t{1} << 22;
 /// "dvpf", "vanilla", "expert"; throws std::invalid_argument otherwise.
 PlannerMode parse_mode(const std::string& name);
 const char* to_string(PlannerMode mode);
