@@ -11,6 +11,7 @@
 
 #include "dvpf/bag/error.hpp"
 #include "sqlite.hpp"
+#include "time_span.hpp"
 
 namespace dvpf::bag {
 
@@ -222,7 +223,7 @@ std::string info_text(const BagReader& r) {
   row("Start:");
   o << stamp_text(m.starting_time_ns) << "\n";
   row("End:");
-  o << stamp_text(m.starting_time_ns + m.duration_ns) << "\n";
+  o << stamp_text(add_ns(m.starting_time_ns, m.duration_ns)) << "\n";
   row("Messages:");
   o << m.message_count << "\n";
   row("Topic information:");

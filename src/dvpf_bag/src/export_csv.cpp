@@ -8,6 +8,7 @@
 #include "dvpf/bag/error.hpp"
 #include "dvpf/bag/type_registry.hpp"
 #include "dvpf/msg/cdr.hpp"
+#include "time_span.hpp"
 
 namespace dvpf::bag {
 
@@ -66,7 +67,7 @@ std::string export_demonstration_csv(BagReader& reader, const CsvExportOptions& 
   for (const auto& p : poses) {
     while (c < cmds.size() && cmds[c].header.stamp_ns <= p.header.stamp_ns) ++c;
     std::snprintf(buf, sizeof(buf), "%.6f,%.9g,%.9g,%.9g,%.9g",
-                  static_cast<double>(p.header.stamp_ns - t0) * 1e-9, p.x_m, p.y_m, p.z_m,
+                  static_cast<double>(span_ns(p.header.stamp_ns, t0)) * 1e-9, p.x_m, p.y_m, p.z_m,
                   p.yaw_rad);
     out << buf;
     if (with_cmd) {

@@ -11,6 +11,7 @@
 
 #include "dvpf/bag/error.hpp"
 #include "sqlite.hpp"
+#include "time_span.hpp"
 
 namespace dvpf::bag {
 
@@ -332,7 +333,7 @@ BagMetadata reindex(const fs::path& dir) {
     }
     if (f_any) {
       fi.starting_time_ns = f_min;
-      fi.duration_ns = f_max - f_min;
+      fi.duration_ns = span_ns(f_max, f_min);
       t_min = any ? std::min(t_min, f_min) : f_min;
       t_max = any ? std::max(t_max, f_max) : f_max;
       any = true;
@@ -342,7 +343,7 @@ BagMetadata reindex(const fs::path& dir) {
     m.files.push_back(fi);
   }
   m.starting_time_ns = any ? t_min : 0;
-  m.duration_ns = any ? t_max - t_min : 0;
+  m.duration_ns = any ? span_ns(t_max, t_min) : 0;
   write_metadata(dir, m);
   return m;
 }

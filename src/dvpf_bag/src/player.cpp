@@ -11,6 +11,7 @@
 #include "dvpf/bag/type_registry.hpp"
 #include "dvpf/msg/cdr.hpp"
 #include "dvpf/transport/raw.hpp"
+#include "time_span.hpp"
 
 namespace dvpf::bag {
 
@@ -213,7 +214,7 @@ PlayStats Player::play() {
     while (reader_.next(m)) {
       const auto due =
           t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::nano>(
-                   static_cast<double>(m.timestamp_ns - base) / options_.rate));
+                   static_cast<double>(span_ns(m.timestamp_ns, base)) / options_.rate));
       if (!wait_until(due)) {
         st.stopped = true;
         break;
@@ -221,8 +222,8 @@ PlayStats Player::play() {
       publish(m, st);
       if (options_.on_progress && Clock::now() >= next_progress) {
         next_progress += std::chrono::seconds(1);
-        options_.on_progress(static_cast<double>(m.timestamp_ns - md.starting_time_ns) * 1e-9,
-                             duration_s);
+        options_.on_progress(
+            static_cast<double>(span_ns(m.timestamp_ns, md.starting_time_ns)) * 1e-9, duration_s);
       }
     }
     if (st.stopped || !options_.loop || stop()) break;

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -279,6 +280,32 @@ TEST_F(StorageTest, SplitByDuration) {
 
 // Tests that reindex rebuilds a deleted metadata.yaml with the same topics and counts, and that
 // a bag without one names the fix.
+// Tests that a bag whose timestamps span more than int64 (near INT64_MIN and near now: found by
+// the bag fuzz target, where reindex overflowed) is indexed, listed and read with the duration
+// saturated, not undefined behaviour.
+TEST_F(StorageTest, ExtremeTimestampsDoNotOverflow) {
+  {
+    BagWriter w(root_ / "x");
+    write_poses(w, 5, kT0);
+    w.close();
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((root_ / "x" / "x_0.db3").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE messages SET timestamp = -9201672951320180928 WHERE id = 1",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  const BagMetadata m = reindex(root_ / "x");
+  EXPECT_EQ(m.starting_time_ns, -9201672951320180928LL);
+  EXPECT_EQ(m.duration_ns, std::numeric_limits<std::int64_t>::max());
+  BagReader r(root_ / "x");
+  EXPECT_NE(info_text(r).find("Messages:          6"), std::string::npos) << info_text(r);
+  BagMessage msg;
+  std::size_t n = 0;
+  while (r.next(msg)) ++n;
+  EXPECT_EQ(n, 6U);
+}
+
 TEST_F(StorageTest, ReindexRebuildsMetadata) {
   WriterOptions o;
   o.max_bag_duration_ns = 200'000'000;

@@ -143,6 +143,14 @@ RawTrajectory parse_demonstration_csv(std::string_view text, const std::string& 
       if (!std::isfinite(value)) {
         throw IoError(loc, "non-finite value '" + std::string(s) + "'");
       }
+      // As msg::validate: positions, angles and velocities beyond 1e6 (m, rad, m/s, rad/s) are
+      // absurd and would overflow the resampling's differences. Times are bounded by the
+      // resampling limit (kMaxResampledSteps) instead: epoch times are fine.
+      if (c != kT && std::abs(value) > kMaxCsvMagnitude) {
+        std::ostringstream msg;
+        msg << "absurd magnitude '" << s << "' (above " << kMaxCsvMagnitude << ")";
+        throw IoError(loc, msg.str());
+      }
       v[static_cast<std::size_t>(c)] = value;
     }
     if (!raw.t_s.empty() && !(v[kT] > raw.t_s.back())) {

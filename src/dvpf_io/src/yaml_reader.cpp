@@ -21,7 +21,10 @@ void YamlReader::check_keys(const YAML::Node& map, const std::string& path,
                             const std::set<std::string>& allowed) const {
   if (!map.IsMap()) fail(path.empty() ? "<document>" : path, "expected a mapping");
   for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>();
+    // A complex key (`? [a, b]: 1`, `{a: b}: c`) is valid YAML but no DVPF key.
+    if (!kv.first.IsScalar())
+      fail(path.empty() ? "<document>" : path, "a key that is not a scalar");
+    const std::string key = kv.first.Scalar();
     if (!allowed.contains(key)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;

@@ -253,6 +253,19 @@ TEST(DemonstrationCsvTest, RefusesSpansAboveTheResamplingLimit) {
   EXPECT_EQ(resample(ok, {}).action.size(), kMaxResampledSteps);
 }
 
+// Tests that positions, angles and velocities above 1e6 are refused naming line and column (a
+// finite 1.5e308 m overflowed the resampling to Inf: found by the csv fuzz target), that 1e6
+// itself and epoch-sized times pass.
+TEST(DemonstrationCsvTest, RefusesAbsurdMagnitudes) {
+  const std::string e = parse_error("t,x,y,z,yaw\n0,0,0,1,0\n0.1,1.4951e308,0,1,0\n");
+  EXPECT_NE(e.find("demo.csv:3:2 (x)"), std::string::npos) << e;
+  EXPECT_NE(e.find("absurd magnitude '1.4951e308'"), std::string::npos) << e;
+  EXPECT_NE(parse_error("t,x,y,z,yaw,vx,vy,vz,yaw_rate\n0,0,0,1,0,0,0,0,-2e6\n1,0,0,1,0,0,0,0,0\n")
+                .find("absurd magnitude"),
+            std::string::npos);
+  EXPECT_EQ(parse_error("t,x,y,z,yaw\n1765800000,1e6,0,1,0\n1765800001,-1e6,0,1,0\n"), "");
+}
+
 // Tests that a file above kMaxDemonstrationFileBytes is refused before it is read, with the file
 // and the limit named (a sparse file: no disk is used), and one just at the limit is read.
 TEST(DemonstrationCsvTest, RefusesFilesAboveTheSizeLimit) {

@@ -67,6 +67,17 @@ TEST(YamlReaderTest, UnknownKeys) {
             "p.yaml: a: expected a mapping");
 }
 
+// Tests that a complex (non-scalar) key is an error naming the path, not a yaml-cpp exception
+// (found by the yaml and launch fuzz targets).
+TEST(YamlReaderTest, RefusesComplexKeys) {
+  const YamlReader r = reader();
+  EXPECT_EQ(error_of([&] { r.check_keys(r.load("? [a, b]\n: 1\n"), "", {"a"}); }),
+            "p.yaml: <document>: a key that is not a scalar");
+  const YAML::Node sub = r.load("sub:\n  ? {x: 1}\n  : 2\n");
+  EXPECT_EQ(error_of([&] { r.check_keys(sub["sub"], "sub", {"x"}); }),
+            "p.yaml: sub: a key that is not a scalar");
+}
+
 // Tests typed getters: present keys are read, absent ones keep the value.
 TEST(YamlReaderTest, GetReadsPresentKeys) {
   const YamlReader r = reader();

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -76,7 +77,7 @@ class BagReader {
   std::map<std::string, TopicInfo> topics_;
   std::map<std::string, StoredDefinition> definitions_;
   std::set<std::string> filter_;
-  std::int64_t from_ns_ = 0;
+  std::int64_t from_ns_ = std::numeric_limits<std::int64_t>::min();  ///< every message
   std::size_t file_ = 0;
   std::unique_ptr<detail::Statement> stmt_;
   std::uint64_t corrupt_rows_ = 0;

@@ -85,6 +85,11 @@ RawTrajectory read_demonstration_csv(const std::filesystem::path& path);
 /// difference lies in (-pi, pi]. The first element is kept.
 void unwrap_angles(std::span<double> angles_rad);
 
+/// Largest magnitude of a position, angle or velocity value in a demonstration CSV (m, rad,
+/// m/s, rad/s; as msg::validate). Beyond: an error naming file, line and column. (Times are
+/// bounded by kMaxResampledSteps.)
+inline constexpr double kMaxCsvMagnitude = 1e6;
+
 /// Largest resampled demonstration: 2,000,000 steps (about 35 h at the default 16 Hz; 128 MB
 /// of states and actions). Longer spans are an error (usually a time column in ms or ns).
 inline constexpr std::size_t kMaxResampledSteps = 2'000'000;
