@@ -64,6 +64,16 @@ function(dvpf_add_library name)
   add_library(${name} ${_type} ${ARG_SOURCES})
   add_library(${PROJECT_NAME}::${ARG_EXPORT_NAME} ALIAS ${name})
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${ARG_EXPORT_NAME})
+  if(_type STREQUAL "SHARED")
+    # A shared library keeps the copy of the static dvpf_core it links to itself: without
+    # this it re-exports every dvpf::core function, and an executable that links a stale
+    # shared library beside a new libdvpf_core.a can bind to the library's old copy. Only
+    # dvpf_core: it has no process-wide state. libdvpf_io.a stays exported on purpose: its log
+    # level, log stream and stop signal must be one per process, which today only the dynamic
+    # linker's binding to one exported copy gives (node_main in libdvpf_node.so sets them for
+    # the code of every other library).
+    target_link_options(${name} PRIVATE "LINKER:--exclude-libs,libdvpf_core.a")
+  endif()
   # The project flags are build settings of compiled code; an INTERFACE (header-only) library
   # has none, its consumers' own flags apply.
   if(NOT ARG_GENERATED AND NOT ARG_INTERFACE)
