@@ -11,20 +11,21 @@ dvpf_find_package(dvpf_io)
 dvpf_find_package(dvpf_transport)
 dvpf_find_package(dvpf_transport_dds)
 dvpf_find_package(dvpf_node)
+dvpf_find_package(dvpf_msg_codec)
 dvpf_find_package(yaml-cpp)
 # Only PCL common: the point type of the voxelizer.
 dvpf_find_package(PCL 1.10 COMPONENTS common)
 
-# Pure logic: message <-> core conversions, nominal model, voxelizer. No transport calls.
-dvpf_add_library(dvpf_estimator_logic EXPORT_NAME logic
-  SOURCES src/conversions.cpp src/nominal_model.cpp src/voxelizer.cpp
+# Pure logic: the voxelizer. No transport calls.
+dvpf_add_library(dvpf_estimator_logic EXPORT_NAME logic SOURCES src/voxelizer.cpp
   SYSTEM_INCLUDES ${PCL_INCLUDE_DIRS}
-  PUBLIC dvpf_core::dvpf_core dvpf_transport::dvpf_transport ${PCL_LIBRARIES})
+  PUBLIC dvpf_core::dvpf_core dvpf_transport::dvpf_transport ${PCL_LIBRARIES}
+  PRIVATE dvpf_msg_codec::dvpf_msg_codec)
 
 # The nodes (transport adapters) and their parameters.
 dvpf_add_library(dvpf_estimator_nodes EXPORT_NAME nodes
   SOURCES src/params.cpp src/belief_tracker_node.cpp src/perception_node.cpp
-  PUBLIC dvpf_estimator_logic dvpf_node::dvpf_node dvpf_io::dvpf_io)
+  PUBLIC dvpf_estimator_logic dvpf_msg_codec::dvpf_msg_codec dvpf_node::dvpf_node dvpf_io::dvpf_io)
 
 dvpf_add_executable(dvpf_perception SOURCES src/perception_main.cpp
   LIBS dvpf_estimator_nodes dvpf_transport_dds::dvpf_transport_dds)
@@ -33,8 +34,7 @@ dvpf_add_executable(dvpf_belief_tracker SOURCES src/belief_tracker_main.cpp
 
 include(CTest)
 if(BUILD_TESTING)
-  dvpf_add_gtest(dvpf_estimator_logic_test
-    SOURCES test/conversions_test.cpp test/voxelizer_test.cpp test/nominal_model_test.cpp
+  dvpf_add_gtest(dvpf_estimator_logic_test SOURCES test/voxelizer_test.cpp
     LIBS dvpf_estimator_logic)
   dvpf_add_gtest(dvpf_estimator_nodes_test
     SOURCES test/params_test.cpp test/belief_tracker_node_test.cpp test/perception_node_test.cpp

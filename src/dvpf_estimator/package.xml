@@ -11,6 +11,7 @@
   <depend>dvpf_transport</depend>
   <depend>dvpf_transport_dds</depend>
   <depend>dvpf_node</depend>
+  <depend>dvpf_msg_codec</depend>
   <depend>yaml-cpp</depend>
   <depend>libpcl-dev</depend>
   <test_depend>gtest</test_depend>

@@ -14,7 +14,7 @@ dvpf_add_library(dvpf_io STATIC SOURCES ${DVPF_IO_SOURCES}
 include(CTest)
 if(BUILD_TESTING)
   set(DVPF_IO_TESTS demonstration_csv config section_file model_file policy_file log args stop_signal
-    json_writer progress real_flights yaml_reader)
+    json_writer progress real_flights yaml_reader demo_recorder)
   foreach(t ${DVPF_IO_TESTS})
     dvpf_add_gtest(dvpf_io_${t}_test SOURCES test/${t}_test.cpp LIBS dvpf_io)
     # Paths relative to this source tree (never an absolute machine path in git).

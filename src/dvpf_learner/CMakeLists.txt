@@ -6,9 +6,8 @@ dvpf_find_package(dvpf_core)
 dvpf_find_package(dvpf_io)
 dvpf_find_package(dvpf_transport)
 dvpf_find_package(dvpf_transport_dds)
-dvpf_find_package(dvpf_estimator)     # conversions (estimator::logic)
 dvpf_find_package(dvpf_node)          # common node main, YAML params, heartbeat
-dvpf_find_package(dvpf_planner)       # policy_field_codec (the agreed PolicyField layout)
+dvpf_find_package(dvpf_msg_codec)     # conversions, the agreed PolicyField layout
 dvpf_find_package(dvpf_hdf5)          # dvpf_learn export
 
 # The learning jobs as a library (no argument parsing, no files): tests call them directly.
@@ -24,7 +23,7 @@ dvpf_add_executable(dvpf_learn SOURCES src/main.cpp ${DVPF_LEARN_COMMANDS}
 # The learner service: the jobs behind DDS topics (no vendor code: the executable links the
 # factory, the unit tests the in-process transport).
 dvpf_add_library(dvpf_learner_service_lib STATIC NO_INSTALL SOURCES src/learner_service.cpp
-  PUBLIC dvpf_learner_lib dvpf_node::dvpf_node dvpf_estimator::logic dvpf_planner::logic
+  PUBLIC dvpf_learner_lib dvpf_node::dvpf_node dvpf_msg_codec::dvpf_msg_codec
          dvpf_transport::dvpf_transport)
 dvpf_add_executable(dvpf_learner_service SOURCES src/service_main.cpp
   LIBS dvpf_learner_service_lib dvpf_transport_dds::dvpf_transport_dds)

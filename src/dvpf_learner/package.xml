@@ -10,9 +10,8 @@
   <depend>dvpf_io</depend>
   <depend>dvpf_transport</depend>
   <depend>dvpf_transport_dds</depend>
-  <depend>dvpf_estimator</depend>
   <depend>dvpf_node</depend>
-  <depend>dvpf_planner</depend>
+  <depend>dvpf_msg_codec</depend>
   <test_depend>dvpf_sim</test_depend>
   <test_depend>gtest</test_depend>
   <export>

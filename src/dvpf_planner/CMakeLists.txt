@@ -2,15 +2,15 @@ cmake_minimum_required(VERSION 3.22)
 project(dvpf_planner VERSION 0.1.0 LANGUAGES CXX)
 find_package(dvpf_cmake REQUIRED)
 
-# The planner: pure decision logic (dvpf / vanilla / expert), policy-field codec, demonstration
-# recorder, the node (transport adapter), dvpf_planner and the latency probe
-# dvpf_command_latency.
+# The planner: pure decision logic (dvpf / vanilla / expert), the node (transport adapter),
+# dvpf_planner and the latency probe dvpf_command_latency. The policy-field codec and the
+# conversions come from dvpf_msg_codec, the demonstration recorder from dvpf_io.
 dvpf_find_package(dvpf_core)
 dvpf_find_package(dvpf_io)
 dvpf_find_package(dvpf_sim)
 dvpf_find_package(dvpf_transport)
 dvpf_find_package(dvpf_transport_dds)
-dvpf_find_package(dvpf_estimator)
+dvpf_find_package(dvpf_msg_codec)
 dvpf_find_package(dvpf_node)
 
 # The circle expert on dvpf_sim's CircleTrajectory (dvpf_sim stays a private dependency).
@@ -19,12 +19,12 @@ dvpf_add_library(dvpf_planner_circle EXPORT_NAME circle SOURCES src/circle_exper
 
 # Pure logic: no transport calls, no clock.
 dvpf_add_library(dvpf_planner_logic EXPORT_NAME logic
-  SOURCES src/planner.cpp src/policy_field_codec.cpp src/latency.cpp
-  PUBLIC dvpf_planner_circle dvpf_core::dvpf_core dvpf_estimator::logic)
+  SOURCES src/planner.cpp src/latency.cpp
+  PUBLIC dvpf_planner_circle dvpf_core::dvpf_core dvpf_msg_codec::dvpf_msg_codec)
 
-# The node, its parameters and the demonstration recorder.
+# The node and its parameters.
 dvpf_add_library(dvpf_planner_node EXPORT_NAME node
-  SOURCES src/params.cpp src/planner_node.cpp src/demo_recorder.cpp
+  SOURCES src/params.cpp src/planner_node.cpp
   PUBLIC dvpf_planner_logic dvpf_node::dvpf_node dvpf_io::dvpf_io)
 
 dvpf_add_executable(dvpf_planner SOURCES src/main.cpp
@@ -35,11 +35,10 @@ dvpf_add_executable(dvpf_command_latency SOURCES src/latency_main.cpp
 include(CTest)
 if(BUILD_TESTING)
   dvpf_add_gtest(dvpf_planner_logic_test
-    SOURCES test/planner_test.cpp test/policy_field_codec_test.cpp test/circle_expert_test.cpp
-            test/latency_test.cpp
+    SOURCES test/planner_test.cpp test/circle_expert_test.cpp test/latency_test.cpp
     LIBS dvpf_planner_logic)
   dvpf_add_gtest(dvpf_planner_node_test
-    SOURCES test/params_test.cpp test/planner_node_test.cpp test/demo_recorder_test.cpp
+    SOURCES test/params_test.cpp test/planner_node_test.cpp
     LIBS dvpf_planner_node)
   target_compile_definitions(dvpf_planner_node_test PRIVATE
     DVPF_PLANNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

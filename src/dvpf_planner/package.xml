@@ -11,7 +11,7 @@
   <depend>dvpf_sim</depend>
   <depend>dvpf_transport</depend>
   <depend>dvpf_transport_dds</depend>
-  <depend>dvpf_estimator</depend>
+  <depend>dvpf_msg_codec</depend>
   <depend>dvpf_node</depend>
   <test_depend>gtest</test_depend>
   <export>

@@ -2,10 +2,10 @@
 
 #include <exception>
 
-#include "dvpf/estimator/conversions.hpp"
-#include "dvpf/estimator/nominal_model.hpp"
+#include "dvpf/core/nominal_model.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/model_file.hpp"
+#include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/transport/topics.hpp"
 
 namespace dvpf::estimator {
@@ -18,7 +18,7 @@ constexpr std::uint64_t kLogFirst = 20;
 std::optional<core::DynamicsModel> initial_model(const BeliefTrackerParams& params) {
   if (!params.model_file.empty()) return io::load_dynamics_model(params.model_file);
   if (params.wait_for_model) return std::nullopt;
-  return nominal_dynamics_model(params.lattice, params.dt_s, params.nominal_move_probability);
+  return core::nominal_dynamics_model(params.lattice, params.dt_s, params.nominal_move_probability);
 }
 
 BeliefTrackerNode::BeliefTrackerNode(const BeliefTrackerParams& params,
@@ -92,7 +92,7 @@ void BeliefTrackerNode::on_rejected(const char* topic, const std::string& proble
 void BeliefTrackerNode::on_command(const msg::VelocityCommand& m) {
   std::lock_guard lock(mutex_);
   ++stats_.commands_received;
-  const core::Velocity4 v = to_velocity(m);
+  const core::Velocity4 v = msg_codec::to_velocity(m);
   if (tracker_ && !tracker_->on_command(m.header.stamp_ns, v)) {
     ++stats_.commands_rejected;
     return;
@@ -103,7 +103,7 @@ void BeliefTrackerNode::on_command(const msg::VelocityCommand& m) {
 void BeliefTrackerNode::on_model(const msg::TransitionModel& m) {
   core::DynamicsModel model;
   try {
-    model = to_dynamics_model(m);
+    model = msg_codec::to_dynamics_model(m);
   } catch (const std::exception& e) {
     on_rejected(topics::kTransitionModel, e.what());
     return;
@@ -136,7 +136,7 @@ void BeliefTrackerNode::on_pose(const msg::PoseStamped& m) {
     ++stats_.poses_received;
     if (!tracker_) return;
     const auto rejected_before = tracker_->counters().rejected_poses;
-    const bool stepped = tracker_->on_pose(m.header.stamp_ns, to_state(m));
+    const bool stepped = tracker_->on_pose(m.header.stamp_ns, msg_codec::to_state(m));
     if (tracker_->counters().rejected_poses != rejected_before) {
       ++stats_.poses_rejected;
       return;
@@ -148,10 +148,10 @@ void BeliefTrackerNode::on_pose(const msg::PoseStamped& m) {
     h.stamp_ns = m.header.stamp_ns;
     h.frame_id = params_.common.frame_id;
     const core::State4 mean = tracker_->mean();
-    belief = to_msg(tracker_->belief(), tracker_->lattice(), mean, h);
+    belief = msg_codec::to_msg(tracker_->belief(), tracker_->lattice(), mean, h);
     if (estimate_pub_) {
-      estimate = estimate_odometry(tracker_->belief(), tracker_->lattice(), mean, last_command_, h,
-                                   "base_link");
+      estimate = msg_codec::estimate_odometry(tracker_->belief(), tracker_->lattice(), mean,
+                                              last_command_, h, "base_link");
     }
   }
   const bool ok =

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "dvpf/estimator/conversions.hpp"
+#include "dvpf/msg_codec/conversions.hpp"
 
 namespace dvpf::estimator {
 
@@ -145,7 +145,7 @@ msg::VoxelGrid to_voxel_grid(const VoxelizeResult& result, const core::Lattice& 
                              const msg::Header& header) {
   msg::VoxelGrid g;
   g.header = header;
-  g.lattice = to_msg(lattice.spec());
+  g.lattice = msg_codec::to_msg(lattice.spec());
   g.indices.reserve(result.voxels.size());
   g.occupancy.reserve(result.voxels.size());
   for (const Voxel& v : result.voxels) {

@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "dvpf/estimator/conversions.hpp"
-#include "dvpf/estimator/nominal_model.hpp"
+#include "dvpf/core/nominal_model.hpp"
+#include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/transport/inprocess.hpp"
 #include "dvpf/transport/topics.hpp"
 
@@ -68,7 +68,7 @@ class BeliefTrackerNodeTest : public ::testing::Test {
 // Tests that poses at 100 Hz give one belief per filter step whose mean follows the pose and
 // whose stamp is the stamp of a pose.
 TEST_F(BeliefTrackerNodeTest, PublishesBeliefsAtTheFilterRate) {
-  start(nominal_dynamics_model(params_.lattice, params_.dt_s, 0.6));
+  start(core::nominal_dynamics_model(params_.lattice, params_.dt_s, 0.6));
   for (int k = 0; k <= 100; ++k) publish_pose(k * kPosePeriodNs, 0.01 * k, 0.2, 1.0, 0.1);
   const auto b = beliefs();
   // 1 s of poses at a 62.5 ms step: 16 or 17 beliefs.
@@ -85,7 +85,7 @@ TEST_F(BeliefTrackerNodeTest, PublishesBeliefsAtTheFilterRate) {
 
 // Tests that a NaN pose is rejected by the transport, counted and survived.
 TEST_F(BeliefTrackerNodeTest, SurvivesAndCountsNanPoses) {
-  start(nominal_dynamics_model(params_.lattice, params_.dt_s, 0.6));
+  start(core::nominal_dynamics_model(params_.lattice, params_.dt_s, 0.6));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   publish_pose(0, 0.0, 0.0, 1.0, 0.0);
   publish_pose(kPosePeriodNs, nan, 0.0, 1.0, 0.0);
@@ -100,7 +100,7 @@ TEST_F(BeliefTrackerNodeTest, SurvivesAndCountsNanPoses) {
 
 // Tests that time going backwards is rejected by the tracker and counted.
 TEST_F(BeliefTrackerNodeTest, CountsPosesGoingBackInTime) {
-  start(nominal_dynamics_model(params_.lattice, params_.dt_s, 0.6));
+  start(core::nominal_dynamics_model(params_.lattice, params_.dt_s, 0.6));
   publish_pose(10 * kPosePeriodNs, 0.0, 0.0, 1.0, 0.0);
   publish_pose(5 * kPosePeriodNs, 0.0, 0.0, 1.0, 0.0);
   EXPECT_EQ(node_->stats().poses_rejected, 1U);
@@ -114,13 +114,15 @@ TEST_F(BeliefTrackerNodeTest, WaitsForAModelAndRejectsBadModels) {
   EXPECT_TRUE(beliefs().empty());
   EXPECT_FALSE(node_->stats().has_model);
 
-  msg::TransitionModel bad = to_msg(nominal_dynamics_model(params_.lattice, 0.05, 0.5), 3);
+  msg::TransitionModel bad =
+      msg_codec::to_msg(core::nominal_dynamics_model(params_.lattice, 0.05, 0.5), 3);
   bad.kernels[5] = 0.7;  // kernel 0 sums to 1.7
   model_pub_->publish(bad);
   EXPECT_EQ(node_->stats().models_rejected, 1U);
   EXPECT_FALSE(node_->stats().has_model);
 
-  model_pub_->publish(to_msg(nominal_dynamics_model(params_.lattice, 0.05, 0.5), 4));
+  model_pub_->publish(
+      msg_codec::to_msg(core::nominal_dynamics_model(params_.lattice, 0.05, 0.5), 4));
   EXPECT_TRUE(node_->stats().has_model);
   EXPECT_EQ(node_->stats().model_version, 4U);
   for (int k = 20; k < 40; ++k) publish_pose(k * kPosePeriodNs, 0.0, 0.0, 1.0, 0.0);
@@ -129,10 +131,10 @@ TEST_F(BeliefTrackerNodeTest, WaitsForAModelAndRejectsBadModels) {
 
 // Tests that a model on another lattice replaces the lattice of the published belief.
 TEST_F(BeliefTrackerNodeTest, ModelOnAnotherLatticeChangesTheBelief) {
-  start(nominal_dynamics_model(params_.lattice, params_.dt_s, 0.6));
+  start(core::nominal_dynamics_model(params_.lattice, params_.dt_s, 0.6));
   core::LatticeSpec other = params_.lattice;
   other.x.bins = 20;
-  model_pub_->publish(to_msg(nominal_dynamics_model(other, params_.dt_s, 0.6), 9));
+  model_pub_->publish(msg_codec::to_msg(core::nominal_dynamics_model(other, params_.dt_s, 0.6), 9));
   for (int k = 0; k < 20; ++k) publish_pose(k * kPosePeriodNs, 0.0, 0.0, 1.0, 0.0);
   ASSERT_FALSE(beliefs().empty());
   EXPECT_EQ(beliefs().back().lattice.x_bins, 20);

@@ -6,7 +6,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include "dvpf/estimator/conversions.hpp"
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/io/io_error.hpp"
@@ -14,7 +13,8 @@
 #include "dvpf/io/model_file.hpp"
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/learner/transition_job.hpp"
-#include "dvpf/planner/policy_field_codec.hpp"
+#include "dvpf/msg_codec/conversions.hpp"
+#include "dvpf/msg_codec/policy_field_codec.hpp"
 #include "dvpf/transport/topics.hpp"
 
 namespace dvpf::learner {
@@ -397,7 +397,7 @@ msg::LearnerReply LearnerService::learn_transition(Job& job) {
   write_metrics_json(json, r, config);
   io::write_file_atomic(job.out("transition.json"), json.str());
   last_model_ = r.model;
-  msg::TransitionModel m = estimator::to_msg(r.model, ++model_version_);
+  msg::TransitionModel m = msg_codec::to_msg(r.model, ++model_version_);
   m.header.stamp_ns = wall_now_ns_();
   m.header.frame_id = params_.common.frame_id;
   model_pub_->publish(m);
@@ -569,13 +569,13 @@ void LearnerService::publish_field(const io::PolicyBundle& policy, core::PolicyK
   msg::Header header;
   header.stamp_ns = wall_now_ns_();
   header.frame_id = params_.common.frame_id;
-  planner::FieldParameters fp;
+  msg_codec::FieldParameters fp;
   fp.dt_s = policy.dynamics.dt_s;
   fp.temperature = policy.options.temperature;
   fp.speed_prior_weight = policy.speed.prior_weight;
   fp.scale = policy.dynamics.scale;
-  const msg::PolicyField m = planner::encode_policy_field(lattice, policy.tables(kind).q, &speed,
-                                                          ++field_version_, header, fp);
+  const msg::PolicyField m = msg_codec::encode_policy_field(lattice, policy.tables(kind).q, &speed,
+                                                            ++field_version_, header, fp);
   field_pub_->publish(m);
   {
     std::lock_guard lock(mutex_);

@@ -15,7 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "dvpf/learner/learner_service.hpp"
-#include "dvpf/planner/policy_field_codec.hpp"
+#include "dvpf/msg_codec/policy_field_codec.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
@@ -79,7 +79,7 @@ TEST(LearnerServiceDdsTest, ServesRequestsOverCycloneAndExitsOnSigterm) {
       EXPECT_TRUE(std::filesystem::exists(reply->result_path));
       const auto f = field->wait_take(std::chrono::seconds(10));
       ASSERT_TRUE(f.has_value());
-      EXPECT_EQ(planner::decode_policy_field(*f).lattice.x.bins, 17);
+      EXPECT_EQ(msg_codec::decode_policy_field(*f).lattice.x.bins, 17);
       req.kind = 42;
       reply = client.call(req, std::chrono::seconds(20));
       ASSERT_TRUE(reply.has_value());

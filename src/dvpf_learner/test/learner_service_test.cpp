@@ -12,9 +12,9 @@
 
 #include <gtest/gtest.h>
 
-#include "dvpf/estimator/conversions.hpp"
 #include "dvpf/io/policy_file.hpp"
-#include "dvpf/planner/policy_field_codec.hpp"
+#include "dvpf/msg_codec/conversions.hpp"
+#include "dvpf/msg_codec/policy_field_codec.hpp"
 #include "dvpf/transport/inprocess.hpp"
 #include "dvpf/transport/service.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -106,7 +106,7 @@ TEST_F(LearnerServiceTest, LearnsTransitionRewardAndPlans) {
       participant_->create_subscriber<msg::PolicyField>(topics::kPolicyField, topics::model_qos());
   const auto field = field_sub->take();
   ASSERT_TRUE(field.has_value());
-  const planner::DecodedPolicyField decoded = planner::decode_policy_field(*field);
+  const msg_codec::DecodedPolicyField decoded = msg_codec::decode_policy_field(*field);
   EXPECT_EQ(decoded.lattice, policy.dynamics.lattice);
   EXPECT_EQ(decoded.q, policy.dvpf.q);
   ASSERT_TRUE(decoded.has_speed_model());
@@ -126,7 +126,7 @@ TEST_F(LearnerServiceTest, LearnsTransitionRewardAndPlans) {
   EXPECT_EQ(metric(e, "field_version"), 2.0);
   const auto vanilla = field_sub->take();
   ASSERT_TRUE(vanilla.has_value());
-  EXPECT_EQ(planner::decode_policy_field(*vanilla).q, policy.vanilla.q);
+  EXPECT_EQ(msg_codec::decode_policy_field(*vanilla).q, policy.vanilla.q);
   EXPECT_EQ(service_->stats().succeeded, 3u);
 }
 

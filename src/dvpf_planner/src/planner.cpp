@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "dvpf/core/action_basis.hpp"
-#include "dvpf/estimator/conversions.hpp"
+#include "dvpf/msg_codec/conversions.hpp"
 
 namespace dvpf::planner {
 namespace {
@@ -66,12 +66,12 @@ Planner::~Planner() = default;
 Planner::Planner(Planner&&) noexcept = default;
 Planner& Planner::operator=(Planner&&) noexcept = default;
 
-void Planner::set_policy_field(const DecodedPolicyField& f) {
+void Planner::set_policy_field(const msg_codec::DecodedPolicyField& f) {
   try {
     auto lattice = std::make_unique<core::Lattice>(f.lattice);
     // The field's own run-time parameters win over the planner's (they are what it was
     // learned with); a field without them uses the planner's.
-    const FieldParameters& fp = f.parameters;
+    const msg_codec::FieldParameters& fp = f.parameters;
     const double dt_s = fp.dt_s > 0.0 ? fp.dt_s : options_.dt_s;
     const double prior =
         fp.speed_prior_weight > 0.0 ? fp.speed_prior_weight : options_.speed_prior_weight;
@@ -182,8 +182,8 @@ std::optional<core::Velocity4> Planner::decide_belief(std::int64_t t_ns,
   if (options_.mode != PlannerMode::kDvpf || !field_) return shape(t_ns, decide_raw(t_ns, mean));
   core::SparseBelief belief;
   try {
-    belief = estimator::to_core_belief(b, *field_lattice_);
-  } catch (const estimator::ConversionError&) {
+    belief = msg_codec::to_core_belief(b, *field_lattice_);
+  } catch (const msg_codec::ConversionError&) {
     ++counters_.belief_fallbacks;
     return shape(t_ns, decide_raw(t_ns, mean));
   }

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <exception>
 
-#include "dvpf/estimator/conversions.hpp"
 #include "dvpf/io/log.hpp"
+#include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/transport/topics.hpp"
 
 namespace dvpf::planner {
@@ -19,7 +19,7 @@ PlannerNode::PlannerNode(const PlannerParams& params, transport::Participant& pa
       min_period_ns_(static_cast<std::int64_t>(0.9e9 / params.control_rate_hz)),
       planner_(params.planner) {
   if (params_.planner.mode == PlannerMode::kExpert && !params_.demo_file.empty()) {
-    recorder_ = std::make_unique<DemoRecorder>(params_.demo_file);
+    recorder_ = std::make_unique<io::DemoRecorder>(params_.demo_file);
   }
   command_pub_ = participant.create_publisher<msg::VelocityCommand>(topics::kVelocityCommand,
                                                                     topics::command_qos());
@@ -91,9 +91,9 @@ void PlannerNode::on_rejected(const std::string& topic, const std::string& probl
 }
 
 void PlannerNode::on_field(const msg::PolicyField& m) {
-  DecodedPolicyField f;
+  msg_codec::DecodedPolicyField f;
   try {
-    f = decode_policy_field(m);
+    f = msg_codec::decode_policy_field(m);
   } catch (const std::exception& e) {
     on_rejected(topics::kPolicyField, e.what());
     return;
@@ -161,7 +161,7 @@ void PlannerNode::on_pose(const msg::PoseStamped& m) {
     std::lock_guard lock(mutex_);
     ++stats_.inputs_received;
     if (throttled(m.header.stamp_ns)) return;
-    const core::State4 s = estimator::to_state(m);
+    const core::State4 s = msg_codec::to_state(m);
     v = planner_.decide_state(m.header.stamp_ns, s);
     decide(m.header.stamp_ns, s, v);
   }

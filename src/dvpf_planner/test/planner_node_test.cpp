@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "dvpf/estimator/conversions.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
+#include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/transport/inprocess.hpp"
 #include "dvpf/transport/topics.hpp"
 #include "test_fields.hpp"
@@ -90,21 +90,22 @@ TEST_F(PlannerNodeTest, DvpfUsesTheFieldAndSurvivesBadMessages) {
     const core::State4 s(0.0, 0.0, 1.0, 0.0);
     msg::Header h;
     h.stamp_ns = t_ns;
-    return estimator::to_msg(core::SparseBelief::from_memberships(l.memberships(s)), l, s, h);
+    return msg_codec::to_msg(core::SparseBelief::from_memberships(l.memberships(s)), l, s, h);
   };
   belief_pub_->publish(belief(0));
   EXPECT_TRUE(commands().empty());
   EXPECT_EQ(node_->stats().planner.waiting_for_field, 1U);
 
   msg::PolicyField bad;
-  bad.lattice = estimator::to_msg(spec);
+  bad.lattice = msg_codec::to_msg(spec);
   bad.values_per_cell = 3;
   bad.values.assign(l.size() * 3, 0.0F);
   field_pub_->publish(bad);
   EXPECT_EQ(node_->stats().fields_rejected, 1U);
 
-  const DecodedPolicyField f = testing::prefer_action(spec, static_cast<int>(core::Action::kPosY));
-  field_pub_->publish(encode_policy_field(l, f.q, nullptr, 5));
+  const msg_codec::DecodedPolicyField f =
+      testing::prefer_action(spec, static_cast<int>(core::Action::kPosY));
+  field_pub_->publish(msg_codec::encode_policy_field(l, f.q, nullptr, 5));
   EXPECT_EQ(node_->stats().field_version, 5U);
 
   msg::SparseBelief inconsistent = belief(100'000'000);
@@ -134,10 +135,11 @@ TEST_F(PlannerNodeTest, ShapesCommandsToTheLimitsTheVehicleAdvertises) {
     const core::State4 s(0.0, 0.0, 1.0, 0.0);
     msg::Header h;
     h.stamp_ns = t_ns;
-    return estimator::to_msg(core::SparseBelief::from_memberships(l.memberships(s)), l, s, h);
+    return msg_codec::to_msg(core::SparseBelief::from_memberships(l.memberships(s)), l, s, h);
   };
-  const DecodedPolicyField f = testing::prefer_action(spec, static_cast<int>(core::Action::kPosY));
-  field_pub_->publish(encode_policy_field(l, f.q, nullptr, 5));
+  const msg_codec::DecodedPolicyField f =
+      testing::prefer_action(spec, static_cast<int>(core::Action::kPosY));
+  field_pub_->publish(msg_codec::encode_policy_field(l, f.q, nullptr, 5));
   belief_pub_->publish(belief(0));
   auto c = commands();
   ASSERT_EQ(c.size(), 1U);

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dvpf/estimator/conversions.hpp"
+#include "dvpf/msg_codec/conversions.hpp"
 #include "test_fields.hpp"
 
 namespace dvpf::planner {
@@ -19,7 +19,7 @@ constexpr double kTol = 1e-9;
 msg::SparseBelief belief_at(const core::LatticeSpec& spec, const core::State4& s) {
   const core::Lattice l(spec);
   const core::SparseBelief b = core::SparseBelief::from_memberships(l.memberships(s));
-  return estimator::to_msg(b, l, s, {});
+  return msg_codec::to_msg(b, l, s, {});
 }
 
 // Tests that dvpf mode waits (counted) until a field is installed.
@@ -83,7 +83,8 @@ TEST(PlannerTest, FieldParametersOverrideThePlannersOwn) {
   o.dt_s = 1.0;           // one scaled unit = one 0.5 m cell per second
   o.fallback_scaled_speed = 1.0;
   Planner p(o);
-  DecodedPolicyField f = prefer_action(small_spec(), static_cast<int>(core::Action::kPosX));
+  msg_codec::DecodedPolicyField f =
+      prefer_action(small_spec(), static_cast<int>(core::Action::kPosX));
   const std::size_t cells = core::Lattice(small_spec()).size();
   for (std::size_t s = 0; s < cells; ++s)
     f.q[static_cast<std::size_t>(core::Action::kPosY) * cells + s] = 0.5F;
@@ -137,7 +138,7 @@ TEST(PlannerTest, RejectsBadInputsAndFields) {
   b.mean_x_m = nan;
   EXPECT_FALSE(p.decide_belief(0, b).has_value());
   EXPECT_EQ(p.counters().bad_inputs, 2U);
-  DecodedPolicyField bad = prefer_action(small_spec(), 0);
+  msg_codec::DecodedPolicyField bad = prefer_action(small_spec(), 0);
   bad.q.pop_back();
   EXPECT_THROW(p.set_policy_field(bad), std::invalid_argument);
   EXPECT_EQ(p.counters().fields_rejected, 1U);

@@ -5,7 +5,7 @@
 
 #include "dvpf/core/action_basis.hpp"
 #include "dvpf/core/lattice.hpp"
-#include "dvpf/planner/policy_field_codec.hpp"
+#include "dvpf/msg_codec/policy_field_codec.hpp"
 
 namespace dvpf::planner::testing {
 
@@ -19,9 +19,9 @@ inline core::LatticeSpec small_spec() {
 }
 
 /// Q = 1 for action `best` and 0 for the others, in every cell.
-inline DecodedPolicyField prefer_action(const core::LatticeSpec& spec, int best) {
+inline msg_codec::DecodedPolicyField prefer_action(const core::LatticeSpec& spec, int best) {
   const core::Lattice l(spec);
-  DecodedPolicyField f;
+  msg_codec::DecodedPolicyField f;
   f.lattice = spec;
   f.version = 1;
   f.q.assign(l.size() * core::kNumActions, 0.0F);

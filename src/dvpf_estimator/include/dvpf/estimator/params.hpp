@@ -10,7 +10,7 @@
 //   points_for_full: 4      # points for occupancy 1
 // Belief tracker:
 //   model_file: ""          # DVPF-TRANSITION used until a TransitionModel message arrives
-//   nominal_move_probability: 0.6   # the model when there is no file (nominal_model.hpp)
+//   nominal_move_probability: 0.6   # the model when there is no file (core/nominal_model.hpp)
 //   wait_for_model: false   # true: no belief until a model file or message
 //   publish_estimate: true  # msg::Odometry of the belief mean on topics::kEstimate
 //   tracker: {observation_cell_fraction: 0.35, gate_sigma: 5.0, prune_threshold: 1e-10,

@@ -50,8 +50,8 @@
 //   "reward vanilla", "evaluate"; fraction of the whole request, iteration = epoch, loss).
 // - topics::kTransitionModel (msg::TransitionModel, latched model QoS): kernels as
 //   probabilities, version = 1, 2, ... per model published.
-// - topics::kPolicyField (msg::PolicyField, latched model QoS), the layout of dvpf_planner
-//   (planner/policy_field_codec.hpp, version 1), encoded with planner::encode_policy_field:
+// - topics::kPolicyField (msg::PolicyField, latched model QoS), the layout of dvpf_msg_codec
+//   (msg_codec/policy_field_codec.hpp, version 1), encoded with msg_codec::encode_policy_field:
 //     values[cell * 10 + k], cell = flat 4D lattice index (core::Lattice, x innermost);
 //     k = 0..7 Q(cell, a_k) for +x -x +y -y +z -z +yaw -yaw (the chosen policy's Q),
 //     k = 8 speed-model weight[cell], k = 9 speed-model weighted_speed[cell];

@@ -29,9 +29,9 @@
 #include "dvpf/core/lattice.hpp"
 #include "dvpf/core/qmdp_policy.hpp"
 #include "dvpf/core/vehicle_limits.hpp"
+#include "dvpf/msg_codec/policy_field_codec.hpp"
 #include "dvpf/planner/circle_expert.hpp"
 #include "dvpf/planner/input_gate.hpp"
-#include "dvpf/planner/policy_field_codec.hpp"
 
 namespace dvpf::planner {
 
@@ -44,7 +44,7 @@ struct PlannerOptions {
   PlannerMode mode = PlannerMode::kDvpf;
   /// Softmax temperature of the DVPF action memberships (> 0). temperature, dt_s and
   /// speed_prior_weight apply only to fields that do not carry their own (the learner
-  /// service's fields carry them, and the action scale: see FieldParameters).
+  /// service's fields carry them, and the action scale: see msg_codec::FieldParameters).
   double temperature = 1.0;
   double min_direction_l1 = 1e-3;
   /// Vanilla: scaled L1 speed (1 = one lattice cell per filter step); <= 0: the speed model's
@@ -93,7 +93,7 @@ class Planner {
 
   /// Installs a policy field (dvpf / vanilla). Throws std::invalid_argument (the field is
   /// counted as rejected and the previous one kept).
-  void set_policy_field(const DecodedPolicyField& field);
+  void set_policy_field(const msg_codec::DecodedPolicyField& field);
   bool has_policy_field() const { return field_ != nullptr; }
   std::uint64_t field_version() const { return field_version_; }
 

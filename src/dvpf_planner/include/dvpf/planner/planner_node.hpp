@@ -19,8 +19,8 @@
 #include <optional>
 #include <string>
 
+#include "dvpf/io/demo_recorder.hpp"
 #include "dvpf/msg/messages.hpp"
-#include "dvpf/planner/demo_recorder.hpp"
 #include "dvpf/planner/params.hpp"
 #include "dvpf/planner/planner.hpp"
 #include "dvpf/transport/participant.hpp"
@@ -72,7 +72,7 @@ class PlannerNode {
   std::int64_t min_period_ns_;
   mutable std::mutex mutex_;
   Planner planner_;
-  std::unique_ptr<DemoRecorder> recorder_;
+  std::unique_ptr<io::DemoRecorder> recorder_;
   std::optional<std::int64_t> last_command_ns_;
   PlannerNodeStats stats_;
   std::uint64_t logged_ = 0;

@@ -1,4 +1,4 @@
-// Writes the demonstrations the planner flies (expert mode) as demonstration CSV
+// Writes a demonstration as it is flown (the planner's expert mode) as demonstration CSV
 // (dvpf/io/demonstration_csv.hpp): header `t,x,y,z,yaw,vx,vy,vz,yaw_rate`, one row per
 // command: t in seconds since the first row, the observed state the command was computed from
 // and the commanded velocity (world frame). Rows are flushed as they are written, so a killed
@@ -13,7 +13,7 @@
 
 #include "dvpf/core/lattice.hpp"
 
-namespace dvpf::planner {
+namespace dvpf::io {
 
 inline constexpr const char* kDemoCsvHeader = "t,x,y,z,yaw,vx,vy,vz,yaw_rate";
 
@@ -41,4 +41,4 @@ class DemoRecorder {
   std::uint64_t skipped_ = 0;
 };
 
-}  // namespace dvpf::planner
+}  // namespace dvpf::io

@@ -11,7 +11,7 @@
 #include "dvpf/core/transition_model.hpp"
 #include "dvpf/msg/messages.hpp"
 
-namespace dvpf::estimator {
+namespace dvpf::msg_codec {
 
 /// A message that cannot become a core value (the message names the field and the value).
 class ConversionError : public std::invalid_argument {
@@ -51,4 +51,4 @@ msg::Odometry estimate_odometry(const core::SparseBelief& belief, const core::La
                                 const core::State4& mean, const core::Velocity4& velocity,
                                 const msg::Header& header, const std::string& child_frame_id);
 
-}  // namespace dvpf::estimator
+}  // namespace dvpf::msg_codec

@@ -1,4 +1,4 @@
-#include "dvpf/planner/demo_recorder.hpp"
+#include "dvpf/io/demo_recorder.hpp"
 
 #include <unistd.h>
 #include <filesystem>
@@ -7,7 +7,7 @@
 
 #include "dvpf/io/demonstration_csv.hpp"
 
-namespace dvpf::planner {
+namespace dvpf::io {
 namespace {
 
 // Tests that the recorded file is a demonstration CSV that dvpf_io reads back exactly.
@@ -24,7 +24,7 @@ TEST(DemoRecorderTest, WritesReadableDemonstrationCsv) {
     EXPECT_EQ(r.rows(), 10U);
     EXPECT_EQ(r.skipped(), 1U);
   }
-  const io::RawTrajectory raw = io::read_demonstration_csv(path);
+  const RawTrajectory raw = read_demonstration_csv(path);
   ASSERT_EQ(raw.t_s.size(), 10U);
   EXPECT_DOUBLE_EQ(raw.t_s[0], 0.0);
   EXPECT_NEAR(raw.t_s[9], 0.09, 1e-9);
@@ -35,4 +35,4 @@ TEST(DemoRecorderTest, WritesReadableDemonstrationCsv) {
 }
 
 }  // namespace
-}  // namespace dvpf::planner
+}  // namespace dvpf::io

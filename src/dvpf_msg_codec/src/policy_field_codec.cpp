@@ -1,16 +1,16 @@
-#include "dvpf/planner/policy_field_codec.hpp"
+#include "dvpf/msg_codec/policy_field_codec.hpp"
 
 #include <cmath>
 #include <string>
 
 #include "dvpf/core/action_basis.hpp"
-#include "dvpf/estimator/conversions.hpp"
+#include "dvpf/msg_codec/conversions.hpp"
 
-namespace dvpf::planner {
+namespace dvpf::msg_codec {
 
 DecodedPolicyField decode_policy_field(const msg::PolicyField& m) {
   DecodedPolicyField d;
-  d.lattice = estimator::to_core(m.lattice);
+  d.lattice = to_core(m.lattice);
   d.version = m.version;
   std::size_t cells = 0;
   try {
@@ -88,7 +88,7 @@ msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<con
   }
   msg::PolicyField m;
   m.header = header;
-  m.lattice = estimator::to_msg(lattice.spec());
+  m.lattice = to_msg(lattice.spec());
   m.version = version;
   m.values_per_cell = speed != nullptr ? kValuesPerCellWithSpeed : kValuesPerCellQOnly;
   m.dt_s = parameters.dt_s;
@@ -110,4 +110,4 @@ msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<con
   return m;
 }
 
-}  // namespace dvpf::planner
+}  // namespace dvpf::msg_codec

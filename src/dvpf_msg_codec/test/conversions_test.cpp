@@ -1,12 +1,12 @@
-#include "dvpf/estimator/conversions.hpp"
+#include "dvpf/msg_codec/conversions.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "dvpf/estimator/nominal_model.hpp"
+#include "dvpf/core/nominal_model.hpp"
 
-namespace dvpf::estimator {
+namespace dvpf::msg_codec {
 namespace {
 
 core::LatticeSpec small_spec() {
@@ -20,7 +20,7 @@ core::LatticeSpec small_spec() {
 
 // Tests that a dynamics model survives model -> message -> model.
 TEST(ConversionsTest, TransitionModelRoundTrips) {
-  const core::DynamicsModel m = nominal_dynamics_model(small_spec(), 0.1, 0.7);
+  const core::DynamicsModel m = core::nominal_dynamics_model(small_spec(), 0.1, 0.7);
   const msg::TransitionModel msg = to_msg(m, 7);
   EXPECT_EQ(msg.version, 7U);
   const core::DynamicsModel back = to_dynamics_model(msg);
@@ -36,7 +36,7 @@ TEST(ConversionsTest, TransitionModelRoundTrips) {
 
 // Tests that a kernel that is not a distribution, a bad dt or a bad lattice is refused.
 TEST(ConversionsTest, TransitionModelRejectsBadContent) {
-  msg::TransitionModel m = to_msg(nominal_dynamics_model(small_spec(), 0.1, 0.5), 1);
+  msg::TransitionModel m = to_msg(core::nominal_dynamics_model(small_spec(), 0.1, 0.5), 1);
   msg::TransitionModel bad = m;
   bad.kernels[0] += 0.5;
   EXPECT_THROW(to_dynamics_model(bad), ConversionError);
@@ -109,4 +109,4 @@ TEST(ConversionsTest, EstimateOdometryHasMeanAndCovariance) {
 }
 
 }  // namespace
-}  // namespace dvpf::estimator
+}  // namespace dvpf::msg_codec

@@ -1,4 +1,4 @@
-#include "dvpf/estimator/conversions.hpp"
+#include "dvpf/msg_codec/conversions.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "dvpf/core/action_basis.hpp"
 
-namespace dvpf::estimator {
+namespace dvpf::msg_codec {
 namespace {
 
 template <class... Args>
@@ -161,4 +161,4 @@ msg::Odometry estimate_odometry(const core::SparseBelief& belief, const core::La
   return o;
 }
 
-}  // namespace dvpf::estimator
+}  // namespace dvpf::msg_codec

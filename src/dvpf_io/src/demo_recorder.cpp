@@ -1,9 +1,9 @@
-#include "dvpf/planner/demo_recorder.hpp"
+#include "dvpf/io/demo_recorder.hpp"
 
 #include <cstdio>
 #include <stdexcept>
 
-namespace dvpf::planner {
+namespace dvpf::io {
 
 std::string format_demo_row(double t_s, const core::State4& s, const core::Velocity4& v) {
   char buf[512];
@@ -38,4 +38,4 @@ bool DemoRecorder::add(std::int64_t t_ns, const core::State4& state, const core:
   return true;
 }
 
-}  // namespace dvpf::planner
+}  // namespace dvpf::io

@@ -26,7 +26,7 @@
 #include "dvpf/core/qmdp_policy.hpp"
 #include "dvpf/msg/messages.hpp"
 
-namespace dvpf::planner {
+namespace dvpf::msg_codec {
 
 inline constexpr std::uint32_t kValuesPerCellQOnly = 8;
 inline constexpr std::uint32_t kValuesPerCellWithSpeed = 10;
@@ -72,4 +72,4 @@ msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<con
                                      const msg::Header& header = {},
                                      const FieldParameters& parameters = {});
 
-}  // namespace dvpf::planner
+}  // namespace dvpf::msg_codec

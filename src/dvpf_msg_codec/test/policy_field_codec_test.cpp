@@ -1,18 +1,28 @@
-#include "dvpf/planner/policy_field_codec.hpp"
+#include "dvpf/msg_codec/policy_field_codec.hpp"
 
 #include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
 
-#include "test_fields.hpp"
+#include "dvpf/core/action_basis.hpp"
+#include "dvpf/core/lattice.hpp"
 
-namespace dvpf::planner {
+namespace dvpf::msg_codec {
 namespace {
+
+core::LatticeSpec small_spec() {
+  core::LatticeSpec s;
+  s.x = {-2.0, 2.0, 9};  // 0.5 m cells
+  s.y = {-2.0, 2.0, 9};
+  s.z = {0.0, 2.0, 5};
+  s.yaw_bins = 4;
+  return s;
+}
 
 // Tests that Q and the speed model survive encode -> decode (cell-major <-> action-major).
 TEST(PolicyFieldCodecTest, RoundTripsQAndSpeedModel) {
-  const core::Lattice l(testing::small_spec());
+  const core::Lattice l(small_spec());
   std::vector<float> q(l.size() * core::kNumActions);
   for (std::size_t i = 0; i < q.size(); ++i) q[i] = static_cast<float>(i % 97) * 0.25F;
   std::vector<double> w(l.size()), ws(l.size());
@@ -41,7 +51,7 @@ TEST(PolicyFieldCodecTest, RoundTripsQAndSpeedModel) {
 
 // Tests that the run-time parameters travel with the field, and that bad ones are refused.
 TEST(PolicyFieldCodecTest, CarriesTheRunTimeParameters) {
-  const core::Lattice l(testing::small_spec());
+  const core::Lattice l(small_spec());
   const std::vector<float> q(l.size() * core::kNumActions, 1.0F);
   EXPECT_FALSE(decode_policy_field(encode_policy_field(l, q, nullptr, 1)).parameters.has_scale());
   FieldParameters fp;
@@ -75,7 +85,7 @@ TEST(PolicyFieldCodecTest, CarriesTheRunTimeParameters) {
 
 // Tests that fields outside the agreed layout are refused with the problem named.
 TEST(PolicyFieldCodecTest, RejectsFieldsOutsideTheLayout) {
-  const core::Lattice l(testing::small_spec());
+  const core::Lattice l(small_spec());
   const std::vector<float> q(l.size() * core::kNumActions, 1.0F);
   msg::PolicyField m = encode_policy_field(l, q, nullptr, 1);
   msg::PolicyField bad = m;
@@ -92,4 +102,4 @@ TEST(PolicyFieldCodecTest, RejectsFieldsOutsideTheLayout) {
 }
 
 }  // namespace
-}  // namespace dvpf::planner
+}  // namespace dvpf::msg_codec
