@@ -49,7 +49,7 @@ base="$(cd "$base" && pwd)"
 bin() { echo "$base/$1/bin/$2"; }
 for b in "dvpf_transport dvpf_domain_lease" "dvpf_vehicle_link dvpf_vehicle_link" \
          "dvpf_estimator dvpf_belief_tracker" "dvpf_estimator dvpf_perception" \
-         "dvpf_planner dvpf_planner" "dvpf_planner dvpf_command_latency" \
+         "dvpf_planner dvpf_planner" "dvpf_latency dvpf_command_latency" \
          "dvpf_learner dvpf_learner_service" "dvpf_learner dvpf_learner_client" \
          "dvpf_sim dvpf_sim" "dvpf_topic dvpf_topic"; do
   # shellcheck disable=SC2086
@@ -151,7 +151,7 @@ while [ $(( $(date +%s) - t0 )) -lt "$duration" ]; do
   secs=$(( left < window ? left : window ))
   [ "$secs" -ge 5 ] || break
   # The latency probe runs the whole window; retraining requests go out meanwhile.
-  "$(bin dvpf_planner dvpf_command_latency)" --domain-id "$dom" --duration-s "$secs" \
+  "$(bin dvpf_latency dvpf_command_latency)" --domain-id "$dom" --duration-s "$secs" \
     > "$out/latency_$w.log" 2>&1 &
   probe=$!
   while kill -0 "$probe" 2>/dev/null; do

@@ -31,6 +31,7 @@ if(BUILD_TESTING)
   find_package(dvpf_estimator QUIET)
   find_package(dvpf_planner QUIET)
   find_package(dvpf_learner QUIET)
+  find_package(dvpf_latency QUIET)
   include(closed_loop/closed_loop_tests.cmake)
   # Two hosts (network namespaces) with a deployment file: two_host/.
   find_package(dvpf_launch QUIET)

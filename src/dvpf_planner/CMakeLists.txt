@@ -2,9 +2,9 @@ cmake_minimum_required(VERSION 3.22)
 project(dvpf_planner VERSION 0.1.0 LANGUAGES CXX)
 find_package(dvpf_cmake REQUIRED)
 
-# The planner: pure decision logic (dvpf / vanilla / expert), the node (transport adapter),
-# dvpf_planner and the latency probe dvpf_command_latency. The policy-field codec and the
-# conversions come from dvpf_msg_codec, the demonstration recorder from dvpf_io.
+# The planner: pure decision logic (dvpf / vanilla / expert), the node (transport adapter) and
+# dvpf_planner. The policy-field codec and the conversions come from dvpf_msg_codec, the
+# demonstration recorder from dvpf_io; the latency probe is dvpf_latency.
 dvpf_find_package(dvpf_core)
 dvpf_find_package(dvpf_io)
 dvpf_find_package(dvpf_sim)
@@ -19,7 +19,7 @@ dvpf_add_library(dvpf_planner_circle EXPORT_NAME circle SOURCES src/circle_exper
 
 # Pure logic: no transport calls, no clock.
 dvpf_add_library(dvpf_planner_logic EXPORT_NAME logic
-  SOURCES src/planner.cpp src/latency.cpp
+  SOURCES src/planner.cpp
   PUBLIC dvpf_planner_circle dvpf_core::dvpf_core dvpf_msg_codec::dvpf_msg_codec)
 
 # The node and its parameters.
@@ -29,13 +29,11 @@ dvpf_add_library(dvpf_planner_node EXPORT_NAME node
 
 dvpf_add_executable(dvpf_planner SOURCES src/main.cpp
   LIBS dvpf_planner_node dvpf_transport_dds::dvpf_transport_dds)
-dvpf_add_executable(dvpf_command_latency SOURCES src/latency_main.cpp
-  LIBS dvpf_planner_node dvpf_transport_dds::dvpf_transport_dds)
 
 include(CTest)
 if(BUILD_TESTING)
   dvpf_add_gtest(dvpf_planner_logic_test
-    SOURCES test/planner_test.cpp test/circle_expert_test.cpp test/latency_test.cpp
+    SOURCES test/planner_test.cpp test/circle_expert_test.cpp
     LIBS dvpf_planner_logic)
   dvpf_add_gtest(dvpf_planner_node_test
     SOURCES test/params_test.cpp test/planner_node_test.cpp
@@ -43,7 +41,6 @@ if(BUILD_TESTING)
   target_compile_definitions(dvpf_planner_node_test PRIVATE
     DVPF_PLANNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_test(NAME dvpf_planner_help COMMAND dvpf_planner --help)
-  add_test(NAME dvpf_command_latency_help COMMAND dvpf_command_latency --help)
   add_test(NAME dvpf_planner_default_params COMMAND dvpf_planner
     --params ${CMAKE_CURRENT_SOURCE_DIR}/config/planner.yaml --print-params)
   add_test(NAME dvpf_planner_expert_params COMMAND dvpf_planner

@@ -19,8 +19,8 @@
 #include "../common/node_process.hpp"
 #include "dvpf/core/path_metrics.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
+#include "dvpf/latency/latency.hpp"
 #include "dvpf/planner/circle_expert.hpp"
-#include "dvpf/planner/latency.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
@@ -273,7 +273,7 @@ TEST_F(ClosedLoopTest, ExpertFliesCircleAndEstimateFollowsVehicle) {
     }
   });
   ASSERT_GT(err_m.size(), 100U) << "too few estimates matched to poses";
-  const planner::LatencySummary s = planner::summarize_latencies(err_m);  // same percentiles
+  const latency::LatencySummary s = latency::summarize_latencies(err_m);  // same percentiles
   std::cout << "[measured] estimate - pose position error: median " << s.median_us << " m, p99 "
             << s.p99_us << " m, max " << s.max_us << " m; yaw max " << worst_yaw << " rad over "
             << s.samples << " estimates\n";

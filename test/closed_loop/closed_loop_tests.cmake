@@ -7,14 +7,16 @@
 include_guard(GLOBAL)
 set(_DVPF_CL_DIR ${CMAKE_CURRENT_LIST_DIR})
 
-if(NOT dvpf_vehicle_link_FOUND OR NOT dvpf_estimator_FOUND OR NOT dvpf_planner_FOUND)
-  message(STATUS "closed_loop tests skipped: dvpf_vehicle_link, dvpf_estimator or dvpf_planner not found")
+if(NOT dvpf_vehicle_link_FOUND OR NOT dvpf_estimator_FOUND OR NOT dvpf_planner_FOUND
+   OR NOT dvpf_latency_FOUND)
+  message(STATUS "closed_loop tests skipped: dvpf_vehicle_link, dvpf_estimator, dvpf_planner or "
+                 "dvpf_latency not found")
   return()
 endif()
 
 dvpf_add_gtest(dvpf_closed_loop_test
   SOURCES ${_DVPF_CL_DIR}/closed_loop_test.cpp
-  LIBS dvpf_planner::node dvpf_transport::dvpf_transport
+  LIBS dvpf_planner::node dvpf_latency::dvpf_latency dvpf_transport::dvpf_transport
        dvpf_transport_dds::dvpf_transport_dds)
 target_compile_definitions(dvpf_closed_loop_test PRIVATE
   DVPF_VEHICLE_LINK_EXE="${dvpf_vehicle_link_EXECUTABLE}"

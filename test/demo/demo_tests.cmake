@@ -10,7 +10,7 @@ add_test(NAME dvpf_demo_flight_metrics_test
   COMMAND /usr/bin/python3 ${_DVPF_DEMO_DIR}/flight_metrics_test.py --root ${_DVPF_REPO})
 
 foreach(_pkg dvpf_launch dvpf_sim dvpf_vehicle_link dvpf_estimator dvpf_planner dvpf_learner
-             dvpf_topic)
+             dvpf_topic dvpf_latency)
   if(NOT ${_pkg}_FOUND)
     message(STATUS "demo end-to-end test skipped: ${_pkg} not found")
     return()

@@ -5,7 +5,8 @@
 # Included by test/CMakeLists.txt; skipped (with a message) when a package it runs is missing.
 include_guard(GLOBAL)
 get_filename_component(_DVPF_SOAK_REPO ${CMAKE_CURRENT_LIST_DIR}/../.. ABSOLUTE)
-foreach(_pkg dvpf_sim dvpf_vehicle_link dvpf_estimator dvpf_planner dvpf_learner dvpf_topic)
+foreach(_pkg dvpf_sim dvpf_vehicle_link dvpf_estimator dvpf_planner dvpf_learner dvpf_topic
+             dvpf_latency)
   if(NOT ${_pkg}_FOUND)
     message(STATUS "soak test skipped: ${_pkg} not found")
     return()

@@ -5,7 +5,7 @@
 // topics::kPose (sensor QoS); publishes topics::kVelocityCommand (command QoS) for each input,
 // at most control_rate_hz. Every command's header.stamp_ns is the stamp of the input it was
 // computed from (the belief's stamp is the stamp of the pose it corrected with), so
-// pose -> command latency can be measured end to end (dvpf_command_latency).
+// pose -> command latency can be measured end to end (dvpf_latency's dvpf_command_latency).
 //
 // Threading: the decision runs in the input callback (one mutex guards the planner); a policy
 // field is decoded outside the mutex and swapped in. Bad messages never throw: invalid

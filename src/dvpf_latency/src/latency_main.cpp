@@ -12,13 +12,13 @@
 
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
+#include "dvpf/latency/latency.hpp"
 #include "dvpf/node/node_support.hpp"
-#include "dvpf/planner/latency.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/topics.hpp"
 
 namespace node = dvpf::node;
-namespace pl = dvpf::planner;
+namespace lat = dvpf::latency;
 
 namespace {
 std::int64_t steady_ns() {
@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
         const auto popts = cl.participant_options(common);
         auto participant = dvpf::transport::make_participant(popts);
         std::mutex mutex;
-        pl::LatencyMatcher matcher;
+        lat::LatencyMatcher matcher;
         const std::int64_t start_ns = steady_ns();
         const auto warm = static_cast<std::int64_t>(warmup_s * 1e9);
         std::uint64_t poses = 0;
@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
           }
         }
         std::lock_guard lock(mutex);
-        const pl::LatencySummary s = pl::summarize_latencies(matcher.latencies_us());
+        const lat::LatencySummary s = lat::summarize_latencies(matcher.latencies_us());
         std::printf(
             "pose->command latency (%s, domain %d): samples %zu, median %.1f us, p90 %.1f us, "
             "p99 %.1f us, min %.1f us, max %.1f us; poses %llu, unmatched commands %llu\n",

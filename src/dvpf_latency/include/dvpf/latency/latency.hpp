@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace dvpf::planner {
+namespace dvpf::latency {
 
 struct LatencySummary {
   std::size_t samples = 0;
@@ -44,4 +44,4 @@ class LatencyMatcher {
   std::uint64_t duplicates_ = 0;
 };
 
-}  // namespace dvpf::planner
+}  // namespace dvpf::latency

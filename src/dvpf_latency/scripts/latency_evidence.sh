@@ -20,7 +20,7 @@ printf 'mocap: {dropout_probability: 0.0}\n' > "$tmp/vl.yaml"
 "$(bin dvpf_vehicle_link dvpf_vehicle_link)" --domain-id "$dom" --params "$tmp/vl.yaml" 2> "$tmp/vl.log" & pids+=($!)
 "$(bin dvpf_estimator dvpf_belief_tracker)" --domain-id "$dom" 2> "$tmp/bt.log" & pids+=($!)
 "$(bin dvpf_planner dvpf_planner)" --domain-id "$dom" --params "$tmp/planner.yaml" 2> "$tmp/pl.log" & pids+=($!)
-"$(bin dvpf_planner dvpf_command_latency)" --domain-id "$dom" --warmup-s 3 --duration-s "$secs"
+"$(bin dvpf_latency dvpf_command_latency)" --domain-id "$dom" --warmup-s 3 --duration-s "$secs"
 echo "--- ddsperf ping/pong (Cyclone, loopback, domain $((dom + 1)), 10 s, listener mode, max rate)"
 ddsperf -i $((dom + 1)) -D 12 pong > "$tmp/pong.log" 2>&1 &
 pong=$!

@@ -1,9 +1,9 @@
-#include "dvpf/planner/latency.hpp"
+#include "dvpf/latency/latency.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace dvpf::planner {
+namespace dvpf::latency {
 
 LatencySummary summarize_latencies(std::vector<double> v) {
   LatencySummary s;
@@ -47,4 +47,4 @@ bool LatencyMatcher::on_command(std::int64_t stamp_ns, std::int64_t received_ns)
   return true;
 }
 
-}  // namespace dvpf::planner
+}  // namespace dvpf::latency

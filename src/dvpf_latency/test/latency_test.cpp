@@ -1,8 +1,8 @@
-#include "dvpf/planner/latency.hpp"
+#include "dvpf/latency/latency.hpp"
 
 #include <gtest/gtest.h>
 
-namespace dvpf::planner {
+namespace dvpf::latency {
 namespace {
 
 // Tests that commands are matched to their pose once, and unknown stamps are counted.
@@ -33,4 +33,4 @@ TEST(LatencyTest, SummarizesWithNearestRank) {
 }
 
 }  // namespace
-}  // namespace dvpf::planner
+}  // namespace dvpf::latency
