@@ -5,7 +5,7 @@
 // topics::kPose (sensor QoS); publishes topics::kVelocityCommand (command QoS) for each input,
 // at most control_rate_hz. Every command's header.stamp_ns is the stamp of the input it was
 // computed from (the belief's stamp is the stamp of the pose it corrected with), so
-// pose -> command latency can be measured end to end (dvpf_command_latency).
+// pose -> command latency can be measured end to end (dvpf_latency's dvpf_command_latency).
 //
 // Threading: the decision runs in the input callback (one mutex guards the planner); a policy
 // field is decoded outside the mutex and swapped in. Bad messages never throw: invalid
@@ -19,8 +19,8 @@
 #include <optional>
 #include <string>
 
+#include "dvpf/io/demo_recorder.hpp"
 #include "dvpf/msg/messages.hpp"
-#include "dvpf/planner/demo_recorder.hpp"
 #include "dvpf/planner/params.hpp"
 #include "dvpf/planner/planner.hpp"
 #include "dvpf/transport/participant.hpp"
@@ -72,7 +72,7 @@ class PlannerNode {
   std::int64_t min_period_ns_;
   mutable std::mutex mutex_;
   Planner planner_;
-  std::unique_ptr<DemoRecorder> recorder_;
+  std::unique_ptr<io::DemoRecorder> recorder_;
   std::optional<std::int64_t> last_command_ns_;
   PlannerNodeStats stats_;
   std::uint64_t logged_ = 0;
