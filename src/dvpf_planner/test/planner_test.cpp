@@ -254,7 +254,7 @@ TEST(PlannerTest, ExpertOnPosesRefusesAFarStamp) {
 TEST(PlannerTest, RefusesAFieldAboveTheSizeLimit) {
   Planner p(PlannerOptions{});
   p.set_policy_field(prefer_action(small_spec(), 0));
-  DecodedPolicyField huge = prefer_action(small_spec(), 0);
+  msg_codec::DecodedPolicyField huge = prefer_action(small_spec(), 0);
   huge.lattice.x.bins = 2048;
   huge.lattice.y.bins = 2048;  // 2048 x 2048 x z x yaw cells; the values are not even there
   try {
