@@ -6,11 +6,16 @@
 # shaped by the planner, demonstrated steps over the limits, and what the pose showed.
 #
 # Usage (after `source install/setup.bash`, from the repository root):
-#   src/dvpf_vehicle_link/scripts/limits_session.sh VENDOR [DOMAIN] [SECONDS]
+#   src/dvpf_vehicle_link/scripts/limits_session.sh VENDOR [DOMAIN|lease] [SECONDS]
+# DOMAIN defaults to "lease": the script re-runs itself under dvpf_domain_lease, so it never
+# shares a domain with a test suite or another session on the same host.
 set -euo pipefail
 vendor=${1:?cyclonedds or fastdds}
-dom=${2:-205}
+dom=${2:-lease}
 secs=${3:-60}
+if [ "$dom" = lease ]; then
+  exec dvpf_domain_lease -- bash -c 'exec "$0" "$1" "$DVPF_DOMAIN_ID" "$2"' "$0" "$vendor" "$secs"
+fi
 flights=${DVPF_REAL_FLIGHTS_DIR:-../shared/data/real_flights}
 [ -f "$flights/circle_T0.csv" ] || { echo "real flights not found at $flights (set DVPF_REAL_FLIGHTS_DIR)"; exit 2; }
 flights=$(cd "$flights" && pwd)
