@@ -273,18 +273,21 @@ std::vector<msg::PoseStamped> bad_poses(const std::function<std::int64_t()>& sta
   return out;
 }
 
+// A valid belief of the planning lattice, stamped `stamp_ns`.
+msg::SparseBelief good_belief(std::int64_t stamp_ns) {
+  msg::SparseBelief b;
+  b.header.stamp_ns = stamp_ns;
+  b.header.frame_id = "world";
+  b.lattice = kLattice;
+  b.indices = {1000, 1001};
+  b.probabilities = {0.5, 0.5};
+  b.mean_z_m = 1.0;
+  return b;
+}
+
 std::vector<msg::SparseBelief> bad_beliefs(const std::function<std::int64_t()>& stamp) {
   std::vector<msg::SparseBelief> out;
-  const auto good = [&] {
-    msg::SparseBelief b;
-    b.header.stamp_ns = stamp();
-    b.header.frame_id = "world";
-    b.lattice = kLattice;
-    b.indices = {1000, 1001};
-    b.probabilities = {0.5, 0.5};
-    b.mean_z_m = 1.0;
-    return b;
-  };
+  const auto good = [&] { return good_belief(stamp()); };
   {
     auto b = good();  // a sequence whose length disagrees with its partner
     b.probabilities = {1.0};
@@ -475,13 +478,7 @@ TEST_P(MalformedSamplesTest, NodesRejectCountAndKeepServingAndNoBadSampleBecomes
     msg::VelocityCommand cmd;
     cmd.header.stamp_ns = bad_stamp();
     cmd.header.frame_id = "world";
-    msg::SparseBelief belief;
-    belief.header.stamp_ns = bad_stamp();
-    belief.header.frame_id = "world";
-    belief.lattice = kLattice;
-    belief.indices = {1000, 1001};
-    belief.probabilities = {0.5, 0.5};
-    belief.mean_z_m = 1.0;
+    const msg::SparseBelief belief = good_belief(bad_stamp());
     msg::PointCloud cloud;
     cloud.header.stamp_ns = bad_stamp();
     cloud.header.frame_id = "world";

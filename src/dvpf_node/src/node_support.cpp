@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dvpf/io/atomic_file.hpp"
+#include "dvpf/io/io_error.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -79,12 +80,10 @@ void YamlReader::get_common(const YAML::Node& root, CommonParams* out) const {
 }
 
 std::string read_text_file(const std::filesystem::path& path) {
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec && size > io::kMaxConfigFileBytes) {
-    throw ParamsError(path.string() + ": is " + std::to_string(size) +
-                      " bytes, above the limit of " + std::to_string(io::kMaxConfigFileBytes) +
-                      " bytes for a parameter file");
+  try {
+    io::check_file_size(path, io::kMaxConfigFileBytes);
+  } catch (const io::IoError& e) {
+    throw ParamsError(e.what());
   }
   std::ifstream in(path);
   if (!in) throw ParamsError(path.string() + ": cannot open the file");

@@ -14,6 +14,10 @@ inline constexpr std::uint64_t kMaxFileBytes = std::uint64_t{1} << 30;          
 inline constexpr std::uint64_t kMaxDemonstrationFileBytes = std::uint64_t{256} << 20;  ///< 256 MiB
 inline constexpr std::uint64_t kMaxConfigFileBytes = std::uint64_t{16} << 20;          ///< 16 MiB
 
+/// Throws IoError naming the path when the file holds more than max_bytes (nothing is read; a
+/// file whose size cannot be read passes: opening it will say why).
+void check_file_size(const std::filesystem::path& path, std::uint64_t max_bytes);
+
 /// Reads a whole file as bytes. Throws IoError naming the path when it cannot be opened or read,
 /// or when it holds more than max_bytes.
 std::string read_file(const std::filesystem::path& path, std::uint64_t max_bytes = kMaxFileBytes);
