@@ -1,9 +1,13 @@
 #include "dvpf/core/qmdp_policy.hpp"
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "test_util.hpp"
@@ -191,6 +195,61 @@ TEST_F(QmdpPolicyTest, FieldRejectsBadInputs) {
   EXPECT_THROW(
       VectorPolicyField(lattice_, basis_, constant_q(0), uniform_speed(0.1), PolicyKind::kDvpf, o),
       std::invalid_argument);
+  PolicyOptions bad_limits;
+  bad_limits.limits.max_yaw_rate_radps = -1.0;
+  try {
+    VectorPolicyField(lattice_, basis_, constant_q(0), uniform_speed(0.1), PolicyKind::kDvpf,
+                      bad_limits);
+    ADD_FAILURE() << "a negative yaw-rate limit was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_yaw_rate_radps"), std::string::npos) << e.what();
+  }
+}
+
+// Tests that a field with vehicle limits never commands beyond them, anywhere (a random field
+// at random states, both kinds), keeps the direction of the translation and clamps the yaw
+// rate on its own; the same field without limits does exceed them (so the bound is the
+// limits' doing, not the speed model's).
+TEST_F(QmdpPolicyTest, LimitsBoundEveryCommandAndKeepTheDirection) {
+  std::mt19937 rng(7);
+  std::normal_distribution<float> n(0.0f, 2.0f);
+  std::vector<float> q(kNumActions * lattice_.size());
+  for (float& v : q) v = n(rng);
+  const double scaled_speed = 3.0;  // well above the limits below
+  const Velocity4 nominal = basis_.velocity(one_hot(0), scaled_speed);
+  PolicyOptions limited;
+  limited.limits.max_speed_xy_mps = 0.4 * nominal[0];
+  limited.limits.max_speed_z_mps = 0.3 * nominal[0];
+  limited.limits.max_yaw_rate_radps = 0.2 * basis_.velocity(one_hot(6), scaled_speed)[3];
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const LatticeSpec& spec = lattice_.spec();
+  for (PolicyKind kind : {PolicyKind::kDvpf, PolicyKind::kVanilla}) {
+    PolicyOptions free_options;
+    free_options.vanilla_scaled_speed = scaled_speed;
+    limited.vanilla_scaled_speed = scaled_speed;
+    VectorPolicyField free(lattice_, basis_, q, uniform_speed(scaled_speed), kind, free_options);
+    VectorPolicyField bounded(lattice_, basis_, q, uniform_speed(scaled_speed), kind, limited);
+    int free_over = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const State4 s(spec.x.min_m + u(rng) * (spec.x.max_m - spec.x.min_m),
+                     spec.y.min_m + u(rng) * (spec.y.max_m - spec.y.min_m),
+                     spec.z.min_m + u(rng) * (spec.z.max_m - spec.z.min_m),
+                     -kPi + u(rng) * 2.0 * kPi);
+      const Velocity4 f = free.command(s);
+      const Velocity4 b = bounded.command(s);
+      if (exceeds_limits(f, limited.limits)) ++free_over;
+      ASSERT_FALSE(exceeds_limits(b, limited.limits)) << "state " << i << ": " << b.transpose();
+      // Direction kept: b's translation is a non-negative multiple of f's.
+      const Eigen::Vector3d ft = f.head<3>(), bt = b.head<3>();
+      EXPECT_NEAR(ft.cross(bt).norm(), 0.0, 1e-9 * (1.0 + ft.norm()));
+      EXPECT_GE(ft.dot(bt), -1e-12);
+      EXPECT_NEAR(
+          b[3],
+          std::clamp(f[3], -limited.limits.max_yaw_rate_radps, limited.limits.max_yaw_rate_radps),
+          1e-12);
+    }
+    EXPECT_GT(free_over, 1000) << "the free field should exceed these limits often";
+  }
 }
 
 }  // namespace

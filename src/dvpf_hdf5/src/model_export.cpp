@@ -270,6 +270,13 @@ void export_policy(const io::PolicyBundle& bundle, const std::filesystem::path& 
              "scaled L1 speed of the vanilla command (<= 0: the speed model's mean)");
     w.scalar("/policy/vanilla_nearest_cell", bundle.options.vanilla_nearest_cell ? 1.0 : 0.0, "",
              "1: the vanilla belief is the nearest lattice cell");
+    const core::VehicleLimits& limits = bundle.options.limits;
+    w.scalar("/policy/max_speed_xy_mps", limits.max_speed_xy_mps, "m/s",
+             "horizontal speed limit every command is shaped to (0: none)");
+    w.scalar("/policy/max_speed_z_mps", limits.max_speed_z_mps, "m/s",
+             "vertical speed limit every command is shaped to (0: none)");
+    w.scalar("/policy/max_yaw_rate_radps", limits.max_yaw_rate_radps, "rad/s",
+             "yaw-rate limit every command is clamped to (0: none)");
     const auto per_action = cell_shape(lattice, true);
     const auto per_cell = cell_shape(lattice, false);
     for (const auto& [name, tables] :

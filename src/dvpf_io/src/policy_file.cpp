@@ -53,6 +53,7 @@ void check_options(const core::PolicyOptions& o, double gamma) {
   if (!std::isfinite(o.vanilla_scaled_speed)) {
     throw std::invalid_argument("policy vanilla_scaled_speed is not finite");
   }
+  o.limits.validate();
 }
 
 double flag_value(double v, const char* name, const std::string& source) {
@@ -159,6 +160,12 @@ std::string encode_policy(const PolicyBundle& b) {
                                          o.normalise_direction ? 1.0 : 0.0, o.vanilla_scaled_speed,
                                          o.vanilla_nearest_cell ? 1.0 : 0.0};
   w.add_f64("policy_options", {5}, options);
+  if (o.limits.any()) {  // optional: a field without limits writes the same file as before
+    const core::VehicleLimits& l = o.limits;
+    const std::array<double, 4> limits = {l.max_speed_xy_mps, l.max_speed_z_mps,
+                                          l.max_yaw_rate_radps, l.max_accel_mps2};
+    w.add_f64("vehicle_limits", {4}, limits);
+  }
   const std::array<double, 2> speed = {b.speed.global_mean, b.speed.prior_weight};
   w.add_f64("speed_model", {2}, speed);
   w.add_f64("speed_weight", {n}, b.speed.weight);
@@ -208,6 +215,15 @@ PolicyBundle decode_policy(std::string_view bytes, const std::string& source) {
   b.options.normalise_direction = flag_value(o[2], "normalise_direction", source) != 0.0;
   b.options.vanilla_scaled_speed = o[3];
   b.options.vanilla_nearest_cell = flag_value(o[4], "vanilla_nearest_cell", source) != 0.0;
+  if (f.find("vehicle_limits") != nullptr) {
+    const std::vector<double>& l = f.require("vehicle_limits", DType::kF64, {4}).f64;
+    b.options.limits = {l[0], l[1], l[2], l[3]};
+    try {
+      b.options.limits.validate();
+    } catch (const std::invalid_argument& e) {
+      throw IoError({source}, std::string("section 'vehicle_limits': ") + e.what());
+    }
+  }
   try {
     check_options(b.options, b.gamma);
   } catch (const std::invalid_argument& e) {

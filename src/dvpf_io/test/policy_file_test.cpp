@@ -74,6 +74,7 @@ void expect_equal(const PolicyBundle& a, const PolicyBundle& b) {
   EXPECT_EQ(a.options.normalise_direction, b.options.normalise_direction);
   EXPECT_EQ(a.options.vanilla_scaled_speed, b.options.vanilla_scaled_speed);
   EXPECT_EQ(a.options.vanilla_nearest_cell, b.options.vanilla_nearest_cell);
+  EXPECT_EQ(a.options.limits, b.options.limits);
   EXPECT_EQ(a.speed.weight, b.speed.weight);
   EXPECT_EQ(a.speed.weighted_speed, b.speed.weighted_speed);
   EXPECT_EQ(a.speed.global_mean, b.speed.global_mean);
@@ -99,31 +100,37 @@ void expect_error(const std::string& bytes, const char* regex) {
   EXPECT_TRUE(std::regex_search(e, std::regex(regex))) << "got '" << e << "' for /" << regex << "/";
 }
 
-// Re-encodes the fixture with one section replaced (or removed when `drop`).
+// Re-encodes the fixture with one section replaced (or removed when `drop`; added at the end
+// when the fixture has no such section).
 std::string with_section(const std::string& name, DType dtype, std::vector<std::uint64_t> dims,
                          std::vector<double> values, bool drop = false) {
   static constexpr std::array<std::uint32_t, 1> kV = {kPolicyVersion};
   const SectionFile f =
       SectionFile::parse(encode_policy(fixture_policy()), "fixture", kPolicyMagic, kV);
   SectionFileWriter w(std::string(kPolicyMagic), kPolicyVersion);
+  const auto add_replacement = [&] {
+    if (dtype == DType::kF32) {
+      std::vector<float> v(values.begin(), values.end());
+      w.add_f32(name, dims, v);
+    } else if (dtype == DType::kI64) {
+      std::vector<std::int64_t> v(values.begin(), values.end());
+      w.add_i64(name, dims, v);
+    } else {
+      w.add_f64(name, dims, values);
+    }
+  };
+  bool replaced = false;
   for (const Section& s : f.sections()) {
     if (s.name == name) {
-      if (drop) continue;
-      if (dtype == DType::kF32) {
-        std::vector<float> v(values.begin(), values.end());
-        w.add_f32(name, dims, v);
-      } else if (dtype == DType::kI64) {
-        std::vector<std::int64_t> v(values.begin(), values.end());
-        w.add_i64(name, dims, v);
-      } else {
-        w.add_f64(name, dims, values);
-      }
+      replaced = true;
+      if (!drop) add_replacement();
       continue;
     }
     if (s.dtype == DType::kF64) w.add_f64(s.name, s.dims, s.f64);
     if (s.dtype == DType::kF32) w.add_f32(s.name, s.dims, s.f32);
     if (s.dtype == DType::kI64) w.add_i64(s.name, s.dims, s.i64);
   }
+  if (!replaced && !drop) add_replacement();
   return w.bytes();
 }
 
@@ -137,6 +144,13 @@ TEST(PolicyFileTest, RoundTripsExactly) {
   const auto path = dir.path() / "policy.dvpf";
   save_policy(path, b);
   expect_equal(load_policy(path), b);
+  // With vehicle limits (an optional section; without them the file is byte-identical to a
+  // file of the version-1 fixture's writer, see LoadsVersion1Fixture).
+  b.options.limits = {1.5, 0.75, 2.0, 4.0};
+  save_policy(path, b);
+  const PolicyBundle limited = load_policy(path);
+  expect_equal(limited, b);
+  EXPECT_EQ(limited.field(core::PolicyKind::kDvpf).options().limits, b.options.limits);
 }
 
 // Tests that the checked-in version-1 fixture still loads (regression for format changes).
@@ -195,6 +209,11 @@ TEST(PolicyFileTest, RejectsWrongOrCorruptFiles) {
   expect_error(with_section("logits", DType::kF64, {0}, {}, true), "missing section 'logits'");
   expect_error(with_section("vanilla_V", DType::kF32, {0}, {}, true),
                "missing section 'vanilla_V'");
+  EXPECT_EQ(error_of(with_section("vehicle_limits", DType::kF64, {4}, {1.0, 1.0, 2.0, 0.0})), "");
+  expect_error(with_section("vehicle_limits", DType::kF64, {4}, {1.0, -1.0, 2.0, 0.0}),
+               "section 'vehicle_limits': .*max_speed_z_mps");
+  expect_error(with_section("vehicle_limits", DType::kF64, {3}, {1.0, 1.0, 2.0}),
+               "section 'vehicle_limits'");
 }
 
 // Tests that a bundle whose tables do not fit its lattice is refused before writing.
@@ -207,6 +226,9 @@ TEST(PolicyFileTest, EncodeRejectsInconsistentBundles) {
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "p.dvpf"));
   b = fixture_policy();
   b.dvpf.q[0] = std::numeric_limits<float>::infinity();
+  EXPECT_THROW(encode_policy(b), std::invalid_argument);
+  b = fixture_policy();
+  b.options.limits.max_speed_xy_mps = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(encode_policy(b), std::invalid_argument);
   EXPECT_THROW(load_policy(dir.path() / "missing.dvpf"), IoError);
 }

@@ -2,7 +2,9 @@
 // and the vanilla QMDP-RCNN rewards (Algorithm 1), saves both in one DVPF-POLICY file and
 // writes the training metrics JSON.
 #include <iostream>
+#include <cmath>
 #include <limits>
+#include <utility>
 #include <sstream>
 #include <vector>
 
@@ -143,10 +145,27 @@ int run_reward(std::span<const std::string> args) {
            "scaled L1 speed of the vanilla command (1: one lattice cell per step; <= 0: the "
            "demonstrations' mean speed; default 1)",
            &vanilla_speed);
+  core::VehicleLimits& limits = options.vehicle_limits;
+  p.option("--max-speed-xy", "MPS",
+           "the vehicle's horizontal speed limit: the speed model is fitted on demonstrated "
+           "actions shaped to the limits and every command of the field is shaped to them "
+           "(the planner's rule; stored in the policy; default 0: none)",
+           &limits.max_speed_xy_mps);
+  p.option("--max-speed-z", "MPS", "the vehicle's vertical speed limit (default 0: none)",
+           &limits.max_speed_z_mps);
+  p.option("--max-yaw-rate", "RADPS", "the vehicle's yaw-rate limit (default 0: none)",
+           &limits.max_yaw_rate_radps);
   io::add_log_level_option(p);
   if (!p.parse(args)) {
     std::cout << p.help();
     return 0;
+  }
+  for (const auto& [flag, value] : {std::pair{"--max-speed-xy", limits.max_speed_xy_mps},
+                                    {"--max-speed-z", limits.max_speed_z_mps},
+                                    {"--max-yaw-rate", limits.max_yaw_rate_radps}}) {
+    if (!(value >= 0.0) || !std::isfinite(value)) {
+      throw io::UsageError(std::string(flag) + ": must be finite and >= 0 (0: no limit)");
+    }
   }
   if (p.given("--min-speed")) {
     if (!(min_speed >= 0.0)) throw io::UsageError("--min-speed: must be >= 0");
@@ -229,6 +248,11 @@ int run_reward(std::span<const std::string> args) {
                         detail.str());
         check_stop();
       });
+  if (limits.any()) {
+    io::log_info("vehicle limits: ", result.limits.over_limits, " of ", result.limits.steps,
+                 " training steps over them (", 100.0 * result.limits.fraction_over(),
+                 " %); the field is shaped to them");
+  }
   io::log_info("trained on ", result.dvpf_samples, " steps in ", progress.elapsed_s(),
                " s: final loss dvpf ", result.dvpf_final_loss, ", vanilla ",
                result.vanilla_final_loss);

@@ -97,6 +97,7 @@ RewardJobResult learn_rewards(std::span<const core::Demonstration> demos,
   b.options = options.policy;
   b.options.temperature = options.train.temperature;
   options.vehicle_limits.validate();
+  b.options.limits = options.vehicle_limits;  // the field never commands beyond them
   r.limits = check_demo_limits(demos, basis, options.train.steps, options.vehicle_limits);
   if (options.vehicle_limits.any()) {
     // The speed model learns the speeds the vehicle can fly: each demonstrated action shaped
@@ -162,9 +163,10 @@ void write_reward_metrics_json(std::ostream& out, const RewardJobResult& r,
   j.key("temperature").value(options.train.temperature);
   j.key("gamma").value(options.train.vi.gamma);
   j.key("learning_rate").value(options.train.learning_rate);
-  j.key("gradient").value(options.train.gradient == core::RewardTrainOptions::Gradient::kFixedPoint
-                              ? "fixed-point"
-                              : "held-fixed");
+  j.key("gradient")
+      .value(options.train.gradient == core::RewardTrainOptions::Gradient::kFixedPoint
+                 ? "fixed-point"
+                 : "held-fixed");
   j.key("soft_backup").value(options.train.vi.soft_temperature);
   j.key("dt_s").value(r.policy.dynamics.dt_s);
   const core::LatticeSpec& l = r.policy.dynamics.lattice;

@@ -155,6 +155,36 @@ TEST_F(RewardCliTest, MismatchesAndWrongFilesAreClearErrors) {
   EXPECT_EQ(run("evaluate --policy " + d_ + "/p.dvpf --json x"), 2);
   EXPECT_NE(file("stderr.txt").find("missing required option --demos"), std::string::npos);
   EXPECT_EQ(run("evaluate --policy " + d_ + "/p.dvpf " + demos() + " --json x --seeds 0"), 2);
+  EXPECT_EQ(run(reward + "--transition " + d_ + "/m.dvpf --max-yaw-rate -1"), 2);
+  EXPECT_NE(file("stderr.txt").find("--max-yaw-rate: must be finite and >= 0"), std::string::npos)
+      << file("stderr.txt");
+}
+
+// Tests that the vehicle limits given on the command line reach the policy file, are reported
+// (the demonstrated circle at 1.2 m/s is over a 1.0 m/s limit on every training step) and bound
+// every command of the stored field.
+TEST_F(RewardCliTest, VehicleLimitsReachThePolicyAndBoundItsField) {
+  make_model();
+  ASSERT_EQ(run("reward " + demos() + " --transition " + d_ + "/m.dvpf --out " + d_ +
+                "/p.dvpf --json " + d_ + "/r.json --epochs 2 --params " + d_ +
+                "/small.yaml --max-speed-xy 1.0 --max-speed-z 0.5 --max-yaw-rate 0.5 "
+                "--log-level info"),
+            0)
+      << file("stderr.txt");
+  EXPECT_TRUE(std::regex_search(
+      file("stderr.txt"), std::regex("vehicle limits: ([0-9]+) of \\1 training steps over them")))
+      << file("stderr.txt");
+  const io::PolicyBundle p = io::load_policy(dir_ / "p.dvpf");
+  const core::VehicleLimits expected{1.0, 0.5, 0.5, 0.0};
+  EXPECT_EQ(p.options.limits, expected);
+  core::VectorPolicyField field = p.field(core::PolicyKind::kDvpf);
+  const core::Lattice lattice(p.dynamics.lattice);
+  for (std::size_t c = 0; c < lattice.size(); ++c) {
+    ASSERT_FALSE(core::exceeds_limits(field.command(lattice.point(c)), expected)) << "cell " << c;
+  }
+  EXPECT_TRUE(std::regex_search(compact(file("r.json")),
+                                std::regex("\"vehicle_limits\":\\{\"max_speed_xy_mps\":1,")))
+      << file("r.json");
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 // The reward and evaluation jobs on a synthetic circle (like the real flights, noise free).
+#include <algorithm>
 #include <cmath>
 #include <regex>
 #include <sstream>
@@ -148,35 +149,35 @@ TEST_F(RewardJobTest, RejectsDemonstrationsAtAnotherStep) {
   EXPECT_THROW(learn_rewards({}, model_, options_), std::invalid_argument);
 }
 
-// Mean |v_xy| (m/s) the DVPF field of `r` commands along the demonstrated circle.
-double mean_commanded_xy(const RewardJobResult& r, const core::Demonstration& d) {
-  const io::PolicyBundle& b = r.policy;
-  const core::Lattice lattice(b.dynamics.lattice);
-  const core::ActionBasis basis(b.dynamics.scale);
-  core::VectorPolicyField field(
-      lattice, basis, b.dvpf.q,
-      core::SpeedModel::from_parts(lattice, b.speed.weight, b.speed.weighted_speed,
-                                   b.speed.global_mean, b.speed.prior_weight),
-      core::PolicyKind::kDvpf, b.options);
-  double sum = 0.0;
+// |v_xy| (m/s) the DVPF field of `r` commands along the demonstrated circle: mean and max.
+struct CommandedXy {
+  double mean = 0.0;
+  double max = 0.0;
+};
+CommandedXy commanded_xy(const RewardJobResult& r, const core::Demonstration& d) {
+  core::VectorPolicyField field = r.policy.field(core::PolicyKind::kDvpf);
+  CommandedXy out;
   for (const core::State4& s : d.state) {
     const core::Velocity4 v = field.command(s);
-    sum += std::hypot(v[0], v[1]);
+    out.mean += std::hypot(v[0], v[1]);
+    out.max = std::max(out.max, std::hypot(v[0], v[1]));
   }
-  return sum / static_cast<double>(d.state.size());
+  out.mean /= static_cast<double>(d.state.size());
+  return out;
 }
 
 // Tests that with vehicle limits the job reports how much of the demonstrations exceeded them
 // and fits the speed model on shaped actions: the learned field then commands about the
 // horizontal limit along the circle (1.0 m/s) where without limits it asks for the
-// demonstrated 1.4 m/s; the reward (directions) is the same either way.
+// demonstrated 1.4 m/s; the reward (directions) is the same either way; and the policy carries
+// the limits, so no command of its field exceeds them (a hard bound, at every lattice point).
 TEST_F(RewardJobTest, VehicleLimitsBoundTheSpeedModelAndAreReported) {
   const RewardJobResult free = learn_rewards(demos_, model_, options_);
   EXPECT_EQ(free.limits.over_limits, 0U);  // no limits: nothing exceeds
   RewardJobOptions limited = options_;
   limited.vehicle_limits = {1.0, 1.0, 2.0, 0.0};
   const RewardJobResult r = learn_rewards(demos_, model_, limited);
-  EXPECT_GT(r.limits.steps, 200U);  // two laps at 16 Hz: 251 steps
+  EXPECT_GT(r.limits.steps, 200U);                  // two laps at 16 Hz: 251 steps
   EXPECT_EQ(r.limits.over_limits, r.limits.steps);  // the circle is flown at 1.4 m/s
   EXPECT_EQ(r.limits.over_xy, r.limits.steps);
   EXPECT_EQ(r.limits.over_yaw_rate, 0U);  // 0.8 rad/s < 2.0
@@ -184,18 +185,33 @@ TEST_F(RewardJobTest, VehicleLimitsBoundTheSpeedModelAndAreReported) {
   EXPECT_DOUBLE_EQ(r.limits.fraction_over(), 1.0);
   EXPECT_EQ(r.policy.dvpf.reward, free.policy.dvpf.reward);
   EXPECT_LT(r.policy.speed.global_mean, free.policy.speed.global_mean);
-  const double v_free = mean_commanded_xy(free, demos_[0]);
-  const double v_limited = mean_commanded_xy(r, demos_[0]);
+  EXPECT_EQ(free.policy.options.limits, core::VehicleLimits{});
+  EXPECT_EQ(r.policy.options.limits, limited.vehicle_limits);
+  const CommandedXy v_free = commanded_xy(free, demos_[0]);
+  const CommandedXy v_limited = commanded_xy(r, demos_[0]);
   std::printf(
-      "[measured] mean commanded |v_xy| on the circle: %.3f m/s free, %.3f m/s within "
-      "a 1.0 m/s limit\n",
-      v_free, v_limited);
-  EXPECT_GT(v_free, 1.15);
+      "[measured] commanded |v_xy| on the circle: mean %.3f / max %.3f m/s free, mean %.3f / "
+      "max %.3f m/s within a 1.0 m/s limit\n",
+      v_free.mean, v_free.max, v_limited.mean, v_limited.max);
+  EXPECT_GT(v_free.mean, 1.15);
+  EXPECT_GT(v_free.max, 1.0);  // without the limits the field does ask for more
   // The field's speed scales with the demonstrated speeds it was fitted on (1.4 -> 1.0 m/s),
-  // within 10 %; it is a cell mean mixed over directions, so it is not a hard bound: the
-  // planner's shaping is (planner_test).
-  EXPECT_LT(v_limited, v_free * (1.0 / 1.4) * 1.1);
-  EXPECT_GT(v_limited, 0.7);
+  // within 10 %, and no command exceeds the limits: on the circle ...
+  EXPECT_LT(v_limited.mean, v_free.mean * (1.0 / 1.4) * 1.1);
+  EXPECT_GT(v_limited.mean, 0.7);
+  EXPECT_LE(v_limited.max, 1.0 + 1e-9);
+  // ... and at every lattice point, for both kinds.
+  core::VectorPolicyField field = r.policy.field(core::PolicyKind::kDvpf);
+  core::VectorPolicyField vanilla = r.policy.field(core::PolicyKind::kVanilla);
+  const core::Lattice lattice(r.policy.dynamics.lattice);
+  for (std::size_t c = 0; c < lattice.size(); ++c) {
+    const core::State4 s = lattice.point(c);
+    ASSERT_FALSE(core::exceeds_limits(field.command(s), limited.vehicle_limits)) << "cell " << c;
+    ASSERT_FALSE(core::exceeds_limits(vanilla.command(s), limited.vehicle_limits)) << "cell " << c;
+  }
+  // The file keeps them: a policy loaded elsewhere is bounded the same way.
+  EXPECT_EQ(io::decode_policy(io::encode_policy(r.policy), "p").options.limits,
+            limited.vehicle_limits);
   std::ostringstream json;
   write_reward_metrics_json(json, r, limited);
   EXPECT_NE(compact(json.str()).find("\"fraction_over\":1"), std::string::npos) << json.str();

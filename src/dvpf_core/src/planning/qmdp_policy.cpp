@@ -174,6 +174,11 @@ VectorPolicyField::VectorPolicyField(const Lattice& lattice, const ActionBasis& 
   if (!(options_.min_direction_l1 >= 0.0)) {
     throw std::invalid_argument("VectorPolicyField: min_direction_l1 must be >= 0");
   }
+  try {
+    options_.limits.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("VectorPolicyField: ") + e.what());
+  }
 }
 
 ActionValues VectorPolicyField::belief_values(const State4& s) const {
@@ -194,6 +199,11 @@ Eigen::Vector4d VectorPolicyField::field(const State4& s) const {
 
 Velocity4 VectorPolicyField::command_from_values(const ActionValues& values,
                                                  const State4& s) const {
+  const Velocity4 v = unshaped_command(values, s);
+  return options_.limits.any() ? shape_to_limits(v, options_.limits).velocity : v;
+}
+
+Velocity4 VectorPolicyField::unshaped_command(const ActionValues& values, const State4& s) const {
   const double speed = speed_.scaled_speed(s);
   if (kind_ == PolicyKind::kVanilla) {
     const int best =

@@ -14,6 +14,7 @@
 #include "dvpf/core/demonstration.hpp"
 #include "dvpf/core/lattice.hpp"
 #include "dvpf/core/step_selection.hpp"
+#include "dvpf/core/vehicle_limits.hpp"
 
 namespace dvpf::core {
 
@@ -114,6 +115,13 @@ struct PolicyOptions {
   /// Vanilla only: the belief of a state is its nearest lattice cell (discrete states, as in
   /// the paper's baseline); false uses the multilinear memberships like DVPF.
   bool vanilla_nearest_cell = true;
+  /// The vehicle's speed and yaw-rate limits (both kinds; all zero: none). Every command is
+  /// shaped by core::shape_to_limits (rules 1 and 2 of vehicle_limits.hpp: translation scaled
+  /// with its direction kept, yaw rate clamped on its own), so the field never asks for more
+  /// than the vehicle can fly: a hard bound, where the speed model fitted on shaped
+  /// demonstrations is only a cell mean mixed over directions. The acceleration limit is not
+  /// applied (a field has no previous command); the planner applies it.
+  VehicleLimits limits;
 };
 
 /// A vector policy field over the continuous state space, from Q values on the lattice.
@@ -121,11 +129,12 @@ struct PolicyOptions {
 class VectorPolicyField : public VelocityPolicy {
  public:
   /// q: action-major Q (8 * lattice.size()). Throws std::invalid_argument on a size mismatch,
-  /// a speed model on another lattice, a non-finite Q or bad options.
+  /// a speed model on another lattice, a non-finite Q or bad options (limits included).
   VectorPolicyField(const Lattice& lattice, const ActionBasis& basis, std::vector<float> q,
                     SpeedModel speed, PolicyKind kind, const PolicyOptions& options = {});
 
   PolicyKind kind() const { return kind_; }
+  const PolicyOptions& options() const { return options_; }
   const Lattice& lattice() const { return lattice_; }
   std::span<const float> q() const { return q_; }
 
@@ -143,6 +152,7 @@ class VectorPolicyField : public VelocityPolicy {
 
  private:
   Velocity4 command_from_values(const ActionValues& values, const State4& s) const;
+  Velocity4 unshaped_command(const ActionValues& values, const State4& s) const;
 
   Lattice lattice_;
   ActionBasis basis_;

@@ -20,6 +20,8 @@
 //   /policy/gamma              scalar             value-iteration discount
 //   /policy/temperature, min_direction_l1, normalise_direction, vanilla_scaled_speed,
 //           vanilla_nearest_cell   scalars        core::PolicyOptions
+//   /policy/max_speed_xy_mps (m/s), max_speed_z_mps (m/s), max_yaw_rate_radps (rad/s)
+//                              scalars            PolicyOptions::limits (0: none)
 //   /dvpf/R, /dvpf/Q           [8, nyaw, nz, ny, nx]   reward and Q (dimensionless)
 //   /dvpf/V                    [nyaw, nz, ny, nx]      V = max_a Q
 //   /vanilla/R, Q, V           the same for the vanilla QMDP-RCNN baseline

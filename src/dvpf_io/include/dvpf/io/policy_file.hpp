@@ -18,6 +18,9 @@
 //   | `policy_options` | f64   | [5]     | temperature (> 0), min_direction_l1 (>= 0),          |
 //   |                  |       |         | normalise_direction (0/1), vanilla_scaled_speed,     |
 //   |                  |       |         | vanilla_nearest_cell (0/1): core::PolicyOptions      |
+//   | `vehicle_limits` | f64   | [4]     | optional: max_speed_xy_mps, max_speed_z_mps,         |
+//   |                  |       |         | max_yaw_rate_radps, max_accel_mps2 (>= 0, 0: none):  |
+//   |                  |       |         | core::PolicyOptions::limits; absent = no limits      |
 //   | `speed_model`    | f64   | [2]     | global_mean (scaled L1 speed, >= 0), prior_weight >0 |
 //   | `speed_weight`   | f64   | [N]     | core::SpeedModel::weight (>= 0)                      |
 //   | `speed_weighted` | f64   | [N]     | core::SpeedModel::weighted_speed (>= 0)              |

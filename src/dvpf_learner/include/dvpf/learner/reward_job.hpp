@@ -34,7 +34,9 @@ struct RewardJobOptions {
   double speed_prior_weight = 1.0;
   /// The vehicle's limits (0: none). When set, the speed model is fitted on the demonstrated
   /// actions shaped to them (core::shape_to_limits, the planner's rule), so the learned field
-  /// asks for speeds the vehicle can fly; the reward (directions) is learned as before.
+  /// asks for speeds the vehicle can fly; the reward (directions) is learned as before. They
+  /// are also the policy's core::PolicyOptions::limits (stored in the policy file): every
+  /// command of the field is shaped to them, a hard bound (policy.limits is replaced).
   core::VehicleLimits vehicle_limits;
 
   /// The defaults of dvpf_learn reward: 20 epochs, gamma 0.9, plain SGD at 0.05, 128-step
