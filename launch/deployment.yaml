@@ -12,3 +12,7 @@ participants_per_host: 32   # DDS participants (nodes + tools) one host may run
 hosts:
   - {name: drone, address: 198.18.0.1, role: drone}
   - {name: ground, address: 198.18.0.2, role: ground_station}
+# The box the vehicle link keeps the vehicle in whatever it is commanded (world frame, metres);
+# dvpf_launch gives it to every node as DVPF_GEOFENCE. The lab's flyable volume (here the
+# simulator's arena).
+geofence: {min_m: [-2.5, -2.5, 0.0], max_m: [2.5, 2.5, 2.0]}

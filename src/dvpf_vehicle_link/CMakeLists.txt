@@ -13,8 +13,9 @@ dvpf_find_package(yaml-cpp)
 # The run-time vendor factory (Cyclone DDS, Fast DDS, in-process).
 dvpf_find_package(dvpf_transport_dds)
 
-# Pure logic: the command watchdog / failsafe. No middleware, no clock.
-dvpf_add_library(dvpf_vehicle_link_logic EXPORT_NAME logic SOURCES src/command_watchdog.cpp)
+# Pure logic: the command watchdog / failsafe and the geofence. No middleware, no clock.
+dvpf_add_library(dvpf_vehicle_link_logic EXPORT_NAME logic
+  SOURCES src/command_watchdog.cpp src/geofence.cpp)
 
 # Vehicle backend interface + simulator backend. No middleware.
 dvpf_add_library(dvpf_vehicle_link_backend EXPORT_NAME backend SOURCES src/sim_backend.cpp
@@ -31,7 +32,8 @@ dvpf_add_executable(dvpf_vehicle_link SOURCES src/main.cpp DT_RPATH
 
 include(CTest)
 if(BUILD_TESTING)
-  dvpf_add_gtest(dvpf_vehicle_link_watchdog_test SOURCES test/command_watchdog_test.cpp
+  dvpf_add_gtest(dvpf_vehicle_link_watchdog_test
+    SOURCES test/command_watchdog_test.cpp test/geofence_test.cpp
     LIBS dvpf_vehicle_link_logic)
   dvpf_add_gtest(dvpf_vehicle_link_backend_test SOURCES test/sim_backend_test.cpp
     LIBS dvpf_vehicle_link_backend)

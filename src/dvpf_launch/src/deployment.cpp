@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -56,7 +57,7 @@ Deployment parse_deployment(std::string_view yaml, const fs::path& source) {
   const YAML::Node root = r.load(std::string(yaml));
   Deployment d;
   d.source = source;
-  r.check_keys(root, "", {"name", "multicast", "participants_per_host", "hosts"});
+  r.check_keys(root, "", {"name", "multicast", "participants_per_host", "hosts", "geofence"});
   if (root["name"]) d.name = r.string(root["name"], "name");
   if (root["multicast"])
     d.multicast = r.value<bool>(root["multicast"], "multicast", "true or false");
@@ -98,7 +99,41 @@ Deployment parse_deployment(std::string_view yaml, const fs::path& source) {
     }
     d.hosts.push_back(h);
   }
+  if (const YAML::Node g = root["geofence"]) {
+    r.check_keys(g, "geofence", {"min_m", "max_m"});
+    DeploymentGeofence fence;
+    for (const auto& [key, out] : {std::pair{"min_m", &fence.min_m}, {"max_m", &fence.max_m}}) {
+      const std::string path = std::string("geofence.") + key;
+      const YAML::Node v = g[key];
+      if (!v) r.fail(path, "missing ([x, y, z] in metres)");
+      if (!v.IsSequence() || v.size() != 3) r.fail(path, "expected [x, y, z] in metres");
+      for (std::size_t i = 0; i < 3; ++i) {
+        (*out)[i] = r.value<double>(v[i], path + "[" + std::to_string(i) + "]", "a number");
+        if (!std::isfinite((*out)[i])) r.fail(path + "[" + std::to_string(i) + "]", "not finite");
+      }
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!(fence.min_m[i] < fence.max_m[i])) {
+        r.fail("geofence.max_m[" + std::to_string(i) + "]",
+               "must be greater than min_m[" + std::to_string(i) + "]");
+      }
+    }
+    d.geofence = fence;
+  }
   return d;
+}
+
+std::map<std::string, std::string> deployment_environment(const Deployment& d) {
+  std::map<std::string, std::string> env;
+  if (d.geofence) {
+    std::ostringstream box;
+    box.precision(17);
+    const DeploymentGeofence& g = *d.geofence;
+    box << g.min_m[0] << ',' << g.min_m[1] << ',' << g.min_m[2] << ',' << g.max_m[0] << ','
+        << g.max_m[1] << ',' << g.max_m[2];
+    env["DVPF_GEOFENCE"] = box.str();
+  }
+  return env;
 }
 
 Deployment load_deployment(const fs::path& path) {

@@ -131,6 +131,7 @@ int run(int argc, char** argv) {
     }
     if (file.empty()) throw io::UsageError("missing the launch file (FILE.yaml)");
     dl::LaunchFile launch = dl::load_launch_file(file);
+    for (const auto& [k, v] : dl::deployment_environment(deployment)) launch.env[k] = v;
     if (security_dir.empty()) {
       for (const auto& [k, v] : dl::write_dds_config(deployment, host, dds_config_dir)) {
         launch.env[k] = v;

@@ -161,6 +161,31 @@ TEST(DeploymentTest, WritesTheFilesAndTheEnvironment) {
   fs::remove_all(dir);
 }
 
+// Tests the deployment's geofence: read, handed to the nodes as DVPF_GEOFENCE (min then max,
+// the vehicle link's form), absent means no variable, and mistakes name the key.
+TEST(DeploymentTest, GeofenceReachesTheNodesEnvironment) {
+  EXPECT_TRUE(deployment_environment(parse_deployment(kTwoHosts, "d.yaml")).empty());
+  const Deployment d = parse_deployment(
+      std::string(kTwoHosts) + "geofence: {min_m: [-3, -2.5, 0], max_m: [3, 2.5, 1.75]}\n",
+      "d.yaml");
+  ASSERT_TRUE(d.geofence.has_value());
+  EXPECT_EQ(d.geofence->max_m[2], 1.75);
+  EXPECT_EQ(deployment_environment(d).at("DVPF_GEOFENCE"), "-3,-2.5,0,3,2.5,1.75");
+  const std::string hosts = "hosts: [{name: a, address: 10.0.0.1}]\n";
+  EXPECT_NE(error_of(hosts + "geofence: {min_m: [0, 0, 0]}").find("geofence.max_m: missing"),
+            std::string::npos);
+  EXPECT_NE(error_of(hosts + "geofence: {min_m: [0, 0], max_m: [1, 1, 1]}")
+                .find("geofence.min_m: expected [x, y, z]"),
+            std::string::npos);
+  EXPECT_NE(error_of(hosts + "geofence: {min_m: [0, 0, 1], max_m: [1, 1, 1]}")
+                .find("geofence.max_m[2]: must be greater than min_m[2]"),
+            std::string::npos)
+      << error_of(hosts + "geofence: {min_m: [0, 0, 1], max_m: [1, 1, 1]}");
+  EXPECT_NE(error_of(hosts + "geofence: {min_m: [0, 0, 0], max_m: [1, 1, 1], radius: 2}")
+                .find("geofence.radius"),
+            std::string::npos);
+}
+
 // Tests that the repository's deployment file and every role launch file parse, and that the
 // roles split the nodes as documented: the loop on board (planner on the drone) or the planner
 // on the ground, each node in exactly one role of a pairing.
@@ -170,6 +195,8 @@ TEST(DeploymentTest, RepositoryDeploymentAndRoleLaunchFilesParse) {
   EXPECT_EQ(d.host("drone").role, "drone");
   EXPECT_EQ(d.host("ground").role, "ground_station");
   EXPECT_FALSE(d.multicast);
+  ASSERT_TRUE(d.geofence.has_value());  // the lab's box, as the simulator's arena
+  EXPECT_EQ(deployment_environment(d).at("DVPF_GEOFENCE"), "-2.5,-2.5,0,2.5,2.5,2");
   auto names = [&](const char* file) {
     std::vector<std::string> out;
     for (const NodeSpec& n : load_launch_file(dir / file).nodes) out.push_back(n.name);

@@ -19,6 +19,12 @@ limits:
 failsafe:
   hold_after_s: 0.5       # no valid command for this long: hold position
   land_after_s: 3.0       # no valid command for this long: land
+geofence:                 # the box the vehicle stays in whatever it is commanded
+  enabled: true
+  # min_m: [-2.5, -2.5, 0.0]   # omit both: the simulated world's arena; the deployment's
+  # max_m: [2.5, 2.5, 2.0]     # geofence (env DVPF_GEOFENCE, set by dvpf_launch) wins
+  approach_time_s: 0.5    # outward speed at most (distance to the fence) / this
+  breach_tolerance_m: 0.05  # beyond a face by more than this: a breach (counted, logged)
 mocap:
   rate_hz: 100.0
   position_noise_std_m: 0.0003

@@ -1,10 +1,12 @@
 // dvpf_vehicle_link: the simulator behind DDS topics (see vehicle_link_node.hpp, topics.hpp).
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "dvpf/io/args.hpp"
@@ -71,6 +73,10 @@ int run(int argc, char** argv) {
 
   vl::VehicleLinkParams params;
   if (!params_file.empty()) params = vl::load_params(params_file);
+  // The deployment's fence (dvpf_launch sets it from the deployment file) wins over the file.
+  if (const char* fence = std::getenv("DVPF_GEOFENCE"); fence != nullptr && *fence != '\0') {
+    vl::apply_geofence_box(fence, "DVPF_GEOFENCE", params);
+  }
   dvpf::transport::ParticipantOptions defaults;
   defaults.vendor = dvpf::transport::parse_vendor(params.vendor);
   defaults.domain_id = params.domain_id;
@@ -85,8 +91,14 @@ int run(int argc, char** argv) {
   }
 
   io::install_stop_handlers();
+  vl::SimBackendConfig config = backend_config(params);
+  if (params.geofence_from_arena) {  // no box given: the simulated world's arena
+    const dvpf::sim::ArenaBounds& a = config.simulator.world.arena;
+    params.geofence.min_m = {a.min_m.x(), a.min_m.y(), a.min_m.z()};
+    params.geofence.max_m = {a.max_m.x(), a.max_m.y(), a.max_m.z()};
+  }
   auto participant = dvpf::transport::make_participant(popts);
-  vl::VehicleLinkNode node(params, std::make_unique<vl::SimBackend>(backend_config(params)),
+  vl::VehicleLinkNode node(params, std::make_unique<vl::SimBackend>(std::move(config)),
                            *participant);
   node.start(/*wall_clock_stamps=*/true);
   io::log_info("running (time scale ", params.time_scale, ", step ", params.step_period_s * 1e3,
@@ -117,9 +129,11 @@ int run(int argc, char** argv) {
                s.statuses_published, ", clouds ", s.clouds_published, " (", s.clouds_skipped,
                " skipped), commands ", s.commands_accepted, " accepted (", s.commands_saturated,
                " saturated) / ", s.commands_rejected, " rejected / ", s.commands_ignored,
-               " ignored / ", s.commands_dropped, " dropped, failsafe events ", s.failsafe_events,
-               ", command deadlines missed ", s.command_deadlines_missed, ", publish failures ",
-               s.publish_failures, ", backend errors ", s.backend_errors);
+               " ignored / ", s.commands_dropped, " dropped, geofence events ", s.geofence_events,
+               " (", s.geofence_limited_steps, " steps limited, ", s.geofence_breaches,
+               " breaches), failsafe events ", s.failsafe_events, ", command deadlines missed ",
+               s.command_deadlines_missed, ", publish failures ", s.publish_failures,
+               ", backend errors ", s.backend_errors);
   return 0;
 }
 

@@ -1,5 +1,6 @@
 #include "dvpf/vehicle_link/params.hpp"
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -75,6 +76,7 @@ void VehicleLinkParams::validate() const {
           "in [0, 60]");
   require(domain_id >= 0 && domain_id <= 232, "dds.domain_id", domain_id, "in [0, 232]");
   watchdog.validate();
+  geofence.validate();
   mocap.validate();
   camera.validate();
 }
@@ -87,7 +89,7 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
   r.check_keys(
       root, "",
       {"node_name", "frame_id", "world_file", "seed", "initial_pose", "start", "time_scale",
-       "step_period_s", "rates", "limits", "failsafe", "mocap", "camera", "dds"});
+       "step_period_s", "rates", "limits", "failsafe", "geofence", "mocap", "camera", "dds"});
   r.get(root, "", "node_name", &p.node_name);
   r.get(root, "", "frame_id", &p.frame_id);
   std::string world;
@@ -138,6 +140,25 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
     r.get(n, "failsafe", "hold_after_s", &p.watchdog.hold_after_s);
     r.get(n, "failsafe", "land_after_s", &p.watchdog.land_after_s);
   }
+  if (const YAML::Node n = root["geofence"]) {
+    r.check_keys(n, "geofence",
+                 {"enabled", "min_m", "max_m", "approach_time_s", "breach_tolerance_m"});
+    r.get(n, "geofence", "enabled", &p.geofence.enabled);
+    if (static_cast<bool>(n["min_m"]) != static_cast<bool>(n["max_m"])) {
+      r.fail("geofence", "give both min_m and max_m (or neither: the world's arena)");
+    }
+    if (n["min_m"]) {
+      Eigen::Vector3d lo(p.geofence.min_m[0], p.geofence.min_m[1], p.geofence.min_m[2]);
+      Eigen::Vector3d hi(p.geofence.max_m[0], p.geofence.max_m[1], p.geofence.max_m[2]);
+      r.get_vec3(n, "geofence", "min_m", &lo);
+      r.get_vec3(n, "geofence", "max_m", &hi);
+      p.geofence.min_m = {lo.x(), lo.y(), lo.z()};
+      p.geofence.max_m = {hi.x(), hi.y(), hi.z()};
+      p.geofence_from_arena = false;
+    }
+    r.get(n, "geofence", "approach_time_s", &p.geofence.approach_time_s);
+    r.get(n, "geofence", "breach_tolerance_m", &p.geofence.breach_tolerance_m);
+  }
   if (const YAML::Node n = root["mocap"]) {
     r.check_keys(n, "mocap",
                  {"rate_hz", "position_noise_std_m", "yaw_noise_std_rad", "dropout_probability",
@@ -174,6 +195,43 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
   return p;
 }
 
+void apply_geofence_box(std::string_view text, const std::string& source,
+                        VehicleLinkParams& params) {
+  std::array<double, 6> v{};
+  std::size_t count = 0;
+  std::string item;
+  std::istringstream in{std::string(text)};
+  while (std::getline(in, item, ',')) {
+    double x = 0.0;
+    std::size_t used = 0;
+    try {
+      x = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    const bool blank_rest = item.find_first_not_of(" \t", used) == std::string::npos;
+    if (used == 0 || !blank_rest || !std::isfinite(x) || count >= v.size()) {
+      throw ParamsError(source + ": '" + std::string(text) +
+                        "': expected six finite numbers x0,y0,z0,x1,y1,z1 (min, then max, m)");
+    }
+    v[count++] = x;
+  }
+  if (count != v.size()) {
+    throw ParamsError(source + ": '" + std::string(text) +
+                      "': expected six finite numbers x0,y0,z0,x1,y1,z1 (min, then max, m)");
+  }
+  GeofenceParams g = params.geofence;
+  g.min_m = {v[0], v[1], v[2]};
+  g.max_m = {v[3], v[4], v[5]};
+  try {
+    g.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ParamsError(source + ": " + e.what());
+  }
+  params.geofence = g;
+  params.geofence_from_arena = false;
+}
+
 VehicleLinkParams load_params(const std::filesystem::path& path, VehicleLinkParams base) {
   std::ifstream in(path);
   if (!in) throw ParamsError(path.string() + ": cannot open the parameter file");
@@ -208,6 +266,18 @@ std::string to_yaml(const VehicleLinkParams& p) {
     << ", saturation_bound: " << p.watchdog.saturation_bound << "}\n"
     << "failsafe: {hold_after_s: " << p.watchdog.hold_after_s
     << ", land_after_s: " << p.watchdog.land_after_s << "}\n"
+    << "geofence: {enabled: " << (p.geofence.enabled ? "true" : "false");
+  if (!p.geofence_from_arena) {
+    const auto a3 = [](const std::array<double, 3>& v) {
+      std::ostringstream s;
+      s.precision(12);
+      s << "[" << v[0] << ", " << v[1] << ", " << v[2] << "]";
+      return s.str();
+    };
+    o << ", min_m: " << a3(p.geofence.min_m) << ", max_m: " << a3(p.geofence.max_m);
+  }
+  o << ", approach_time_s: " << p.geofence.approach_time_s
+    << ", breach_tolerance_m: " << p.geofence.breach_tolerance_m << "}\n"
     << "mocap: {rate_hz: " << p.mocap.rate_hz
     << ", position_noise_std_m: " << p.mocap.position_noise_std_m
     << ", yaw_noise_std_rad: " << p.mocap.yaw_noise_std_rad

@@ -35,6 +35,8 @@ std::string describe(const Command& c) {
 // Rejections (saturations) logged individually before switching to every 100th (1000th).
 constexpr std::uint64_t kRejectionsLoggedInFull = 10;
 constexpr std::uint64_t kSaturationsLoggedInFull = 5;
+// Geofence events logged individually before switching to every 100th.
+constexpr std::uint64_t kFenceEventsLoggedInFull = 10;
 
 }  // namespace
 
@@ -44,7 +46,9 @@ VehicleLinkNode::VehicleLinkNode(const VehicleLinkParams& params,
     : params_(params),
       backend_(std::move(backend)),
       stamp_offset_ns_(stamp_offset_ns),
-      watchdog_(params.watchdog) {
+      watchdog_(params.watchdog),
+      geofence_(params.geofence),
+      position_m_{std::nan(""), std::nan(""), std::nan("")} {
   params_.validate();
   pose_pub_ = participant.create_publisher<msg::PoseStamped>(topics::kPose, topics::pose_qos());
   status_pub_ = participant.create_publisher<msg::VehicleStatus>(topics::kVehicleStatus,
@@ -80,6 +84,12 @@ VehicleLinkNode::VehicleLinkNode(const VehicleLinkParams& params,
                params_.watchdog.max_speed_z_mps, " m/s, yaw rate ",
                params_.watchdog.max_yaw_rate_radps, " rad/s, saturated up to ",
                params_.watchdog.saturation_bound, "x, rejected beyond");
+  if (params_.geofence.enabled) {
+    io::log_info("geofence ", params_.geofence.describe(), ": the outward velocity is at most ",
+                 "the distance to the fence / the approach time");
+  } else {
+    io::log_warn("geofence disabled: the vehicle flies wherever it is commanded");
+  }
 }
 
 VehicleLinkNode::~VehicleLinkNode() {
@@ -119,6 +129,27 @@ void VehicleLinkNode::backend_error(const char* what, const char* detail) {
   }
 }
 
+Command VehicleLinkNode::fenced(const Command& c) {
+  const std::uint64_t events = geofence_.events();
+  const std::uint64_t breaches = geofence_.breaches();
+  const Command out = geofence_.apply(c, position_m_);
+  if (geofence_.events() != events) {
+    const std::uint64_t n = geofence_.events();
+    if (n <= kFenceEventsLoggedInFull || n % 100 == 0) {
+      io::log_warn("geofence: command ", describe(c), " limited to ", describe(out), " at (",
+                   position_m_[0], ", ", position_m_[1], ", ", position_m_[2], ") m (", n,
+                   " fence events so far",
+                   n == kFenceEventsLoggedInFull ? "; logging every 100th from now on)" : ")");
+    }
+  }
+  if (geofence_.breaches() != breaches) {
+    io::log_warn("geofence: the vehicle is beyond the fence at (", position_m_[0], ", ",
+                 position_m_[1], ", ", position_m_[2], ") m; commanding it back (",
+                 geofence_.breaches(), " breaches so far)");
+  }
+  return out;
+}
+
 void VehicleLinkNode::apply(const Setpoint& sp) {
   try {
     switch (sp.kind) {
@@ -126,7 +157,7 @@ void VehicleLinkNode::apply(const Setpoint& sp) {
         break;
       case Setpoint::Kind::kVelocity:
         if (applied_ != Setpoint::Kind::kVelocity) backend_->set_mode(BackendMode::kVelocity);
-        backend_->set_velocity_command(sp.velocity);
+        backend_->set_velocity_command(fenced(sp.velocity));
         break;
       case Setpoint::Kind::kHold:
         if (applied_ != Setpoint::Kind::kHold) backend_->set_mode(BackendMode::kHold);
@@ -230,6 +261,9 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
   stats_.commands_saturated = watchdog_.saturated_commands();
   stats_.failsafe_events = watchdog_.failsafe_events();
   stats_.commands_ignored = watchdog_.ignored_commands();
+  stats_.geofence_limited_steps = geofence_.limited_steps();
+  stats_.geofence_events = geofence_.events();
+  stats_.geofence_breaches = geofence_.breaches();
   stats_.sim_time_ns = t;
   stats_.failsafe = watchdog_.state();
 }
@@ -248,6 +282,7 @@ void VehicleLinkNode::publish_poses() {
     m.pitch_rad = s.pitch_rad;
     m.yaw_rad = s.yaw_rad;
     (pose_pub_->publish(m) ? ok : failed) += 1;
+    position_m_ = {s.x_m, s.y_m, s.z_m};
   }
   std::lock_guard lock(stats_mutex_);
   stats_.poses_published += ok;
@@ -313,6 +348,11 @@ msg::VehicleStatus VehicleLinkNode::make_status() const {
   std::ostringstream text;
   text << "failsafe " << to_string(watchdog_.state()) << ", backend " << to_string(b.mode);
   if (b.collided) text << ", COLLIDED";
+  if (geofence_.limiting()) text << ", AT GEOFENCE";
+  if (geofence_.events() > 0) {
+    text << ", geofence events " << geofence_.events() << " (breaches " << geofence_.breaches()
+         << ")";
+  }
   m.message = text.str();
   return m;
 }
@@ -336,7 +376,8 @@ void VehicleLinkNode::publish_heartbeat() {
   std::ostringstream detail;
   detail << "failsafe " << to_string(watchdog_.state()) << ", poses " << s.poses_published
          << ", commands " << s.commands_accepted << " accepted (" << s.commands_saturated
-         << " saturated) / " << rejected << " rejected, rtf " << s.real_time_factor;
+         << " saturated) / " << rejected << " rejected, geofence events " << s.geofence_events
+         << " (breaches " << s.geofence_breaches << "), rtf " << s.real_time_factor;
   msg::Health h = msg::Health::kOk;
   if (b.collided || s.backend_errors != backend_errors_at_last_heartbeat_) {
     h = msg::Health::kError;

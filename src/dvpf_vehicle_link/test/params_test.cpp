@@ -28,6 +28,7 @@ limits: {max_speed_xy_mps: 1.0}
 rates: {camera_hz: 5}
 dds: {vendor: fastdds, domain_id: 41}
 camera: {position_m: [1, 2, 3]}
+geofence: {min_m: [-1, -1, 0], max_m: [1, 1, 1.5], approach_time_s: 0.25}
 )",
                                            "test", "/cfg");
   EXPECT_EQ(p.world_file, std::filesystem::path("/cfg/worlds/a.yaml"));
@@ -40,6 +41,11 @@ camera: {position_m: [1, 2, 3]}
   EXPECT_EQ(p.vendor, "fastdds");
   EXPECT_EQ(p.domain_id, 41);
   EXPECT_DOUBLE_EQ(p.camera.p_W_m.z(), 3.0);
+  EXPECT_FALSE(p.geofence_from_arena);
+  EXPECT_TRUE(p.geofence.enabled);
+  EXPECT_DOUBLE_EQ(p.geofence.min_m[0], -1.0);
+  EXPECT_DOUBLE_EQ(p.geofence.max_m[2], 1.5);
+  EXPECT_DOUBLE_EQ(p.geofence.approach_time_s, 0.25);
   // Round trip through to_yaml.
   const VehicleLinkParams q = parse_params(to_yaml(p), "again", "/elsewhere");
   EXPECT_EQ(to_yaml(q), to_yaml(p));
@@ -66,6 +72,10 @@ TEST(ParamsTest, RejectsMistakesNamingTheKey) {
       {"camera: {position_m: [1, 2]}", "camera.position_m: expected \\[x, y, z\\]"},
       {"time_scale: 0", "time_scale = 0"},
       {"a: [", "^src: YAML syntax error"},
+      {"geofence: {min_m: [0, 0, 0]}", "^src: geofence: give both min_m and max_m"},
+      {"geofence: {min_m: [0, 0, 0], max_m: [1, 1, 0]}", "^src: geofence.max_m\\[z\\] = 0"},
+      {"geofence: {approach_time_s: 0}", "geofence.approach_time_s = 0"},
+      {"geofence: {radius: 3}", "^src: geofence.radius: unknown key"},
   };
   for (const BadCase& c : cases) {
     SCOPED_TRACE(c.yaml);
@@ -75,6 +85,29 @@ TEST(ParamsTest, RejectsMistakesNamingTheKey) {
     } catch (const ParamsError& e) {
       EXPECT_TRUE(std::regex_search(e.what(), std::regex(c.error_regex))) << e.what();
     }
+  }
+}
+
+// Tests DVPF_GEOFENCE's form (min then max): it sets the box and ends "from the arena"; bad
+// text names the source and changes nothing.
+TEST(ParamsTest, GeofenceBoxFromText) {
+  VehicleLinkParams p;
+  EXPECT_TRUE(p.geofence_from_arena);
+  apply_geofence_box("-3, -3.5, 0, 3, 3.5, 2.5", "DVPF_GEOFENCE", p);
+  EXPECT_FALSE(p.geofence_from_arena);
+  EXPECT_DOUBLE_EQ(p.geofence.min_m[1], -3.5);
+  EXPECT_DOUBLE_EQ(p.geofence.max_m[2], 2.5);
+  for (const char* bad :
+       {"1,2,3", "a,b,c,d,e,f", "0,0,0,1,1,1,1", "0,0,0,1,1,-1", "0,0,0,1,1,inf", "0,0,0,1,1,1x"}) {
+    SCOPED_TRACE(bad);
+    VehicleLinkParams q;
+    try {
+      apply_geofence_box(bad, "DVPF_GEOFENCE", q);
+      ADD_FAILURE() << "accepted";
+    } catch (const ParamsError& e) {
+      EXPECT_TRUE(std::regex_search(e.what(), std::regex("^DVPF_GEOFENCE: "))) << e.what();
+    }
+    EXPECT_TRUE(q.geofence_from_arena);
   }
 }
 

@@ -1,11 +1,13 @@
 // Tests of VehicleLinkNode on the in-process transport, stepped by hand (no wall clock).
 #include "dvpf/vehicle_link/vehicle_link_node.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -139,6 +141,8 @@ TEST_F(VehicleLinkNodeTest, TracksCommandsThenHoldsThenLandsWhenTheyStop) {
 // saturated, counted and flown at the limit, and that the failsafe stays off meanwhile.
 TEST_F(VehicleLinkNodeTest, AdvertisesLimitsAndSaturatesOverLimitCommands) {
   params_.watchdog.max_speed_xy_mps = 1.0;
+  // 3 s at 1 m/s along y leaves the default fence (|y| <= 2.5 m); the fence has its own test.
+  params_.geofence.max_m[1] = 10.0;
   make_node();
   msg::VelocityCommand eager = command(0.0, 1.8);  // 1.8x the horizontal limit
   eager.yaw_rate_radps = 3.0;                      // 1.5x the yaw-rate limit
@@ -165,6 +169,37 @@ TEST_F(VehicleLinkNodeTest, AdvertisesLimitsAndSaturatesOverLimitCommands) {
   const double v =
       (b.y_m - a.y_m) / (static_cast<double>(b.header.stamp_ns - a.header.stamp_ns) * 1e-9);
   EXPECT_NEAR(v, 1.0, 0.15);
+}
+
+// Tests the geofence in the loop: commanded up at 1 m/s for 4 s from 1 m, the simulated vehicle
+// climbs to the 1.5 m ceiling and holds there (a hovering vehicle fails the climb, one without
+// the fence would be at about 5 m); the fence is counted and reported in the status and the
+// heartbeat, and the command stream keeps the failsafe off.
+TEST_F(VehicleLinkNodeTest, GeofenceHoldsTheVehicleAtTheFence) {
+  params_.geofence.max_m[2] = 1.5;
+  make_node();
+  const msg::VelocityCommand up = command(0.0, 0.0, 1.0);
+  run_ms(4000, &up);
+  ASSERT_GT(pose_log_.size(), 300U);
+  double top = 0.0;
+  for (const msg::PoseStamped& p : pose_log_) top = std::max(top, p.z_m);
+  std::cout << "[measured] geofence ceiling 1.5 m: highest pose " << top << " m, last "
+            << pose_log_.back().z_m << " m\n";
+  EXPECT_GT(pose_log_.back().z_m, 1.4);
+  EXPECT_LE(top, 1.5 + params_.geofence.breach_tolerance_m);
+  const NodeStats s = node_->stats();
+  EXPECT_EQ(s.geofence_events, 1U);  // one approach, held since
+  EXPECT_GT(s.geofence_limited_steps, 500U);
+  EXPECT_EQ(s.geofence_breaches, 0U);
+  EXPECT_EQ(s.failsafe_events, 0U);
+  EXPECT_EQ(s.commands_rejected, 0U);
+  ASSERT_FALSE(status_log_.empty());
+  EXPECT_NE(status_log_.back().message.find("AT GEOFENCE, geofence events 1 (breaches 0)"),
+            std::string::npos)
+      << status_log_.back().message;
+  ASSERT_FALSE(heartbeat_log_.empty());
+  EXPECT_NE(heartbeat_log_.back().detail.find("geofence events 1 (breaches 0)"), std::string::npos)
+      << heartbeat_log_.back().detail;
 }
 
 // Tests that NaN and out-of-limit commands are counted, reported in the status, and survived.

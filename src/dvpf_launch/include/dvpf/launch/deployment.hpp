@@ -13,12 +13,17 @@
 //     - name: ground
 //       address: 198.18.0.2
 //       role: ground_station
+//   geofence:                        # optional: the box the vehicle link keeps the vehicle in
+//     min_m: [-2.5, -2.5, 0.0]       #   (world frame, m; min < max on every axis); dvpf_launch
+//     max_m: [2.5, 2.5, 2.0]         #   gives it to every node as DVPF_GEOFENCE
 //
 // Unknown keys and wrong types are errors naming the file and the key path.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -31,12 +36,18 @@ struct DeploymentHost {
   std::string role;     ///< may be empty
 };
 
+struct DeploymentGeofence {
+  std::array<double, 3> min_m{};
+  std::array<double, 3> max_m{};
+};
+
 struct Deployment {
   std::string name;
   std::filesystem::path source;
   bool multicast = false;
   int participants_per_host = 32;
   std::vector<DeploymentHost> hosts;
+  std::optional<DeploymentGeofence> geofence;
 
   /// The host called `name`. Throws LaunchError naming the file and the known hosts.
   const DeploymentHost& host(std::string_view host_name) const;
@@ -77,6 +88,10 @@ std::string cyclonedds_config(const Deployment& d, std::string_view host,
 /// Access-Permissions and AES-GCM-GMAC plugins with that identity.
 std::string fastdds_profile(const Deployment& d, std::string_view host,
                             const SecurityIdentity* security = nullptr);
+
+/// The environment of every node on a host of the deployment apart from DDS: DVPF_GEOFENCE
+/// ("x0,y0,z0,x1,y1,z1", read by the vehicle link) when the deployment has a geofence.
+std::map<std::string, std::string> deployment_environment(const Deployment& d);
 
 /// Writes both files into `dir` (created) and returns the environment that makes a DVPF
 /// node or tool on that host use them: CYCLONEDDS_URI, FASTRTPS_DEFAULT_PROFILES_FILE,

@@ -15,6 +15,9 @@
 //   limits: {max_speed_xy_mps: 2.0, max_speed_z_mps: 1.0, max_yaw_rate_radps: 2.0,
 //            saturation_bound: 2.0}   # over a limit: saturated; beyond bound x limit: rejected
 //   failsafe: {hold_after_s: 0.5, land_after_s: 3.0}
+//   geofence: {enabled: true, min_m: [x, y, z], max_m: [x, y, z], approach_time_s: 0.5,
+//              breach_tolerance_m: 0.05}   # min_m / max_m omitted: the world's arena box;
+//                                          # env DVPF_GEOFENCE="x0,y0,z0,x1,y1,z1" wins
 //   mocap: {rate_hz: 100.0, position_noise_std_m: 0.0003, yaw_noise_std_rad: 0.002,
 //           dropout_probability: 0.005, dropout_mean_length_samples: 3.0}
 //   camera: {width_px: 160, height_px: 120, horizontal_fov_rad: 0.995,
@@ -30,6 +33,7 @@
 #include "dvpf/sim/mocap.hpp"
 #include "dvpf/sim/rgbd_camera.hpp"
 #include "dvpf/vehicle_link/command_watchdog.hpp"
+#include "dvpf/vehicle_link/geofence.hpp"
 
 namespace dvpf::vehicle_link {
 
@@ -51,6 +55,10 @@ struct VehicleLinkParams {
   double heartbeat_rate_hz = 1.0;
   double camera_rate_hz = 0.0;
   WatchdogParams watchdog;
+  GeofenceParams geofence;
+  /// True until min_m / max_m are given (YAML or DVPF_GEOFENCE): the box is then the
+  /// simulated world's arena (set by the executable once the world is loaded).
+  bool geofence_from_arena = true;
   sim::MocapParams mocap;
   sim::RgbdCameraParams camera = default_camera();
   std::string vendor = "cyclonedds";
@@ -74,6 +82,12 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
                                const std::filesystem::path& base_dir, VehicleLinkParams base = {});
 /// Reads a file (relative world_file resolved against its folder). Throws ParamsError.
 VehicleLinkParams load_params(const std::filesystem::path& path, VehicleLinkParams base = {});
+
+/// Parses DVPF_GEOFENCE's form "x0,y0,z0,x1,y1,z1" (min then max, metres) into `params`
+/// (geofence box given, no longer from the arena). Throws ParamsError naming `source` and the
+/// problem (not six finite numbers, or not min < max on each axis).
+void apply_geofence_box(std::string_view text, const std::string& source,
+                        VehicleLinkParams& params);
 
 /// The parameters as YAML in the schema above.
 std::string to_yaml(const VehicleLinkParams& params);

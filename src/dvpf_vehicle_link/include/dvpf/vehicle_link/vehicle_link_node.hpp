@@ -21,6 +21,7 @@
 #include "dvpf/msg/messages.hpp"
 #include "dvpf/transport/participant.hpp"
 #include "dvpf/vehicle_link/command_watchdog.hpp"
+#include "dvpf/vehicle_link/geofence.hpp"
 #include "dvpf/vehicle_link/params.hpp"
 #include "dvpf/vehicle_link/vehicle_backend.hpp"
 
@@ -56,6 +57,11 @@ struct NodeStats {
   double command_apply_median_us = 0.0;
   double command_apply_p99_us = 0.0;
   std::uint64_t command_apply_samples = 0;
+  /// Geofence (see geofence.hpp): velocity set points it changed, runs of them (the vehicle
+  /// meeting the fence), and breaches beyond its tolerance.
+  std::uint64_t geofence_limited_steps = 0;
+  std::uint64_t geofence_events = 0;
+  std::uint64_t geofence_breaches = 0;
   FailsafeState failsafe = FailsafeState::kWaiting;
 };
 
@@ -90,6 +96,8 @@ class VehicleLinkNode {
 
  private:
   void apply(const Setpoint& sp);
+  /// The velocity set point through the geofence at the latest position (logs its events).
+  Command fenced(const Command& c);
   void backend_error(const char* what, const char* detail);
   void publish_poses();
   void publish_status();
@@ -104,6 +112,9 @@ class VehicleLinkNode {
   std::unique_ptr<VehicleBackend> backend_;
   std::int64_t stamp_offset_ns_;
   CommandWatchdog watchdog_;
+  Geofence geofence_;
+  // The latest measured position (NaN before the first pose): what the geofence acts on.
+  std::array<double, 3> position_m_;
 
   std::unique_ptr<transport::Publisher<msg::PoseStamped>> pose_pub_;
   std::unique_ptr<transport::Publisher<msg::VehicleStatus>> status_pub_;
