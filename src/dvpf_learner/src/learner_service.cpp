@@ -1,6 +1,7 @@
 #include "dvpf/learner/learner_service.hpp"
 
 #include <exception>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -28,6 +29,11 @@ class BadRequest : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// Files of the persisted state (LearnerServiceParams::persist_dir).
+constexpr const char* kPersistedModel = "last_transition.dvpf";
+constexpr const char* kPersistedPolicy = "last_policy.dvpf";
+constexpr const char* kPersistedFieldKind = "last_field.txt";
 
 core::PolicyKind parse_kind(const std::string& v, const std::string& what) {
   if (v == "dvpf") return core::PolicyKind::kDvpf;
@@ -107,7 +113,8 @@ LearnerServiceParams parse_learner_service_params(std::string_view yaml, const s
   const YAML::Node root = r.load(std::string(yaml));
   if (!root.IsNull()) {
     auto keys = YamlReader::common_keys();
-    keys.insert({"config", "output_dir", "publish_field", "reward", "evaluate", "vehicle_limits"});
+    keys.insert({"config", "output_dir", "publish_field", "persist_dir", "reward", "evaluate",
+                 "vehicle_limits"});
     r.check_keys(root, "", keys);
     r.get_common(root, &p.common);
     std::string config, out = p.output_dir.string(),
@@ -115,6 +122,10 @@ LearnerServiceParams parse_learner_service_params(std::string_view yaml, const s
     r.get(root, "", "config", &config);
     r.get(root, "", "output_dir", &out);
     r.get(root, "", "publish_field", &field);
+    std::string persist;
+    r.get(root, "", "persist_dir", &persist);
+    p.persist_dir =
+        persist.empty() ? std::filesystem::path() : node::resolve_path(persist, base_dir);
     p.config_file = node::resolve_path(config, base_dir);
     p.output_dir = out;
     if (field != "dvpf" && field != "vanilla") {
@@ -184,6 +195,7 @@ std::string to_yaml(const LearnerServiceParams& p) {
   s << node::common_to_yaml(p.common) << "config: \"" << p.config_file.string() << "\"\n"
     << "output_dir: \"" << p.output_dir.string() << "\"\n"
     << "publish_field: " << policy_kind_name(p.publish_field) << "\n"
+    << "persist_dir: \"" << p.persist_dir.string() << "\"\n"
     << "reward: {epochs: " << t.epochs << ", seed: " << t.seed << ", temperature: " << t.temperature
     << ", gamma: " << t.vi.gamma << ", learning_rate: " << t.learning_rate
     << ", min_speed_mps: " << t.steps.min_window_speed_mps
@@ -256,6 +268,7 @@ LearnerService::LearnerService(LearnerServiceParams params, transport::Participa
     status_sub_ = participant.create_subscriber<msg::VehicleStatus>(topics::kVehicleStatus,
                                                                     topics::status_qos(), so);
   }
+  restore_persisted();
 }
 
 LearnerService::~LearnerService() { status_sub_.reset(); }
@@ -397,14 +410,7 @@ msg::LearnerReply LearnerService::learn_transition(Job& job) {
   write_metrics_json(json, r, config);
   io::write_file_atomic(job.out("transition.json"), json.str());
   last_model_ = r.model;
-  msg::TransitionModel m = msg_codec::to_msg(r.model, ++model_version_);
-  m.header.stamp_ns = wall_now_ns_();
-  m.header.frame_id = params_.common.frame_id;
-  model_pub_->publish(m);
-  {
-    std::lock_guard lock(mutex_);
-    ++stats_.models_published;
-  }
+  publish_model(r.model);
   msg::LearnerReply reply;
   reply.result_path = model_path.string();
   if (r.table1.samples > 0) add(reply, "table1_all", r.table1.all);
@@ -563,6 +569,60 @@ msg::LearnerReply LearnerService::plan(Job& job) {
   return reply;
 }
 
+void LearnerService::publish_model(const core::DynamicsModel& model) {
+  msg::TransitionModel m = msg_codec::to_msg(model, ++model_version_);
+  m.header.stamp_ns = wall_now_ns_();
+  m.header.frame_id = params_.common.frame_id;
+  model_pub_->publish(m);
+  {
+    std::lock_guard lock(mutex_);
+    ++stats_.models_published;
+  }
+  if (params_.persist_dir.empty()) return;
+  try {
+    std::filesystem::create_directories(params_.persist_dir);
+    io::save_dynamics_model(params_.persist_dir / kPersistedModel, model);
+  } catch (const std::exception& e) {
+    io::log_error("learner: could not persist the transition model in ",
+                  params_.persist_dir.string(), ": ", e.what());
+  }
+}
+
+void LearnerService::restore_persisted() {
+  if (params_.persist_dir.empty()) return;
+  const std::filesystem::path model = params_.persist_dir / kPersistedModel;
+  const std::filesystem::path policy = params_.persist_dir / kPersistedPolicy;
+  const std::filesystem::path kind = params_.persist_dir / kPersistedFieldKind;
+  if (std::filesystem::exists(model)) {
+    try {
+      last_model_ = io::load_dynamics_model(model);
+      publish_model(*last_model_);
+      io::log_info("learner: republished the persisted transition model ", model.string());
+    } catch (const std::exception& e) {
+      last_model_.reset();
+      io::log_error("learner: persisted transition model not restored: ", e.what());
+    }
+  }
+  if (std::filesystem::exists(policy)) {
+    try {
+      io::PolicyBundle bundle = io::load_policy(policy);
+      std::string name(policy_kind_name(params_.publish_field));
+      if (std::filesystem::exists(kind)) {
+        std::istringstream text(io::read_file(kind, 64));
+        text >> name;
+      }
+      const core::PolicyKind k = parse_kind(name, kind.string());
+      last_policy_ = std::move(bundle);
+      publish_field(*last_policy_, k);
+      io::log_info("learner: republished the persisted ", policy_kind_name(k), " policy field ",
+                   policy.string());
+    } catch (const std::exception& e) {
+      last_policy_.reset();
+      io::log_error("learner: persisted policy not restored: ", e.what());
+    }
+  }
+}
+
 void LearnerService::publish_field(const io::PolicyBundle& policy, core::PolicyKind kind) {
   const core::Lattice lattice(policy.dynamics.lattice);
   const core::SpeedModel speed = policy.speed_model();
@@ -584,6 +644,16 @@ void LearnerService::publish_field(const io::PolicyBundle& policy, core::PolicyK
   io::log_info("learner: published the ", policy_kind_name(kind), " policy field version ",
                field_version_, " (", lattice.describe(), ", dt ", fp.dt_s, " s, temperature ",
                fp.temperature, ", speed prior weight ", fp.speed_prior_weight, ")");
+  if (params_.persist_dir.empty()) return;
+  try {
+    std::filesystem::create_directories(params_.persist_dir);
+    io::save_policy(params_.persist_dir / kPersistedPolicy, policy);
+    io::write_file_atomic(params_.persist_dir / kPersistedFieldKind,
+                          std::string(policy_kind_name(kind)) + "\n");
+  } catch (const std::exception& e) {
+    io::log_error("learner: could not persist the policy in ", params_.persist_dir.string(), ": ",
+                  e.what());
+  }
 }
 
 }  // namespace dvpf::learner

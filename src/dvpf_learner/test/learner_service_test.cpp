@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/policy_file.hpp"
 #include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/msg_codec/policy_field_codec.hpp"
@@ -128,6 +129,67 @@ TEST_F(LearnerServiceTest, LearnsTransitionRewardAndPlans) {
   ASSERT_TRUE(vanilla.has_value());
   EXPECT_EQ(msg_codec::decode_policy_field(*vanilla).q, policy.vanilla.q);
   EXPECT_EQ(service_->stats().succeeded, 3u);
+}
+
+// Tests persistence: a service with persist_dir keeps the last model and field; a new service
+// on the same folder (a restarted ground station) republishes both, latched, and serves a
+// reward request without a new transition model; the field kind asked for last is kept; a
+// corrupt file is skipped with the service still starting; without persist_dir nothing is
+// published at start.
+TEST_F(LearnerServiceTest, PersistedModelAndFieldSurviveARestart) {
+  LearnerServiceParams persistent = params_;
+  persistent.persist_dir = dir_ / "state";
+  service_ = std::make_unique<LearnerService>(persistent, *participant_);
+  ASSERT_TRUE(service_->handle(request(msg::LearnerRequestKind::kLearnTransition)).success);
+  ASSERT_TRUE(service_->handle(request(msg::LearnerRequestKind::kLearnReward)).success);
+  ASSERT_TRUE(
+      service_->handle(request(msg::LearnerRequestKind::kPlan, {{"field", "vanilla"}})).success);
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "state" / "last_transition.dvpf"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "state" / "last_policy.dvpf"));
+  const io::PolicyBundle learned = io::load_policy(dir_ / "state" / "last_policy.dvpf");
+  service_.reset();
+  progress_sub_.reset();  // it lives on the old participant
+
+  // A restart on a fresh bus: the model and the vanilla field arrive without any request.
+  participant_ = transport::make_inprocess_participant(kDomain + 1);
+  service_ = std::make_unique<LearnerService>(persistent, *participant_);
+  auto model_sub = participant_->create_subscriber<msg::TransitionModel>(topics::kTransitionModel,
+                                                                         topics::model_qos());
+  auto field_sub =
+      participant_->create_subscriber<msg::PolicyField>(topics::kPolicyField, topics::model_qos());
+  const auto model = model_sub->take();
+  ASSERT_TRUE(model.has_value());
+  EXPECT_EQ(model->version, 1u);
+  const auto field = field_sub->take();
+  ASSERT_TRUE(field.has_value());
+  EXPECT_EQ(msg_codec::decode_policy_field(*field).q, learned.vanilla.q);
+  EXPECT_EQ(service_->stats().models_published, 1u);
+  EXPECT_EQ(service_->stats().fields_published, 1u);
+  // The restored model serves a reward request (no 'transition' parameter, none learned).
+  const msg::LearnerReply r = service_->handle(request(msg::LearnerRequestKind::kLearnReward));
+  EXPECT_TRUE(r.success) << r.error_message;
+  service_.reset();
+  model_sub.reset();
+  field_sub.reset();
+
+  // Corrupt files: logged and skipped, the service starts and publishes nothing.
+  io::write_file_atomic(dir_ / "state" / "last_transition.dvpf", "not a model");
+  io::write_file_atomic(dir_ / "state" / "last_policy.dvpf", "not a policy");
+  participant_ = transport::make_inprocess_participant(kDomain + 2);
+  service_ = std::make_unique<LearnerService>(persistent, *participant_);
+  EXPECT_EQ(service_->stats().models_published, 0u);
+  EXPECT_EQ(service_->stats().fields_published, 0u);
+  const msg::LearnerReply no_model =
+      service_->handle(request(msg::LearnerRequestKind::kLearnReward));
+  EXPECT_FALSE(no_model.success);
+  EXPECT_NE(no_model.error_message.find("no transition model"), std::string::npos)
+      << no_model.error_message;
+  service_.reset();
+
+  // Without persist_dir a service starts empty even beside a state folder.
+  participant_ = transport::make_inprocess_participant(kDomain + 3);
+  service_ = std::make_unique<LearnerService>(params_, *participant_);
+  EXPECT_EQ(service_->stats().models_published, 0u);
 }
 
 // Tests that the service times a job with the steady clock it was given and stamps its

@@ -97,6 +97,8 @@ inline constexpr std::int32_t kInterrupted = 3;
 ///   config: ""                 # DvpfConfig YAML for learn transition (relative to this file)
 ///   output_dir: learner_out    # when a request names none (relative to the working folder)
 ///   publish_field: dvpf        # dvpf | vanilla
+///   persist_dir: ""            # "" = off; else the last model and field survive a restart
+///                              # (relative to this file; see LearnerService)
 ///   reward: {epochs: 20, seed: 1, temperature: 1.0, gamma: 0.9, learning_rate: 0.05}
 ///   evaluate: {seeds: 5, seed: 1, start_noise_m: 0.05}
 ///   vehicle_limits: {max_speed_xy_mps: 0.0, max_speed_z_mps: 0.0, max_yaw_rate_radps: 0.0,
@@ -111,6 +113,9 @@ struct LearnerServiceParams {
   io::DvpfConfig config;              ///< loaded from config_file
   std::filesystem::path output_dir = "learner_out";
   core::PolicyKind publish_field = core::PolicyKind::kDvpf;
+  /// Empty: nothing persisted. Otherwise the last transition model and the last published
+  /// policy (and which field of it) are kept there and republished when the service starts.
+  std::filesystem::path persist_dir;
   RewardJobOptions reward;
   EvaluateJobOptions evaluate;
   /// Take the vehicle limits from dvpf/vehicle/status when a vehicle is on the bus.
@@ -143,6 +148,14 @@ struct LearnerServiceStats {
 /// The service: owns the request server, the progress, model and field publishers, and the
 /// node's last model / policy. One request at a time, on the caller's thread (serve_one).
 /// A job polls io::stop_requested() after each epoch and stops with kInterrupted.
+///
+/// Persistence (params.persist_dir non-empty): every published model is also written to
+/// persist_dir/last_transition.dvpf, every published field's policy to last_policy.dvpf with
+/// its kind in last_field.txt (atomically, after the publication). At construction the service
+/// loads what is there, publishes it (latched, versions from 1 again) and uses it as its last
+/// model / policy, so a restarted ground station serves the drone the model and field it had,
+/// and a reward request needs no new transition model. A file that does not load is logged
+/// (file and problem) and skipped; the service starts without it.
 class LearnerService {
  public:
   /// The participant must outlive the service. `wall_now_ns` stamps the messages (default:
@@ -170,6 +183,8 @@ class LearnerService {
   msg::LearnerReply learn_reward(Job& job);
   msg::LearnerReply plan(Job& job);
   void publish_field(const io::PolicyBundle& policy, core::PolicyKind kind);
+  void publish_model(const core::DynamicsModel& model);
+  void restore_persisted();
   void progress(const msg::Correlation& c, float fraction, const std::string& stage,
                 std::uint32_t iteration, double loss);
   void set_stage(const std::string& stage);
