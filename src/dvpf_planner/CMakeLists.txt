@@ -24,7 +24,7 @@ dvpf_add_library(dvpf_planner_logic EXPORT_NAME logic
 
 # The node and its parameters.
 dvpf_add_library(dvpf_planner_node EXPORT_NAME node
-  SOURCES src/params.cpp src/planner_node.cpp
+  SOURCES src/params.cpp src/planner_node.cpp src/field_cache.cpp
   PUBLIC dvpf_planner_logic dvpf_node::dvpf_node dvpf_io::dvpf_io)
 
 dvpf_add_executable(dvpf_planner SOURCES src/main.cpp

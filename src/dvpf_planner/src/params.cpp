@@ -15,16 +15,18 @@ PlannerParams parse_planner_params(std::string_view yaml, const std::string& sou
   std::string mode = "dvpf";
   std::string input = "auto";
   std::string demo;
+  std::string cache;
   if (!root.IsNull()) {
     auto keys = YamlReader::common_keys();
-    keys.insert({"mode", "input", "control_rate_hz", "demo_file", "policy", "expert", "limits",
-                 "input_gate"});
+    keys.insert({"mode", "input", "control_rate_hz", "demo_file", "field_cache", "policy", "expert",
+                 "limits", "input_gate"});
     r.check_keys(root, "", keys);
     r.get_common(root, &p.common);
     r.get(root, "", "mode", &mode);
     r.get(root, "", "input", &input);
     r.get(root, "", "control_rate_hz", &p.control_rate_hz);
     r.get(root, "", "demo_file", &demo);
+    r.get(root, "", "field_cache", &cache);
     if (const YAML::Node n = root["limits"]) {
       r.check_keys(n, "limits",
                    {"max_speed_xy_mps", "max_speed_z_mps", "max_yaw_rate_radps", "max_accel_mps2",
@@ -118,6 +120,7 @@ PlannerParams parse_planner_params(std::string_view yaml, const std::string& sou
     r.fail("control_rate_hz", "must be in (0, 1000]");
   }
   p.demo_file = node::resolve_path(demo, base_dir);
+  p.field_cache = node::resolve_path(cache, base_dir);
   try {
     p.common.validate();
     Planner check(p.planner);  // validates the options (and the expert's)
@@ -141,6 +144,7 @@ std::string to_yaml(const PlannerParams& p) {
     << "input: " << (p.input == PlannerInput::kPose ? "pose" : "belief") << "\n"
     << "control_rate_hz: " << p.control_rate_hz << "\n"
     << "demo_file: \"" << p.demo_file.string() << "\"\n"
+    << "field_cache: \"" << p.field_cache.string() << "\"\n"
     << "policy: {temperature: " << o.temperature << ", min_direction_l1: " << o.min_direction_l1
     << ", vanilla_scaled_speed: " << o.vanilla_scaled_speed << ", dt_s: " << o.dt_s
     << ", speed_prior_weight: " << o.speed_prior_weight

@@ -2,9 +2,12 @@
 
 #include <cmath>
 #include <exception>
+#include <filesystem>
+#include <string>
 
 #include "dvpf/io/log.hpp"
 #include "dvpf/msg_codec/conversions.hpp"
+#include "dvpf/planner/field_cache.hpp"
 #include "dvpf/transport/topics.hpp"
 
 namespace dvpf::planner {
@@ -23,6 +26,18 @@ PlannerNode::PlannerNode(const PlannerParams& params, transport::Participant& pa
   }
   command_pub_ = participant.create_publisher<msg::VelocityCommand>(topics::kVelocityCommand,
                                                                     topics::command_qos());
+  if (params_.planner.mode != PlannerMode::kExpert && !params_.field_cache.empty() &&
+      std::filesystem::exists(params_.field_cache)) {
+    // A reboot while the ground is unreachable: fly the field we had until a new one arrives.
+    try {
+      on_field(load_field_cache(params_.field_cache), /*from_cache=*/true);
+    } catch (const std::exception& e) {
+      std::lock_guard lock(mutex_);
+      ++stats_.field_cache_failures;
+      stats_.last_problem = std::string("field cache: ") + e.what();
+      io::log_error("field cache not used: ", e.what());
+    }
+  }
   if (params_.planner.mode != PlannerMode::kExpert) {
     transport::SubscriberOptions<msg::PolicyField> fo;
     fo.on_message = [this](const msg::PolicyField& m) { on_field(m); };
@@ -90,26 +105,44 @@ void PlannerNode::on_rejected(const std::string& topic, const std::string& probl
   }
 }
 
-void PlannerNode::on_field(const msg::PolicyField& m) {
+void PlannerNode::on_field(const msg::PolicyField& m, bool from_cache) {
   msg_codec::DecodedPolicyField f;
   try {
     f = msg_codec::decode_policy_field(m);
   } catch (const std::exception& e) {
+    if (from_cache) throw;
     on_rejected(topics::kPolicyField, e.what());
     return;
   }
-  std::lock_guard lock(mutex_);
-  ++stats_.fields_received;
-  try {
-    planner_.set_policy_field(f);
-  } catch (const std::exception& e) {
-    ++stats_.fields_rejected;
-    stats_.last_problem = std::string("policy field: ") + e.what();
-    io::log_warn("rejected policy field version ", m.version, ": ", e.what());
-    return;
+  {
+    std::lock_guard lock(mutex_);
+    if (!from_cache) ++stats_.fields_received;
+    try {
+      planner_.set_policy_field(f);
+    } catch (const std::exception& e) {
+      if (from_cache) throw;
+      ++stats_.fields_rejected;
+      stats_.last_problem = std::string("policy field: ") + e.what();
+      io::log_warn("rejected policy field version ", m.version, ": ", e.what());
+      return;
+    }
+    if (from_cache) ++stats_.fields_from_cache;
   }
   io::log_info("policy field version ", m.version, " in use (", m.values_per_cell,
-               " values per cell, ", m.values.size(), " values)");
+               " values per cell, ", m.values.size(), " values)",
+               from_cache ? ", from the field cache " + params_.field_cache.string() +
+                                " until the learner publishes one"
+                          : std::string());
+  if (from_cache || params_.field_cache.empty()) return;
+  // Saved outside the lock: a field is rare, the commands must not wait for the disk.
+  try {
+    save_field_cache(params_.field_cache, m);
+  } catch (const std::exception& e) {
+    std::lock_guard lock(mutex_);
+    ++stats_.field_cache_failures;
+    stats_.last_problem = std::string("field cache: ") + e.what();
+    io::log_error("could not save the field cache: ", e.what());
+  }
 }
 
 void PlannerNode::on_status(const msg::VehicleStatus& m) {

@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/msg_codec/conversions.hpp"
+#include "dvpf/planner/field_cache.hpp"
 #include "dvpf/transport/inprocess.hpp"
 #include "dvpf/transport/topics.hpp"
 #include "test_fields.hpp"
@@ -119,6 +121,72 @@ TEST_F(PlannerNodeTest, DvpfUsesTheFieldAndSurvivesBadMessages) {
   const PlannerNodeStats s = node_->stats();
   EXPECT_EQ(s.inputs_rejected, 1U);
   EXPECT_NE(s.last_problem.find("SparseBelief"), std::string::npos) << s.last_problem;
+}
+
+// Tests the field cache: a field accepted over DDS is saved; a planner started later with the
+// same cache flies it at once (before any field arrives: a reboot with the ground unreachable),
+// a field then arriving over DDS replaces it and is saved; a corrupt cache is logged, counted
+// and ignored (the planner waits for a field as without one).
+TEST_F(PlannerNodeTest, FieldCacheFliesTheLastFieldAfterARestart) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("dvpf_planner_cache_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  PlannerParams p;
+  p.field_cache = dir / "field.dvpf";
+  node_ = std::make_unique<PlannerNode>(p, *participant_);
+  const core::LatticeSpec spec = testing::small_spec();
+  const core::Lattice l(spec);
+  const msg::PolicyField plus_y = msg_codec::encode_policy_field(
+      l, testing::prefer_action(spec, static_cast<int>(core::Action::kPosY)).q, nullptr, 7);
+  field_pub_->publish(plus_y);
+  EXPECT_EQ(node_->stats().field_version, 7U);
+  ASSERT_TRUE(std::filesystem::is_regular_file(p.field_cache));
+  msg::PolicyField cached = load_field_cache(p.field_cache);
+  cached.header.frame_id = plus_y.header.frame_id;
+  EXPECT_EQ(cached, plus_y);
+  node_.reset();
+  field_pub_.reset();  // the latched field is gone: only the cache has it
+
+  participant_ = transport::make_inprocess_participant(10);
+  cmd_sub_ = participant_->create_subscriber<msg::VelocityCommand>(topics::kVelocityCommand,
+                                                                   transport::Qos::sensor(1000));
+  belief_pub_ =
+      participant_->create_publisher<msg::SparseBelief>(topics::kBelief, topics::pose_qos());
+  node_ = std::make_unique<PlannerNode>(p, *participant_);
+  EXPECT_EQ(node_->stats().fields_from_cache, 1U);
+  EXPECT_EQ(node_->stats().field_version, 7U);
+  const auto belief = [&](std::int64_t t_ns) {
+    const core::State4 s(0.0, 0.0, 1.0, 0.0);
+    msg::Header h;
+    h.stamp_ns = t_ns;
+    return msg_codec::to_msg(core::SparseBelief::from_memberships(l.memberships(s)), l, s, h);
+  };
+  belief_pub_->publish(belief(0));
+  auto c = commands();
+  ASSERT_EQ(c.size(), 1U);
+  EXPECT_GT(c[0].vy_mps, 0.0);  // the cached +y field flies
+  // A new field over DDS replaces it and becomes the cache.
+  field_pub_ =
+      participant_->create_publisher<msg::PolicyField>(topics::kPolicyField, topics::model_qos());
+  field_pub_->publish(msg_codec::encode_policy_field(
+      l, testing::prefer_action(spec, static_cast<int>(core::Action::kNegX)).q, nullptr, 1));
+  EXPECT_EQ(node_->stats().field_version, 1U);
+  EXPECT_EQ(load_field_cache(p.field_cache).version, 1U);
+  belief_pub_->publish(belief(200'000'000));
+  c = commands();
+  ASSERT_EQ(c.size(), 1U);
+  EXPECT_LT(c[0].vx_mps, 0.0);
+  node_.reset();
+
+  // A corrupt cache: counted, the planner starts and waits for a field.
+  io::write_file_atomic(p.field_cache, "DVPF-FIELD but not really");
+  node_ = std::make_unique<PlannerNode>(p, *participant_);
+  EXPECT_EQ(node_->stats().field_cache_failures, 1U);
+  EXPECT_EQ(node_->stats().fields_from_cache, 0U);
+  EXPECT_NE(node_->stats().last_problem.find("field.dvpf"), std::string::npos)
+      << node_->stats().last_problem;
+  node_.reset();
+  std::filesystem::remove_all(dir);
 }
 
 // Tests that the node takes the limits the vehicle advertises in its status and shapes the

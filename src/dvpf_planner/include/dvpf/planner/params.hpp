@@ -6,6 +6,8 @@
 //   input: auto               # belief | pose | auto (belief for dvpf/vanilla, pose for expert)
 //   control_rate_hz: 50.0     # at most this many commands per second; faster inputs skipped
 //   demo_file: ""             # expert: write the flown demonstration (CSV) here
+//   field_cache: ""           # dvpf / vanilla: keep the field in use here and fly it after a
+//                             # restart until the learner publishes one (field_cache.hpp)
 //   policy: {temperature: 1.0, min_direction_l1: 0.001, vanilla_scaled_speed: 1.0,
 //            dt_s: 0.0625, speed_prior_weight: 1.0, fallback_scaled_speed: 1.0}
 //   limits: {max_speed_xy_mps: 0.0, max_speed_z_mps: 0.0, max_yaw_rate_radps: 0.0,
@@ -36,6 +38,9 @@ struct PlannerParams {
   PlannerInput input = PlannerInput::kBelief;
   double control_rate_hz = 50.0;
   std::filesystem::path demo_file;
+  /// Empty: none. Otherwise every accepted field is saved there, and at start a field found
+  /// there flies until one arrives over DDS.
+  std::filesystem::path field_cache;
   /// Take the limits from the vehicle's status (they replace planner.limits).
   bool limits_from_vehicle = true;
 };

@@ -33,6 +33,8 @@ struct PlannerNodeStats {
   std::uint64_t inputs_throttled = 0;  ///< skipped by control_rate_hz
   std::uint64_t fields_received = 0;
   std::uint64_t fields_rejected = 0;
+  std::uint64_t fields_from_cache = 0;     ///< 1 when the field_cache's field was installed
+  std::uint64_t field_cache_failures = 0;  ///< cache files that did not load or save
   std::uint64_t commands_published = 0;
   std::uint64_t publish_failures = 0;
   std::uint64_t demo_rows = 0;
@@ -58,7 +60,8 @@ class PlannerNode {
   // Handlers (public for unit tests).
   void on_belief(const msg::SparseBelief& m);
   void on_pose(const msg::PoseStamped& m);
-  void on_field(const msg::PolicyField& m);
+  /// `from_cache`: the field came from params.field_cache (not saved back).
+  void on_field(const msg::PolicyField& m, bool from_cache = false);
   void on_status(const msg::VehicleStatus& m);
   void on_rejected(const std::string& topic, const std::string& problem);
 
