@@ -32,7 +32,7 @@ add_custom_command(
 dvpf_add_library(dvpf_bag SOURCES
     src/sqlite.cpp src/sha256.cpp src/type_registry.cpp src/metadata.cpp src/bag_writer.cpp
     src/bag_reader.cpp src/recorder.cpp src/player.cpp src/export_csv.cpp ${DVPF_BAG_IDL_CPP}
-  PUBLIC dvpf_transport::dvpf_transport yaml-cpp PRIVATE SQLite::SQLite3)
+  PUBLIC dvpf_transport::dvpf_transport dvpf_io::dvpf_io yaml-cpp PRIVATE SQLite::SQLite3)
 target_include_directories(dvpf_bag PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # DT_RPATH: the vendor backends behind dvpf_transport_dds resolve through the executable.

@@ -129,6 +129,7 @@ void read_database(const char* data, std::size_t size) {
     (void)r.next(m);
     r.seek(0);
     (void)bag::export_demonstration_csv(r, {});
+    (void)bag::to_raw_trajectory(bag::read_demonstration_rows(r, {}), {});  // dvpf_learner's path
   } catch (const bag::BagError&) {
   }
   try {

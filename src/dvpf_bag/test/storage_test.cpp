@@ -520,9 +520,10 @@ TEST_F(StorageTest, ExportCsvHoldsPosesWithTheCommandInEffect) {
   std::getline(in, line);
   EXPECT_EQ(line, "t_s,x,y,z,yaw,vx,vy,vz,yaw_rate");
   std::getline(in, line);
-  EXPECT_EQ(line, "0.000000,0,0,0,0.5,0,0,0,0");
+  EXPECT_EQ(line, "0.000000000,0,0,0,0.5,0,0,0,0");
   for (int i = 0; i < 3; ++i) std::getline(in, line);
-  EXPECT_EQ(line, "0.300000,0.3,0,0,0.5,0.25,0,0,0");
+  // Lossless: 0.1 * 3 is not 0.3 in binary, and the CSV says so.
+  EXPECT_EQ(line, "0.300000000,0.30000000000000004,0,0,0.5,0.25,0,0,0");
   // The learner's reader takes it: commanded velocities as actions.
   const io::RawTrajectory traj = io::parse_demonstration_csv(csv, "export");
   ASSERT_EQ(traj.t_s.size(), 10U);
@@ -532,6 +533,54 @@ TEST_F(StorageTest, ExportCsvHoldsPosesWithTheCommandInEffect) {
   CsvExportOptions bad;
   bad.pose_topic = "dvpf/vehicle/cmd_vel";
   EXPECT_THROW(export_demonstration_csv(r, bad), BagError);
+  // Parsing the CSV gives bit for bit what the rows give directly (the learner's path).
+  const io::RawTrajectory direct = to_raw_trajectory(read_demonstration_rows(r, {}), {});
+  EXPECT_EQ(direct.t_s, traj.t_s);
+  EXPECT_EQ(direct.commanded, traj.commanded);
+  ASSERT_EQ(direct.state.size(), traj.state.size());
+  for (std::size_t i = 0; i < traj.state.size(); ++i) {
+    EXPECT_EQ(direct.state[i], traj.state[i]) << i;
+    EXPECT_EQ(direct.command[i], traj.command[i]) << i;
+  }
+}
+
+// Tests that a bag whose command topic holds no command is refused naming the bag and the
+// topic (the actions would all be zero), that no command topic at all gives a CSV without
+// command columns, and that a pose topic missing from the bag is named.
+TEST_F(StorageTest, ExportRefusesABagWithoutCommands) {
+  {
+    BagWriter w(root_ / "nocmd");
+    w.add_topic(pose_topic());
+    w.add_topic({"dvpf/vehicle/cmd_vel", "dvpf_msgs/msg/VelocityCommand", "cdr", {}});
+    for (int i = 0; i < 3; ++i) {
+      msg::PoseStamped p;
+      p.header.stamp_ns = kT0 + std::int64_t{i} * 100'000'000;
+      w.write("dvpf/vehicle/pose", p.header.stamp_ns, msg::cdr::encode(p));
+    }
+  }
+  BagReader r(root_ / "nocmd");
+  try {
+    export_demonstration_csv(r, {});
+    FAIL() << "no error";
+  } catch (const BagError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find((root_ / "nocmd").string()), std::string::npos) << what;
+    EXPECT_NE(what.find("no commands on 'dvpf/vehicle/cmd_vel'"), std::string::npos) << what;
+  }
+  CsvExportOptions poses_only;
+  poses_only.command_topic = "";
+  const std::string csv = export_demonstration_csv(r, poses_only);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t_s,x,y,z,yaw");
+  EXPECT_FALSE(io::parse_demonstration_csv(csv, "poses").has_command());
+  CsvExportOptions other;
+  other.pose_topic = "dvpf/other/pose";
+  try {
+    export_demonstration_csv(r, other);
+    FAIL() << "no error";
+  } catch (const BagError& e) {
+    EXPECT_NE(std::string(e.what()).find("no topic 'dvpf/other/pose'"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
