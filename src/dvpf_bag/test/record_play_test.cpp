@@ -7,14 +7,17 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -668,6 +671,76 @@ TEST_F(KillDrillTest, KilledRecorderLosesAtMost100Ms) {
   BagReader r2(dir2);
   EXPECT_EQ(r2.metadata().message_count, 30U) << rec2.log();
   EXPECT_EQ(r2.count_messages()["dvpf/it/pose2"], 30U);
+  fs::remove_all(root);
+}
+
+// Tests a full disk during `dvpf_bag record`: on a 1 MiB tmpfs mounted for the test (root
+// only; skipped otherwise, naming why), a reliable 100 Hz stream of 12 KB clouds fills the disk;
+// the recorder stops by itself with an error naming the bag's file and "the disk is full",
+// exits 1, and the bag written so far opens on the full disk and holds a gap-free prefix of the
+// stream (what was committed), every message decodable.
+TEST_F(KillDrillTest, FullDiskStopsRecordingAndKeepsTheBagReadable) {
+  const fs::path root = fresh_dir("full");
+  const fs::path disk = root / "disk";
+  fs::create_directories(disk);
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to mount a small tmpfs";
+  if (::mount("tmpfs", disk.c_str(), "tmpfs", 0, "size=1m") != 0) {
+    GTEST_SKIP() << "cannot mount a tmpfs on " << disk << ": " << std::strerror(errno);
+  }
+  struct Unmount {
+    fs::path path;
+    ~Unmount() {
+      if (!path.empty()) ::umount2(path.c_str(), MNT_DETACH);
+    }
+  } unmount{disk};
+  const fs::path dir = disk / "flight";
+  auto src = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "camera"});
+  auto pub = src->create_publisher<msg::PointCloud>("dvpf/it/cloud", tr::Qos::status(10));
+  Child rec({DVPF_BAG_EXE, "record", "-o", dir.string(), "dvpf/it/cloud", "--dds", "cyclonedds",
+             "--domain-id", lease_.id_string()},
+            root / "record.log");
+  ASSERT_TRUE(wait_until([&] { return pub->matched_subscribers() >= 1; }, 30s)) << rec.log();
+  std::atomic<bool> stop{false};
+  std::atomic<int> sent{0};
+  std::thread publisher([&] {
+    auto next = Clock::now();
+    while (!stop.load() && sent.load() < 3000) {  // 3000 x 12 KB: 36 MB, far beyond 1 MiB
+      msg::PointCloud c;
+      c.header.stamp_ns = sent.load();
+      c.xyz_m.assign(3000, static_cast<float>(sent.load()));
+      if (pub->publish(c)) ++sent;
+      next += 10ms;
+      std::this_thread::sleep_until(next);  // the 100 Hz stream
+    }
+  });
+  // Signal 0: only waits for the recorder to stop by itself.
+  const int status = rec.stop(0, 60s);
+  stop.store(true);
+  publisher.join();
+  EXPECT_EQ(status, 1) << rec.log();
+  const std::string log = rec.log();
+  EXPECT_NE(log.find("the disk is full"), std::string::npos) << log;
+  EXPECT_NE(log.find((dir / "flight_0.db3").string()), std::string::npos) << log;
+  if (const auto at = log.find("[error]"); at != std::string::npos) {
+    std::printf("recorder: %s\n", log.substr(at, log.find('\n', at) - at).c_str());
+  }
+  // The bag opens on the still full disk; its committed messages are a gap-free prefix.
+  BagReader r(dir);
+  const std::uint64_t n = r.count_messages()["dvpf/it/cloud"];
+  std::vector<std::int64_t> stamps;
+  BagMessage m;
+  while (r.next(m)) stamps.push_back(msg::cdr::decode<msg::PointCloud>(m.data).header.stamp_ns);
+  std::printf("full disk: %d clouds of 12 KB published, %zu in the bag (1 MiB tmpfs)\n",
+              sent.load(), stamps.size());
+  ASSERT_EQ(stamps.size(), n);
+  ASSERT_GT(n, 10U) << "the bag should hold what was committed before the disk filled";
+  EXPECT_LT(n, static_cast<std::uint64_t>(sent.load()));
+  for (std::size_t i = 1; i < stamps.size(); ++i) {
+    ASSERT_EQ(stamps[i], stamps[i - 1] + 1) << "gap at " << i;
+  }
+  EXPECT_EQ(r.corrupt_rows(), 0U);
+  ::umount2(disk.c_str(), MNT_DETACH);
+  unmount.path.clear();
   fs::remove_all(root);
 }
 
