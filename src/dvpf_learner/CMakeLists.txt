@@ -9,11 +9,12 @@ dvpf_find_package(dvpf_transport_dds)
 dvpf_find_package(dvpf_node)          # common node main, YAML params, heartbeat
 dvpf_find_package(dvpf_msg_codec)     # conversions, the agreed PolicyField layout
 dvpf_find_package(dvpf_hdf5)          # dvpf_learn export
+dvpf_find_package(dvpf_bag)           # --demos BAG_DIR: a recorded flight as a demonstration
 
 # The learning jobs as a library (no argument parsing, no files): tests call them directly.
 dvpf_add_library(dvpf_learner_lib STATIC NO_INSTALL
-  SOURCES src/transition_job.cpp src/reward_job.cpp src/evaluate_job.cpp
-  PUBLIC dvpf_core::dvpf_core dvpf_io::dvpf_io)
+  SOURCES src/transition_job.cpp src/reward_job.cpp src/evaluate_job.cpp src/demo_source.cpp
+  PUBLIC dvpf_core::dvpf_core dvpf_io::dvpf_io dvpf_bag::dvpf_bag)
 
 # dvpf_learn: one source file per subcommand (src/<name>_command.cpp), registered in main.cpp.
 file(GLOB DVPF_LEARN_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*_command.cpp)
@@ -41,6 +42,13 @@ if(BUILD_TESTING)
       DVPF_LEARN_EXE="$<TARGET_FILE:dvpf_learn>")
   endforeach()
   add_dependencies(dvpf_learner_cli_test dvpf_learn)
+  # --demos BAG_DIR: a bag written with BagWriter, read through the learner's loader, equals
+  # the demonstration read from `dvpf_bag export --csv` of it; the error cases.
+  dvpf_add_gtest(dvpf_learner_bag_demos_test SOURCES test/bag_demos_test.cpp
+    LIBS dvpf_learner_lib)
+  target_compile_definitions(dvpf_learner_bag_demos_test PRIVATE
+    DVPF_BAG_EXE="${dvpf_bag_EXECUTABLE}" DVPF_LEARN_EXE="$<TARGET_FILE:dvpf_learn>")
+  add_dependencies(dvpf_learner_bag_demos_test dvpf_learn)
   # Issue 10's targets on simulated whole flights (the simulator is a test dependency only).
   dvpf_find_package(dvpf_sim)
   dvpf_add_gtest(dvpf_learner_transition_targets_test SOURCES test/transition_targets_test.cpp

@@ -12,6 +12,8 @@
   <depend>dvpf_transport_dds</depend>
   <depend>dvpf_node</depend>
   <depend>dvpf_msg_codec</depend>
+  <depend>dvpf_hdf5</depend>
+  <depend>dvpf_bag</depend>
   <test_depend>dvpf_sim</test_depend>
   <test_depend>gtest</test_depend>
   <export>

@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
       "dvpf_learner_client",
       "Sends one request to dvpf_learner_service (dvpf/learner/request) and waits for its\n"
       "reply: learn transition kernels, learn rewards (DVPF and vanilla), or plan (Table 2).\n"
-      "Demonstration paths are read by the service, so they must be valid on its host.\n"
+      "Demonstration paths (CSV files or dvpf_bag folders) are read by the service, so they\n"
+      "must be valid on its host.\n"
       "Prints the service's progress and the reply's metrics. Exit status: 0 success,\n"
       "1 the service failed the request (its message is printed), 2 usage, 3 no reply in\n"
       "time (no service found, or the job outlived --timeout).",
@@ -158,7 +159,10 @@ int main(int argc, char** argv) {
       },
       [&](dvpf::io::ArgParser& ap) {
         ap.option("--kind", "KIND", "transition, reward or plan", &kind).required();
-        ap.list("--demos", "FILE", "demonstration CSV files (paths on the service's host)", &demos);
+        ap.list("--demos", "FILE|BAG",
+                "demonstration CSV files or dvpf_bag folders BAG[:POSE_TOPIC[,COMMAND_TOPIC]] "
+                "(paths on the service's host)",
+                &demos);
         ap.option("--output-dir", "DIR", "where the service writes (default: its output_dir)",
                   &output_dir);
         ap.list("--param", "KEY=VALUE",

@@ -35,7 +35,10 @@ int run_evaluate(std::span<const std::string> args) {
       "symmetric deviation (mean of rollout -> path and path -> rollout, / diagonal),\n"
       "stuck fraction (2 s windows with net displacement < 0.3 m), and the share of\n"
       "rollouts that reproduce the demonstrated take-off and landing.");
-  p.list("--demos", "FILE", "demonstration CSV files (resampled to the policy's dt_s)", &demo_paths)
+  p.list("--demos", "FILE|BAG",
+         "demonstration CSV files or dvpf_bag folders BAG[:POSE_TOPIC[,COMMAND_TOPIC]] "
+         "(resampled to the policy's dt_s; see dvpf/learner/demo_source.hpp)",
+         &demo_paths)
       .required();
   p.option("--policy", "POLICY", "DVPF-POLICY file (dvpf_learn reward)", &policy_path).required();
   p.option("--json", "METRICS", "Table 2 JSON file to write", &json_path).required();

@@ -12,6 +12,7 @@
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/model_file.hpp"
 #include "dvpf/io/stop_signal.hpp"
+#include "dvpf/learner/demo_source.hpp"
 #include "dvpf/learner/transition_job.hpp"
 #include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/msg_codec/policy_field_codec.hpp"
@@ -208,10 +209,11 @@ struct LearnerService::Job {
   std::vector<core::Demonstration> load_demos(double dt_s, io::CommandSampling sampling) const {
     std::vector<core::Demonstration> demos;
     for (const std::string& f : request.demonstration_files) {
-      if (!std::filesystem::is_regular_file(f)) {
+      // A CSV file or a bag folder (BAG[:POSE_TOPIC[,COMMAND_TOPIC]]) on this host.
+      if (!demo_source_exists(f)) {
         throw BadRequest("demonstration file '" + f + "' does not exist");
       }
-      demos.push_back(io::load_demonstration_csv(f, {dt_s, sampling}));
+      demos.push_back(load_demonstration(f, {dt_s, sampling}));
     }
     return demos;
   }

@@ -16,6 +16,7 @@
 #include "dvpf/io/policy_file.hpp"
 #include "dvpf/io/progress.hpp"
 #include "dvpf/io/stop_signal.hpp"
+#include "dvpf/learner/demo_source.hpp"
 #include "dvpf/learner/reward_job.hpp"
 #include "subcommands.hpp"
 
@@ -30,7 +31,7 @@ std::vector<core::Demonstration> load_demos(const std::vector<std::string>& path
   std::vector<core::Demonstration> demos;
   for (const std::string& path : paths) {
     check_stop();
-    demos.push_back(io::load_demonstration_csv(path, {dt_s, sampling}));
+    demos.push_back(load_demonstration(path, {dt_s, sampling}));
     io::log_info("loaded ", path, ": ", demos.back().steps(), " steps of ", dt_s, " s");
   }
   return demos;
@@ -55,7 +56,10 @@ int run_reward(std::span<const std::string> args) {
                   "the speed model in one DVPF-POLICY v1 file (see dvpf/io/policy_file.hpp).\n"
                   "The lattice and dt_s are the transition model's; --params may only repeat\n"
                   "them (a different lattice or dt_s is an error).");
-  p.list("--demos", "FILE", "demonstration CSV files (resampled to the model's dt_s)", &demo_paths)
+  p.list("--demos", "FILE|BAG",
+         "demonstration CSV files or dvpf_bag folders BAG[:POSE_TOPIC[,COMMAND_TOPIC]] "
+         "(resampled to the model's dt_s; see dvpf/learner/demo_source.hpp)",
+         &demo_paths)
       .required();
   p.option("--transition", "MODEL", "DVPF-TRANSITION model file (dvpf_learn transition)",
            &model_path)

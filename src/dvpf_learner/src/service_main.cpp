@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
       "dvpf_learner_service",
       "Serves learning requests on dvpf/learner/{request,reply,progress}: learn transition "
       "(1), learn reward (2, DVPF and vanilla QMDP-RCNN), plan / evaluate (3, Table 2) over "
-      "demonstration CSV files named in the request. Publishes the transition model "
+      "demonstrations named in the request (CSV files or dvpf_bag folders on this host). Publishes "
+      "the transition model "
       "(dvpf/model/transition) and the policy field (dvpf/model/policy_field) latched, and a "
       "heartbeat (dvpf/heartbeat).",
       argc, argv, [&](const node::NodeCommandLine& cl) {

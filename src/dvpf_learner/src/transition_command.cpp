@@ -13,6 +13,7 @@
 #include "dvpf/io/model_file.hpp"
 #include "dvpf/io/progress.hpp"
 #include "dvpf/io/stop_signal.hpp"
+#include "dvpf/learner/demo_source.hpp"
 #include "dvpf/learner/transition_job.hpp"
 #include "subcommands.hpp"
 
@@ -43,11 +44,14 @@ int run_transition(std::span<const std::string> args) {
                   "state, filter tracking error with every 4th observation withheld; on\n"
                   "held-out flights too with --eval-demos.\n"
                   "Settings: built-in defaults < --params < --lattice < --dt/--epochs/--seed.");
-  p.list("--demos", "FILE", "demonstration CSV files (see dvpf/io/demonstration_csv.hpp)",
+  p.list("--demos", "FILE|BAG",
+         "demonstration CSV files or dvpf_bag folders BAG[:POSE_TOPIC[,COMMAND_TOPIC]] (default "
+         "topics dvpf/vehicle/pose, dvpf/vehicle/cmd_vel; see dvpf/learner/demo_source.hpp)",
          &demo_paths)
       .required();
-  p.list("--eval-demos", "FILE",
-         "held-out demonstration CSVs: the same metrics on flights not trained on (\"eval\")",
+  p.list("--eval-demos", "FILE|BAG",
+         "held-out demonstrations (CSV files or bags, as --demos): the same metrics on "
+         "flights not trained on (\"eval\")",
          &eval_paths);
   p.option("--out", "MODEL", "model file to write (DVPF-TRANSITION v1)", &out_path).required();
   p.option("--json", "METRICS", "metrics JSON file to write", &json_path).required();
@@ -81,14 +85,14 @@ int run_transition(std::span<const std::string> args) {
   std::vector<core::Demonstration> demos;
   for (const std::string& path : demo_paths) {
     throw_if_stopped();
-    demos.push_back(io::load_demonstration_csv(path, config.csv_options()));
+    demos.push_back(load_demonstration(path, config.csv_options()));
     io::log_info("loaded ", path, ": ", demos.back().steps(), " steps of ", config.dt_s, " s");
   }
 
   std::vector<core::Demonstration> eval_demos;
   for (const std::string& path : eval_paths) {
     throw_if_stopped();
-    eval_demos.push_back(io::load_demonstration_csv(path, config.csv_options()));
+    eval_demos.push_back(load_demonstration(path, config.csv_options()));
     io::log_info("loaded held-out ", path, ": ", eval_demos.back().steps(), " steps");
   }
   if (const std::string w = executed_action_warning(demos); !w.empty()) io::log_warn(w);
