@@ -33,6 +33,10 @@ if(BUILD_TESTING)
   find_package(dvpf_learner QUIET)
   find_package(dvpf_latency QUIET)
   include(closed_loop/closed_loop_tests.cmake)
+  # Replay of a recorded closed loop into a fresh belief tracker (dvpf_bag): replay/.
+  find_package(dvpf_bag QUIET)
+  find_package(dvpf_msg_codec QUIET)
+  include(replay/replay_tests.cmake)
   # Two hosts (network namespaces) with a deployment file: two_host/.
   find_package(dvpf_launch QUIET)
   include(two_host/two_host_tests.cmake)
