@@ -8,17 +8,23 @@
 //
 // How the replay lines up with the flight: the tracker steps every model dt (62.5 ms) of pose
 // time from the first pose it takes, so the replay starts (`--start-offset`) at the pose of a
-// recorded estimate E: both trackers then step on the same pose grid. The model is played first
-// on its own (the fresh tracker has wait_for_model: true and reports "in use"), so the first
-// replayed pose is the fresh tracker's first.
+// recorded estimate E that lies on the flight's step grid (chosen from the bag, see "E:"
+// below): both trackers then step on the same poses. The model is played first on its own (the
+// fresh tracker has wait_for_model: true and reports "in use"), so the first replayed pose is
+// the fresh tracker's first; when DDS drops it (a reader that has not yet discovered the
+// player's new writer), the attempt is discarded and repeated on another fresh tracker and
+// domain (at most 3; measured: 1 of 6 runs needed a second).
 //
-// How close it is, and why not exact (measured on the loaded 2-core host; see the [measured]
-// lines): after the first step the replayed estimates are BIT-IDENTICAL to the recorded ones
-// (median 0 m; 135 of 136 identical; the dvpf_core filter is deterministic given the same
-// inputs in the same order), and the offline run of dvpf_core's tracker on the bag gives the
-// same numbers. Not exact in general, and so bounded rather than asserted equal:
+// How close it is, and why not exact (measured on the loaded 2-core host, load 5-7, over 5
+// runs; see the [measured] lines): every recorded estimate from E is matched by stamp
+// (133-142 of 133-142); the median distance is 0 m: from 2-3 s after E on the replayed
+// estimates are BIT-IDENTICAL to the recorded ones (the dvpf_core filter is deterministic
+// given the same inputs in the same order), and the offline run of dvpf_core's tracker on the
+// bag gives the same numbers. Before that they differ, so the harness bounds rather than
+// asserts equality:
 //   - the fresh tracker starts from a belief reset at E's pose, the flight's tracker from its
-//     filtered belief: the first estimate differs (measured 0.08 m), the next ones agree;
+//     filtered belief: the first estimate differs by 0.07-0.08 m, the difference decays
+//     (below 0.9 mm 1 s after E, 0 after 2-3 s);
 //   - the tracker predicts with the LAST command it received: in the flight, in the order in
 //     which pose and command samples reached the tracker; in the replay, the order in which
 //     they reached the recorder (its receive timestamps). A command that the planner computed
@@ -34,6 +40,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <regex>
@@ -70,7 +78,8 @@ constexpr double kTrackerDefaultMoveProbability = 0.6;
 constexpr std::size_t kFlightEstimates = 150;  // about 9.4 s of 16 Hz estimates
 // The bound on the distance between replayed and recorded estimate positions: the median
 // (measured: 0, bit-identical), the max once the initial belief has decayed (after
-// kWarmUpNs; measured: 0) and the max over all (measured 0.08 m, the first step after E). The
+// kWarmUpNs; measured 7e-8 to 8.8e-4 m) and the max over all (measured 0.07-0.08 m, the first
+// step after E). The
 // settled max allows a few steps predicted with another command or corrected with another
 // pose (a sample order or a loss that differs under load, see above): far below a cell
 // (0.15 m) and the wrong model's differences (median 0.045 m).
@@ -271,22 +280,38 @@ TEST_F(BeliefReplayTest, FreshTrackerReproducesRecordedEstimates) {
   }
   ASSERT_EQ(models, 1U) << "the latched model was not recorded";
   ASSERT_GT(recorded.size(), 100U);
-  // E: an estimate 1 s into the recording, whose pose the bag holds.
-  const std::int64_t first_estimate = recorded.begin()->first;
-  std::int64_t e_stamp = 0, e_receive = 0;
-  for (const auto& [stamp, est] : recorded) {
-    if (stamp < first_estimate + 1'000'000'000) continue;
-    for (const bag::BagMessage& m : stream) {
-      if (m.topic == topics::kPose &&
-          msg::cdr::decode<msg::PoseStamped>(m.data).header.stamp_ns == stamp) {
-        e_stamp = stamp;
-        e_receive = m.timestamp_ns;
-        break;
-      }
+  // E: the estimate closest to its step-grid point, 1 to 3 s into the recording. The flight's
+  // tracker steps at grid points g0 + k dt and stamps each estimate with the first pose at or
+  // after its grid point; the fresh tracker's grid starts AT E's pose, so it lines up when E's
+  // pose was (nearly) on the grid. Each recorded estimate n bounds g0: the pose before it
+  // < g0 + k_n dt <= its pose. E is the estimate with the smallest upper bound; its distance
+  // to the grid is at most that minus the largest lower bound ("grid error" below).
+  std::map<std::int64_t, std::int64_t> pose_receive;  // pose stamp -> receive timestamp
+  for (const bag::BagMessage& m : stream) {
+    if (m.topic == topics::kPose) {
+      pose_receive.emplace(msg::cdr::decode<msg::PoseStamped>(m.data).header.stamp_ns,
+                           m.timestamp_ns);
     }
-    if (e_stamp != 0) break;
+  }
+  const std::int64_t first_estimate = recorded.begin()->first;
+  constexpr std::int64_t kDtNs = 62'500'000;
+  std::int64_t max_lower = std::numeric_limits<std::int64_t>::min();
+  std::int64_t e_stamp = 0, e_upper = std::numeric_limits<std::int64_t>::max();
+  for (const auto& [stamp, est] : recorded) {
+    const auto it = pose_receive.find(stamp);
+    if (it == pose_receive.end() || it == pose_receive.begin()) continue;
+    const std::int64_t k = (stamp - first_estimate + kDtNs / 2) / kDtNs;
+    max_lower = std::max(max_lower, std::prev(it)->first - k * kDtNs);
+    const std::int64_t upper = stamp - k * kDtNs;
+    if (stamp >= first_estimate + 1'000'000'000 && stamp <= first_estimate + 3'000'000'000 &&
+        upper < e_upper) {
+      e_upper = upper;
+      e_stamp = stamp;
+    }
   }
   ASSERT_NE(e_stamp, 0) << "no recorded estimate whose pose is in the bag";
+  const std::int64_t e_receive = pose_receive.at(e_stamp);
+  const double grid_error_ms = static_cast<double>(e_upper - max_lower) * 1e-6;
   // Start 0.5 ms before E's pose was received: E's pose is the first pose played.
   const std::int64_t offset_ns = e_receive - bag_start_ns - 500'000;
   const std::int64_t last_recorded = recorded.rbegin()->first;
@@ -314,16 +339,28 @@ TEST_F(BeliefReplayTest, FreshTrackerReproducesRecordedEstimates) {
                   core::nominal_dynamics_model(lattice, dt_s, kTrackerDefaultMoveProbability), 1))),
               recorded, e_stamp, last_recorded);
 
-  // ---- 4. The replay into a fresh tracker on a fresh domain.
+  // ---- 4. The replay into a fresh tracker on a fresh domain. The first replayed pose can be
+  // lost (a reader that has not yet discovered the player's new writer drops its sample): the
+  // fresh tracker then starts one pose late, on another grid. That attempt is discarded and
+  // the replay repeated with another fresh tracker on another fresh domain (3 attempts).
   std::map<std::int64_t, core::State4> replayed;
-  {
+  int attempts = 0;
+  for (; attempts < 3 && (replayed.empty() || replayed.begin()->first != e_stamp); ++attempts) {
+    if (!replayed.empty()) {
+      std::cout << "[measured] replay attempt " << attempts << ": the fresh tracker started at "
+                << replayed.begin()->first << ", not at E " << e_stamp
+                << " (first pose lost); again\n";
+    }
+    replayed.clear();
     transport::DomainLease lease;
     const int domain = lease.id();
     Listener replay(domain);
+    const std::string name = "fresh_tracker_" + std::to_string(attempts);
     NodeProcess& tracker =
-        start_node("fresh_tracker", DVPF_BELIEF_TRACKER_EXE, domain, "wait_for_model: true\n");
+        start_node(name, DVPF_BELIEF_TRACKER_EXE, domain, "wait_for_model: true\n");
     ASSERT_TRUE(replay.sub->wait_for_publishers(1, 30s)) << "the fresh tracker did not appear";
-    ASSERT_TRUE(play("play_model", domain, {"--topics", topics::kTransitionModel}));
+    ASSERT_TRUE(play("play_model_" + std::to_string(attempts), domain,
+                     {"--topics", topics::kTransitionModel}));
     ASSERT_TRUE(wait_until(
         [&] {
           return tracker.log().find("transition model version 7 in use") != std::string::npos;
@@ -333,7 +370,7 @@ TEST_F(BeliefReplayTest, FreshTrackerReproducesRecordedEstimates) {
     char offset[64];
     std::snprintf(offset, sizeof(offset), "%.9f", static_cast<double>(offset_ns) * 1e-9);
     ASSERT_TRUE(
-        play("play_stream", domain,
+        play("play_stream_" + std::to_string(attempts), domain,
              {"--topics", topics::kPose, topics::kVelocityCommand, "--start-offset", offset}));
     // The last samples may still be in flight when play exits.
     wait_until([&] { return replay.estimates.last_stamp() >= last_recorded; }, 10s);
@@ -344,7 +381,8 @@ TEST_F(BeliefReplayTest, FreshTrackerReproducesRecordedEstimates) {
     }
   }
   ASSERT_FALSE(replayed.empty());
-  EXPECT_EQ(replayed.begin()->first, e_stamp) << "the fresh tracker did not start at E's pose";
+  ASSERT_EQ(replayed.begin()->first, e_stamp)
+      << "the fresh tracker did not start at E's pose in " << attempts << " attempts";
   const Diff replay = compare(replayed, recorded, e_stamp, last_recorded);
   std::size_t expected = 0;
   for (const auto& [stamp, est] : recorded) expected += stamp >= e_stamp ? 1 : 0;
@@ -352,8 +390,9 @@ TEST_F(BeliefReplayTest, FreshTrackerReproducesRecordedEstimates) {
   std::cout << "[measured] flight: " << recorded.size() << " recorded estimates, " << stream.size()
             << " poses + commands; replay from E = estimate at +"
             << static_cast<double>(e_stamp - first_estimate) * 1e-9 << " s (offset "
-            << static_cast<double>(offset_ns) * 1e-9 << " s), " << expected
-            << " recorded estimates from E, " << replayed.size() << " replayed\n"
+            << static_cast<double>(offset_ns) * 1e-9 << " s, grid error <= " << grid_error_ms
+            << " ms), " << expected << " recorded estimates from E, " << replayed.size()
+            << " replayed, " << attempts << " replay attempt(s)\n"
             << describe("DDS replay into a fresh tracker vs recorded", replay) << "\n"
             << describe("offline, the flight's model, bag order vs recorded", right) << "\n"
             << describe("offline, the wrong (nominal 0.6) model vs recorded", wrong) << "\n";
