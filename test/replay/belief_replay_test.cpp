@@ -13,9 +13,10 @@
 // fresh tracker has wait_for_model: true and reports "in use"), so the first replayed pose is
 // the fresh tracker's first; when DDS drops it (a reader that has not yet discovered the
 // player's new writer), the attempt is discarded and repeated on another fresh tracker and
-// domain (at most 3; measured: 1 of 6 runs needed a second).
+// domain (at most 3; measured: before the retry existed 1 of 5 runs lost it; since, 5 of 5
+// runs needed one attempt).
 //
-// How close it is, and why not exact (measured on the loaded 2-core host, load 5-7, over 5
+// How close it is, and why not exact (measured on the loaded 2-core host, load 5-7, over 10
 // runs; see the [measured] lines): every recorded estimate from E is matched by stamp
 // (133-142 of 133-142); the median distance is 0 m: from 2-3 s after E on the replayed
 // estimates are BIT-IDENTICAL to the recorded ones (the dvpf_core filter is deterministic
@@ -24,7 +25,7 @@
 // asserts equality:
 //   - the fresh tracker starts from a belief reset at E's pose, the flight's tracker from its
 //     filtered belief: the first estimate differs by 0.07-0.08 m, the difference decays
-//     (below 0.9 mm 1 s after E, 0 after 2-3 s);
+//     (below 1 mm 1 s after E, 0 after 2-3 s);
 //   - the tracker predicts with the LAST command it received: in the flight, in the order in
 //     which pose and command samples reached the tracker; in the replay, the order in which
 //     they reached the recorder (its receive timestamps). A command that the planner computed
@@ -78,7 +79,7 @@ constexpr double kTrackerDefaultMoveProbability = 0.6;
 constexpr std::size_t kFlightEstimates = 150;  // about 9.4 s of 16 Hz estimates
 // The bound on the distance between replayed and recorded estimate positions: the median
 // (measured: 0, bit-identical), the max once the initial belief has decayed (after
-// kWarmUpNs; measured 7e-8 to 8.8e-4 m) and the max over all (measured 0.07-0.08 m, the first
+// kWarmUpNs; measured 7e-8 to 9.6e-4 m) and the max over all (measured 0.07-0.08 m, the first
 // step after E). The
 // settled max allows a few steps predicted with another command or corrected with another
 // pose (a sample order or a loss that differs under load, see above): far below a cell
