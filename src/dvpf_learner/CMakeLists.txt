@@ -43,9 +43,10 @@ if(BUILD_TESTING)
   endforeach()
   add_dependencies(dvpf_learner_cli_test dvpf_learn)
   # --demos BAG_DIR: a bag written with BagWriter, read through the learner's loader, equals
-  # the demonstration read from `dvpf_bag export --csv` of it; the error cases.
+  # the demonstration read from `dvpf_bag export --csv` of it (CLI and learner service); the
+  # error cases.
   dvpf_add_gtest(dvpf_learner_bag_demos_test SOURCES test/bag_demos_test.cpp
-    LIBS dvpf_learner_lib)
+    LIBS dvpf_learner_service_lib)
   target_compile_definitions(dvpf_learner_bag_demos_test PRIVATE
     DVPF_BAG_EXE="${dvpf_bag_EXECUTABLE}" DVPF_LEARN_EXE="$<TARGET_FILE:dvpf_learn>")
   add_dependencies(dvpf_learner_bag_demos_test dvpf_learn)

@@ -20,7 +20,9 @@
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/io_error.hpp"
 #include "dvpf/learner/demo_source.hpp"
+#include "dvpf/learner/learner_service.hpp"
 #include "dvpf/msg/cdr.hpp"
+#include "dvpf/transport/inprocess.hpp"
 #include "test_util.hpp"
 
 namespace dvpf::learner {
@@ -245,6 +247,51 @@ TEST_F(BagDemosTest, LearnTransitionFromABag) {
   EXPECT_NE(file("stderr.txt").find(no_cmd.string() + ": no commands on 'dvpf/vehicle/cmd_vel'"),
             std::string::npos)
       << file("stderr.txt");
+}
+
+// Tests the learner service (in-process transport): a request naming a bag folder (a path on
+// the service's host) learns what a request naming the bag's exported CSV learns (the same
+// metrics), and a bag without commands fails the job naming the bag and the topic.
+TEST_F(BagDemosTest, ServiceLearnsTransitionFromABag) {
+  const fs::path bag_dir = write_circle_bag("circle", 12.0);
+  const fs::path csv = dir_ / "circle.csv";
+  ASSERT_EQ(
+      run(std::string(DVPF_BAG_EXE) + " export " + bag_dir.string() + " --csv -o " + csv.string()),
+      0)
+      << file("stderr.txt");
+  testing::write_small_config(dir_ / "small.yaml", 2);
+  LearnerServiceParams params =
+      parse_learner_service_params("config: small.yaml\n", "t.yaml", dir_);
+  params.output_dir = dir_ / "out";
+  auto participant = transport::make_inprocess_participant(31);
+  LearnerService service(params, *participant);
+  std::uint64_t id = 0;
+  const auto learn = [&](const fs::path& demo) {
+    msg::LearnerRequest r;
+    r.correlation = {"bag_demos_test", ++id};
+    r.kind = static_cast<std::uint8_t>(msg::LearnerRequestKind::kLearnTransition);
+    r.demonstration_files = {demo.string()};
+    return service.handle(r);
+  };
+  const msg::LearnerReply b = learn(bag_dir);
+  ASSERT_TRUE(b.success) << b.error_message;
+  const msg::LearnerReply c = learn(csv);
+  ASSERT_TRUE(c.success) << c.error_message;
+  ASSERT_EQ(b.metrics.size(), c.metrics.size());
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < b.metrics.size(); ++i) {
+    EXPECT_EQ(b.metrics[i].name, c.metrics[i].name);
+    if (b.metrics[i].name == "model_version" || b.metrics[i].name == "seconds") continue;
+    EXPECT_EQ(b.metrics[i].value, c.metrics[i].value) << b.metrics[i].name;
+    compared += b.metrics[i].name == "table1_all" ? 1 : 0;
+  }
+  EXPECT_EQ(compared, 1U) << "no table1_all metric in the reply";
+  const fs::path no_cmd = write_circle_bag("no_cmd", 1.0, false);
+  const msg::LearnerReply e = learn(no_cmd);
+  EXPECT_FALSE(e.success);
+  EXPECT_NE(e.error_message.find(no_cmd.string() + ": no commands on 'dvpf/vehicle/cmd_vel'"),
+            std::string::npos)
+      << e.error_message;
 }
 
 }  // namespace

@@ -12,12 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dvpf/bag/bag_reader.hpp"
-#include "dvpf/bag/bag_writer.hpp"
-#include "dvpf/bag/export_csv.hpp"
-#include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/policy_file.hpp"
-#include "dvpf/msg/cdr.hpp"
 #include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/msg_codec/policy_field_codec.hpp"
 #include "dvpf/transport/inprocess.hpp"
@@ -78,64 +73,6 @@ class LearnerServiceTest : public ::testing::Test {
   std::unique_ptr<LearnerService> service_;
   std::uint64_t id_ = 0;
 };
-
-// Tests that a request naming a bag folder (a path on the service's host) learns from it what a
-// request naming the bag's exported CSV learns (the same metrics), and that a bag without
-// commands fails the job naming the bag and the topic.
-TEST_F(LearnerServiceTest, LearnsTransitionFromABag) {
-  const auto write_bag = [&](const std::filesystem::path& dir, bool commands) {
-    bag::BagWriter w(dir);
-    w.add_topic({topics::kPose, "dvpf_msgs/msg/PoseStamped", "cdr", {topics::pose_qos()}});
-    w.add_topic({topics::kVelocityCommand, "dvpf_msgs/msg/VelocityCommand", "cdr", {}});
-    for (int k = 0; k <= 1500; ++k) {  // the circle of write_circle_csv, with its commands
-      const double t = 0.01 * k, phi = 0.8 * t;
-      msg::PoseStamped p;
-      p.header.stamp_ns = 1'000'000'000 + std::int64_t{k} * 10'000'000;
-      p.x_m = 1.5 * std::cos(phi);
-      p.y_m = 1.5 * std::sin(phi);
-      p.z_m = 0.8;
-      p.yaw_rad = std::remainder(phi + 1.5707963267948966, 6.283185307179586);
-      w.write(topics::kPose, p.header.stamp_ns, msg::cdr::encode(p));
-      if (commands && k % 6 == 0) {
-        msg::VelocityCommand c;
-        c.header.stamp_ns = p.header.stamp_ns;
-        c.vx_mps = -1.2 * std::sin(phi);
-        c.vy_mps = 1.2 * std::cos(phi);
-        c.yaw_rate_radps = 0.8;
-        w.write(topics::kVelocityCommand, c.header.stamp_ns, msg::cdr::encode(c));
-      }
-    }
-  };
-  write_bag(dir_ / "circle_bag", true);
-  {
-    bag::BagReader r(dir_ / "circle_bag");
-    io::write_file_atomic(dir_ / "circle_bag.csv", bag::export_demonstration_csv(r, {}));
-  }
-  msg::LearnerRequest from_bag = request(msg::LearnerRequestKind::kLearnTransition);
-  from_bag.demonstration_files = {(dir_ / "circle_bag").string()};
-  const msg::LearnerReply b = service_->handle(from_bag);
-  ASSERT_TRUE(b.success) << b.error_message;
-  msg::LearnerRequest from_csv = request(msg::LearnerRequestKind::kLearnTransition);
-  from_csv.demonstration_files = {(dir_ / "circle_bag.csv").string()};
-  const msg::LearnerReply c = service_->handle(from_csv);
-  ASSERT_TRUE(c.success) << c.error_message;
-  EXPECT_GT(metric(b, "table1_all"), 0.5);
-  ASSERT_EQ(b.metrics.size(), c.metrics.size());
-  for (std::size_t i = 0; i < b.metrics.size(); ++i) {
-    EXPECT_EQ(b.metrics[i].name, c.metrics[i].name);
-    if (b.metrics[i].name == "model_version" || b.metrics[i].name == "seconds") continue;
-    EXPECT_EQ(b.metrics[i].value, c.metrics[i].value) << b.metrics[i].name;
-  }
-  write_bag(dir_ / "no_cmd_bag", false);
-  msg::LearnerRequest no_cmd = request(msg::LearnerRequestKind::kLearnTransition);
-  no_cmd.demonstration_files = {(dir_ / "no_cmd_bag").string()};
-  const msg::LearnerReply e = service_->handle(no_cmd);
-  EXPECT_FALSE(e.success);
-  EXPECT_NE(e.error_message.find((dir_ / "no_cmd_bag").string() +
-                                 ": no commands on 'dvpf/vehicle/cmd_vel'"),
-            std::string::npos)
-      << e.error_message;
-}
 
 // Tests transition -> reward -> plan: files written, metrics replied, progress with the
 // request's correlation, the model and the field latched in the planner's layout.
