@@ -4,7 +4,7 @@
 # The distributed system on this host, over DDS (stages 1-9), then the offline tables:
 #   1. system: dvpf_launch launch/demo_system.yaml (belief tracker, perception, learner service)
 #      and a heartbeat monitor (dvpf_topic echo dvpf/heartbeat)
-#   2. record: dvpf_bag record when it is installed (hook; skipped otherwise)
+#   2. record: dvpf_bag record of every topic of the run (skipped only without dvpf_bag)
 #   3. demonstrations: per flight, dvpf_launch of the vehicle link (simulator) + the planner in
 #      expert mode (circle); the planner records what it sees on DDS (demo CSV); poses, status
 #      and commands are echoed from DDS into CSV files
@@ -376,10 +376,10 @@ if [ "$RUN_DDS" = 1 ]; then
   say "    heartbeats from belief_tracker, perception, learner_service (domain $DVPF_DOMAIN_ID)"
   end_stage
 
-  begin_stage record "dvpf_bag record (hook for record/replay)"
-  # HOOK (record/replay, built separately): when dvpf_bag is installed, record every topic of
-  # the run into OUT/dds/bag and put `dvpf_bag info` into the report. The command line below
-  # is the expected one; adjust it when dvpf_bag lands.
+  begin_stage record "dvpf_bag record (every topic of the run)"
+  # Record every topic of the run into OUT/dds/bag; `dvpf_bag info` of it goes into the
+  # report (the e2e test checks the recorded poses, commands and policy field). Skipped only
+  # in an install without dvpf_bag.
   if command -v dvpf_bag >/dev/null 2>&1; then
     start_bg "bag recorder" "$DDS_DIR/bag_record.log" env DVPF_DDS="$TOOLS_DDS" \
       dvpf_bag record --all -o "$DDS_DIR/bag"

@@ -46,6 +46,16 @@ if(BUILD_TESTING)
   add_test(NAME dvpf_vehicle_link_default_params
     COMMAND dvpf_vehicle_link --params ${CMAKE_CURRENT_SOURCE_DIR}/config/vehicle_link.yaml
             --print-params)
+  # The deployment's geofence reaches the vehicle link through DVPF_GEOFENCE (dvpf_launch sets
+  # it); a malformed value is refused naming the variable.
+  add_test(NAME dvpf_vehicle_link_geofence_from_env COMMAND dvpf_vehicle_link --print-params)
+  set_tests_properties(dvpf_vehicle_link_geofence_from_env PROPERTIES
+    ENVIRONMENT "DVPF_GEOFENCE=-1,-1.5,0,1,1.5,1.25"
+    PASS_REGULAR_EXPRESSION "geofence: \\{enabled: true, min_m: \\[-1, -1.5, 0\\], max_m: \\[1, 1.5, 1.25\\]")
+  add_test(NAME dvpf_vehicle_link_geofence_env_refused COMMAND dvpf_vehicle_link --print-params)
+  set_tests_properties(dvpf_vehicle_link_geofence_env_refused PROPERTIES
+    ENVIRONMENT "DVPF_GEOFENCE=1,2,3"
+    PASS_REGULAR_EXPRESSION "DVPF_GEOFENCE: '1,2,3': expected six finite numbers")
 endif()
 
 dvpf_package()

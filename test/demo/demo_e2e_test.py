@@ -175,6 +175,12 @@ def main():
     off = table_rows(md, "| policy | deviation | max accel | progress")
     check("offline rollouts of the policy learned over DDS have numbers",
           len(off) == 2 and all(first_float(r[1]) is not None for r in off))
+    # The bag of the run (issue 13): dvpf_bag recorded the flights and the report shows its info.
+    counts = {t: int(c) for t, c in re.findall(r"Topic: (\S+) \| Type: \S+ \| Count: (\d+)", md)}
+    check("the report's bag section lists the run's recorded poses and commands",
+          counts.get("dvpf/vehicle/pose", 0) >= 1000 and counts.get("dvpf/vehicle/cmd_vel", 0) >= 100
+          and counts.get("dvpf/model/policy_field", 0) >= 1,
+          f"{counts}")
     check("the run section names vendor, seed, cores and the stage times",
           "| DDS vendor(s) | cyclonedds" in md and "| seed | 1 |" in md and "cores" in md and
           len(table_rows(md, "| stage | wall time s")) == 13)

@@ -10,7 +10,7 @@ add_test(NAME dvpf_demo_flight_metrics_test
   COMMAND /usr/bin/python3 ${_DVPF_DEMO_DIR}/flight_metrics_test.py --root ${_DVPF_REPO})
 
 foreach(_pkg dvpf_launch dvpf_sim dvpf_vehicle_link dvpf_estimator dvpf_planner dvpf_learner
-             dvpf_topic dvpf_latency)
+             dvpf_topic dvpf_latency dvpf_bag)
   if(NOT ${_pkg}_FOUND)
     message(STATUS "demo end-to-end test skipped: ${_pkg} not found")
     return()
@@ -20,7 +20,7 @@ endforeach()
 set(_dirs "")
 foreach(_exe dvpf_launch dvpf_sim dvpf_vehicle_link dvpf_planner dvpf_command_latency
              dvpf_belief_tracker dvpf_perception dvpf_learn dvpf_learner_service
-             dvpf_learner_client dvpf_topic dvpf_domain_lease)
+             dvpf_learner_client dvpf_topic dvpf_domain_lease dvpf_bag)
   if(NOT ${_exe}_EXECUTABLE)
     message(STATUS "demo end-to-end test skipped: ${_exe}_EXECUTABLE not set")
     return()
