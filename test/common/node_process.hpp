@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -81,6 +82,21 @@ class NodeProcess {
   void kill_hard() {
     if (alive()) kill(pid_, SIGKILL);
     wait_until([&] { return !alive(); }, std::chrono::seconds(5));
+  }
+  /// Every thread's stack of the running process (gdb in batch mode; "" when gdb is missing
+  /// or the process is gone): for a test to print when a process hangs, so the hang can be
+  /// diagnosed from the test log.
+  std::string stacks() {
+    if (!alive()) return "";
+    const std::filesystem::path out = log_.string() + ".stacks";
+    const std::string cmd = "gdb -p " + std::to_string(pid_) +
+                            " -batch -nx -ex 'thread apply all bt' > '" + out.string() +
+                            "' 2>&1 < /dev/null";
+    if (std::system(cmd.c_str()) != 0) return "";
+    std::ifstream in(out);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
   }
   std::string log() const {
     std::ifstream in(log_);

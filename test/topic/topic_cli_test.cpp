@@ -83,6 +83,9 @@ class TopicCliTest : public ::testing::TestWithParam<Case> {
     const auto log = dir_ / ("run_" + std::to_string(++runs_) + ".log");
     NodeProcess p("dvpf_topic", argv, log);
     const int status = p.stop(timeout, 0);  // signal 0: just wait for the exit
+    // A hang (seen once under heavy load: a Fast DDS tool that printed nothing for 30 s): keep
+    // where every thread was, for the log.
+    if (status == -1) std::cerr << "dvpf_topic hung; its threads:\n" << p.stacks() << "\n";
     const std::string out = p.log();
     if (status != 0) std::cerr << "dvpf_topic " << args[0] << " -> " << status << ":\n" << out;
     return {status, out};

@@ -35,12 +35,14 @@ using Clock = std::chrono::steady_clock;
 //   max_bag_size: 0             # record: split at this many bytes (0: never)
 //   max_bag_duration_s: 0.0     # record: split after this many seconds (0: never)
 //   wait_for_readers_s: 2.0     # play: wait for discovered readers to match before playing
+//   delay_s: 0.5                # play: then this long more (the readers' side of the match)
 //   dds: {vendor: cyclonedds, domain_id: 0}   # --dds / --domain-id / DVPF_DDS win
 struct Params {
   int reader_depth = 1000;
   std::uint64_t max_bag_size = 0;
   double max_bag_duration_s = 0.0;
   double wait_for_readers_s = 2.0;
+  double delay_s = 0.5;
   dvpf::node::CommonParams common = dvpf::node::CommonParams::named("dvpf_bag");
 };
 
@@ -51,16 +53,19 @@ Params load_params(const std::string& file) {
   const YAML::Node root = r.load(dvpf::node::read_text_file(file));
   if (root.IsNull()) return p;
   auto keys = dvpf::node::YamlReader::common_keys();
-  keys.insert({"reader_depth", "max_bag_size", "max_bag_duration_s", "wait_for_readers_s"});
+  keys.insert(
+      {"reader_depth", "max_bag_size", "max_bag_duration_s", "wait_for_readers_s", "delay_s"});
   r.check_keys(root, "", keys);
   r.get_common(root, &p.common);
   r.get(root, "", "reader_depth", &p.reader_depth);
   r.get(root, "", "max_bag_size", &p.max_bag_size);
   r.get(root, "", "max_bag_duration_s", &p.max_bag_duration_s);
   r.get(root, "", "wait_for_readers_s", &p.wait_for_readers_s);
+  r.get(root, "", "delay_s", &p.delay_s);
   if (p.reader_depth < 1) r.fail("reader_depth", "must be >= 1");
   if (!(p.max_bag_duration_s >= 0.0)) r.fail("max_bag_duration_s", "must be >= 0");
   if (!(p.wait_for_readers_s >= 0.0)) r.fail("wait_for_readers_s", "must be >= 0");
+  if (!(p.delay_s >= 0.0 && p.delay_s <= 60.0)) r.fail("delay_s", "must be in [0, 60]");
   p.common.validate();
   return p;
 }
@@ -252,7 +257,7 @@ int cmd_play(std::span<const std::string> args) {
   Common c;
   bag::PlayerOptions po;
   std::vector<std::string> remaps;
-  double wait_s = -1.0;
+  double wait_s = -1.0, delay_s = -1.0;
   io::ArgParser p("dvpf_bag play DIR",
                   "Publishes a bag's messages with the recorded QoS and timing (scaled by the "
                   "rate), latched topics first, on either vendor (independent of the one that "
@@ -266,6 +271,10 @@ int cmd_play(std::span<const std::string> args) {
            "wait up to S for each topic to match a reader and every discovered one (default "
            "wait_for_readers_s, 2)",
            &wait_s);
+  p.option("--delay-s", "S",
+           "then wait S more before the first message: readers match a new writer a moment "
+           "after it matched them and drop what comes before (default delay_s, 0.5)",
+           &delay_s);
   p.flag("--ignore-type-hash", "play types whose definition changed (warning only)",
          &po.ignore_type_hash);
   add_common(p, c, true);
@@ -299,6 +308,10 @@ int cmd_play(std::span<const std::string> args) {
   }
   const Params params = load_params(c.params_file);
   po.wait_for_readers_s = wait_s >= 0.0 ? wait_s : params.wait_for_readers_s;
+  if (p.given("--delay-s") && !(delay_s >= 0.0 && delay_s <= 60.0)) {
+    throw io::UsageError("--delay-s: must be in [0, 60]");
+  }
+  po.delay_s = delay_s >= 0.0 ? delay_s : params.delay_s;
   po.should_stop = [] { return io::stop_requested(); };
   po.on_progress = [](double pos, double dur) { io::log_info("playing ", pos, " / ", dur, " s"); };
   bag::BagReader reader(positional[0]);

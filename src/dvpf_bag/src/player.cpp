@@ -191,6 +191,12 @@ PlayStats Player::play() {
     if (all) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));  // discovery polling
   }
+  // The readers' side of the match (see PlayerOptions::delay_s): not observable from here.
+  const auto delay_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(options_.delay_s));
+  while (Clock::now() < delay_end && !stop()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   const BagMetadata& md = reader_.metadata();
   const std::int64_t offset_ns = static_cast<std::int64_t>(options_.start_offset_s * 1e9);
   const std::int64_t base = md.starting_time_ns + offset_ns;

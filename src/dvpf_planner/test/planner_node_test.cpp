@@ -41,6 +41,13 @@ class PlannerNodeTest : public ::testing::Test {
     while (auto c = cmd_sub_->take()) out.push_back(*c);
     return out;
   }
+  // The belief of the state (0, 0, 1 m, 0) on `l`, stamped `t_ns`.
+  static msg::SparseBelief belief_at(const core::Lattice& l, std::int64_t t_ns) {
+    const core::State4 s(0.0, 0.0, 1.0, 0.0);
+    msg::Header h;
+    h.stamp_ns = t_ns;
+    return msg_codec::to_msg(core::SparseBelief::from_memberships(l.memberships(s)), l, s, h);
+  }
   void publish_pose(std::int64_t t_ns, double x) {
     msg::PoseStamped p;
     p.header.stamp_ns = t_ns;
@@ -88,12 +95,7 @@ TEST_F(PlannerNodeTest, DvpfUsesTheFieldAndSurvivesBadMessages) {
   node_ = std::make_unique<PlannerNode>(p, *participant_);
   const core::LatticeSpec spec = testing::small_spec();
   const core::Lattice l(spec);
-  const auto belief = [&](std::int64_t t_ns) {
-    const core::State4 s(0.0, 0.0, 1.0, 0.0);
-    msg::Header h;
-    h.stamp_ns = t_ns;
-    return msg_codec::to_msg(core::SparseBelief::from_memberships(l.memberships(s)), l, s, h);
-  };
+  const auto belief = [&](std::int64_t t_ns) { return belief_at(l, t_ns); };
   belief_pub_->publish(belief(0));
   EXPECT_TRUE(commands().empty());
   EXPECT_EQ(node_->stats().planner.waiting_for_field, 1U);
@@ -155,12 +157,7 @@ TEST_F(PlannerNodeTest, FieldCacheFliesTheLastFieldAfterARestart) {
   node_ = std::make_unique<PlannerNode>(p, *participant_);
   EXPECT_EQ(node_->stats().fields_from_cache, 1U);
   EXPECT_EQ(node_->stats().field_version, 7U);
-  const auto belief = [&](std::int64_t t_ns) {
-    const core::State4 s(0.0, 0.0, 1.0, 0.0);
-    msg::Header h;
-    h.stamp_ns = t_ns;
-    return msg_codec::to_msg(core::SparseBelief::from_memberships(l.memberships(s)), l, s, h);
-  };
+  const auto belief = [&](std::int64_t t_ns) { return belief_at(l, t_ns); };
   belief_pub_->publish(belief(0));
   auto c = commands();
   ASSERT_EQ(c.size(), 1U);
@@ -199,12 +196,7 @@ TEST_F(PlannerNodeTest, ShapesCommandsToTheLimitsTheVehicleAdvertises) {
                                                                        topics::status_qos());
   const core::LatticeSpec spec = testing::small_spec();
   const core::Lattice l(spec);
-  const auto belief = [&](std::int64_t t_ns) {
-    const core::State4 s(0.0, 0.0, 1.0, 0.0);
-    msg::Header h;
-    h.stamp_ns = t_ns;
-    return msg_codec::to_msg(core::SparseBelief::from_memberships(l.memberships(s)), l, s, h);
-  };
+  const auto belief = [&](std::int64_t t_ns) { return belief_at(l, t_ns); };
   const msg_codec::DecodedPolicyField f =
       testing::prefer_action(spec, static_cast<int>(core::Action::kPosY));
   field_pub_->publish(msg_codec::encode_policy_field(l, f.q, nullptr, 5));

@@ -31,6 +31,12 @@ struct PlayerOptions {
   /// reader and every reader discovery reports on its topic; and, after the last message, for
   /// the matched reliable readers to acknowledge every sample.
   double wait_for_readers_s = 2.0;
+  /// Then wait this long more before the first message (>= 0). A reader matches a new writer
+  /// a moment after the writer has matched the reader (each side learns of the other by its
+  /// own discovery), and drops a sample that arrives in between; the writer cannot see when
+  /// that moment has passed (measured: the first of 20 poses lost, Fast DDS player -> Cyclone
+  /// reader on a loaded 2-core host). rosbag2's `play --delay` answers the same race.
+  double delay_s = 0.0;
   bool ignore_type_hash = false;  ///< play a changed type anyway (warn)
   /// Called about once a second with (position, duration) in seconds.
   std::function<void(double, double)> on_progress;
