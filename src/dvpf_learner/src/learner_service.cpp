@@ -571,7 +571,7 @@ msg::LearnerReply LearnerService::plan(Job& job) {
   return reply;
 }
 
-void LearnerService::publish_model(const core::DynamicsModel& model) {
+void LearnerService::publish_model(const core::DynamicsModel& model, bool persist) {
   msg::TransitionModel m = msg_codec::to_msg(model, ++model_version_);
   m.header.stamp_ns = wall_now_ns_();
   m.header.frame_id = params_.common.frame_id;
@@ -580,7 +580,7 @@ void LearnerService::publish_model(const core::DynamicsModel& model) {
     std::lock_guard lock(mutex_);
     ++stats_.models_published;
   }
-  if (params_.persist_dir.empty()) return;
+  if (!persist || params_.persist_dir.empty()) return;
   try {
     std::filesystem::create_directories(params_.persist_dir);
     io::save_dynamics_model(params_.persist_dir / kPersistedModel, model);
@@ -598,7 +598,7 @@ void LearnerService::restore_persisted() {
   if (std::filesystem::exists(model)) {
     try {
       last_model_ = io::load_dynamics_model(model);
-      publish_model(*last_model_);
+      publish_model(*last_model_, /*persist=*/false);
       io::log_info("learner: republished the persisted transition model ", model.string());
     } catch (const std::exception& e) {
       last_model_.reset();
@@ -615,7 +615,7 @@ void LearnerService::restore_persisted() {
       }
       const core::PolicyKind k = parse_kind(name, kind.string());
       last_policy_ = std::move(bundle);
-      publish_field(*last_policy_, k);
+      publish_field(*last_policy_, k, /*persist=*/false);
       io::log_info("learner: republished the persisted ", policy_kind_name(k), " policy field ",
                    policy.string());
     } catch (const std::exception& e) {
@@ -625,7 +625,8 @@ void LearnerService::restore_persisted() {
   }
 }
 
-void LearnerService::publish_field(const io::PolicyBundle& policy, core::PolicyKind kind) {
+void LearnerService::publish_field(const io::PolicyBundle& policy, core::PolicyKind kind,
+                                   bool persist) {
   const core::Lattice lattice(policy.dynamics.lattice);
   const core::SpeedModel speed = policy.speed_model();
   msg::Header header;
@@ -646,7 +647,7 @@ void LearnerService::publish_field(const io::PolicyBundle& policy, core::PolicyK
   io::log_info("learner: published the ", policy_kind_name(kind), " policy field version ",
                field_version_, " (", lattice.describe(), ", dt ", fp.dt_s, " s, temperature ",
                fp.temperature, ", speed prior weight ", fp.speed_prior_weight, ")");
-  if (params_.persist_dir.empty()) return;
+  if (!persist || params_.persist_dir.empty()) return;
   try {
     std::filesystem::create_directories(params_.persist_dir);
     io::save_policy(params_.persist_dir / kPersistedPolicy, policy);

@@ -182,8 +182,9 @@ class LearnerService {
   msg::LearnerReply learn_transition(Job& job);
   msg::LearnerReply learn_reward(Job& job);
   msg::LearnerReply plan(Job& job);
-  void publish_field(const io::PolicyBundle& policy, core::PolicyKind kind);
-  void publish_model(const core::DynamicsModel& model);
+  /// `persist`: also write it to params.persist_dir (false for what was just read from there).
+  void publish_field(const io::PolicyBundle& policy, core::PolicyKind kind, bool persist = true);
+  void publish_model(const core::DynamicsModel& model, bool persist = true);
   void restore_persisted();
   void progress(const msg::Correlation& c, float fraction, const std::string& stage,
                 std::uint32_t iteration, double loss);
