@@ -55,7 +55,7 @@ if(BUILD_TESTING)
   target_compile_definitions(dvpf_bag_storage_test PRIVATE
     DVPF_PYTHON="${DVPF_SYSTEM_PYTHON}" DVPF_CHECK_SCRIPT="${PROJECT_SOURCE_DIR}/test/check_rosbag2_layout.py")
   dvpf_add_gtest(dvpf_bag_dds_test SOURCES test/record_play_test.cpp
-    LIBS dvpf_bag dvpf_transport_dds::dvpf_transport_dds SQLite::SQLite3)
+    LIBS dvpf_bag dvpf_transport_dds::dvpf_transport_dds dvpf_node::dvpf_node SQLite::SQLite3)
   target_compile_definitions(dvpf_bag_dds_test PRIVATE
     DVPF_BAG_EXE="$<TARGET_FILE:dvpf_bag_cli>"
     DVPF_PYTHON="${DVPF_SYSTEM_PYTHON}" DVPF_CHECK_SCRIPT="${PROJECT_SOURCE_DIR}/test/check_rosbag2_layout.py")

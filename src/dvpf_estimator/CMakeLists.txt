@@ -51,6 +51,19 @@ if(BUILD_TESTING)
   add_test(NAME dvpf_belief_tracker_bad_params COMMAND dvpf_belief_tracker
     --params ${CMAKE_CURRENT_SOURCE_DIR}/test/bad_params.yaml)
   set_tests_properties(dvpf_belief_tracker_bad_params PROPERTIES WILL_FAIL TRUE)
+  # use_sim_time (node::NodeClock) from the flag and the environment; a bad value is refused.
+  add_test(NAME dvpf_belief_tracker_use_sim_time_flag
+    COMMAND dvpf_belief_tracker --use-sim-time --print-params)
+  set_tests_properties(dvpf_belief_tracker_use_sim_time_flag PROPERTIES
+    PASS_REGULAR_EXPRESSION "use_sim_time: true")
+  add_test(NAME dvpf_perception_use_sim_time_env COMMAND dvpf_perception --print-params)
+  set_tests_properties(dvpf_perception_use_sim_time_env PROPERTIES
+    ENVIRONMENT "DVPF_USE_SIM_TIME=yes" PASS_REGULAR_EXPRESSION "use_sim_time: true")
+  add_test(NAME dvpf_belief_tracker_use_sim_time_env_refused
+    COMMAND dvpf_belief_tracker --print-params)
+  set_tests_properties(dvpf_belief_tracker_use_sim_time_env_refused PROPERTIES
+    ENVIRONMENT "DVPF_USE_SIM_TIME=later"
+    PASS_REGULAR_EXPRESSION "DVPF_USE_SIM_TIME='later': expected")
 endif()
 
 dvpf_package()

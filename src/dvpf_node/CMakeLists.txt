@@ -10,12 +10,12 @@ dvpf_find_package(dvpf_io)
 dvpf_find_package(dvpf_transport)
 dvpf_find_package(yaml-cpp)
 
-dvpf_add_library(dvpf_node SOURCES src/node_support.cpp
+dvpf_add_library(dvpf_node SOURCES src/node_support.cpp src/node_clock.cpp
   PUBLIC dvpf_io::dvpf_io dvpf_transport::dvpf_transport yaml-cpp Threads::Threads)
 
 include(CTest)
 if(BUILD_TESTING)
-  dvpf_add_gtest(dvpf_node_test SOURCES test/node_support_test.cpp LIBS dvpf_node)
+  dvpf_add_gtest(dvpf_node_test SOURCES test/node_support_test.cpp test/node_clock_test.cpp LIBS dvpf_node)
 endif()
 
 dvpf_package()

@@ -9,13 +9,16 @@ dvpf_find_package(Threads)
 dvpf_find_package(dvpf_transport)
 dvpf_find_package(dvpf_sim)
 dvpf_find_package(dvpf_io)
+dvpf_find_package(dvpf_node)
 dvpf_find_package(yaml-cpp)
 # The run-time vendor factory (Cyclone DDS, Fast DDS, in-process).
 dvpf_find_package(dvpf_transport_dds)
 
-# Pure logic: the command watchdog / failsafe and the geofence. No middleware, no clock.
+# Pure logic: the command watchdog / failsafe, the geofence and the operator gate. No
+# middleware, no clock (the gate uses the neutral message enums of dvpf_transport's headers).
 dvpf_add_library(dvpf_vehicle_link_logic EXPORT_NAME logic
-  SOURCES src/command_watchdog.cpp src/geofence.cpp)
+  SOURCES src/command_watchdog.cpp src/geofence.cpp src/operator_gate.cpp
+  PUBLIC dvpf_transport::dvpf_transport)
 
 # Vehicle backend interface + simulator backend. No middleware.
 dvpf_add_library(dvpf_vehicle_link_backend EXPORT_NAME backend SOURCES src/sim_backend.cpp
@@ -29,11 +32,14 @@ dvpf_add_library(dvpf_vehicle_link_node EXPORT_NAME node
 
 dvpf_add_executable(dvpf_vehicle_link SOURCES src/main.cpp DT_RPATH
   LIBS dvpf_vehicle_link_node dvpf_io::dvpf_io dvpf_transport_dds::dvpf_transport_dds)
+# The operator's client (arm, takeoff, land, hold, resume, estop, disarm).
+dvpf_add_executable(dvpf_operator SOURCES src/operator_main.cpp DT_RPATH
+  LIBS dvpf_node::dvpf_node dvpf_transport_dds::dvpf_transport_dds)
 
 include(CTest)
 if(BUILD_TESTING)
   dvpf_add_gtest(dvpf_vehicle_link_watchdog_test
-    SOURCES test/command_watchdog_test.cpp test/geofence_test.cpp
+    SOURCES test/command_watchdog_test.cpp test/geofence_test.cpp test/operator_gate_test.cpp
     LIBS dvpf_vehicle_link_logic)
   dvpf_add_gtest(dvpf_vehicle_link_backend_test SOURCES test/sim_backend_test.cpp
     LIBS dvpf_vehicle_link_backend)
@@ -43,6 +49,10 @@ if(BUILD_TESTING)
   target_compile_definitions(dvpf_vehicle_link_node_test PRIVATE
     DVPF_VEHICLE_LINK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_test(NAME dvpf_vehicle_link_help COMMAND dvpf_vehicle_link --help)
+  add_test(NAME dvpf_operator_help COMMAND dvpf_operator --help)
+  add_test(NAME dvpf_operator_bad_command COMMAND dvpf_operator --command fly)
+  set_tests_properties(dvpf_operator_bad_command PROPERTIES
+    PASS_REGULAR_EXPRESSION "--command: 'fly': must be hold, resume")
   add_test(NAME dvpf_vehicle_link_default_params
     COMMAND dvpf_vehicle_link --params ${CMAKE_CURRENT_SOURCE_DIR}/config/vehicle_link.yaml
             --print-params)

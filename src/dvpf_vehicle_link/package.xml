@@ -9,6 +9,7 @@
   <depend>dvpf_transport</depend>
   <depend>dvpf_sim</depend>
   <depend>dvpf_io</depend>
+  <depend>dvpf_node</depend>
   <depend>yaml-cpp</depend>
   <depend>dvpf_transport_dds</depend>
   <test_depend>gtest</test_depend>

@@ -20,6 +20,7 @@
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/node/node_support.hpp"
 #include "dvpf/transport/factory.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace {
 
@@ -36,6 +37,7 @@ using Clock = std::chrono::steady_clock;
 //   max_bag_duration_s: 0.0     # record: split after this many seconds (0: never)
 //   wait_for_readers_s: 2.0     # play: wait for discovered readers to match before playing
 //   delay_s: 0.5                # play: then this long more (the readers' side of the match)
+//   clock_hz: 100.0             # play --clock: rate of the published clock
 //   dds: {vendor: cyclonedds, domain_id: 0}   # --dds / --domain-id / DVPF_DDS win
 struct Params {
   int reader_depth = 1000;
@@ -43,6 +45,7 @@ struct Params {
   double max_bag_duration_s = 0.0;
   double wait_for_readers_s = 2.0;
   double delay_s = 0.5;
+  double clock_hz = 100.0;
   dvpf::node::CommonParams common = dvpf::node::CommonParams::named("dvpf_bag");
 };
 
@@ -53,8 +56,8 @@ Params load_params(const std::string& file) {
   const YAML::Node root = r.load(dvpf::node::read_text_file(file));
   if (root.IsNull()) return p;
   auto keys = dvpf::node::YamlReader::common_keys();
-  keys.insert(
-      {"reader_depth", "max_bag_size", "max_bag_duration_s", "wait_for_readers_s", "delay_s"});
+  keys.insert({"reader_depth", "max_bag_size", "max_bag_duration_s", "wait_for_readers_s",
+               "delay_s", "clock_hz"});
   r.check_keys(root, "", keys);
   r.get_common(root, &p.common);
   r.get(root, "", "reader_depth", &p.reader_depth);
@@ -62,10 +65,12 @@ Params load_params(const std::string& file) {
   r.get(root, "", "max_bag_duration_s", &p.max_bag_duration_s);
   r.get(root, "", "wait_for_readers_s", &p.wait_for_readers_s);
   r.get(root, "", "delay_s", &p.delay_s);
+  r.get(root, "", "clock_hz", &p.clock_hz);
   if (p.reader_depth < 1) r.fail("reader_depth", "must be >= 1");
   if (!(p.max_bag_duration_s >= 0.0)) r.fail("max_bag_duration_s", "must be >= 0");
   if (!(p.wait_for_readers_s >= 0.0)) r.fail("wait_for_readers_s", "must be >= 0");
   if (!(p.delay_s >= 0.0 && p.delay_s <= 60.0)) r.fail("delay_s", "must be in [0, 60]");
+  if (!(p.clock_hz > 0.0 && p.clock_hz <= 10000.0)) r.fail("clock_hz", "must be in (0, 10000]");
   p.common.validate();
   return p;
 }
@@ -129,9 +134,11 @@ std::unique_ptr<tr::Participant> open_participant(const Params& params,
 // ---------------------------------------------------------------- record
 
 int cmd_record(std::span<const std::string> args) {
-  const Split sp = split_args(args, {"--all"});
+  const Split sp = split_args(args, {"--all", "--use-sim-time"});
   Common c;
   bag::RecorderOptions ro;
+  bool use_sim_time = false;
+  double clock_wait_s = 10.0;
   std::string out, max_size_text;
   double max_duration_s = -1.0, duration_s = 0.0, status_s = 0.0;
   io::ArgParser p("dvpf_bag record -o DIR [--all | TOPIC...]",
@@ -150,6 +157,13 @@ int cmd_record(std::span<const std::string> args) {
   p.option("--duration-s", "S", "stop after S seconds (0: until Ctrl-C)", &duration_s);
   p.option("--status-period-s", "S", "log the counts every S seconds (0: only at the end)",
            &status_s);
+  p.flag("--use-sim-time",
+         "stamp messages with the time on dvpf/clock (dvpf_bag play --clock) instead of their "
+         "receive time; recording starts with the first clock message",
+         &use_sim_time);
+  p.option("--clock-wait-s", "S",
+           "with --use-sim-time: give up when no clock arrives within S seconds (default 10)",
+           &clock_wait_s);
   add_common(p, c, true);
   if (!p.parse(sp.options)) {
     std::cout << p.help() << "  TOPIC...                  topics to record (DDS names)\n";
@@ -172,7 +186,20 @@ int cmd_record(std::span<const std::string> args) {
   const double dur = max_duration_s >= 0.0 ? max_duration_s : params.max_bag_duration_s;
   if (!(dur >= 0.0)) throw io::UsageError("--max-bag-duration must be >= 0");
   ro.writer.max_bag_duration_ns = static_cast<std::int64_t>(dur * 1e9);
+  if (!(clock_wait_s > 0.0)) throw io::UsageError("--clock-wait-s: must be > 0");
   auto participant = open_participant(params, args);
+  std::unique_ptr<dvpf::node::NodeClock> clock;
+  if (use_sim_time) {
+    clock = std::make_unique<dvpf::node::NodeClock>(*participant);
+    io::log_info("waiting up to ", clock_wait_s, " s for the clock on ", dvpf::topics::kClock);
+    if (!clock->wait_started(std::chrono::duration_cast<std::chrono::nanoseconds>(
+            std::chrono::duration<double>(clock_wait_s)))) {
+      io::log_error("dvpf_bag record --use-sim-time: no clock on ", dvpf::topics::kClock,
+                    " within ", clock_wait_s, " s (is a 'dvpf_bag play --clock' running?)");
+      return 1;
+    }
+    ro.now_ns = [&clock] { return clock->now_ns(); };
+  }
   bag::Recorder rec(*participant, out, ro);
   io::log_info("recording into ", out, " (", participant->vendor(), ", domain ",
                participant->domain_id(), "); Ctrl-C stops");
@@ -257,7 +284,8 @@ int cmd_play(std::span<const std::string> args) {
   Common c;
   bag::PlayerOptions po;
   std::vector<std::string> remaps;
-  double wait_s = -1.0, delay_s = -1.0;
+  double wait_s = -1.0, delay_s = -1.0, clock_hz = -1.0;
+  bool clock = false;
   io::ArgParser p("dvpf_bag play DIR",
                   "Publishes a bag's messages with the recorded QoS and timing (scaled by the "
                   "rate), latched topics first, on either vendor (independent of the one that "
@@ -277,6 +305,11 @@ int cmd_play(std::span<const std::string> args) {
            &delay_s);
   p.flag("--ignore-type-hash", "play types whose definition changed (warning only)",
          &po.ignore_type_hash);
+  p.flag("--clock",
+         "publish the bag's time on dvpf/clock while playing (nodes with use_sim_time run on "
+         "it, also at --rate 2)",
+         &clock);
+  p.option("--clock-hz", "HZ", "rate of --clock (default clock_hz, 100)", &clock_hz);
   add_common(p, c, true);
   // --topics and --remap are lists: re-split so that their values are not positional.
   std::vector<std::string> opts;
@@ -288,8 +321,8 @@ int cmd_play(std::span<const std::string> args) {
       while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) opts.push_back(args[++i]);
     } else if (a.rfind("--", 0) == 0 || a == "-h") {
       opts.push_back(a);
-      if (a != "--loop" && a != "--ignore-type-hash" && a != "--help" && a != "-h" &&
-          a.find('=') == std::string::npos && i + 1 < args.size()) {
+      if (a != "--loop" && a != "--ignore-type-hash" && a != "--clock" && a != "--help" &&
+          a != "-h" && a.find('=') == std::string::npos && i + 1 < args.size()) {
         opts.push_back(args[++i]);
       }
     } else {
@@ -312,6 +345,11 @@ int cmd_play(std::span<const std::string> args) {
     throw io::UsageError("--delay-s: must be in [0, 60]");
   }
   po.delay_s = delay_s >= 0.0 ? delay_s : params.delay_s;
+  if (p.given("--clock-hz") && !(clock_hz > 0.0 && clock_hz <= 10000.0)) {
+    throw io::UsageError("--clock-hz: must be in (0, 10000]");
+  }
+  if (p.given("--clock-hz") && !clock) throw io::UsageError("--clock-hz needs --clock");
+  po.clock_hz = clock ? (clock_hz > 0.0 ? clock_hz : params.clock_hz) : 0.0;
   po.should_stop = [] { return io::stop_requested(); };
   po.on_progress = [](double pos, double dur) { io::log_info("playing ", pos, " / ", dur, " s"); };
   bag::BagReader reader(positional[0]);
@@ -322,7 +360,8 @@ int cmd_play(std::span<const std::string> args) {
   io::log_info("published ", st.published, " messages", st.failed ? ", failed " : "",
                st.failed ? std::to_string(st.failed) : "", ", skipped ", st.corrupt_skipped,
                " corrupt", st.loops ? ", loops " + std::to_string(st.loops) : "",
-               st.stopped ? " (stopped)" : "");
+               st.stopped ? " (stopped)" : "",
+               po.clock_hz > 0.0 ? ", clock messages " + std::to_string(st.clock_published) : "");
   if (st.unacknowledged_topics > 0) {
     io::log_warn(st.unacknowledged_topics,
                  " topic(s): not every reliable reader acknowledged the last samples within ",

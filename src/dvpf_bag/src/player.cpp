@@ -11,6 +11,7 @@
 #include "dvpf/bag/type_registry.hpp"
 #include "dvpf/msg/cdr.hpp"
 #include "dvpf/transport/raw.hpp"
+#include "dvpf/transport/topics.hpp"
 #include "time_span.hpp"
 
 namespace dvpf::bag {
@@ -42,6 +43,9 @@ Player::Player(tr::Participant& participant, BagReader& reader, PlayerOptions op
     : participant_(participant), reader_(reader), options_(std::move(options)) {
   if (!(options_.rate > 0.0)) throw BagError("play: the rate must be > 0");
   if (!(options_.start_offset_s >= 0.0)) throw BagError("play: the start offset must be >= 0");
+  if (!(options_.clock_hz >= 0.0 && options_.clock_hz <= 10000.0)) {
+    throw BagError("play: the clock rate must be in [0, 10000] Hz");
+  }
   const auto& topics = reader_.topics();
   std::set<std::string> selected;
   if (options_.topics.empty()) {
@@ -118,6 +122,13 @@ Player::Player(tr::Participant& participant, BagReader& reader, PlayerOptions op
     outs_[name] = std::move(out);
   }
   reader_.set_topics(selected);
+  if (options_.clock_hz > 0.0) {
+    if (selected.count(topics::kClock)) {
+      throw BagError(reader_.dir().string() + ": the bag has a recorded '" + topics::kClock +
+                     "'; play it as recorded (without --clock) or leave it out with --topics");
+    }
+    clock_ = participant_.create_publisher<msg::Clock>(topics::kClock, topics::clock_qos());
+  }
 }
 
 Player::~Player() = default;
@@ -131,17 +142,33 @@ int Player::min_matched_readers() const {
   return std::max(m, 0);
 }
 
-bool Player::wait_until(Clock::time_point t) {
+void Player::publish_clock(Clock::time_point now, PlayStats& st) {
+  const double elapsed_ns =
+      clock_paused_
+          ? 0.0
+          : std::chrono::duration<double, std::nano>(now - loop_t0_).count() * options_.rate;
+  msg::Clock c;
+  c.clock_ns = loop_base_ns_ + static_cast<std::int64_t>(elapsed_ns);
+  if (clock_->publish(c)) ++st.clock_published;
+}
+
+bool Player::wait_until(Clock::time_point t, PlayStats& st) {
+  const auto period = clock_ ? std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(1.0 / options_.clock_hz))
+                             : Clock::duration::zero();
   for (;;) {
     if (options_.should_stop && options_.should_stop()) return false;
-    const auto now = Clock::now();
-    if (now >= t) return true;
-    const auto left = t - now;
-    if (left <= std::chrono::milliseconds(20)) {
-      std::this_thread::sleep_until(t);  // the message's due time
-      return true;
+    auto now = Clock::now();
+    if (clock_ && now >= next_tick_) {
+      publish_clock(now, st);
+      // The next tick on the grid (ticks missed while busy are skipped, not bunched).
+      while (next_tick_ <= now) next_tick_ += period;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (now >= t) return true;
+    // Wake for the message, the next clock tick or the stop check, whichever is first.
+    auto wake = std::min(t, now + std::chrono::milliseconds(20));
+    if (clock_) wake = std::min(wake, next_tick_);
+    std::this_thread::sleep_until(wake);
   }
 }
 
@@ -191,18 +218,22 @@ PlayStats Player::play() {
     if (all) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));  // discovery polling
   }
-  // The readers' side of the match (see PlayerOptions::delay_s): not observable from here.
-  const auto delay_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                            std::chrono::duration<double>(options_.delay_s));
-  while (Clock::now() < delay_end && !stop()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
   const BagMetadata& md = reader_.metadata();
   const std::int64_t offset_ns = static_cast<std::int64_t>(options_.start_offset_s * 1e9);
   const std::int64_t base = md.starting_time_ns + offset_ns;
+  // The readers' side of the match (see PlayerOptions::delay_s): not observable from here.
+  // The clock already runs, standing at the start (as a paused rosbag2 player's), so that
+  // sim-time nodes have a time before the first message.
+  const auto delay_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(options_.delay_s));
+  clock_paused_ = true;
+  loop_base_ns_ = base;
+  next_tick_ = Clock::now();
+  if (!wait_until(delay_end, st)) st.stopped = true;
+  clock_paused_ = false;
   const double duration_s = static_cast<double>(md.duration_ns) * 1e-9;
   const std::uint64_t corrupt_before = reader_.corrupt_rows();
-  for (;;) {
+  for (; !st.stopped;) {
     if (offset_ns > 0) {
       // Latched topics first: the last message of each before the offset.
       std::map<std::string, BagMessage> last;
@@ -215,13 +246,16 @@ PlayStats Player::play() {
     }
     reader_.seek(base);
     const auto t0 = Clock::now();
+    loop_t0_ = t0;
+    loop_base_ns_ = base;
+    next_tick_ = t0;  // a tick at the start: the bag's time before its first message
     auto next_progress = t0;
     BagMessage m;
     while (reader_.next(m)) {
       const auto due =
           t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::nano>(
                    static_cast<double>(span_ns(m.timestamp_ns, base)) / options_.rate));
-      if (!wait_until(due)) {
+      if (!wait_until(due, st)) {
         st.stopped = true;
         break;
       }

@@ -163,7 +163,8 @@ void Recorder::drain(Subscription* s, bool from_middleware) {
   }
   std::vector<Item> items;
   while (auto sample = s->reader->take()) {
-    items.push_back(Item{s->index, sample->received_ns, std::move(sample->bytes)});
+    const std::int64_t stamp = options_.now_ns ? options_.now_ns() : sample->received_ns;
+    items.push_back(Item{s->index, stamp, std::move(sample->bytes)});
   }
   if (items.empty()) return;
   std::lock_guard lock(mutex_);

@@ -1,6 +1,7 @@
 // Record and play over DDS, both vendors, on leased domain ids: every message type recorded
 // from writers of both vendors and played back into readers of both (bytes identical), latched
-// topics, play timing at rate 1 and 2 (inter-arrival error measured), a corrupt message skipped,
+// topics, play timing at rate 1 and 2 (inter-arrival error measured), the clock of a replay and
+// a sim-time recording of it, a corrupt message skipped,
 // unknown and changed types refused by name, and the kill -9 drill with the dvpf_bag
 // executable (the bag opens, reindex works, at most 100 ms of a 100 Hz stream lost).
 #include <fcntl.h>
@@ -35,8 +36,10 @@
 #include "dvpf/bag/type_registry.hpp"
 #include "dvpf/msg/cdr.hpp"
 #include "dvpf/msg/testing.hpp"
+#include "dvpf/node/node_clock.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::bag {
 namespace {
@@ -193,7 +196,7 @@ TEST_P(EveryTypeTest, RecordedFromBothVendorsPlaysIntoBoth) {
   add(std::type_identity<msg::T>{}, *fdd, tr::Vendor::kFastDds);
   DVPF_MSG_TOPIC_TYPES(DVPF_ADD_SOURCES)
 #undef DVPF_ADD_SOURCES
-  ASSERT_EQ(sources.size(), 26U);
+  ASSERT_EQ(sources.size(), 2 * msg::kTopicTypeCount);
 
   RecorderOptions ro;
   ro.all = true;
@@ -208,10 +211,11 @@ TEST_P(EveryTypeTest, RecordedFromBothVendorsPlaysIntoBoth) {
         60s))
         << "the recorder did not subscribe to every topic";
     for (auto& s : sources) s.publish();
-    ASSERT_TRUE(wait_until([&] { return rec.stats().received >= 52; }, 30s))
+    // Two messages per source: 2 vendors x every type x 2.
+    ASSERT_TRUE(wait_until([&] { return rec.stats().received >= 4 * msg::kTopicTypeCount; }, 30s))
         << rec.stats().received;
     rec.stop();
-    EXPECT_EQ(rec.stats().written, 52U);
+    EXPECT_EQ(rec.stats().written, 4 * msg::kTopicTypeCount);
   }
   std::string args = " " + dir.string();
   for (const auto& s : sources) args += " --expect-topic " + s.topic + "=2";
@@ -255,7 +259,7 @@ TEST_P(EveryTypeTest, RecordedFromBothVendorsPlaysIntoBoth) {
       60s))
       << "readers did not match the player";
   const PlayStats st = player.play();
-  EXPECT_EQ(st.published, 52U);
+  EXPECT_EQ(st.published, 4 * msg::kTopicTypeCount);
   EXPECT_EQ(st.corrupt_skipped, 0U);
   ASSERT_TRUE(wait_until(
       [&] { return std::all_of(cols.begin(), cols.end(), [](auto& c) { return c->size() >= 2; }); },
@@ -426,6 +430,116 @@ TEST_F(PlayTest, TimingAtRate1And2) {
     (void)src_p95;
     (void)arr_p95;
   }
+}
+
+// Tests `play --clock` at rate 2 (the use_sim_time experiment): the clock stands at the bag's
+// start before the first message and then advances at twice wall time on a 100 Hz grid; a
+// recorder that stamps with sim time (`record --use-sim-time`) writes the replayed poses on the
+// bag's own timeline (each within about a clock tick of its recorded time, the span kept),
+// while a recorder stamping with receive times compresses the 1.98 s to about half: the control
+// that shows the check can fail.
+TEST_F(PlayTest, ClockAtRate2PutsSimTimeRecordingOnTheBagsTimeline) {
+  constexpr std::int64_t kStart = 1'765'800'000'000'000'000;
+  constexpr std::int64_t kPeriod = 20'000'000;
+  const fs::path dir = make_pose_bag("clock", 100, kPeriod);
+  auto play_p = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "player"});
+  auto rec_p = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "recorder"});
+  std::mutex mutex;
+  std::vector<std::pair<std::int64_t, Clock::time_point>> ticks;
+  tr::SubscriberOptions<msg::Clock> opt;
+  opt.on_message = [&](const msg::Clock& c) {
+    std::lock_guard lock(mutex);
+    ticks.emplace_back(c.clock_ns, Clock::now());
+  };
+  auto obs = rec_p->create_subscriber<msg::Clock>(topics::kClock, topics::clock_qos(), opt);
+  const node::NodeClock sim(*rec_p);
+  RecorderOptions sim_o;
+  sim_o.topics = {"dvpf/it/pose"};
+  sim_o.now_ns = [&sim] { return sim.now_ns(); };
+  RecorderOptions wall_o;
+  wall_o.topics = {"dvpf/it/pose"};
+  BagReader reader(dir);
+  PlayerOptions po;
+  po.rate = 2.0;
+  po.clock_hz = 100.0;
+  po.wait_for_readers_s = 0.0;
+  po.delay_s = 0.3;
+  Player player(*play_p, reader, po);
+  {
+    Recorder rec_sim(*rec_p, root_ / "sim", sim_o);
+    Recorder rec_wall(*rec_p, root_ / "wall", wall_o);
+    ASSERT_TRUE(wait_until(
+        [&] {
+          return player.min_matched_readers() >= 2 && sim.matched_publishers() >= 1 &&
+                 obs->matched_publishers() >= 1;
+        },
+        30s));
+    const PlayStats st = player.play();
+    EXPECT_EQ(st.published, 100U);
+    EXPECT_GE(st.clock_published, 100U);  // 0.3 s standing + about 1 s running, at 100 Hz
+    ASSERT_TRUE(wait_until(
+        [&] { return rec_sim.stats().received >= 100 && rec_wall.stats().received >= 100; }, 20s));
+    rec_sim.stop();
+    rec_wall.stop();
+  }
+  // The clock.
+  std::vector<std::pair<std::int64_t, Clock::time_point>> t;
+  {
+    std::lock_guard lock(mutex);
+    t = ticks;
+  }
+  ASSERT_GE(t.size(), 50U);
+  EXPECT_EQ(t.front().first, kStart);
+  std::size_t standing = 0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    EXPECT_GE(t[i].first, t[i - 1].first) << "tick " << i;
+    if (t[i].first == kStart) ++standing;
+  }
+  EXPECT_GE(standing, 10U) << "the clock stands at the start during the delay";
+  EXPECT_LE(t.back().first, kStart + 99 * kPeriod + 2 * 10'000'000);
+  std::size_t first_moving = 0;
+  while (first_moving < t.size() && t[first_moving].first == kStart) ++first_moving;
+  ASSERT_LT(first_moving + 20, t.size());
+  const double bag_s = static_cast<double>(t.back().first - t[first_moving].first) * 1e-9;
+  const double wall_s =
+      std::chrono::duration<double>(t.back().second - t[first_moving].second).count();
+  std::printf("clock: %zu ticks (%zu standing), %.3f s of bag time in %.3f s: rate %.3f\n",
+              t.size(), standing, bag_s, wall_s, bag_s / wall_s);
+  EXPECT_NEAR(bag_s / wall_s, 2.0, 0.3);
+  // The recordings: recorded time of pose i (x_m = i) against its time in the played bag.
+  const auto offsets = [&](const fs::path& bag_dir, std::int64_t* span_ns) {
+    BagReader r(bag_dir);
+    std::vector<double> off;
+    BagMessage m;
+    std::int64_t first = 0, last = 0;
+    while (r.next(m)) {
+      const auto p = msg::cdr::decode<msg::PoseStamped>(m.data);
+      off.push_back(static_cast<double>(m.timestamp_ns - (kStart + std::llround(p.x_m) * kPeriod)) *
+                    1e-6);
+      if (off.size() == 1) first = m.timestamp_ns;
+      last = m.timestamp_ns;
+    }
+    *span_ns = last - first;
+    return off;
+  };
+  std::int64_t sim_span = 0, wall_span = 0;
+  std::vector<double> sim_off = offsets(root_ / "sim", &sim_span);
+  (void)offsets(root_ / "wall", &wall_span);
+  ASSERT_EQ(sim_off.size(), 100U);
+  std::vector<double> abs_off;
+  for (double o : sim_off) abs_off.push_back(std::abs(o));
+  std::sort(abs_off.begin(), abs_off.end());
+  const double median = abs_off[abs_off.size() / 2], p90 = abs_off[abs_off.size() * 9 / 10];
+  std::printf(
+      "sim-time recording: |recorded - bag time| median %.1f ms, p90 %.1f ms, max %.1f ms; span "
+      "%.3f s (bag 1.980 s); receive-time recording span %.3f s\n",
+      median, p90, abs_off.back(), static_cast<double>(sim_span) * 1e-9,
+      static_cast<double>(wall_span) * 1e-9);
+  // A 100 Hz clock at rate 2 steps 20 ms of bag time: a message is stamped with the last tick.
+  EXPECT_LT(median, 25.0);
+  EXPECT_LT(p90, 60.0);
+  EXPECT_NEAR(static_cast<double>(sim_span) * 1e-9, 1.98, 0.1);
+  EXPECT_LT(static_cast<double>(wall_span) * 1e-9, 1.4);  // the control: half the timeline
 }
 
 // Tests that a message whose bytes do not decode as its type is skipped and counted, and the

@@ -113,7 +113,7 @@ TEST(TypeRegistryTest, EveryTypeHasItsIdlAndHash) {
   }
   DVPF_MSG_TOPIC_TYPES(DVPF_CHECK_DEF)
 #undef DVPF_CHECK_DEF
-  EXPECT_EQ(hashes.size(), 13U);
+  EXPECT_EQ(hashes.size(), msg::kTopicTypeCount);  // one distinct hash per type
   const auto pose = definition_of("dvpf_msgs::PoseStamped");
   EXPECT_NE(pose->text.find("IDL: dvpf_msgs/msg/Header\n"), std::string::npos);
   EXPECT_NE(pose->text.find("double x_m;"), std::string::npos);

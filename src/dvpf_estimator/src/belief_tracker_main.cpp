@@ -28,17 +28,21 @@ int main(int argc, char** argv) {
         auto model = est::initial_model(p);
         auto participant = dvpf::transport::make_participant(popts);
         {
+          const auto clock = node::make_node_clock(p.common, *participant);
           est::BeliefTrackerNode node(p, std::move(model), *participant);
-          node::HeartbeatPublisher hb(*participant, p.common.node_name, p.common.heartbeat_hz, [&] {
-            const auto s = node.stats();
-            return std::pair{s.has_model ? dvpf::msg::Health::kOk : dvpf::msg::Health::kWarn,
-                             (s.has_model ? "model " + std::to_string(s.model_version)
-                                          : std::string("waiting for a model")) +
-                                 ", beliefs " + std::to_string(s.beliefs_published) +
-                                 ", rejected poses " + std::to_string(s.poses_rejected) +
-                                 ", commands " + std::to_string(s.commands_rejected) + ", models " +
-                                 std::to_string(s.models_rejected)};
-          });
+          node::HeartbeatPublisher hb(
+              *participant, p.common.node_name, p.common.heartbeat_hz,
+              [&] {
+                const auto s = node.stats();
+                return std::pair{s.has_model ? dvpf::msg::Health::kOk : dvpf::msg::Health::kWarn,
+                                 (s.has_model ? "model " + std::to_string(s.model_version)
+                                              : std::string("waiting for a model")) +
+                                     ", beliefs " + std::to_string(s.beliefs_published) +
+                                     ", rejected poses " + std::to_string(s.poses_rejected) +
+                                     ", commands " + std::to_string(s.commands_rejected) +
+                                     ", models " + std::to_string(s.models_rejected)};
+              },
+              *clock);
           dvpf::io::log_info("belief tracker running (", participant->vendor(), ", domain ",
                              participant->domain_id(), ", ",
                              p.model_file.empty() ? "nominal model" : p.model_file.string(),

@@ -26,14 +26,18 @@ int main(int argc, char** argv) {
         auto participant = dvpf::transport::make_participant(popts);
         int status = 0;
         {
+          const auto clock = node::make_node_clock(p.common, *participant);
           est::PerceptionNode node(p, *participant);
-          node::HeartbeatPublisher hb(*participant, p.common.node_name, p.common.heartbeat_hz, [&] {
-            const auto s = node.stats();
-            return std::pair{
-                s.clouds_rejected > 0 ? dvpf::msg::Health::kWarn : dvpf::msg::Health::kOk,
-                "clouds " + std::to_string(s.clouds_received) + ", rejected " +
-                    std::to_string(s.clouds_rejected)};
-          });
+          node::HeartbeatPublisher hb(
+              *participant, p.common.node_name, p.common.heartbeat_hz,
+              [&] {
+                const auto s = node.stats();
+                return std::pair{
+                    s.clouds_rejected > 0 ? dvpf::msg::Health::kWarn : dvpf::msg::Health::kOk,
+                    "clouds " + std::to_string(s.clouds_received) + ", rejected " +
+                        std::to_string(s.clouds_rejected)};
+              },
+              *clock);
           dvpf::io::log_info("perception running on ", popts.name, " (", participant->vendor(),
                              ", domain ", participant->domain_id(), "); Ctrl-C to stop");
           node::wait_for_stop();

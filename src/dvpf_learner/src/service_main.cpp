@@ -28,14 +28,18 @@ int main(int argc, char** argv) {
         }
         auto participant = dvpf::transport::make_participant(popts);
         {
-          ln::LearnerService service(p, *participant);
-          node::HeartbeatPublisher hb(*participant, p.common.node_name, p.common.heartbeat_hz, [&] {
-            const ln::LearnerServiceStats s = service.stats();
-            std::string detail = s.busy ? "busy: " + s.stage : std::string("idle");
-            detail += ", requests " + std::to_string(s.requests) + " (failed " +
-                      std::to_string(s.failed) + ")";
-            return std::pair{dvpf::msg::Health::kOk, detail};
-          });
+          const auto clock = node::make_node_clock(p.common, *participant);
+          ln::LearnerService service(p, *participant, [&clock] { return clock->now_ns(); });
+          node::HeartbeatPublisher hb(
+              *participant, p.common.node_name, p.common.heartbeat_hz,
+              [&] {
+                const ln::LearnerServiceStats s = service.stats();
+                std::string detail = s.busy ? "busy: " + s.stage : std::string("idle");
+                detail += ", requests " + std::to_string(s.requests) + " (failed " +
+                          std::to_string(s.failed) + ")";
+                return std::pair{dvpf::msg::Health::kOk, detail};
+              },
+              *clock);
           dvpf::io::log_info("learner service on ", participant->vendor(), " domain ",
                              participant->domain_id(), ", results in ", p.output_dir.string(),
                              "; Ctrl-C to stop");

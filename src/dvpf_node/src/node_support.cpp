@@ -1,6 +1,7 @@
 #include "dvpf/node/node_support.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <fstream>
 #include <iostream>
@@ -65,13 +66,14 @@ void YamlReader::get(const YAML::Node& map, const std::string& path, const char*
 }
 
 std::set<std::string> YamlReader::common_keys() {
-  return {"node_name", "frame_id", "heartbeat_hz", "dds"};
+  return {"node_name", "frame_id", "heartbeat_hz", "use_sim_time", "dds"};
 }
 
 void YamlReader::get_common(const YAML::Node& root, CommonParams* out) const {
   get(root, "", "node_name", &out->node_name);
   get(root, "", "frame_id", &out->frame_id);
   get(root, "", "heartbeat_hz", &out->heartbeat_hz);
+  get(root, "", "use_sim_time", &out->use_sim_time);
   if (const YAML::Node n = root["dds"]) {
     check_keys(n, "dds", {"vendor", "domain_id"});
     get(n, "dds", "vendor", &out->vendor);
@@ -108,6 +110,7 @@ std::string common_to_yaml(const CommonParams& p) {
   o << "node_name: " << p.node_name << "\n"
     << "frame_id: " << p.frame_id << "\n"
     << "heartbeat_hz: " << p.heartbeat_hz << "\n"
+    << "use_sim_time: " << (p.use_sim_time ? "true" : "false") << "\n"
     << "dds: {vendor: " << p.vendor << ", domain_id: " << p.domain_id << "}\n";
   return o.str();
 }
@@ -120,6 +123,14 @@ transport::ParticipantOptions NodeCommandLine::participant_options(CommonParams&
   const transport::ParticipantOptions o = transport::participant_options_from(argc, argv, defaults);
   common.vendor = transport::to_string(o.vendor);
   common.domain_id = o.domain_id;
+  if (const char* env = std::getenv("DVPF_USE_SIM_TIME"); env && *env) {
+    try {
+      common.use_sim_time = parse_bool_env("DVPF_USE_SIM_TIME", env);
+    } catch (const std::invalid_argument& e) {
+      throw ParamsError(e.what());
+    }
+  }
+  if (use_sim_time) common.use_sim_time = true;
   return o;
 }
 
@@ -142,6 +153,10 @@ int node_main(const std::string& program, const std::string& description, int ar
     parser.option("--domain-id", "N",
                   "DDS domain id (default: env DVPF_DOMAIN_ID, then dds.domain_id, then 0)",
                   &domain_id);
+    parser.flag("--use-sim-time",
+                "take \"now\" from dvpf/clock (dvpf_bag play --clock) instead of the system "
+                "clock (also env DVPF_USE_SIM_TIME=1, or use_sim_time: true in the params file)",
+                &cl.use_sim_time);
     parser.flag("--print-params", "print the effective parameters as YAML and exit",
                 &cl.print_params);
     io::add_log_level_option(parser);
@@ -162,6 +177,14 @@ int node_main(const std::string& program, const std::string& description, int ar
   }
 }
 
+std::unique_ptr<NodeClock> make_node_clock(const CommonParams& common,
+                                           transport::Participant& participant) {
+  if (!common.use_sim_time) return std::make_unique<NodeClock>();
+  io::log_info(common.node_name, ": use_sim_time: stamps from ", topics::kClock,
+               " (0 until the first clock message)");
+  return std::make_unique<NodeClock>(participant);
+}
+
 void wait_for_stop(std::chrono::milliseconds period, const std::function<void()>& periodic) {
   auto next = std::chrono::steady_clock::now() + period;
   while (!io::stop_requested()) {
@@ -174,8 +197,8 @@ void wait_for_stop(std::chrono::milliseconds period, const std::function<void()>
 }
 
 HeartbeatPublisher::HeartbeatPublisher(transport::Participant& participant, std::string node_name,
-                                       double rate_hz, HealthFn health)
-    : node_name_(std::move(node_name)), health_(std::move(health)) {
+                                       double rate_hz, HealthFn health, const NodeClock& clock)
+    : node_name_(std::move(node_name)), health_(std::move(health)), clock_(&clock) {
   if (!(rate_hz > 0.0)) return;
   pub_ = participant.create_publisher<msg::Heartbeat>(topics::kHeartbeat, topics::heartbeat_qos());
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate_hz));
@@ -197,7 +220,7 @@ void HeartbeatPublisher::run(std::chrono::nanoseconds period) {
   while (!stop_) {
     lock.unlock();
     msg::Heartbeat hb;
-    hb.header.stamp_ns = system_now_ns();
+    hb.header.stamp_ns = clock_->now_ns();
     hb.node_name = node_name_;
     hb.counter = counter_.load() + 1;
     try {

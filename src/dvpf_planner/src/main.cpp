@@ -43,20 +43,24 @@ int main(int argc, char** argv) {
         }
         auto participant = dvpf::transport::make_participant(popts);
         {
+          const auto clock = node::make_node_clock(p.common, *participant);
           pl::PlannerNode node(p, *participant);
-          node::HeartbeatPublisher hb(*participant, p.common.node_name, p.common.heartbeat_hz, [&] {
-            const auto s = node.stats();
-            const bool waiting = p.planner.mode != pl::PlannerMode::kExpert &&
-                                 s.field_version == 0 && s.planner.fields_accepted == 0;
-            return std::pair{waiting ? dvpf::msg::Health::kWarn : dvpf::msg::Health::kOk,
-                             std::string("mode ") + pl::to_string(p.planner.mode) +
-                                 (waiting ? ", waiting for a policy field" : "") + ", commands " +
-                                 std::to_string(s.commands_published) + ", rejected inputs " +
-                                 std::to_string(s.inputs_rejected) + ", gated inputs " +
-                                 std::to_string(s.planner.inputs_gated) + ", fields " +
-                                 std::to_string(s.fields_rejected) +
-                                 (s.expert_done ? ", expert flight done" : "")};
-          });
+          node::HeartbeatPublisher hb(
+              *participant, p.common.node_name, p.common.heartbeat_hz,
+              [&] {
+                const auto s = node.stats();
+                const bool waiting = p.planner.mode != pl::PlannerMode::kExpert &&
+                                     s.field_version == 0 && s.planner.fields_accepted == 0;
+                return std::pair{waiting ? dvpf::msg::Health::kWarn : dvpf::msg::Health::kOk,
+                                 std::string("mode ") + pl::to_string(p.planner.mode) +
+                                     (waiting ? ", waiting for a policy field" : "") +
+                                     ", commands " + std::to_string(s.commands_published) +
+                                     ", rejected inputs " + std::to_string(s.inputs_rejected) +
+                                     ", gated inputs " + std::to_string(s.planner.inputs_gated) +
+                                     ", fields " + std::to_string(s.fields_rejected) +
+                                     (s.expert_done ? ", expert flight done" : "")};
+              },
+              *clock);
           dvpf::io::log_info("planner running in mode ", pl::to_string(p.planner.mode), " on ",
                              p.input == pl::PlannerInput::kPose ? "poses" : "beliefs", " (",
                              participant->vendor(), ", domain ", participant->domain_id(),

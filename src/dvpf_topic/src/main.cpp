@@ -170,6 +170,7 @@ std::string topic_type(const Session& s, const std::string& topic, const std::st
       {dvpf::topics::kCameraCloud, msg::MsgTraits<msg::PointCloud>::name},
       {dvpf::topics::kVelocityCommand, msg::MsgTraits<msg::VelocityCommand>::name},
       {dvpf::topics::kHeartbeat, msg::MsgTraits<msg::Heartbeat>::name},
+      {dvpf::topics::kClock, msg::MsgTraits<msg::Clock>::name},
       {dvpf::topics::kVoxelGrid, msg::MsgTraits<msg::VoxelGrid>::name},
       {dvpf::topics::kBelief, msg::MsgTraits<msg::SparseBelief>::name},
       {dvpf::topics::kEstimate, msg::MsgTraits<msg::Odometry>::name},
@@ -551,6 +552,7 @@ tr::Qos writer_qos(const Session& s, const std::string& topic) {
       {dvpf::topics::kCameraCloud, dvpf::topics::cloud_qos},
       {dvpf::topics::kVelocityCommand, dvpf::topics::command_qos},
       {dvpf::topics::kHeartbeat, dvpf::topics::heartbeat_qos},
+      {dvpf::topics::kClock, dvpf::topics::clock_qos},
       {dvpf::topics::kBelief, dvpf::topics::pose_qos},
       {dvpf::topics::kEstimate, dvpf::topics::pose_qos},
       {dvpf::topics::kTransitionModel, dvpf::topics::model_qos},
@@ -611,7 +613,9 @@ int cmd_pub(std::span<const std::string> args) {
     msg::visit_kind(kind, [&](auto t) {
       using T = typename decltype(t)::type;
       T m = dvpf::topic::from_yaml<T>(sp.positional[1]);
-      if (!keep_stamp && m.header.stamp_ns == 0) m.header.stamp_ns = now_ns;
+      if constexpr (requires { m.header.stamp_ns; }) {  // every type but Clock
+        if (!keep_stamp && m.header.stamp_ns == 0) m.header.stamp_ns = now_ns;
+      }
       bytes = msg::cdr::encode(m);
     });
   };

@@ -167,6 +167,12 @@ Validation validate(const VehicleStatus& m) {
   return Validation::Ok();
 }
 
+Validation validate(const Clock& m) {
+  if (m.clock_ns < 0)
+    return Validation::Fail("Clock.clock_ns = " + str(m.clock_ns) + " is negative");
+  return Validation::Ok();
+}
+
 Validation validate(const Heartbeat& m) {
   if (m.health > kHealthMax) {
     return Validation::Fail("Heartbeat.health = " + str(int{m.health}) + " is unknown");
@@ -270,6 +276,23 @@ Validation validate(const PolicyField& m) {
       return Validation::Fail("PolicyField.values[" + str(i) + "] is not finite (" +
                               str(m.values[i]) + ")");
     }
+  }
+  return Validation::Ok();
+}
+
+Validation validate(const OperatorRequest& m) {
+  DVPF_CHECK(client_id("OperatorRequest", m.correlation));
+  if (m.command > kOperatorCommandMax) {
+    return Validation::Fail("OperatorRequest.command = " + str(int{m.command}) + " is unknown");
+  }
+  DVPF_FINITE(OperatorRequest, m, height_m);
+  return Validation::Ok();
+}
+
+Validation validate(const OperatorReply& m) {
+  DVPF_CHECK(client_id("OperatorReply", m.correlation));
+  if (m.mode > kVehicleModeMax) {
+    return Validation::Fail("OperatorReply.mode = " + str(int{m.mode}) + " is unknown");
   }
   return Validation::Ok();
 }

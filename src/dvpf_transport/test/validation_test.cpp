@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <string>
@@ -92,6 +93,35 @@ TEST(ValidationTest, StatusAndHeartbeatTable) {
           {"nan accel limit", [](auto& m) { m.max_accel_mps2 = kNaN; }, "max_accel_mps2"},
       });
   run_table<Heartbeat>(Heartbeat{}, {{"health 3", [](auto& m) { m.health = 3; }, "health"}});
+}
+
+// Tests the operator request / reply checks: an unknown command or mode, a non-finite height, a
+// missing client id are rejected.
+TEST(ValidationTest, OperatorTable) {
+  OperatorRequest rq;
+  rq.correlation = {"host/1/1", 1};
+  rq.command = static_cast<std::uint8_t>(OperatorCommand::kTakeOff);
+  rq.height_m = 1.0;
+  run_table<OperatorRequest>(
+      rq, {
+              {"unknown command", [](auto& m) { m.command = 7; }, "command = 7"},
+              {"nan height", [](auto& m) { m.height_m = kNaN; }, "height_m"},
+              {"no client", [](auto& m) { m.correlation.client_id.clear(); }, "client_id"},
+              {"emergency stop", [](auto& m) { m.command = 4; }, ""},
+          });
+  OperatorReply rp;
+  rp.correlation = {"host/1/1", 1};
+  run_table<OperatorReply>(rp, {{"unknown mode", [](auto& m) { m.mode = 9; }, "mode = 9"}});
+}
+
+// Tests the clock check: a negative time is rejected, the largest is valid.
+TEST(ValidationTest, ClockTable) {
+  run_table<Clock>(
+      Clock{},
+      {
+          {"negative", [](auto& m) { m.clock_ns = -1; }, "clock_ns = -1"},
+          {"largest", [](auto& m) { m.clock_ns = std::numeric_limits<std::int64_t>::max(); }, ""},
+      });
 }
 
 // Tests point-cloud size consistency and finiteness.

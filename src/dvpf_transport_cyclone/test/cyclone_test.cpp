@@ -19,7 +19,7 @@ using AllTypes =
     ::testing::Types<msg::PoseStamped, msg::Odometry, msg::VelocityCommand, msg::VehicleStatus,
                      msg::Heartbeat, msg::PointCloud, msg::VoxelGrid, msg::SparseBelief,
                      msg::TransitionModel, msg::PolicyField, msg::LearnerRequest, msg::LearnerReply,
-                     msg::LearnerProgress>;
+                     msg::LearnerProgress, msg::Clock, msg::OperatorRequest, msg::OperatorReply>;
 TYPED_TEST_SUITE(CycloneConvertTest, AllTypes);
 
 // Tests that neutral -> C -> neutral keeps every field, for empty and non-empty sequences.

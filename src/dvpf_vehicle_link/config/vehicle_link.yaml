@@ -25,6 +25,10 @@ geofence:                 # the box the vehicle stays in whatever it is commande
   # max_m: [2.5, 2.5, 2.0]     # geofence (env DVPF_GEOFENCE, set by dvpf_launch) wins
   approach_time_s: 0.5    # outward speed at most (distance to the fence) / this
   breach_tolerance_m: 0.05  # beyond a face by more than this: a breach (counted, logged)
+operator:                 # operator commands on dvpf/vehicle/operator (dvpf_operator)
+  max_height_m: 2.0       # highest take-off height (also kept under the geofence ceiling)
+  takeoff_speed_mps: 0.5  # climb speed of a take-off
+  max_request_age_s: 2.0  # older requests (or from before this start) are refused as stale
 mocap:
   rate_hz: 100.0
   position_noise_std_m: 0.0003

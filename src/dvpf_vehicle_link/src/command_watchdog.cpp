@@ -202,6 +202,14 @@ std::uint64_t CommandWatchdog::rejected(CommandVerdict reason) const {
   return rejected_by_reason_[static_cast<int>(reason)];
 }
 
+void CommandWatchdog::restart() {
+  enter(FailsafeState::kWaiting);
+  have_command_ = false;
+  last_command_ = {};
+  last_command_ns_ = 0;
+  setpoint_ = {};
+}
+
 void CommandWatchdog::enter(FailsafeState s) {
   if (s == state_) return;
   const bool was_active = failsafe_active();

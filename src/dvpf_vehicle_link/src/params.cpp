@@ -77,6 +77,7 @@ void VehicleLinkParams::validate() const {
   require(domain_id >= 0 && domain_id <= 232, "dds.domain_id", domain_id, "in [0, 232]");
   watchdog.validate();
   geofence.validate();
+  operator_commands.validate();
   mocap.validate();
   camera.validate();
 }
@@ -86,10 +87,10 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
   Reader r(source);
   const YAML::Node root = r.load(std::string(yaml));
   if (root.IsNull()) return p;  // empty file: defaults
-  r.check_keys(
-      root, "",
-      {"node_name", "frame_id", "world_file", "seed", "initial_pose", "start", "time_scale",
-       "step_period_s", "rates", "limits", "failsafe", "geofence", "mocap", "camera", "dds"});
+  r.check_keys(root, "",
+               {"node_name", "frame_id", "world_file", "seed", "initial_pose", "start",
+                "time_scale", "step_period_s", "rates", "limits", "failsafe", "geofence",
+                "operator", "mocap", "camera", "dds"});
   r.get(root, "", "node_name", &p.node_name);
   r.get(root, "", "frame_id", &p.frame_id);
   std::string world;
@@ -158,6 +159,12 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
     }
     r.get(n, "geofence", "approach_time_s", &p.geofence.approach_time_s);
     r.get(n, "geofence", "breach_tolerance_m", &p.geofence.breach_tolerance_m);
+  }
+  if (const YAML::Node n = root["operator"]) {
+    r.check_keys(n, "operator", {"max_height_m", "takeoff_speed_mps", "max_request_age_s"});
+    r.get(n, "operator", "max_height_m", &p.operator_commands.max_height_m);
+    r.get(n, "operator", "takeoff_speed_mps", &p.operator_commands.takeoff_speed_mps);
+    r.get(n, "operator", "max_request_age_s", &p.operator_commands.max_request_age_s);
   }
   if (const YAML::Node n = root["mocap"]) {
     r.check_keys(n, "mocap",
@@ -278,6 +285,9 @@ std::string to_yaml(const VehicleLinkParams& p) {
   }
   o << ", approach_time_s: " << p.geofence.approach_time_s
     << ", breach_tolerance_m: " << p.geofence.breach_tolerance_m << "}\n"
+    << "operator: {max_height_m: " << p.operator_commands.max_height_m
+    << ", takeoff_speed_mps: " << p.operator_commands.takeoff_speed_mps
+    << ", max_request_age_s: " << p.operator_commands.max_request_age_s << "}\n"
     << "mocap: {rate_hz: " << p.mocap.rate_hz
     << ", position_noise_std_m: " << p.mocap.position_noise_std_m
     << ", yaw_noise_std_rad: " << p.mocap.yaw_noise_std_rad

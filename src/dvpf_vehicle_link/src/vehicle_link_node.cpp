@@ -25,6 +25,24 @@ std::int64_t steady_now_ns() {
       .count();
 }
 
+// The system clock: operator requests are stamped with it by their client.
+std::int64_t system_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// The gate's parameters, its take-off height kept under the geofence's ceiling (a take-off
+// the fence stops short of its height would never end).
+OperatorParams gate_params(const VehicleLinkParams& p) {
+  OperatorParams o = p.operator_commands;
+  if (p.geofence.enabled) {
+    o.max_height_m = std::min(o.max_height_m, p.geofence.max_m[2] - 2.0 * o.takeoff_tolerance_m);
+  }
+  if (!(o.max_height_m > 0.0)) o.max_height_m = o.takeoff_tolerance_m;  // a fence at the floor
+  return o;
+}
+
 std::string describe(const Command& c) {
   std::ostringstream o;
   o << "(vx " << c.vx_mps << ", vy " << c.vy_mps << ", vz " << c.vz_mps << ", yaw rate "
@@ -48,6 +66,8 @@ VehicleLinkNode::VehicleLinkNode(const VehicleLinkParams& params,
       stamp_offset_ns_(stamp_offset_ns),
       watchdog_(params.watchdog),
       geofence_(params.geofence),
+      gate_(gate_params(params)),
+      started_wall_ns_(system_now_ns()),
       position_m_{std::nan(""), std::nan(""), std::nan("")} {
   params_.validate();
   pose_pub_ = participant.create_publisher<msg::PoseStamped>(topics::kPose, topics::pose_qos());
@@ -66,6 +86,8 @@ VehicleLinkNode::VehicleLinkNode(const VehicleLinkParams& params,
   options.on_message = [this](const msg::VelocityCommand& m) { on_command(m); };
   command_sub_ = participant.create_subscriber<msg::VelocityCommand>(
       topics::kVelocityCommand, topics::command_qos(), std::move(options));
+  operator_ = std::make_unique<transport::ServiceServer<msg::OperatorRequest, msg::OperatorReply>>(
+      participant, topics::kOperatorService);
 
   switch (params_.start) {
     case StartMode::kHovering:
@@ -96,6 +118,53 @@ VehicleLinkNode::~VehicleLinkNode() {
   stop();
   // Unsubscribe before the members the callback touches go away.
   command_sub_.reset();
+  operator_.reset();
+}
+
+OperatorView VehicleLinkNode::operator_view() const {
+  OperatorView v;
+  v.landed = backend_->status().landed;
+  v.have_position = std::isfinite(position_m_[2]);
+  v.z_m = v.have_position ? position_m_[2] : 0.0;
+  return v;
+}
+
+bool VehicleLinkNode::serve_operator() {
+  bool any = false;
+  while (auto rq = operator_->wait_request(transport::Duration::zero())) {
+    const std::string who = rq->operator_name.empty() ? "an operator" : rq->operator_name;
+    const std::string what(to_string(static_cast<msg::OperatorCommand>(rq->command)));
+    const std::int64_t now = system_now_ns();
+    const auto max_age_ns =
+        static_cast<std::int64_t>(std::llround(gate_.params().max_request_age_s * 1e9));
+    OperatorDecision d;
+    if (rq->header.stamp_ns < started_wall_ns_ || now - rq->header.stamp_ns > max_age_ns ||
+        rq->header.stamp_ns - now > max_age_ns) {
+      ++operator_stale_;
+      std::ostringstream o;
+      o << "stale request (stamped " << 1e-9 * static_cast<double>(now - rq->header.stamp_ns)
+        << " s ago"
+        << (rq->header.stamp_ns < started_wall_ns_ ? ", before this vehicle link started" : "")
+        << "; at most " << gate_.params().max_request_age_s << " s): refused";
+      d = {false, o.str()};
+    } else {
+      d = gate_.request(rq->command, rq->height_m, operator_view());
+    }
+    if (d.accepted) {
+      any = true;
+      io::log_warn("operator command '", what, "' from ", who, ": ", d.message);
+    } else {
+      io::log_warn("operator command '", what, "' from ", who, " refused: ", d.message);
+    }
+    msg::OperatorReply reply;
+    reply.header.stamp_ns = now;
+    reply.header.frame_id = params_.frame_id;
+    reply.accepted = d.accepted;
+    reply.message = d.message;
+    reply.mode = static_cast<std::uint8_t>(make_status().mode);
+    operator_->reply(*rq, std::move(reply));
+  }
+  return any;
 }
 
 void VehicleLinkNode::on_command(const msg::VelocityCommand& m) {
@@ -130,6 +199,9 @@ void VehicleLinkNode::backend_error(const char* what, const char* detail) {
 }
 
 Command VehicleLinkNode::fenced(const Command& c) {
+  // On the floor the vehicle cannot leave the box (it sits on the floor's face, mocap noise
+  // puts it a fraction of a millimetre below): the fence acts once it is airborne.
+  if (backend_->status().landed) return c;
   const std::uint64_t events = geofence_.events();
   const std::uint64_t breaches = geofence_.breaches();
   const Command out = geofence_.apply(c, position_m_);
@@ -165,6 +237,9 @@ void VehicleLinkNode::apply(const Setpoint& sp) {
       case Setpoint::Kind::kLand:
         if (applied_ != Setpoint::Kind::kLand) backend_->set_mode(BackendMode::kLand);
         break;
+      case Setpoint::Kind::kMotorsOff:
+        if (applied_ != Setpoint::Kind::kMotorsOff) backend_->set_mode(BackendMode::kIdle);
+        break;
     }
     applied_ = sp.kind;
   } catch (const std::exception& e) {
@@ -184,6 +259,18 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
     dropped = dropped_;
   }
   const std::int64_t now_ns = backend_->time_ns();
+  // 0. Operator requests first: while the operator is in control (and for the commands that
+  // arrived before a resume) the planner's commands do not reach the watchdog.
+  const OperatorMode mode_before = gate_.mode();
+  const bool operator_changed = serve_operator();
+  if (gate_.take_resumed()) {
+    watchdog_.restart();
+    commands_overridden_ += commands.size();
+    commands.clear();
+  } else if (gate_.overriding()) {
+    commands_overridden_ += commands.size();
+    commands.clear();
+  }
   std::vector<std::int64_t> accepted_at_ns;
   for (const Queued& q : commands) {
     const Command& c = q.command;
@@ -211,8 +298,13 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
 
   // 2. Failsafe state machine -> backend.
   const BackendStatus before = backend_->status();
-  const Setpoint sp = watchdog_.update(now_ns, before.landed);
-  const bool changed = watchdog_.transitions() != last_transitions_;
+  const std::optional<Setpoint> op = gate_.setpoint(operator_view());
+  const Setpoint sp = op ? *op : watchdog_.update(now_ns, before.landed);
+  if (gate_.mode() != mode_before) {
+    io::log_info("operator mode: ", to_string(mode_before), " -> ", to_string(gate_.mode()));
+  }
+  const bool changed = watchdog_.transitions() != last_transitions_ ||
+                       gate_.mode() != mode_before || operator_changed;
   if (changed) {
     last_transitions_ = watchdog_.transitions();
     const FailsafeState s = watchdog_.state();
@@ -264,6 +356,12 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
   stats_.geofence_limited_steps = geofence_.limited_steps();
   stats_.geofence_events = geofence_.events();
   stats_.geofence_breaches = geofence_.breaches();
+  stats_.operator_accepted = gate_.accepted();
+  stats_.operator_refused = gate_.refused() + operator_stale_;
+  stats_.operator_stale = operator_stale_;
+  stats_.emergency_stops = gate_.emergency_stops();
+  stats_.commands_overridden = commands_overridden_;
+  stats_.operator_mode = gate_.mode();
   stats_.sim_time_ns = t;
   stats_.failsafe = watchdog_.state();
 }
@@ -344,8 +442,15 @@ msg::VehicleStatus VehicleLinkNode::make_status() const {
         break;
     }
   }
+  if (gate_.overriding() && !b.collided) mode = gate_.vehicle_mode();
   m.mode = static_cast<std::uint8_t>(mode);
+  if (gate_.overriding()) m.failsafe_active = false;  // the operator, not the failsafe, rules
   std::ostringstream text;
+  if (gate_.overriding()) {
+    text << "OPERATOR " << to_string(gate_.mode());
+    if (gate_.mode() == OperatorMode::kTakeOff) text << " to " << gate_.takeoff_height_m() << " m";
+    text << ", ";
+  }
   text << "failsafe " << to_string(watchdog_.state()) << ", backend " << to_string(b.mode);
   if (b.collided) text << ", COLLIDED";
   if (geofence_.limiting()) text << ", AT GEOFENCE";
@@ -374,12 +479,15 @@ void VehicleLinkNode::publish_heartbeat() {
   const std::uint64_t rejected = watchdog_.rejected_commands();
   NodeStats s = stats();
   std::ostringstream detail;
+  if (gate_.overriding()) detail << "operator " << to_string(gate_.mode()) << ", ";
   detail << "failsafe " << to_string(watchdog_.state()) << ", poses " << s.poses_published
          << ", commands " << s.commands_accepted << " accepted (" << s.commands_saturated
          << " saturated) / " << rejected << " rejected, geofence events " << s.geofence_events
          << " (breaches " << s.geofence_breaches << "), rtf " << s.real_time_factor;
   msg::Health h = msg::Health::kOk;
   if (b.collided || s.backend_errors != backend_errors_at_last_heartbeat_) {
+    h = msg::Health::kError;
+  } else if (gate_.mode() == OperatorMode::kEmergencyStop) {
     h = msg::Health::kError;
   } else if (watchdog_.failsafe_active() || rejected != rejected_at_last_heartbeat_ ||
              s.lagging_steps != lagging_at_last_heartbeat_) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "dvpf/transport/inprocess.hpp"
+#include "dvpf/transport/service.hpp"
 #include "dvpf/transport/topics.hpp"
 #include "dvpf/vehicle_link/sim_backend.hpp"
 
@@ -200,6 +202,101 @@ TEST_F(VehicleLinkNodeTest, GeofenceHoldsTheVehicleAtTheFence) {
   ASSERT_FALSE(heartbeat_log_.empty());
   EXPECT_NE(heartbeat_log_.back().detail.find("geofence events 1 (breaches 0)"), std::string::npos)
       << heartbeat_log_.back().detail;
+}
+
+// Tests the operator commands over the service on a simulated vehicle that starts on the
+// floor: take off to 1.2 m and hold there while the planner's commands are ignored, resume
+// (the planner flies again), a stale request refused, an emergency stop (motors off: the
+// vehicle falls; latched, a planner command does not lift it), disarm, arm, take off, land.
+TEST_F(VehicleLinkNodeTest, OperatorTakesOffHoldsResumesStopsAndLands) {
+  params_.start = StartMode::kGround;
+  make_node();
+  transport::ServiceClient<msg::OperatorRequest, msg::OperatorReply> op(
+      *participant_, topics::kOperatorService, "test/1/operator");
+  const auto wall_ns = [] {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
+        .count();
+  };
+  const auto ask = [&](msg::OperatorCommand c, double h = 0.0, std::int64_t age_ns = 0) {
+    msg::OperatorRequest rq;
+    rq.header.stamp_ns = wall_ns() - age_ns;
+    rq.command = static_cast<std::uint8_t>(c);
+    rq.height_m = h;
+    rq.operator_name = "test";
+    const std::uint64_t id = op.send(rq);
+    node_->advance(kStep);  // the node serves it (in-process: the reply is delivered at once)
+    auto r = op.wait_reply(id, std::chrono::milliseconds(500));  // already delivered
+    EXPECT_TRUE(r.has_value());
+    return r.value_or(msg::OperatorReply{});
+  };
+  const auto mode = [&] { return node_->stats().operator_mode; };
+  run_ms(1000);
+  ASSERT_LT(pose_log_.back().z_m, 0.2);
+
+  msg::OperatorReply r = ask(msg::OperatorCommand::kTakeOff, 1.2);
+  ASSERT_TRUE(r.accepted) << r.message;
+  run_ms(6000);
+  std::cout << "[measured] take-off to 1.2 m: z " << pose_log_.back().z_m << " m after 6 s\n";
+  EXPECT_NEAR(pose_log_.back().z_m, 1.2, 0.1);
+  EXPECT_EQ(mode(), OperatorMode::kHold);
+  EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kHold));
+  EXPECT_NE(status_log_.back().message.find("OPERATOR hold"), std::string::npos)
+      << status_log_.back().message;
+
+  // Held: the planner's commands do not fly, and their absence is no failsafe either.
+  const double x0 = pose_log_.back().x_m;
+  const msg::VelocityCommand fwd = command(0.5);
+  run_ms(1000, &fwd);
+  EXPECT_NEAR(pose_log_.back().x_m, x0, 0.05);
+  EXPECT_GE(node_->stats().commands_overridden, 45U);
+  EXPECT_EQ(node_->stats().commands_accepted, 0U);
+  run_ms(4000);  // longer than land_after_s without commands: still holding
+  EXPECT_EQ(mode(), OperatorMode::kHold);
+  EXPECT_EQ(node_->stats().failsafe_events, 0U);
+
+  r = ask(msg::OperatorCommand::kResume);
+  ASSERT_TRUE(r.accepted) << r.message;
+  run_ms(1000, &fwd);
+  EXPECT_GT(pose_log_.back().x_m, x0 + 0.25);
+  EXPECT_GT(node_->stats().commands_accepted, 40U);
+
+  // A stale request (from before the link started) is refused and counted.
+  r = ask(msg::OperatorCommand::kHold, 0.0, 10'000'000'000);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.message.find("stale"), std::string::npos) << r.message;
+  EXPECT_EQ(node_->stats().operator_stale, 1U);
+  EXPECT_EQ(mode(), OperatorMode::kAuto);
+
+  r = ask(msg::OperatorCommand::kEmergencyStop);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_EQ(r.mode, static_cast<std::uint8_t>(msg::VehicleMode::kError));
+  const msg::VelocityCommand up = command(0.0, 0.0, 0.5);
+  run_ms(3000, &up);  // falls; the planner cannot lift it
+  EXPECT_LT(pose_log_.back().z_m, 0.2);
+  EXPECT_FALSE(status_log_.back().armed);
+  EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kError));
+  EXPECT_FALSE(ask(msg::OperatorCommand::kResume).accepted);
+  EXPECT_FALSE(ask(msg::OperatorCommand::kArm).accepted);  // disarm first
+  EXPECT_TRUE(ask(msg::OperatorCommand::kDisarm).accepted);
+  EXPECT_TRUE(ask(msg::OperatorCommand::kArm).accepted);
+  EXPECT_EQ(mode(), OperatorMode::kArmed);
+  run_ms(1000, &up);  // armed on the ground: still the operator's
+  EXPECT_LT(pose_log_.back().z_m, 0.2);
+  r = ask(msg::OperatorCommand::kTakeOff, 0.8);
+  ASSERT_TRUE(r.accepted) << r.message;
+  run_ms(5000);
+  EXPECT_NEAR(pose_log_.back().z_m, 0.8, 0.1);
+  EXPECT_TRUE(ask(msg::OperatorCommand::kLand).accepted);
+  run_ms(6000);
+  EXPECT_LT(pose_log_.back().z_m, 0.2);
+  EXPECT_EQ(mode(), OperatorMode::kDisarmed);
+  const NodeStats s = node_->stats();
+  EXPECT_EQ(s.emergency_stops, 1U);
+  EXPECT_EQ(s.backend_errors, 0U);
+  std::cout << "[measured] operator requests accepted " << s.operator_accepted << ", refused "
+            << s.operator_refused << " (stale " << s.operator_stale << "), planner commands "
+            << "overridden " << s.commands_overridden << "\n";
 }
 
 // Tests that NaN and out-of-limit commands are counted, reported in the status, and survived.

@@ -38,6 +38,11 @@ struct PlayerOptions {
   /// reader on a loaded 2-core host). rosbag2's `play --delay` answers the same race.
   double delay_s = 0.0;
   bool ignore_type_hash = false;  ///< play a changed type anyway (warn)
+  /// > 0: publish the bag's time (msg::Clock on topics::kClock) at this rate while playing,
+  /// as rosbag2's `play --clock`: the recorded time of the current position (the first
+  /// message's time at the start, advancing at `rate` times wall time). Nodes with
+  /// use_sim_time run on it. 0: no clock.
+  double clock_hz = 0.0;
   /// Called about once a second with (position, duration) in seconds.
   std::function<void(double, double)> on_progress;
   /// Stop when it returns true (checked at least every 20 ms; default: SIGINT / SIGTERM).
@@ -49,7 +54,8 @@ struct PlayStats {
   std::uint64_t failed = 0;           ///< writes the middleware refused
   std::uint64_t corrupt_skipped = 0;  ///< messages that do not decode, rows not readable
   std::uint64_t loops = 0;
-  bool stopped = false;  ///< ended by should_stop
+  std::uint64_t clock_published = 0;  ///< msg::Clock samples (clock_hz > 0)
+  bool stopped = false;               ///< ended by should_stop
   /// Topics whose matched reliable readers had not acknowledged every sample within
   /// wait_for_readers_s after the last one (wait_for_acknowledgments).
   std::uint64_t unacknowledged_topics = 0;
@@ -71,13 +77,21 @@ class Player {
 
  private:
   struct Out;
-  bool wait_until(std::chrono::steady_clock::time_point t);
+  /// Sleeps until `t`, publishing the clock on its ticks meanwhile. False when stopped.
+  bool wait_until(std::chrono::steady_clock::time_point t, PlayStats& st);
+  void publish_clock(std::chrono::steady_clock::time_point now, PlayStats& st);
   bool publish(const BagMessage& m, PlayStats& st);
 
   transport::Participant& participant_;
   BagReader& reader_;
   PlayerOptions options_;
   std::map<std::string, std::unique_ptr<Out>> outs_;  // by recorded topic
+  std::unique_ptr<transport::Publisher<msg::Clock>> clock_;
+  // The current loop's start (wall) and its bag time, and the next clock tick.
+  std::chrono::steady_clock::time_point loop_t0_{};
+  std::int64_t loop_base_ns_ = 0;
+  bool clock_paused_ = false;  // the clock stands at loop_base_ns_
+  std::chrono::steady_clock::time_point next_tick_{};
 };
 
 /// Parses "A:=B" remapping arguments. Throws std::invalid_argument naming the bad one.

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -35,6 +36,10 @@ struct RecorderOptions {
   int reader_depth = 1000;  ///< keep-last depth of each raw reader
   std::chrono::milliseconds discovery_period{50};
   std::chrono::milliseconds commit_period{50};
+  /// When set, each sample is stamped with now_ns() when it is taken from the reader (sim
+  /// time: node::NodeClock on topics::kClock, `record --use-sim-time`) instead of its receive
+  /// time on the system clock.
+  std::function<std::int64_t()> now_ns;
 };
 
 struct RecorderStats {

@@ -24,6 +24,7 @@
 #include "dvpf/io/args.hpp"
 #include "dvpf/io/yaml_reader.hpp"
 #include "dvpf/msg/messages.hpp"
+#include "dvpf/node/node_clock.hpp"
 #include "dvpf/transport/options.hpp"
 #include "dvpf/transport/participant.hpp"
 
@@ -40,11 +41,15 @@ class ParamsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Parameters every node has (YAML keys `node_name`, `frame_id`, `heartbeat_hz`, `dds`).
+/// Parameters every node has (YAML keys `node_name`, `frame_id`, `heartbeat_hz`,
+/// `use_sim_time`, `dds`).
 struct CommonParams {
   std::string node_name;
   std::string frame_id = "world";
   double heartbeat_hz = 1.0;
+  /// Read "now" from topics::kClock (a replay's time) instead of the system clock: see
+  /// NodeClock. Also env DVPF_USE_SIM_TIME and --use-sim-time.
+  bool use_sim_time = false;
   std::string vendor = "cyclonedds";
   int domain_id = 0;
   static CommonParams named(std::string name) {
@@ -88,32 +93,42 @@ std::string common_to_yaml(const CommonParams& p);
 struct NodeCommandLine {
   std::string params_file;  ///< empty: defaults only
   bool print_params = false;
+  bool use_sim_time = false;  ///< --use-sim-time given
   int argc = 0;
   const char* const* argv = nullptr;
   /// Vendor, domain and name from (in rising priority) `common`, DVPF_DDS / DVPF_DOMAIN_ID,
-  /// and --dds / --domain-id. Also writes the result back into `common`.
+  /// and --dds / --domain-id. Also writes the result back into `common`, with use_sim_time
+  /// from `common`, then DVPF_USE_SIM_TIME, then --use-sim-time (ParamsError for a bad
+  /// DVPF_USE_SIM_TIME).
   transport::ParticipantOptions participant_options(CommonParams& common) const;
 };
 
-/// The main() of a node executable: adds --params, --dds, --domain-id, --print-params and
-/// --log-level (plus `extra_options`), handles --help, installs the SIGINT/SIGTERM handlers and
-/// maps exceptions to exit codes (usage error 2, any other error 1). `body` returns the status.
+/// The main() of a node executable: adds --params, --dds, --domain-id, --use-sim-time,
+/// --print-params and --log-level (plus `extra_options`), handles --help, installs the
+/// SIGINT/SIGTERM handlers and maps exceptions to exit codes (usage error 2, any other error 1).
+/// `body` returns the status.
 int node_main(const std::string& program, const std::string& description, int argc,
               const char* const* argv, const std::function<int(const NodeCommandLine&)>& body,
               const std::function<void(io::ArgParser&)>& extra_options = {});
+
+/// The node's clock: sim time on `participant` when common.use_sim_time, else the system
+/// clock (logged when sim time is on).
+std::unique_ptr<NodeClock> make_node_clock(const CommonParams& common,
+                                           transport::Participant& participant);
 
 /// Blocks until SIGINT / SIGTERM (dvpf::io::stop_requested), calling `periodic` about every
 /// `period` (e.g. for debug counters).
 void wait_for_stop(std::chrono::milliseconds period = std::chrono::milliseconds(1000),
                    const std::function<void()>& periodic = {});
 
-/// Publishes msg::Heartbeat on topics::kHeartbeat from its own thread at `rate_hz` (0: off).
-/// `health` is asked for each beat (health and detail).
+/// Publishes msg::Heartbeat on topics::kHeartbeat from its own thread at `rate_hz` (0: off;
+/// the period is on the steady clock: liveness is the process's), stamped by `clock` (which
+/// must outlive the publisher). `health` is asked for each beat (health and detail).
 class HeartbeatPublisher {
  public:
   using HealthFn = std::function<std::pair<msg::Health, std::string>()>;
   HeartbeatPublisher(transport::Participant& participant, std::string node_name, double rate_hz,
-                     HealthFn health);
+                     HealthFn health, const NodeClock& clock = NodeClock::system());
   ~HeartbeatPublisher();
   HeartbeatPublisher(const HeartbeatPublisher&) = delete;
   HeartbeatPublisher& operator=(const HeartbeatPublisher&) = delete;
@@ -124,6 +139,7 @@ class HeartbeatPublisher {
   std::unique_ptr<transport::Publisher<msg::Heartbeat>> pub_;
   std::string node_name_;
   HealthFn health_;
+  const NodeClock* clock_;
   std::atomic<std::uint64_t> counter_{0};
   std::mutex mutex_;
   std::condition_variable cv_;

@@ -51,6 +51,12 @@ struct Metric {
   bool operator==(const Metric&) const = default;
 };
 
+/// The time of a replay or simulation (topics::kClock; see node::NodeClock).
+struct Clock {
+  std::int64_t clock_ns = 0;  ///< on the clock of the recorded stamps
+  bool operator==(const Clock&) const = default;
+};
+
 // ---- Vehicle.idl
 
 struct PoseStamped {
@@ -132,6 +138,36 @@ struct Heartbeat {
   std::uint8_t health = 0;  ///< a Health
   std::string detail;
   bool operator==(const Heartbeat&) const = default;
+};
+
+/// Values of OperatorRequest::command.
+enum class OperatorCommand : std::uint8_t {
+  kHold = 0,
+  kArm = 1,
+  kTakeOff = 2,
+  kLand = 3,
+  kEmergencyStop = 4,
+  kResume = 5,
+  kDisarm = 6,
+};
+inline constexpr std::uint8_t kOperatorCommandMax = 6;
+
+struct OperatorRequest {
+  Correlation correlation;
+  Header header;
+  std::uint8_t command = 0;  ///< an OperatorCommand
+  double height_m = 0.0;     ///< take off: height above the ground
+  std::string operator_name;
+  bool operator==(const OperatorRequest&) const = default;
+};
+
+struct OperatorReply {
+  Correlation correlation;
+  Header header;
+  bool accepted = false;
+  std::string message;
+  std::uint8_t mode = 0;  ///< a VehicleMode, after the command
+  bool operator==(const OperatorReply&) const = default;
 };
 
 // ---- Perception.idl

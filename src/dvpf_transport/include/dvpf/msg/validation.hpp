@@ -55,5 +55,8 @@ Validation validate(const PolicyField& m);
 Validation validate(const LearnerRequest& m);
 Validation validate(const LearnerReply& m);
 Validation validate(const LearnerProgress& m);
+Validation validate(const Clock& m);
+Validation validate(const OperatorRequest& m);
+Validation validate(const OperatorReply& m);
 
 }  // namespace dvpf::msg

@@ -30,9 +30,20 @@ inline constexpr const char* kCameraCloud = "dvpf/camera/cloud";
 /// subscriber: vehicle link.
 inline constexpr const char* kVelocityCommand = "dvpf/vehicle/cmd_vel";
 
+/// Operator commands to the vehicle link (msg::OperatorRequest / msg::OperatorReply on
+/// `<this>/request` and `<this>/reply`, transport/service.hpp). Server: vehicle link; clients:
+/// `dvpf_operator`, the monitor, tests.
+inline constexpr const char* kOperatorService = "dvpf/vehicle/operator";
+
 // ---- every node
 /// msg::Heartbeat from every node (Heartbeat::node_name tells them apart), 1 Hz. Status QoS.
 inline constexpr const char* kHeartbeat = "dvpf/heartbeat";
+
+// ---- replay / simulation time
+/// msg::Clock: the time of a replay (`dvpf_bag play --clock`), 100 Hz by default. Nodes with
+/// `use_sim_time: true` (node::NodeClock) read their "now" from it. Clock QoS (best effort,
+/// keep last 1, as ROS 2's /clock).
+inline constexpr const char* kClock = "dvpf/clock";
 
 // ---- estimator / planner / learner
 /// msg::VoxelGrid on the planning lattice. Publisher: perception. Sensor QoS (depth 2).
@@ -56,6 +67,7 @@ inline constexpr std::chrono::milliseconds kCommandDeadline{200};
 inline Qos pose_qos() { return Qos::sensor(5); }
 inline Qos status_qos() { return Qos::status(10); }
 inline Qos heartbeat_qos() { return Qos::status(10); }
+inline Qos clock_qos() { return Qos::sensor(1); }
 inline Qos cloud_qos() { return Qos::sensor(2); }
 inline Qos command_qos() { return Qos::command(kCommandDeadline); }
 inline Qos model_qos() { return Qos::latched_model(); }

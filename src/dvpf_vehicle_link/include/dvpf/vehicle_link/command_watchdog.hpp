@@ -92,10 +92,12 @@ struct Saturation {
 /// What the vehicle should do now.
 struct Setpoint {
   enum class Kind {
-    kNone,      ///< nothing asked (kWaiting, kLanded): leave the vehicle's mode alone
-    kVelocity,  ///< track `velocity`
-    kHold,      ///< hold the current position
-    kLand,      ///< land where it is
+    kNone,       ///< nothing asked (kWaiting, kLanded): leave the vehicle's mode alone
+    kVelocity,   ///< track `velocity`
+    kHold,       ///< hold the current position
+    kLand,       ///< land where it is
+    kMotorsOff,  ///< motors off at once (an operator's disarm or emergency stop; never the
+                 ///< watchdog's)
   };
   Kind kind = Kind::kNone;
   Command velocity;
@@ -115,6 +117,10 @@ class CommandWatchdog {
   /// Advances the state machine to `now_ns`; `landed` is the vehicle's touchdown flag (used
   /// to leave kLanding). Returns the set point for the vehicle. Call it at the control rate.
   Setpoint update(std::int64_t now_ns, bool landed);
+
+  /// Back to kWaiting with no command (the counters are kept): after an operator hold, so that
+  /// only commands that arrive after the resume fly and their age starts from them.
+  void restart();
 
   FailsafeState state() const { return state_; }
   /// True in kHold, kLanding and kLanded.

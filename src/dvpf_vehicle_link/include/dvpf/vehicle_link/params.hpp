@@ -18,6 +18,9 @@
 //   geofence: {enabled: true, min_m: [x, y, z], max_m: [x, y, z], approach_time_s: 0.5,
 //              breach_tolerance_m: 0.05}   # min_m / max_m omitted: the world's arena box;
 //                                          # env DVPF_GEOFENCE="x0,y0,z0,x1,y1,z1" wins
+//   operator: {max_height_m: 2.0, takeoff_speed_mps: 0.5, max_request_age_s: 2.0}
+//                                  # operator commands (operator_gate.hpp); a take-off is also
+//                                  # kept under the geofence's ceiling
 //   mocap: {rate_hz: 100.0, position_noise_std_m: 0.0003, yaw_noise_std_rad: 0.002,
 //           dropout_probability: 0.005, dropout_mean_length_samples: 3.0}
 //   camera: {width_px: 160, height_px: 120, horizontal_fov_rad: 0.995,
@@ -34,6 +37,7 @@
 #include "dvpf/sim/rgbd_camera.hpp"
 #include "dvpf/vehicle_link/command_watchdog.hpp"
 #include "dvpf/vehicle_link/geofence.hpp"
+#include "dvpf/vehicle_link/operator_gate.hpp"
 
 namespace dvpf::vehicle_link {
 
@@ -59,6 +63,7 @@ struct VehicleLinkParams {
   /// True until min_m / max_m are given (YAML or DVPF_GEOFENCE): the box is then the
   /// simulated world's arena (set by the executable once the world is loaded).
   bool geofence_from_arena = true;
+  OperatorParams operator_commands;
   sim::MocapParams mocap;
   sim::RgbdCameraParams camera = default_camera();
   std::string vendor = "cyclonedds";

@@ -20,8 +20,10 @@
 
 #include "dvpf/msg/messages.hpp"
 #include "dvpf/transport/participant.hpp"
+#include "dvpf/transport/service.hpp"
 #include "dvpf/vehicle_link/command_watchdog.hpp"
 #include "dvpf/vehicle_link/geofence.hpp"
+#include "dvpf/vehicle_link/operator_gate.hpp"
 #include "dvpf/vehicle_link/params.hpp"
 #include "dvpf/vehicle_link/vehicle_backend.hpp"
 
@@ -62,6 +64,14 @@ struct NodeStats {
   std::uint64_t geofence_limited_steps = 0;
   std::uint64_t geofence_events = 0;
   std::uint64_t geofence_breaches = 0;
+  /// Operator requests (operator_gate.hpp): accepted, refused (stale ones included), emergency
+  /// stops, and planner commands not flown because the operator was in control.
+  std::uint64_t operator_accepted = 0;
+  std::uint64_t operator_refused = 0;
+  std::uint64_t operator_stale = 0;
+  std::uint64_t emergency_stops = 0;
+  std::uint64_t commands_overridden = 0;
+  OperatorMode operator_mode = OperatorMode::kAuto;
   FailsafeState failsafe = FailsafeState::kWaiting;
 };
 
@@ -106,6 +116,9 @@ class VehicleLinkNode {
   msg::VehicleStatus make_status() const;
   std::int64_t stamp(std::int64_t t_ns) const { return stamp_offset_ns_ + t_ns; }
   void on_command(const msg::VelocityCommand& m);
+  /// Serves the waiting operator requests (vehicle thread). True when one was accepted.
+  bool serve_operator();
+  OperatorView operator_view() const;
   void run(bool wall_clock_stamps);
 
   VehicleLinkParams params_;
@@ -113,6 +126,10 @@ class VehicleLinkNode {
   std::int64_t stamp_offset_ns_;
   CommandWatchdog watchdog_;
   Geofence geofence_;
+  OperatorGate gate_;
+  std::int64_t started_wall_ns_;  // system clock at construction: older requests are stale
+  std::uint64_t operator_stale_ = 0;
+  std::uint64_t commands_overridden_ = 0;
   // The latest measured position (NaN before the first pose): what the geofence acts on.
   std::array<double, 3> position_m_;
 
@@ -121,6 +138,7 @@ class VehicleLinkNode {
   std::unique_ptr<transport::Publisher<msg::Heartbeat>> heartbeat_pub_;
   std::unique_ptr<transport::Publisher<msg::PointCloud>> cloud_pub_;
   std::unique_ptr<transport::Subscriber<msg::VelocityCommand>> command_sub_;
+  std::unique_ptr<transport::ServiceServer<msg::OperatorRequest, msg::OperatorReply>> operator_;
 
   // Command mailbox (middleware thread -> vehicle thread).
   std::mutex inbox_mutex_;
