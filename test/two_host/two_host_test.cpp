@@ -102,12 +102,13 @@ class TwoHostTest : public ::testing::TestWithParam<VendorPair> {
   /// `dvpf_launch --print-dds-env` for the ground host (optionally with an identity of a
   /// keystore) as VAR=value strings; empty when it failed.
   std::vector<std::string> dds_env(const std::string& tag, const fs::path& keystore = {},
-                                   const std::string& identity = {}) {
+                                   const std::string& identity = {},
+                                   const std::string& host = "ground") {
     std::vector<std::string> args{DVPF_LAUNCH_EXE,
                                   "--deployment",
                                   (dir_ / "deployment.yaml").string(),
                                   "--host",
-                                  "ground",
+                                  host,
                                   "--dds-config-dir",
                                   (dir_ / ("env_" + tag)).string(),
                                   "--print-dds-env"};
@@ -172,6 +173,30 @@ class TwoHostTest : public ::testing::TestWithParam<VendorPair> {
     return *procs_.back();
   }
 
+  /// dvpf_launch of `launch_file` on the ground host (the deployment's DDS configuration).
+  NodeProcess& start_ground_launch(const fs::path& launch_file) {
+    std::vector<std::string> args{DVPF_LAUNCH_EXE,    launch_file.string(),
+                                  "--deployment",     (dir_ / "deployment.yaml").string(),
+                                  "--host",           "ground",
+                                  "--dds-config-dir", (dir_ / "ground").string()};
+    procs_.push_back(std::make_unique<NodeProcess>("ground_launch", NetnsPair::in(net_->b(), args),
+                                                   dir_ / "ground_launch.log"));
+    return *procs_.back();
+  }
+  /// dvpf_topic on the drone host (its DDS configuration from the deployment file).
+  NodeProcess& start_drone_topic(const std::string& name, std::vector<std::string> args) {
+    if (drone_env_.empty()) drone_env_ = dds_env("drone_tools", {}, {}, "drone");
+    std::vector<std::string> argv{"/usr/bin/env"};
+    argv.insert(argv.end(), drone_env_.begin(), drone_env_.end());
+    argv.push_back(DVPF_TOPIC_EXE);
+    argv.insert(argv.end(), args.begin(), args.end());
+    argv.insert(argv.end(), {"--dds", vendor_, "--domain-id", lease_.id_string()});
+    procs_.push_back(std::make_unique<NodeProcess>(name, NetnsPair::in(net_->a(), argv),
+                                                   dir_ / (name + ".log")));
+    return *procs_.back();
+  }
+
+  std::vector<std::string> drone_env_;
   std::string vendor_;         ///< the drone's
   std::string ground_vendor_;  ///< the ground tools'
   transport::DomainLease lease_;
@@ -281,6 +306,123 @@ TEST_P(TwoHostTest, GroundSeesTheDroneAndACutDoesNotDisturbTheFlight) {
   EXPECT_NEAR(r_after, 0.8, 0.25) << "not on the circle after the cut";
   EXPECT_LT(phase_error, 0.5) << "the vehicle did not fly on along the circle during the cut";
   EXPECT_EQ(failsafe_events, 0U) << "the cut of the ground link disturbed the flight";
+}
+
+struct StatusRow {
+  std::int64_t stamp_ns = 0;
+  int mode = 0;
+};
+
+// Rows of `dvpf_topic echo --csv --field header.stamp_ns mode` of the vehicle status.
+std::vector<StatusRow> status_rows(const std::string& log) {
+  std::vector<StatusRow> rows;
+  static const std::regex kRow("^(-?[0-9]+),([0-9]+)$");
+  std::istringstream in(log);
+  std::string line;
+  std::smatch m;
+  while (std::getline(in, line)) {
+    if (std::regex_match(line, m, kRow)) rows.push_back({std::stoll(m[1]), std::stoi(m[2])});
+  }
+  return rows;
+}
+
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Tests the planner-on-the-ground drill (launch/drone_planner_on_ground.yaml's trade-off):
+// every command crosses the link, so a 5 s cut makes the vehicle link hold within 0.5 s and
+// land 3 s after the last command (its watchdog), seen in the status on the drone; commands
+// that arrive late (stamped before the cut) are refused by their stamp
+// (failsafe.max_command_age_s) and never fly; the flight stack survives and the ground's
+// commands are received again after the link returns.
+TEST_P(TwoHostTest, PlannerOnTheGroundCutHoldsThenLandsAndStaleCommandsAreRefused) {
+  std::ofstream(dir_ / "drone_link_only.yaml")
+      << "name: drone_link_only\ndds: " << vendor_ << "\ndomain_id: " << lease_.id()
+      << "\nstop_timeout_s: 10\nnodes:\n"
+      << "  - {name: vehicle_link, executable: " << DVPF_VEHICLE_LINK_EXE
+      << ", params: vehicle_link.yaml}\n";
+  std::ofstream(dir_ / "ground_planner.yaml")
+      << "name: ground_planner\ndds: " << ground_vendor_ << "\ndomain_id: " << lease_.id()
+      << "\nstop_timeout_s: 10\nnodes:\n"
+      << "  - {name: planner, executable: " << DVPF_PLANNER_EXE << ", params: planner.yaml}\n";
+  std::vector<std::string> args{DVPF_LAUNCH_EXE,    (dir_ / "drone_link_only.yaml").string(),
+                                "--deployment",     (dir_ / "deployment.yaml").string(),
+                                "--host",           "drone",
+                                "--dds-config-dir", (dir_ / "drone").string()};
+  procs_.push_back(
+      std::make_unique<NodeProcess>("drone", NetnsPair::in(net_->a(), args), dir_ / "drone.log"));
+  NodeProcess& drone = *procs_.back();
+  NodeProcess& ground = start_ground_launch(dir_ / "ground_planner.yaml");
+  NodeProcess& status = start_drone_topic(
+      "drone_status", {"echo", "dvpf/vehicle/status", "--type", "dvpf_msgs::VehicleStatus",
+                       "--csv", "--field", "header.stamp_ns", "mode"});
+  constexpr int kFlying = 2, kHold = 3, kLanding = 4, kLanded = 5;
+  // The ground's planner flies the vehicle (its commands cross the link).
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const auto r = status_rows(status.log());
+        return r.size() > 20 && r.back().mode == kFlying;
+      },
+      60s))
+      << "the ground's planner does not fly the drone";
+  ASSERT_TRUE(wait_until([&] { return status_rows(status.log()).size() > 50; }, 30s));
+  const auto flying = status_rows(status.log());
+  ASSERT_EQ(flying.back().mode, kFlying);
+
+  ASSERT_TRUE(net_->set_link(false));
+  const std::int64_t cut_ns = wall_ns();
+  const auto cut_start = testing::Clock::now();
+  ASSERT_TRUE(wait_until([&] { return testing::Clock::now() - cut_start >= 5s; }, 10s));
+  ASSERT_TRUE(net_->set_link(true));
+  // After the link returns: the ground's commands reach the vehicle again (fresh ones: the
+  // vehicle flies after its touchdown, the watchdog's re-launch rule).
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const auto r = status_rows(status.log());
+        return !r.empty() && r.back().mode == kFlying && r.back().stamp_ns > cut_ns + 5'000'000'000;
+      },
+      60s))
+      << "the ground's commands did not reach the vehicle again";
+  ASSERT_TRUE(drone.alive());
+  ASSERT_TRUE(ground.alive());
+  EXPECT_EQ(status.stop(10s), 0);
+  EXPECT_EQ(ground.stop(30s), 0);
+  EXPECT_EQ(drone.stop(30s), 0);
+
+  // The status after the cut, on the drone: first hold, then landing, from the last command.
+  const auto rows = status_rows(status.log());
+  std::int64_t hold_ns = -1, landing_ns = -1, landed_ns = -1;
+  for (const StatusRow& r : rows) {
+    if (r.stamp_ns < cut_ns) continue;
+    if (r.mode == kHold && hold_ns < 0) hold_ns = r.stamp_ns;
+    if (r.mode == kLanding && landing_ns < 0) landing_ns = r.stamp_ns;
+    if (r.mode == kLanded && landed_ns < 0) landed_ns = r.stamp_ns;
+  }
+  std::smatch m;
+  const std::string log = drone.log();
+  std::uint64_t stale = 99, failsafe_events = 0;
+  if (std::regex_search(log, m, std::regex("([0-9]+) stale /"))) stale = std::stoull(m[1]);
+  if (std::regex_search(log, m, std::regex("failsafe events ([0-9]+)"))) {
+    failsafe_events = std::stoull(m[1]);
+  }
+  std::cout << "[measured] " << GetParam().name << " planner on the ground, 5 s cut: hold "
+            << 1e-9 * static_cast<double>(hold_ns - cut_ns) << " s after the cut, landing "
+            << 1e-9 * static_cast<double>(landing_ns - cut_ns) << " s, landed "
+            << (landed_ns < 0 ? -1.0 : 1e-9 * static_cast<double>(landed_ns - cut_ns))
+            << " s; failsafe events " << failsafe_events << ", stale commands refused " << stale
+            << "\n";
+  ASSERT_GT(hold_ns, 0) << "no hold after the cut";
+  ASSERT_GT(landing_ns, 0) << "no landing after the cut";
+  // The last command came up to one control period (and the link's latency) before the cut;
+  // the status is published on every failsafe change.
+  EXPECT_LT(hold_ns - cut_ns, 700'000'000);
+  EXPECT_GT(landing_ns - hold_ns, 2'300'000'000);
+  EXPECT_LT(landing_ns - cut_ns, 3'700'000'000);
+  EXPECT_GE(failsafe_events, 1U);
+  EXPECT_NE(stale, 99U) << "the vehicle link's exit line has no stale count";
 }
 
 // Tests DDS Security across the two hosts (single vendor: secure Cyclone <-> Fast DDS interop

@@ -75,6 +75,8 @@ void VehicleLinkParams::validate() const {
   require(camera_rate_hz >= 0.0 && camera_rate_hz <= 60.0, "rates.camera_hz", camera_rate_hz,
           "in [0, 60]");
   require(domain_id >= 0 && domain_id <= 232, "dds.domain_id", domain_id, "in [0, 232]");
+  require(max_command_age_s >= 0.0 && max_command_age_s <= 60.0, "failsafe.max_command_age_s",
+          max_command_age_s, "in [0, 60]");
   watchdog.validate();
   geofence.validate();
   operator_commands.validate();
@@ -137,7 +139,8 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
     r.get(n, "limits", "saturation_bound", &p.watchdog.saturation_bound);
   }
   if (const YAML::Node n = root["failsafe"]) {
-    r.check_keys(n, "failsafe", {"hold_after_s", "land_after_s"});
+    r.check_keys(n, "failsafe", {"hold_after_s", "land_after_s", "max_command_age_s"});
+    r.get(n, "failsafe", "max_command_age_s", &p.max_command_age_s);
     r.get(n, "failsafe", "hold_after_s", &p.watchdog.hold_after_s);
     r.get(n, "failsafe", "land_after_s", &p.watchdog.land_after_s);
   }
@@ -272,7 +275,8 @@ std::string to_yaml(const VehicleLinkParams& p) {
     << ", max_yaw_rate_radps: " << p.watchdog.max_yaw_rate_radps
     << ", saturation_bound: " << p.watchdog.saturation_bound << "}\n"
     << "failsafe: {hold_after_s: " << p.watchdog.hold_after_s
-    << ", land_after_s: " << p.watchdog.land_after_s << "}\n"
+    << ", land_after_s: " << p.watchdog.land_after_s
+    << ", max_command_age_s: " << p.max_command_age_s << "}\n"
     << "geofence: {enabled: " << (p.geofence.enabled ? "true" : "false");
   if (!p.geofence_from_arena) {
     const auto a3 = [](const std::array<double, 3>& v) {

@@ -175,7 +175,8 @@ void VehicleLinkNode::on_command(const msg::VelocityCommand& m) {
       inbox_.pop_front();
       ++dropped_;
     }
-    inbox_.push_back({{m.vx_mps, m.vy_mps, m.vz_mps, m.yaw_rate_radps}, steady_now_ns()});
+    inbox_.push_back(
+        {{m.vx_mps, m.vy_mps, m.vz_mps, m.yaw_rate_radps}, m.header.stamp_ns, steady_now_ns()});
   }
   // Wake the vehicle thread: the command is applied now, not at the next loop period.
   {
@@ -272,8 +273,23 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
     commands.clear();
   }
   std::vector<std::int64_t> accepted_at_ns;
+  const auto max_age_ns = static_cast<std::int64_t>(std::llround(params_.max_command_age_s * 1e9));
   for (const Queued& q : commands) {
     const Command& c = q.command;
+    // Stale (or future) stamps: a command is flown only near the pose it was made from.
+    if (max_age_ns > 0 && q.stamp_ns != 0 && last_pose_stamp_ns_ != 0 &&
+        (last_pose_stamp_ns_ - q.stamp_ns > max_age_ns ||
+         q.stamp_ns - last_pose_stamp_ns_ > max_age_ns)) {
+      const std::uint64_t n = ++commands_stale_;
+      if (n <= kRejectionsLoggedInFull || n % 100 == 0) {
+        io::log_warn("refused a stale velocity command ", describe(c), ": stamped ",
+                     1e-9 * static_cast<double>(last_pose_stamp_ns_ - q.stamp_ns),
+                     " s before the latest pose (at most ", params_.max_command_age_s, " s; ", n,
+                     " stale so far",
+                     n == kRejectionsLoggedInFull ? "; logging every 100th from now on)" : ")");
+      }
+      continue;
+    }
     const CommandVerdict v = watchdog_.on_command(c, now_ns);
     if (is_accepted(v)) {
       accepted_at_ns.push_back(q.received_steady_ns);
@@ -361,6 +377,7 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
   stats_.operator_stale = operator_stale_;
   stats_.emergency_stops = gate_.emergency_stops();
   stats_.commands_overridden = commands_overridden_;
+  stats_.commands_stale = commands_stale_;
   stats_.operator_mode = gate_.mode();
   stats_.sim_time_ns = t;
   stats_.failsafe = watchdog_.state();
@@ -381,6 +398,7 @@ void VehicleLinkNode::publish_poses() {
     m.yaw_rad = s.yaw_rad;
     (pose_pub_->publish(m) ? ok : failed) += 1;
     position_m_ = {s.x_m, s.y_m, s.z_m};
+    last_pose_stamp_ns_ = m.header.stamp_ns;
   }
   std::lock_guard lock(stats_mutex_);
   stats_.poses_published += ok;
@@ -397,7 +415,7 @@ msg::VehicleStatus VehicleLinkNode::make_status() const {
   m.battery_fraction = std::clamp(b.battery_fraction, 0.0, 1.0);
   m.last_command_age_s = watchdog_.command_age_s(b.t_ns);
   m.rejected_commands = static_cast<std::uint32_t>(
-      std::min<std::uint64_t>(watchdog_.rejected_commands(), UINT32_MAX));
+      std::min<std::uint64_t>(watchdog_.rejected_commands() + commands_stale_, UINT32_MAX));
   m.saturated_commands = static_cast<std::uint32_t>(
       std::min<std::uint64_t>(watchdog_.saturated_commands(), UINT32_MAX));
   const WatchdogParams& lim = watchdog_.params();
@@ -453,6 +471,7 @@ msg::VehicleStatus VehicleLinkNode::make_status() const {
   }
   text << "failsafe " << to_string(watchdog_.state()) << ", backend " << to_string(b.mode);
   if (b.collided) text << ", COLLIDED";
+  if (commands_stale_ > 0) text << ", stale commands " << commands_stale_;
   if (geofence_.limiting()) text << ", AT GEOFENCE";
   if (geofence_.events() > 0) {
     text << ", geofence events " << geofence_.events() << " (breaches " << geofence_.breaches()

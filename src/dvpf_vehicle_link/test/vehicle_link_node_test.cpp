@@ -299,6 +299,46 @@ TEST_F(VehicleLinkNodeTest, OperatorTakesOffHoldsResumesStopsAndLands) {
             << "overridden " << s.commands_overridden << "\n";
 }
 
+// Tests the stale-command rule: a command stamped more than failsafe.max_command_age_s
+// (0.5 s) before the latest pose (one delivered late, e.g. after a link cut) or after it is
+// refused and counted (in the status's rejected count too) and does not fly; one stamped with
+// a recent pose flies; an unstamped one is not checked.
+TEST_F(VehicleLinkNodeTest, StaleAndFutureCommandsAreRefused) {
+  make_node();
+  run_ms(1000);
+  ASSERT_FALSE(pose_log_.empty());
+  const double y0 = pose_log_.back().y_m;
+  const auto stamped = [&](double vy, std::int64_t offset_ns) {
+    msg::VelocityCommand c = command(0.0, vy);
+    c.header.stamp_ns = pose_log_.back().header.stamp_ns + offset_ns;
+    return c;
+  };
+  for (int i = 0; i < 50; ++i) {  // 1 s of commands, each from a pose 1 s old
+    commands_->publish(stamped(0.5, -1'000'000'000));
+    run_ms(20);
+  }
+  EXPECT_NEAR(pose_log_.back().y_m, y0, 0.03) << "a stale command flew";
+  EXPECT_EQ(node_->stats().commands_stale, 50U);
+  EXPECT_EQ(node_->stats().commands_accepted, 0U);
+  for (int i = 0; i < 10; ++i) {  // from the future (clock skew)
+    commands_->publish(stamped(0.5, 2'000'000'000));
+    run_ms(20);
+  }
+  EXPECT_EQ(node_->stats().commands_stale, 60U);
+  EXPECT_NEAR(pose_log_.back().y_m, y0, 0.03);
+  ASSERT_FALSE(status_log_.empty());
+  EXPECT_GE(status_log_.back().rejected_commands, 60U);
+  EXPECT_NE(status_log_.back().message.find("stale commands 60"), std::string::npos)
+      << status_log_.back().message;
+  for (int i = 0; i < 50; ++i) {  // fresh: from the latest pose
+    commands_->publish(stamped(0.5, 0));
+    run_ms(20);
+  }
+  EXPECT_GT(pose_log_.back().y_m, y0 + 0.25);
+  EXPECT_EQ(node_->stats().commands_stale, 60U);
+  EXPECT_EQ(node_->stats().commands_accepted, 50U);
+}
+
 // Tests that NaN and out-of-limit commands are counted, reported in the status, and survived.
 TEST_F(VehicleLinkNodeTest, CountsAndSurvivesBadCommands) {
   make_node();

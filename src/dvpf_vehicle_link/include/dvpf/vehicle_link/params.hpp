@@ -14,7 +14,11 @@
 //   rates: {status_hz: 10.0, heartbeat_hz: 1.0, camera_hz: 0.0}   # 0 = off
 //   limits: {max_speed_xy_mps: 2.0, max_speed_z_mps: 1.0, max_yaw_rate_radps: 2.0,
 //            saturation_bound: 2.0}   # over a limit: saturated; beyond bound x limit: rejected
-//   failsafe: {hold_after_s: 0.5, land_after_s: 3.0}
+//   failsafe: {hold_after_s: 0.5, land_after_s: 3.0, max_command_age_s: 0.5}
+//                                  # a command stamped further than max_command_age_s from the
+//                                  # latest pose (older: stale, e.g. delivered after a link
+//                                  # cut; or newer) is refused; unstamped (0) ones are not
+//                                  # checked; 0 turns the check off
 //   geofence: {enabled: true, min_m: [x, y, z], max_m: [x, y, z], approach_time_s: 0.5,
 //              breach_tolerance_m: 0.05}   # min_m / max_m omitted: the world's arena box;
 //                                          # env DVPF_GEOFENCE="x0,y0,z0,x1,y1,z1" wins
@@ -59,6 +63,8 @@ struct VehicleLinkParams {
   double heartbeat_rate_hz = 1.0;
   double camera_rate_hz = 0.0;
   WatchdogParams watchdog;
+  /// See the schema above (failsafe.max_command_age_s). >= 0; 0: off.
+  double max_command_age_s = 0.5;
   GeofenceParams geofence;
   /// True until min_m / max_m are given (YAML or DVPF_GEOFENCE): the box is then the
   /// simulated world's arena (set by the executable once the world is loaded).

@@ -39,6 +39,10 @@ struct NodeStats {
   std::uint64_t commands_received = 0;
   std::uint64_t commands_accepted = 0;
   std::uint64_t commands_rejected = 0;   ///< by the watchdog (NaN/Inf, beyond the sanity bound)
+  /// Refused for their stamp: further than failsafe.max_command_age_s from the latest pose
+  /// (stale, e.g. delivered after a link cut, or from the future). Also in the status's
+  /// rejected_commands.
+  std::uint64_t commands_stale = 0;
   std::uint64_t commands_saturated = 0;  ///< accepted after saturation to a limit
   std::uint64_t failsafe_events = 0;     ///< times the failsafe became active (hold or land)
   std::uint64_t commands_ignored = 0;    ///< valid, during a failsafe landing
@@ -130,6 +134,8 @@ class VehicleLinkNode {
   std::int64_t started_wall_ns_;  // system clock at construction: older requests are stale
   std::uint64_t operator_stale_ = 0;
   std::uint64_t commands_overridden_ = 0;
+  std::uint64_t commands_stale_ = 0;
+  std::int64_t last_pose_stamp_ns_ = 0;  // 0: no pose published yet
   // The latest measured position (NaN before the first pose): what the geofence acts on.
   std::array<double, 3> position_m_;
 
@@ -144,6 +150,7 @@ class VehicleLinkNode {
   std::mutex inbox_mutex_;
   struct Queued {
     Command command;
+    std::int64_t stamp_ns = 0;  ///< the command's header stamp (0: unstamped)
     std::int64_t received_steady_ns = 0;
   };
   std::deque<Queued> inbox_;
