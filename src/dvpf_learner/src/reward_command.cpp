@@ -1,11 +1,11 @@
 // `dvpf_learn reward`: loads demonstration CSVs and a DVPF-TRANSITION model, learns the DVPF
 // and the vanilla QMDP-RCNN rewards (Algorithm 1), saves both in one DVPF-POLICY file and
 // writes the training metrics JSON.
-#include <iostream>
 #include <cmath>
+#include <iostream>
 #include <limits>
-#include <utility>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "dvpf/io/args.hpp"
@@ -149,6 +149,28 @@ int run_reward(std::span<const std::string> args) {
            "scaled L1 speed of the vanilla command (1: one lattice cell per step; <= 0: the "
            "demonstrations' mean speed; default 1)",
            &vanilla_speed);
+  p.custom("--vanilla-target", "KIND",
+           "vanilla targets: cell-move (the cell-to-cell moves of the discretised "
+           "demonstration, default) or dominant (the dominant basis action of each step)",
+           [&](const std::string& v) {
+             using T = core::RewardTrainOptions::Target;
+             if (v == "cell-move") {
+               options.vanilla_target = T::kCellMove;
+             } else if (v == "dominant") {
+               options.vanilla_target = T::kOneHot;
+             } else {
+               throw io::UsageError("--vanilla-target: '" + v + "': must be cell-move or dominant");
+             }
+           });
+  double vanilla_min_speed = 0.0, vanilla_min_altitude = 0.0;
+  p.option("--vanilla-min-speed", "MPS", "as --min-speed, for the vanilla run only",
+           &vanilla_min_speed);
+  p.option("--vanilla-min-altitude", "M", "as --min-altitude, for the vanilla run only",
+           &vanilla_min_altitude);
+  p.option("--vanilla-loop-max", "M",
+           "cell-move: erase loops of the discretised demonstration spanning <= M metres on "
+           "x, y and z (hover jitter; default 0.5; < 0: none)",
+           &options.vanilla_loop_max_m);
   core::VehicleLimits& limits = options.vehicle_limits;
   p.option("--max-speed-xy", "MPS",
            "the vehicle's horizontal speed limit: the speed model is fitted on demonstrated "
@@ -214,6 +236,15 @@ int run_reward(std::span<const std::string> args) {
   if (p.given("--cruise-band")) {
     options.train.steps.cruise_band_m =
         cruise_band < 0.0 ? std::numeric_limits<double>::infinity() : cruise_band;
+  }
+  if (p.given("--vanilla-min-speed") || p.given("--vanilla-min-altitude")) {
+    core::StepSelection s = options.vanilla_steps.value_or(options.train.steps);
+    if (p.given("--vanilla-min-speed")) {
+      if (!(vanilla_min_speed >= 0.0)) throw io::UsageError("--vanilla-min-speed: must be >= 0");
+      s.min_window_speed_mps = vanilla_min_speed;
+    }
+    if (p.given("--vanilla-min-altitude")) s.min_altitude_m = vanilla_min_altitude;
+    options.vanilla_steps = s;
   }
 
   const core::DynamicsModel model = io::load_dynamics_model(model_path);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -134,7 +135,19 @@ RewardJobResult learn_rewards(std::span<const core::Demonstration> demos,
   b.dvpf = train(core::PolicyKind::kDvpf, options.train, r.dvpf_epochs, r.dvpf_samples,
                  r.dvpf_final_loss);
   core::RewardTrainOptions vanilla = options.train;
-  vanilla.target = core::RewardTrainOptions::Target::kOneHot;
+  if (options.vanilla_target == core::RewardTrainOptions::Target::kSoft) {
+    throw std::invalid_argument("learn_rewards: the vanilla target must be one-hot");
+  }
+  vanilla.target = options.vanilla_target;
+  if (options.vanilla_steps) {
+    vanilla.steps = *options.vanilla_steps;
+  } else if (options.vanilla_target == core::RewardTrainOptions::Target::kCellMove) {
+    // The discretised demonstration has no hover or floor steps to leave out: a slow climb or
+    // a hover is one move out of each cell, its jitter an erased loop (core::discretise).
+    vanilla.steps.min_window_speed_mps = 0.0;
+    vanilla.steps.min_altitude_m = -std::numeric_limits<double>::infinity();
+  }
+  vanilla.cell_move_loop_max_m = options.vanilla_loop_max_m;
   vanilla.belief = core::RewardTrainOptions::BeliefSource::kNearestCell;
   b.vanilla = train(core::PolicyKind::kVanilla, vanilla, r.vanilla_epochs, r.vanilla_samples,
                     r.vanilla_final_loss);

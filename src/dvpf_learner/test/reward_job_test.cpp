@@ -1,6 +1,8 @@
 // The reward and evaluation jobs on a synthetic circle (like the real flights, noise free).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <regex>
 #include <sstream>
 #include <vector>
@@ -217,6 +219,75 @@ TEST_F(RewardJobTest, VehicleLimitsBoundTheSpeedModelAndAreReported) {
   EXPECT_NE(compact(json.str()).find("\"fraction_over\":1"), std::string::npos) << json.str();
   limited.vehicle_limits.max_speed_z_mps = -1.0;
   EXPECT_THROW(learn_rewards(demos_, model_, limited), std::invalid_argument);
+}
+
+// A real flight's shape: rest on the floor, a slow take-off (0.16 m/s) to 0.5 m, a 5 s hover
+// with position-hold jitter (seeded), then 1.5 laps of the 1.4 m/s circle at 0.75 m (climbing
+// the last 0.25 m in the first quarter lap).
+core::Demonstration takeoff_hover_circle_demo(std::uint64_t seed) {
+  core::Demonstration d;
+  d.name = "takeoff-hover-circle";
+  d.dt_s = 1.0 / 16.0;
+  const double radius = 1.75, omega = 1.4 / radius, yaw0 = kPi / 2.0;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> jitter(0.0, 0.06);
+  const auto add = [&](double x, double y, double z, double yaw) {
+    d.state.emplace_back(x, y, z, std::remainder(yaw, 2.0 * kPi));
+  };
+  for (int t = 0; t < 16; ++t) add(radius, 0.0, 0.08, yaw0);                     // 1 s on the floor
+  for (double z = 0.08; z < 0.5; z += 0.16 * d.dt_s) add(radius, 0.0, z, yaw0);  // take-off
+  const core::State4 hold(radius, 0.0, 0.5, yaw0);
+  core::State4 h = hold;
+  for (int t = 0; t < 80; ++t) {  // hover: a jittering position hold at the take-off point
+    for (int i = 0; i < 3; ++i) h[i] += 0.3 * (hold[i] - h[i]) + jitter(rng);
+    add(h[0], h[1], h[2], yaw0);
+  }
+  const auto steps = static_cast<std::size_t>(1.5 * 2.0 * kPi / omega / d.dt_s);
+  for (std::size_t t = 0; t <= steps; ++t) {
+    const double phase = omega * d.dt_s * static_cast<double>(t);
+    const double z = 0.5 + 0.25 * std::min(1.0, phase / (kPi / 2.0));
+    add(radius * std::cos(phase), radius * std::sin(phase), z, phase + yaw0);
+  }
+  for (std::size_t t = 0; t + 1 < d.state.size(); ++t) d.action.push_back(d.executed_velocity(t));
+  return d;
+}
+
+// Tests that the vanilla QMDP-RCNN, learned with the defaults from a flight that takes off
+// slowly, hovers and then flies a circle, flies along the demonstration (coarsely) from the
+// take-off point: it must move along the path, not stall over the take-off point. On main's
+// vanilla (one-hot of the dominant action of every step that DVPF trains on) it climbed into
+// the hover column and alternated between two cells (progress 3 %, stuck 100 %).
+TEST(RewardJobVanillaTest, VanillaFliesAlongATakeOffHoverCircleDemonstration) {
+  const std::vector<core::Demonstration> demos{takeoff_hover_circle_demo(7)};
+  io::DvpfConfig config = circle_config();
+  config.lattice.z = {0.0, 1.5, 7};  // 0.25 m cells from the floor up
+  const core::DynamicsModel model = learn_transitions(demos, config).model;
+  const auto measure = [&](const RewardJobOptions& o, const char* label) {
+    const RewardJobResult r = learn_rewards(demos, model, o);
+    EvaluateJobOptions eo;
+    eo.rollout.seeds = 3;
+    const core::Table2 t = evaluate_table2(r.policy, demos, eo);
+    std::printf(
+        "[measured] %s: vanilla progress %.3f stuck %.3f symmetric %.4f max acc %.4f; "
+        "dvpf progress %.3f stuck %.3f symmetric %.4f max acc %.4f\n",
+        label, t.vanilla.progress, t.vanilla.stuck_fraction, t.vanilla.symmetric,
+        t.vanilla.max_accel, t.dvpf.progress, t.dvpf.stuck_fraction, t.dvpf.symmetric,
+        t.dvpf.max_accel);
+    return t;
+  };
+  RewardJobOptions options;
+  options.train.epochs = 15;
+  options.train.chunk_steps = 32;
+  const core::Table2 t = measure(options, "defaults");
+  EXPECT_GT(t.vanilla.progress, 0.8);
+  EXPECT_LT(t.vanilla.stuck_fraction, 0.5);
+  // Discrete actions stay jerkier than DVPF's continuous ones.
+  EXPECT_LT(t.dvpf.max_accel, t.vanilla.max_accel);
+  // main's vanilla, for the record: one-hot of each step's dominant action on DVPF's steps.
+  RewardJobOptions old = options;
+  old.vanilla_target = core::RewardTrainOptions::Target::kOneHot;
+  old.vanilla_steps = options.train.steps;
+  measure(old, "main's vanilla");
 }
 
 }  // namespace

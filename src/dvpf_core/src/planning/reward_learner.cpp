@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace dvpf::core {
 namespace {
@@ -42,6 +43,13 @@ void validate(const RewardTrainOptions& o) {
           "shift of R moves V at the fixed point)");
     }
   }
+  if (!std::isfinite(o.cell_move_loop_max_m))
+    fail("cell_move_loop_max_m", o.cell_move_loop_max_m, "finite");
+  if (o.target == RewardTrainOptions::Target::kCellMove &&
+      o.belief != RewardTrainOptions::BeliefSource::kNearestCell) {
+    throw std::invalid_argument(
+        "RewardTrainOptions.target kCellMove: needs belief kNearestCell (discrete states)");
+  }
   if (!(o.belief_min_prob >= 0.0 && o.belief_min_prob < 1.0))
     fail("belief_min_prob", o.belief_min_prob, "in [0, 1)");
   o.steps.validate();
@@ -63,6 +71,96 @@ SparseBelief truncate(const SparseBelief& b, double min_prob) {
 }
 
 }  // namespace
+
+std::vector<CellMove> discretise(const Lattice& lattice, const Demonstration& d,
+                                 double loop_max_m) {
+  const std::size_t steps = d.steps();
+  std::vector<Coord4> coord(d.state.size());
+  std::vector<Eigen::Vector4d> u(d.state.size());
+  for (std::size_t t = 0; t < d.state.size(); ++t) {
+    coord[t] = lattice.coord(nearest_cell_belief(lattice, d.state[t]).index[0]);
+    u[t] = lattice.continuous_coord(d.state[t]);
+  }
+  const int nyaw = lattice.nyaw();
+  const auto wrap = [nyaw](double v) {  // yaw difference onto [-n/2, n/2)
+    const double n = static_cast<double>(nyaw);
+    return v - n * std::floor((v + n / 2.0) / n);
+  };
+  struct Crossing {
+    double fraction;
+    int action;
+  };
+  // The erased path: its cells, their coordinates, and the move out of each but the last.
+  std::vector<Coord4> path;
+  std::vector<CellMove> moves;
+  std::unordered_map<std::size_t, std::size_t> position;  // cell -> its index in path
+  if (!coord.empty()) {
+    path.push_back(coord[0]);
+    position[lattice.index(coord[0])] = 0;
+  }
+  const auto arrive = [&](const Coord4& c, int action, std::size_t t) {
+    const std::size_t cell = lattice.index(c);
+    const auto it = position.find(cell);
+    if (loop_max_m >= 0.0 && it != position.end()) {
+      const std::size_t i = it->second;
+      bool small = true;
+      for (std::size_t axis = 0; axis < 3 && small; ++axis) {
+        int lo = path[i][axis], hi = lo;
+        for (std::size_t k = i; k < path.size(); ++k) {
+          lo = std::min(lo, path[k][axis]);
+          hi = std::max(hi, path[k][axis]);
+        }
+        small = (hi - lo) * lattice.cell(static_cast<int>(axis)) <= loop_max_m + 1e-9;
+      }
+      if (small) {
+        for (std::size_t k = i + 1; k < path.size(); ++k) position.erase(lattice.index(path[k]));
+        path.resize(i + 1);
+        moves.resize(i);
+        return;
+      }
+    }
+    moves.push_back({lattice.index(path.back()), action, t});
+    path.push_back(c);
+    position[cell] = path.size() - 1;
+  };
+  for (std::size_t t = 0; t < steps; ++t) {
+    std::vector<Crossing> crossings;
+    for (int axis = 0; axis < 4; ++axis) {
+      const auto ua = static_cast<std::size_t>(axis);
+      int delta = coord[t + 1][ua] - coord[t][ua];
+      double du = u[t + 1][axis] - u[t][axis];
+      if (axis == 3) {
+        delta = static_cast<int>(std::lround(wrap(static_cast<double>(delta))));
+        du = wrap(du);
+      }
+      const int n = std::abs(delta);
+      const int sign = delta > 0 ? 1 : -1;
+      for (int k = 1; k <= n; ++k) {
+        // The k-th boundary crossed: halfway between cell coord + sign (k - 1) and the next.
+        const double boundary = coord[t][ua] + sign * (k - 0.5);
+        double f = static_cast<double>(k) / static_cast<double>(n + 1);
+        if (du * sign > 0.0) {
+          double offset = boundary - u[t][axis];
+          if (axis == 3) offset = wrap(offset);
+          f = std::clamp(offset / du, 0.0, 1.0);
+        }
+        crossings.push_back({f, 2 * axis + (sign > 0 ? 0 : 1)});
+      }
+    }
+    std::sort(crossings.begin(), crossings.end(), [](const Crossing& a, const Crossing& b) {
+      return a.fraction < b.fraction || (a.fraction == b.fraction && a.action < b.action);
+    });
+    Coord4 c = coord[t];
+    for (const Crossing& x : crossings) {
+      const int axis = action_axis(x.action);
+      const auto ua = static_cast<std::size_t>(axis);
+      c[ua] += action_sign(x.action);
+      if (axis == 3) c[ua] = (c[ua] % nyaw + nyaw) % nyaw;
+      arrive(c, x.action, t);
+    }
+  }
+  return moves;
+}
 
 double qmdp_loss(std::span<const float> q, std::size_t cells, const SparseBelief& belief,
                  const Beta& target, double temperature, ActionValues* dloss_dqb) {
@@ -109,6 +207,23 @@ void RewardLearner::add_demonstrations(std::span<const Demonstration> demos) {
       bf->reset(d.state[0]);
     }
     const std::vector<bool> selected = select_steps(d, basis_, options_.steps);
+    if (options_.target == RewardTrainOptions::Target::kCellMove) {
+      // The discretised demonstration: one sample per move, in order.
+      for (const CellMove& m : discretise(lattice_, d, options_.cell_move_loop_max_m)) {
+        if (!selected[m.step]) continue;
+        RewardSample s;
+        s.belief.index.push_back(m.cell);
+        s.belief.prob.push_back(1.0);
+        s.target = one_hot(m.action);
+        chunk.push_back(std::move(s));
+        if (chunk.size() >= options_.chunk_steps) {
+          chunks_.push_back(std::move(chunk));
+          chunk.clear();
+        }
+      }
+      if (!chunk.empty()) chunks_.push_back(std::move(chunk));
+      continue;
+    }
     for (std::size_t t = 0; t < d.steps(); ++t) {
       const Beta beta = basis_.beta(d.action[t]);
       if (filter && t > 0) {
@@ -124,9 +239,16 @@ void RewardLearner::add_demonstrations(std::span<const Demonstration> demos) {
         } else {
           s.belief = SparseBelief::from_memberships(lattice_.memberships(d.state[t]));
         }
-        s.target = options_.target == RewardTrainOptions::Target::kSoft
-                       ? beta
-                       : one_hot(ActionBasis::dominant(beta));
+        switch (options_.target) {
+          case RewardTrainOptions::Target::kSoft:
+            s.target = beta;
+            break;
+          case RewardTrainOptions::Target::kOneHot:
+            s.target = one_hot(ActionBasis::dominant(beta));
+            break;
+          case RewardTrainOptions::Target::kCellMove:  // handled above
+            break;
+        }
         chunk.push_back(std::move(s));
       }
       if (chunk.size() >= options_.chunk_steps) {

@@ -26,6 +26,29 @@ struct RewardSample {
   Beta target{};
 };
 
+/// A demonstration as the vanilla QMDP-RCNN sees it (discrete states, discrete actions): the
+/// path of nearest lattice cells (nearest_cell_belief) of its states and the one-cell moves
+/// between them.
+///  - A step whose cells differ on several axes (or by several cells) is split into
+///    single-axis one-cell moves in the order the continuous step crosses the cell boundaries
+///    (ties: lowest action index), through the intermediate cells. Each move is one basis
+///    action (+x .. -yaw; yaw the shorter way round the circle).
+///  - Steps that stay in their cell add no move: the move out of a cell is the demonstration's
+///    action there, whatever time it spent in it (a slow or hovering demonstrator).
+///  - Short loops are erased (chronological loop erasure): when the path returns to a cell it
+///    left and the cells visited in between span at most loop_max_m on every metric axis
+///    (x, y, z), the loop is dropped, so the cell keeps only the move by which the path
+///    finally leaves it. That removes the back-and-forth moves of a hover's position-hold
+///    jitter (a 2-cycle for an argmax policy), not the laps of a circuit (loop_max_m below
+///    its size). loop_max_m < 0: no erasure.
+struct CellMove {
+  std::size_t cell = 0;  ///< the cell the move starts from
+  int action = 0;        ///< basis action index
+  std::size_t step = 0;  ///< the demonstration step the move happens in
+};
+/// Precondition: d.validate() passes. The moves of the loop-erased path, in order.
+std::vector<CellMove> discretise(const Lattice& lattice, const Demonstration& d, double loop_max_m);
+
 /// Cross entropy L = -sum_j target_j log y_j with y = softmax(Q(b) / temperature), Q(b) from
 /// belief_q. When dloss_dqb is not null it receives dL/dQ(b, a) = (y_a - target_a) / temperature.
 /// The gradient into R with V held fixed is then dL/dR(s, a) = b(s) * dL/dQ(b, a).
@@ -33,9 +56,11 @@ double qmdp_loss(std::span<const float> q, std::size_t cells, const SparseBelief
                  const Beta& target, double temperature, ActionValues* dloss_dqb = nullptr);
 
 struct RewardTrainOptions {
-  /// kSoft: DVPF, target beta(a_t). kOneHot: the vanilla QMDP-RCNN, one-hot of the dominant
-  /// basis action of a_t.
-  enum class Target { kSoft, kOneHot };
+  /// kSoft: DVPF, target beta(a_t). kOneHot: one-hot of the dominant basis action of a_t.
+  /// kCellMove: the vanilla QMDP-RCNN on the discretised demonstration: one sample per move
+  /// of discretise(lattice, d, cell_move_loop_max_m) (belief: its cell; target: the one-hot
+  /// of its action) whose step `steps` selects. Requires belief kNearestCell.
+  enum class Target { kSoft, kOneHot, kCellMove };
   enum class Optimizer { kSgd, kRmsProp, kAdam };
   /// Teacher forcing: kMemberships uses b_t = memberships(o_t) (the paper's ground-truth
   /// belief); kFilter runs the BeliefFilter along each demonstration (predict with the blended
@@ -60,6 +85,8 @@ struct RewardTrainOptions {
   enum class Gradient { kValueHeldFixed, kFixedPoint };
 
   Target target = Target::kSoft;
+  /// kCellMove: discretise()'s loop_max_m.
+  double cell_move_loop_max_m = 0.5;
   Gradient gradient = Gradient::kValueHeldFixed;
   int forward_sweeps = 10;  ///< kFixedPoint: VI sweeps before each update (>= 1)
   int adjoint_sweeps = 10;  ///< kFixedPoint: adjoint iterations per update (>= 1)

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <ostream>
 #include <span>
 #include <vector>
@@ -38,6 +39,15 @@ struct RewardJobOptions {
   /// are also the policy's core::PolicyOptions::limits (stored in the policy file): every
   /// command of the field is shaped to them, a hard bound (policy.limits is replaced).
   core::VehicleLimits vehicle_limits;
+  /// The vanilla run's target: kCellMove (default: the moves of the discretised
+  /// demonstration, core::cell_move_targets) or kOneHot (the dominant basis action of a_t).
+  core::RewardTrainOptions::Target vanilla_target = core::RewardTrainOptions::Target::kCellMove;
+  /// The steps the vanilla run trains on. Unset: train.steps, except that with kCellMove the
+  /// hover and altitude filters (min_window_speed_mps, min_altitude_m) are off (the
+  /// discretisation handles hovers and the floor; the cruise band and skip_landing apply).
+  std::optional<core::StepSelection> vanilla_steps;
+  /// kCellMove: the loops of the discretised demonstration erased (core::discretise).
+  double vanilla_loop_max_m = 0.5;
 
   /// The defaults of dvpf_learn reward: 20 epochs, gamma 0.9, plain SGD at 0.05, 128-step
   /// chunks, teacher-forced memberships, seed 1; moving steps only (net speed >= 0.2 m/s over
