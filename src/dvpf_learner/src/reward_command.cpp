@@ -147,7 +147,7 @@ int run_reward(std::span<const std::string> args) {
            &soft_backup);
   p.option("--vanilla-speed", "S",
            "scaled L1 speed of the vanilla command (1: one lattice cell per step; <= 0: the "
-           "demonstrations' mean speed; default 1)",
+           "demonstrations' mean speed, the default)",
            &vanilla_speed);
   p.custom("--vanilla-target", "KIND",
            "vanilla targets: cell-move (the cell-to-cell moves of the discretised "

@@ -34,6 +34,12 @@ core::RewardTrainOptions RewardJobOptions::default_train_options() {
   return o;
 }
 
+core::PolicyOptions RewardJobOptions::default_policy_options() {
+  core::PolicyOptions o;
+  o.vanilla_scaled_speed = 0.0;
+  return o;
+}
+
 void check_demo_steps(std::span<const core::Demonstration> demos, double dt_s) {
   for (const core::Demonstration& d : demos) {
     if (std::abs(d.dt_s - dt_s) > 1e-12 * dt_s) {

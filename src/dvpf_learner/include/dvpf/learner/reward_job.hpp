@@ -28,8 +28,8 @@ struct RewardJobOptions {
   /// paper's discrete baseline). train.temperature is also the run-time softmax temperature.
   core::RewardTrainOptions train = default_train_options();
   /// Run-time options stored in the policy (policy.temperature is replaced by
-  /// train.temperature, so training and run time agree).
-  core::PolicyOptions policy;
+  /// train.temperature, so training and run time agree). Default: default_policy_options().
+  core::PolicyOptions policy = default_policy_options();
   /// core::SpeedModel prior weight (fitted on the demonstrations, hover steps left out with
   /// train.steps).
   double speed_prior_weight = 1.0;
@@ -55,6 +55,10 @@ struct RewardJobOptions {
   /// (Adam, gamma 0.95, every step); these are what works on real flights with take-off,
   /// hovers and landing (docs/ARCHITECTURE.md, "Table 2").
   static core::RewardTrainOptions default_train_options();
+  /// core::PolicyOptions with vanilla_scaled_speed = 0: the vanilla command flies at the
+  /// demonstrations' mean speed (the speed model's global mean, about 1.2 m/s on the real
+  /// flights) rather than one lattice cell per step (2.4 m/s on the default lattice).
+  static core::PolicyOptions default_policy_options();
 };
 
 /// Which policy a progress report is about.
