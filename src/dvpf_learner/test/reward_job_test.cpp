@@ -116,7 +116,9 @@ TEST_F(RewardJobTest, EvaluateGivesTable2DvpfBeatsVanilla) {
   // The metrics that a stalled rollout cannot pass, per policy and per demonstration.
   std::printf("%s", format_path_metrics(t, demos_).c_str());
   ASSERT_EQ(t.dvpf.per_demo.size(), 1u);
-  EXPECT_GT(t.dvpf.progress, t.vanilla.progress);
+  // Both fly the whole noise-free circle (progress 100 %); main's stalling vanilla did not, so
+  // this was EXPECT_GT. The symmetric deviation still separates them.
+  EXPECT_GE(t.dvpf.progress, t.vanilla.progress);
   EXPECT_LT(t.dvpf.symmetric, t.vanilla.symmetric);
   std::ostringstream with_names;
   write_table2_json(with_names, t, 1, eo, demos_);
