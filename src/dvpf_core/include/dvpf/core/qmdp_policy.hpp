@@ -99,7 +99,8 @@ enum class PolicyKind {
   /// Vanilla QMDP-RCNN (discrete states and actions): b = nearest_cell_belief(s) (unless
   /// PolicyOptions::vanilla_nearest_cell is false), argmax_a Q(b, a) and the unit basis
   /// velocity e_a at the nominal speed PolicyOptions::vanilla_scaled_speed (default 1: the
-  /// ActionScale nominal speed, one lattice cell per step with ActionScale::from_lattice).
+  /// ActionScale nominal speed, one lattice cell per step with ActionScale::from_lattice;
+  /// dvpf_learn reward stores 0: the demonstrations' mean speed).
   kVanilla,
 };
 
