@@ -446,5 +446,91 @@ TEST_F(RewardLearnerTest, FilterBeliefsAndBadOptions) {
   EXPECT_THROW(make(bad), std::invalid_argument);
 }
 
+// A demonstration through the given states, actions the executed velocities.
+Demonstration through(const std::vector<State4>& states) {
+  Demonstration d;
+  d.name = "through";
+  d.dt_s = 0.1;
+  d.state = states;
+  for (std::size_t t = 0; t + 1 < states.size(); ++t) d.action.push_back(d.executed_velocity(t));
+  return d;
+}
+
+// Tests the vanilla QMDP-RCNN's discretised demonstration: dwell steps add no move, a diagonal
+// step becomes two one-cell moves in the order it crosses the boundaries (through the
+// intermediate cell), a hover's back-and-forth jitter is erased as a short loop, and a loop
+// wider than loop_max_m (a lap) is kept.
+TEST(DiscretiseTest, MovesOfTheNearestCellPath) {
+  const Lattice lattice(test_spec(10, 10, 5, 8));  // 0.1 m cells
+  const double yaw = lattice.point(std::size_t{0})[3];
+  const auto at = [&](double x, double y, double z) { return State4(x, y, z, yaw); };
+  const auto cell = [&](int x, int y, int z) { return lattice.index({x, y, z, 0}); };
+  {
+    // Two dwell steps in (1,1,1), then a diagonal step from (0.11, 0.11) to (0.23, 0.19): it
+    // crosses x = 0.15 a third of the way, y = 0.15 halfway, so +x first, then +y.
+    const Demonstration d =
+        through({at(0.1, 0.1, 0.1), at(0.11, 0.1, 0.1), at(0.11, 0.11, 0.1), at(0.23, 0.19, 0.1)});
+    const std::vector<CellMove> m = discretise(lattice, d, 0.5);
+    ASSERT_EQ(m.size(), 2u);
+    EXPECT_EQ(m[0].cell, cell(1, 1, 1));
+    EXPECT_EQ(m[0].action, static_cast<int>(Action::kPosX));
+    EXPECT_EQ(m[0].step, 2u);
+    EXPECT_EQ(m[1].cell, cell(2, 1, 1));  // the intermediate cell
+    EXPECT_EQ(m[1].action, static_cast<int>(Action::kPosY));
+  }
+  {
+    // A climb, a hover jittering between z cells 3 and 2 and across x, then a move along +y:
+    // the jitter is erased, so (1,1,3) keeps only the move by which the path finally leaves it.
+    const Demonstration d =
+        through({at(0.1, 0.1, 0.1), at(0.1, 0.1, 0.2), at(0.1, 0.1, 0.3), at(0.1, 0.1, 0.2),
+                 at(0.1, 0.1, 0.3), at(0.2, 0.1, 0.3), at(0.1, 0.1, 0.3), at(0.1, 0.2, 0.3)});
+    const std::vector<CellMove> m = discretise(lattice, d, 0.5);
+    ASSERT_EQ(m.size(), 3u);
+    EXPECT_EQ(m[0].action, static_cast<int>(Action::kPosZ));
+    EXPECT_EQ(m[1].action, static_cast<int>(Action::kPosZ));
+    EXPECT_EQ(m[2].cell, cell(1, 1, 3));
+    EXPECT_EQ(m[2].action, static_cast<int>(Action::kPosY));
+    // Without erasure every move is kept, the hover's back-and-forth included.
+    EXPECT_EQ(discretise(lattice, d, -1.0).size(), 7u);
+  }
+  {
+    // A square lap of 0.4 m sides back to its start, then on: kept with loop_max_m 0.3, erased
+    // with 0.5.
+    std::vector<State4> s;
+    for (int i = 0; i <= 4; ++i) s.push_back(at(0.1 + 0.1 * i, 0.1, 0.1));
+    for (int i = 1; i <= 4; ++i) s.push_back(at(0.5, 0.1 + 0.1 * i, 0.1));
+    for (int i = 1; i <= 4; ++i) s.push_back(at(0.5 - 0.1 * i, 0.5, 0.1));
+    for (int i = 1; i <= 4; ++i) s.push_back(at(0.1, 0.5 - 0.1 * i, 0.1));
+    s.push_back(at(0.2, 0.1, 0.1));
+    const Demonstration d = through(s);
+    EXPECT_EQ(discretise(lattice, d, 0.3).size(), 17u);
+    EXPECT_EQ(discretise(lattice, d, 0.5).size(), 1u);
+  }
+}
+
+// Tests that kCellMove trains one one-hot sample per move, on its cell, and needs nearest-cell
+// beliefs.
+TEST_F(RewardLearnerTest, CellMoveTargetsAreTheDiscretisedMoves) {
+  const Demonstration d = circle_demo(0.5);
+  RewardTrainOptions options;
+  options.target = RewardTrainOptions::Target::kCellMove;
+  EXPECT_THROW(RewardLearner(lattice_, model_, basis_, options), std::invalid_argument);
+  options.belief = RewardTrainOptions::BeliefSource::kNearestCell;
+  RewardLearner learner(lattice_, model_, basis_, options);
+  learner.add_demonstrations(std::vector<Demonstration>{d});
+  const std::vector<CellMove> moves = discretise(lattice_, d, options.cell_move_loop_max_m);
+  ASSERT_GT(moves.size(), 4u);
+  ASSERT_EQ(learner.num_samples(), moves.size());
+  std::size_t k = 0;
+  for (const auto& c : learner.chunks()) {
+    for (const RewardSample& s : c) {
+      ASSERT_EQ(s.belief.size(), 1u);
+      EXPECT_EQ(s.belief.index[0], moves[k].cell);
+      EXPECT_EQ(s.target, one_hot(moves[k].action));
+      ++k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dvpf::core
