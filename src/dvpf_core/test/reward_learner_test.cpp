@@ -461,7 +461,7 @@ Demonstration through(const std::vector<State4>& states) {
 // intermediate cell), a hover's back-and-forth jitter is erased as a short loop, and a loop
 // wider than loop_max_m (a lap) is kept.
 TEST(DiscretiseTest, MovesOfTheNearestCellPath) {
-  const Lattice lattice(test_spec(10, 10, 5, 8));  // 0.1 m cells
+  const Lattice lattice(testing::test_spec(10, 10, 5, 8));  // 0.1 m cells
   const double yaw = lattice.point(std::size_t{0})[3];
   const auto at = [&](double x, double y, double z) { return State4(x, y, z, yaw); };
   const auto cell = [&](int x, int y, int z) { return lattice.index({x, y, z, 0}); };
