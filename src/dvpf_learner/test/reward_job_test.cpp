@@ -289,6 +289,7 @@ TEST(RewardJobVanillaTest, VanillaFliesAlongATakeOffHoverCircleDemonstration) {
   RewardJobOptions old = options;
   old.vanilla_target = core::RewardTrainOptions::Target::kOneHot;
   old.vanilla_steps = options.train.steps;
+  old.policy.vanilla_scaled_speed = 1.0;  // one cell per step
   measure(old, "main's vanilla");
 }
 
