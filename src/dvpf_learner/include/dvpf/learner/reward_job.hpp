@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <ostream>
 #include <span>
 #include <vector>
@@ -27,8 +28,8 @@ struct RewardJobOptions {
   /// paper's discrete baseline). train.temperature is also the run-time softmax temperature.
   core::RewardTrainOptions train = default_train_options();
   /// Run-time options stored in the policy (policy.temperature is replaced by
-  /// train.temperature, so training and run time agree).
-  core::PolicyOptions policy;
+  /// train.temperature, so training and run time agree). Default: default_policy_options().
+  core::PolicyOptions policy = default_policy_options();
   /// core::SpeedModel prior weight (fitted on the demonstrations, hover steps left out with
   /// train.steps).
   double speed_prior_weight = 1.0;
@@ -38,6 +39,15 @@ struct RewardJobOptions {
   /// are also the policy's core::PolicyOptions::limits (stored in the policy file): every
   /// command of the field is shaped to them, a hard bound (policy.limits is replaced).
   core::VehicleLimits vehicle_limits;
+  /// The vanilla run's target: kCellMove (default: the moves of the discretised
+  /// demonstration, core::cell_move_targets) or kOneHot (the dominant basis action of a_t).
+  core::RewardTrainOptions::Target vanilla_target = core::RewardTrainOptions::Target::kCellMove;
+  /// The steps the vanilla run trains on. Unset: train.steps, except that with kCellMove the
+  /// hover and altitude filters (min_window_speed_mps, min_altitude_m) are off (the
+  /// discretisation handles hovers and the floor; the cruise band and skip_landing apply).
+  std::optional<core::StepSelection> vanilla_steps;
+  /// kCellMove: the loops of the discretised demonstration erased (core::discretise).
+  double vanilla_loop_max_m = 0.5;
 
   /// The defaults of dvpf_learn reward: 20 epochs, gamma 0.9, plain SGD at 0.05, 128-step
   /// chunks, teacher-forced memberships, seed 1; moving steps only (net speed >= 0.2 m/s over
@@ -45,6 +55,10 @@ struct RewardJobOptions {
   /// (Adam, gamma 0.95, every step); these are what works on real flights with take-off,
   /// hovers and landing (docs/ARCHITECTURE.md, "Table 2").
   static core::RewardTrainOptions default_train_options();
+  /// core::PolicyOptions with vanilla_scaled_speed = 0: the vanilla command flies at the
+  /// demonstrations' mean speed (the speed model's global mean, about 1.2 m/s on the real
+  /// flights) rather than one lattice cell per step (2.4 m/s on the default lattice).
+  static core::PolicyOptions default_policy_options();
 };
 
 /// Which policy a progress report is about.
