@@ -305,7 +305,7 @@ TEST_F(VehicleLinkNodeTest, OperatorTakesOffHoldsResumesStopsAndLands) {
 // a recent pose flies; an unstamped one is not checked.
 TEST_F(VehicleLinkNodeTest, StaleAndFutureCommandsAreRefused) {
   make_node();
-  run_ms(1000);
+  run_ms(2000);  // pose stamps from 2 s: a stamp 1 s older is not 0 (unstamped, unchecked)
   ASSERT_FALSE(pose_log_.empty());
   const double y0 = pose_log_.back().y_m;
   const auto stamped = [&](double vy, std::int64_t offset_ns) {
@@ -326,6 +326,8 @@ TEST_F(VehicleLinkNodeTest, StaleAndFutureCommandsAreRefused) {
   }
   EXPECT_EQ(node_->stats().commands_stale, 60U);
   EXPECT_NEAR(pose_log_.back().y_m, y0, 0.03);
+  EXPECT_EQ(node_->stats().failsafe, FailsafeState::kWaiting);  // no command ever counted
+  run_ms(200);                                                  // the next 10 Hz status
   ASSERT_FALSE(status_log_.empty());
   EXPECT_GE(status_log_.back().rejected_commands, 60U);
   EXPECT_NE(status_log_.back().message.find("stale commands 60"), std::string::npos)
