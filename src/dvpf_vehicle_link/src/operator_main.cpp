@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <string>
 
 #include <unistd.h>
@@ -93,22 +94,35 @@ int main(int argc, char** argv) {
                               ") within ", timeout_s, " s");
           return kTimedOut;
         }
-        msg::OperatorRequest rq;
-        rq.header.stamp_ns = node::system_now_ns();  // a stale request is refused by the link
-        rq.header.frame_id = "world";
-        rq.command = static_cast<std::uint8_t>(it->second);
-        rq.height_m = height_m;
-        rq.operator_name = operator_name;
-        const std::uint64_t id = client.send(rq);
-        if (id == 0) {
-          dvpf::io::log_error("the request could not be published");
-          return 1;
-        }
-        const auto reply = client.wait_reply(id, timeout);
-        if (!reply) {
-          dvpf::io::log_error("the vehicle link did not answer '", command, "' within ", timeout_s,
-                              " s");
-          return kTimedOut;
+        // The link refuses a request stamped too long ago (stale). One written while the
+        // link's reader had not yet matched this writer (each side discovers the other on its
+        // own) is delivered late from the writer's history and refused so: it was not
+        // executed, and is sent again, stamped anew (at most kAttempts times).
+        constexpr int kAttempts = 3;
+        std::optional<msg::OperatorReply> reply;
+        for (int attempt = 1; attempt <= kAttempts; ++attempt) {
+          msg::OperatorRequest rq;
+          rq.header.stamp_ns = node::system_now_ns();
+          rq.header.frame_id = "world";
+          rq.command = static_cast<std::uint8_t>(it->second);
+          rq.height_m = height_m;
+          rq.operator_name = operator_name;
+          const std::uint64_t id = client.send(rq);
+          if (id == 0) {
+            dvpf::io::log_error("the request could not be published");
+            return 1;
+          }
+          reply = client.wait_reply(id, timeout);
+          if (!reply) {
+            dvpf::io::log_error("the vehicle link did not answer '", command, "' within ",
+                                timeout_s, " s");
+            return kTimedOut;
+          }
+          if (reply->accepted || reply->message.rfind("stale request", 0) != 0) break;
+          if (attempt < kAttempts) {
+            dvpf::io::log_warn("the request reached the vehicle link late and was refused (",
+                               reply->message, "); sending it again");
+          }
         }
         std::cout << (reply->accepted ? "accepted" : "REFUSED") << ": " << command << ": "
                   << reply->message << " (vehicle mode " << mode_name(reply->mode) << ")\n";
