@@ -108,9 +108,11 @@ class TopicCliTest : public ::testing::TestWithParam<Case> {
 
 // Tests list and info: the vehicle link's topics with their types, the publishers' vendor, and
 // the QoS of the command subscriber (reliable, 200 ms deadline) and of the pose publisher.
+// Discovery window 8 s: a loaded CI host once took more than 3 s to discover the vehicle
+// link's command subscriber through a Fast DDS tool (the assertions are unchanged).
 TEST_P(TopicCliTest, ListAndInfoShowTypesVendorsAndQos) {
   const std::string vendor = transport::to_string(GetParam().link);
-  auto [status, out] = run({"list", "--wait-s", "3"});
+  auto [status, out] = run({"list", "--wait-s", "8"});
   ASSERT_EQ(status, 0);
   EXPECT_TRUE(std::regex_search(out, std::regex("dvpf/vehicle/pose \\[dvpf_msgs::PoseStamped\\] "
                                                 "publishers 1 \\(" +
@@ -122,7 +124,7 @@ TEST_P(TopicCliTest, ListAndInfoShowTypesVendorsAndQos) {
       << out;
   EXPECT_NE(out.find("dvpf/vehicle/status [dvpf_msgs::VehicleStatus]"), std::string::npos) << out;
 
-  std::tie(status, out) = run({"info", "dvpf/vehicle/cmd_vel", "--wait-s", "3"});
+  std::tie(status, out) = run({"info", "dvpf/vehicle/cmd_vel", "--wait-s", "8"});
   ASSERT_EQ(status, 0);
   EXPECT_NE(out.find("type: dvpf_msgs::VelocityCommand"), std::string::npos) << out;
   EXPECT_NE(out.find("subscribers: 1"), std::string::npos) << out;
@@ -130,7 +132,7 @@ TEST_P(TopicCliTest, ListAndInfoShowTypesVendorsAndQos) {
   EXPECT_NE(out.find("reliability: reliable, durability: volatile, deadline: 200 ms"),
             std::string::npos)
       << out;
-  std::tie(status, out) = run({"info", "dvpf/vehicle/pose", "--wait-s", "3"});
+  std::tie(status, out) = run({"info", "dvpf/vehicle/pose", "--wait-s", "8"});
   ASSERT_EQ(status, 0);
   EXPECT_NE(out.find("publishers: 1"), std::string::npos) << out;
   EXPECT_NE(out.find("reliability: best_effort, durability: volatile"), std::string::npos) << out;
