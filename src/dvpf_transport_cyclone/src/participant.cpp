@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "convert.hpp"
@@ -26,6 +27,44 @@ std::string rc_text(dds_return_t rc) {
   throw TransportError("cyclonedds: " + call + (topic.empty() ? "" : " on topic '" + topic + "'") +
                        " failed: " + rc_text(rc));
 }
+
+// Owns one Cyclone entity (a handle > 0) and deletes it, with its children, when the owner
+// goes: every error path of a constructor releases what it had created by unwinding.
+class Entity {
+ public:
+  Entity() = default;
+  // Takes a handle returned by a dds_create_* call; a negative one is the call's error.
+  Entity(dds_entity_t handle, const std::string& call, const std::string& topic) {
+    if (handle < 0) fail(call, topic, handle);
+    handle_ = handle;
+  }
+  ~Entity() { reset(); }
+  Entity(Entity&& other) noexcept : handle_(std::exchange(other.handle_, 0)) {}
+  Entity& operator=(Entity&& other) noexcept {
+    if (this != &other) {
+      reset();
+      handle_ = std::exchange(other.handle_, 0);
+    }
+    return *this;
+  }
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+
+  dds_entity_t get() const { return handle_; }
+  explicit operator bool() const { return handle_ > 0; }
+  void reset() {
+    if (handle_ > 0) dds_delete(handle_);
+    handle_ = 0;
+  }
+
+ private:
+  dds_entity_t handle_ = 0;
+};
+
+struct ListenerDeleter {
+  void operator()(dds_listener_t* l) const { dds_delete_listener(l); }
+};
+using ListenerPtr = std::unique_ptr<dds_listener_t, ListenerDeleter>;
 
 // Domains this backend created with the tuned configuration, reference-counted by
 // participant, so the last participant of a domain deletes it.
@@ -65,6 +104,19 @@ class Domains {
   std::map<int, Entry> entries_;
 };
 
+// One participant's reference to its domain (Domains::acquire / release).
+class DomainRef {
+ public:
+  explicit DomainRef(int id) : id_(id) { Domains::instance().acquire(id_); }
+  ~DomainRef() { Domains::instance().release(id_); }
+  DomainRef(const DomainRef&) = delete;
+  DomainRef& operator=(const DomainRef&) = delete;
+  int id() const { return id_; }
+
+ private:
+  int id_;
+};
+
 // RAII for a dds_qos_t.
 struct QosPtr {
   dds_qos_t* q;
@@ -85,51 +137,61 @@ struct QosPtr {
 };
 
 template <class T>
-dds_entity_t create_topic(dds_entity_t participant, const std::string& topic) {
-  const dds_entity_t t =
-      dds_create_topic(participant, CType<T>::descriptor(), topic.c_str(), nullptr, nullptr);
-  if (t < 0) fail(std::string("dds_create_topic(") + msg::MsgTraits<T>::name + ")", topic, t);
-  return t;
+Entity create_topic(dds_entity_t participant, const std::string& topic) {
+  return Entity(
+      dds_create_topic(participant, CType<T>::descriptor(), topic.c_str(), nullptr, nullptr),
+      std::string("dds_create_topic(") + msg::MsgTraits<T>::name + ")", topic);
+}
+
+// A reader of `topic_entity` whose data-available (and, with `on_deadline`, deadline-missed)
+// callbacks get `arg`.
+Entity create_reader(dds_entity_t participant, const Entity& topic_entity, const Qos& qos,
+                     void* arg, void (*on_data)(dds_entity_t, void*),
+                     void (*on_deadline)(dds_entity_t, const dds_requested_deadline_missed_status_t,
+                                         void*),
+                     const std::string& call, const std::string& topic) {
+  QosPtr q(qos);
+  ListenerPtr l(dds_create_listener(arg));
+  dds_lset_data_available(l.get(), on_data);
+  if (on_deadline != nullptr) dds_lset_requested_deadline_missed(l.get(), on_deadline);
+  return Entity(dds_create_reader(participant, topic_entity.get(), q.q, l.get()), call, topic);
+}
+
+int matched_readers(const Entity& writer) {
+  dds_publication_matched_status_t st{};
+  if (dds_get_publication_matched_status(writer.get(), &st) < 0) return 0;
+  return static_cast<int>(st.current_count);
+}
+
+int matched_writers(const Entity& reader) {
+  dds_subscription_matched_status_t st{};
+  if (dds_get_subscription_matched_status(reader.get(), &st) < 0) return 0;
+  return static_cast<int>(st.current_count);
 }
 
 template <class T>
 class Writer final : public detail::ErasedWriter {
  public:
   Writer(dds_entity_t participant, const std::string& topic, const Qos& qos)
-      : topic_(create_topic<T>(participant, topic)) {
-    QosPtr q(qos);
-    writer_ = dds_create_writer(participant, topic_, q.q, nullptr);
-    if (writer_ < 0) {
-      dds_delete(topic_);
-      fail("dds_create_writer", topic, writer_);
-    }
-  }
-  ~Writer() override {
-    dds_delete(writer_);
-    dds_delete(topic_);
-  }
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
+      : topic_(create_topic<T>(participant, topic)),
+        writer_(dds_create_writer(participant, topic_.get(), QosPtr(qos).q, nullptr),
+                "dds_create_writer", topic) {}
 
   bool write(const void* m) override {
     Arena arena;
     typename CType<T>::type sample{};
     to_c(*static_cast<const T*>(m), sample, arena);
-    return dds_write(writer_, &sample) >= 0;
+    return dds_write(writer_.get(), &sample) >= 0;
   }
-  int matched() const override {
-    dds_publication_matched_status_t st{};
-    if (dds_get_publication_matched_status(writer_, &st) < 0) return 0;
-    return static_cast<int>(st.current_count);
-  }
+  int matched() const override { return matched_readers(writer_); }
   bool wait_for_acks(Duration timeout) {
-    return dds_wait_for_acks(writer_, static_cast<dds_duration_t>(timeout.count())) ==
+    return dds_wait_for_acks(writer_.get(), static_cast<dds_duration_t>(timeout.count())) ==
            DDS_RETCODE_OK;
   }
 
  private:
-  dds_entity_t topic_;
-  dds_entity_t writer_ = 0;
+  Entity topic_;
+  Entity writer_;  // declared last: deleted first
 };
 
 template <class T>
@@ -138,44 +200,24 @@ class Reader final : public detail::ErasedReader {
   Reader(dds_entity_t participant, const std::string& topic, const Qos& qos,
          detail::ReaderHooks hooks)
       : hooks_(std::make_unique<detail::ReaderHooks>(std::move(hooks))),
-        topic_(create_topic<T>(participant, topic)) {
-    QosPtr q(qos);
-    dds_listener_t* l = dds_create_listener(hooks_.get());
-    dds_lset_data_available(l, &Reader::on_data);
-    dds_lset_requested_deadline_missed(l, &Reader::on_deadline);
-    reader_ = dds_create_reader(participant, topic_, q.q, l);
-    dds_delete_listener(l);
-    if (reader_ < 0) {
-      dds_delete(topic_);
-      fail("dds_create_reader", topic, reader_);
-    }
-  }
-  // dds_delete waits for listener calls in progress, so hooks_ outlives them.
-  ~Reader() override {
-    dds_delete(reader_);
-    dds_delete(topic_);
-  }
-  Reader(const Reader&) = delete;
-  Reader& operator=(const Reader&) = delete;
+        topic_(create_topic<T>(participant, topic)),
+        reader_(create_reader(participant, topic_, qos, hooks_.get(), &Reader::on_data,
+                              &Reader::on_deadline, "dds_create_reader", topic)) {}
 
   bool take(void* out) override {
     for (;;) {
       void* samples[1] = {nullptr};
       dds_sample_info_t info{};
-      const dds_return_t n = dds_take(reader_, samples, &info, 1, 1);
+      const dds_return_t n = dds_take(reader_.get(), samples, &info, 1, 1);
       if (n <= 0) return false;
       const bool valid = info.valid_data;
       if (valid)
         from_c(*static_cast<const typename CType<T>::type*>(samples[0]), *static_cast<T*>(out));
-      dds_return_loan(reader_, samples, n);
+      dds_return_loan(reader_.get(), samples, n);
       if (valid) return true;
     }
   }
-  int matched() const override {
-    dds_subscription_matched_status_t st{};
-    if (dds_get_subscription_matched_status(reader_, &st) < 0) return 0;
-    return static_cast<int>(st.current_count);
-  }
+  int matched() const override { return matched_writers(reader_); }
 
  private:
   static void on_data(dds_entity_t, void* arg) {
@@ -187,9 +229,11 @@ class Reader final : public detail::ErasedReader {
     if (h->on_deadline_missed) h->on_deadline_missed();
   }
 
+  // Destroyed in reverse order: dds_delete(reader_) waits for listener calls in progress, so
+  // hooks_ outlives them.
   std::unique_ptr<detail::ReaderHooks> hooks_;
-  dds_entity_t topic_;
-  dds_entity_t reader_ = 0;
+  Entity topic_;
+  Entity reader_;
 };
 
 std::string hex_guid(const dds_guid_t& g) {
@@ -245,31 +289,18 @@ class RawReaderImpl final : public RawReader {
  public:
   RawReaderImpl(dds_entity_t participant, const std::string& topic, msg::MsgKind kind,
                 const Qos& qos, std::function<void()> on_data)
-      : on_data_(std::make_unique<std::function<void()>>(std::move(on_data))) {
-    topic_ = msg::visit_kind(
-        kind, [&](auto t) { return create_topic<typename decltype(t)::type>(participant, topic); });
-    QosPtr q(qos);
-    dds_listener_t* l = dds_create_listener(on_data_.get());
-    dds_lset_data_available(l, &RawReaderImpl::on_data);
-    reader_ = dds_create_reader(participant, topic_, q.q, l);
-    dds_delete_listener(l);
-    if (reader_ < 0) {
-      dds_delete(topic_);
-      fail("dds_create_reader(raw)", topic, reader_);
-    }
-  }
-  ~RawReaderImpl() override {
-    dds_delete(reader_);
-    dds_delete(topic_);
-  }
-  RawReaderImpl(const RawReaderImpl&) = delete;
-  RawReaderImpl& operator=(const RawReaderImpl&) = delete;
+      : on_data_(std::make_unique<std::function<void()>>(std::move(on_data))),
+        topic_(msg::visit_kind(
+            kind,
+            [&](auto t) { return create_topic<typename decltype(t)::type>(participant, topic); })),
+        reader_(create_reader(participant, topic_, qos, on_data_.get(), &RawReaderImpl::on_data,
+                              nullptr, "dds_create_reader(raw)", topic)) {}
 
   std::optional<RawSample> take() override {
     for (;;) {
       struct ddsi_serdata* sd = nullptr;
       dds_sample_info_t info{};
-      const dds_return_t n = dds_takecdr(reader_, &sd, 1, &info, DDS_ANY_STATE);
+      const dds_return_t n = dds_takecdr(reader_.get(), &sd, 1, &info, DDS_ANY_STATE);
       if (n <= 0) return std::nullopt;
       if (!info.valid_data) {
         ddsi_serdata_unref(sd);
@@ -284,20 +315,16 @@ class RawReaderImpl final : public RawReader {
       return s;
     }
   }
-  int matched() const override {
-    dds_subscription_matched_status_t st{};
-    if (dds_get_subscription_matched_status(reader_, &st) < 0) return 0;
-    return static_cast<int>(st.current_count);
-  }
+  int matched() const override { return matched_writers(reader_); }
 
  private:
   static void on_data(dds_entity_t, void* arg) {
     auto* f = static_cast<std::function<void()>*>(arg);
     if (*f) (*f)();
   }
-  std::unique_ptr<std::function<void()>> on_data_;
-  dds_entity_t topic_ = 0;
-  dds_entity_t reader_ = 0;
+  std::unique_ptr<std::function<void()>> on_data_;  // outlives reader_ (declared before it)
+  Entity topic_;
+  Entity reader_;
 };
 
 // Raw writer: the bytes are decoded with the neutral CDR codec (msg/cdr.hpp, checked against
@@ -328,38 +355,23 @@ class RawWriterImpl final : public RawWriter {
 
 class CycloneParticipant final : public Participant {
  public:
-  explicit CycloneParticipant(const ParticipantOptions& o) : domain_id_(o.domain_id) {
-    Domains::instance().acquire(domain_id_);
-    dds_qos_t* q = dds_create_qos();
-    dds_qset_entity_name(q, o.name.c_str());
-    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id_), q, nullptr);
-    dds_delete_qos(q);
-    if (participant_ < 0) {
-      Domains::instance().release(domain_id_);
-      fail("dds_create_participant(domain " + std::to_string(domain_id_) + ")", "", participant_);
-    }
-  }
-  ~CycloneParticipant() override {
-    if (publications_ > 0) dds_delete(publications_);
-    if (subscriptions_ > 0) dds_delete(subscriptions_);
-    dds_delete(participant_);
-    Domains::instance().release(domain_id_);
-  }
+  explicit CycloneParticipant(const ParticipantOptions& o)
+      : domain_(o.domain_id), participant_(create_participant(o)) {}
 
   std::string vendor() const override { return "cyclonedds"; }
-  int domain_id() const override { return domain_id_; }
+  int domain_id() const override { return domain_.id(); }
 
   std::unique_ptr<detail::ErasedWriter> create_writer(msg::MsgKind kind, const std::string& topic,
                                                       const Qos& qos) override {
     return msg::visit_kind(kind, [&](auto t) -> std::unique_ptr<detail::ErasedWriter> {
-      return std::make_unique<Writer<typename decltype(t)::type>>(participant_, topic, qos);
+      return std::make_unique<Writer<typename decltype(t)::type>>(participant_.get(), topic, qos);
     });
   }
   std::unique_ptr<detail::ErasedReader> create_reader(msg::MsgKind kind, const std::string& topic,
                                                       const Qos& qos,
                                                       detail::ReaderHooks hooks) override {
     return msg::visit_kind(kind, [&](auto t) -> std::unique_ptr<detail::ErasedReader> {
-      return std::make_unique<Reader<typename decltype(t)::type>>(participant_, topic, qos,
+      return std::make_unique<Reader<typename decltype(t)::type>>(participant_.get(), topic, qos,
                                                                   std::move(hooks));
     });
   }
@@ -369,7 +381,8 @@ class CycloneParticipant final : public Participant {
     const auto kind = kind_of_type_name(type);
     if (!kind) throw TransportError("cyclonedds: raw writer: '" + type + "' is not a DVPF type");
     return msg::visit_kind(*kind, [&](auto t) -> std::unique_ptr<RawWriter> {
-      return std::make_unique<RawWriterImpl<typename decltype(t)::type>>(participant_, topic, qos);
+      return std::make_unique<RawWriterImpl<typename decltype(t)::type>>(participant_.get(), topic,
+                                                                         qos);
     });
   }
   std::unique_ptr<RawReader> create_raw_reader(const std::string& topic, const std::string& type,
@@ -377,25 +390,25 @@ class CycloneParticipant final : public Participant {
                                                std::function<void()> on_data) override {
     const auto kind = kind_of_type_name(type);
     if (!kind) throw TransportError("cyclonedds: raw reader: '" + type + "' is not a DVPF type");
-    return std::make_unique<RawReaderImpl>(participant_, topic, *kind, qos, std::move(on_data));
+    return std::make_unique<RawReaderImpl>(participant_.get(), topic, *kind, qos,
+                                           std::move(on_data));
   }
 
   std::vector<EndpointInfo> discovered_endpoints() const override {
     std::lock_guard lock(discovery_mutex_);
-    if (publications_ == 0) {
-      publications_ =
-          dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+    if (!publications_) {
+      Entity publications(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION,
+                                            nullptr, nullptr),
+                          "dds_create_reader(builtin publications)", "");
       subscriptions_ =
-          dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
-      if (publications_ < 0 || subscriptions_ < 0) {
-        const dds_return_t rc = publications_ < 0 ? publications_ : subscriptions_;
-        publications_ = subscriptions_ = 0;
-        fail("dds_create_reader(builtin publications / subscriptions)", "", rc);
-      }
+          Entity(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr,
+                                   nullptr),
+                 "dds_create_reader(builtin subscriptions)", "");
+      publications_ = std::move(publications);
     }
     std::vector<EndpointInfo> out;
-    read_builtin(publications_, true, out);
-    read_builtin(subscriptions_, false, out);
+    read_builtin(publications_.get(), true, out);
+    read_builtin(subscriptions_.get(), false, out);
     return out;
   }
 
@@ -422,11 +435,21 @@ class CycloneParticipant final : public Participant {
     if (n > 0) dds_return_loan(reader, samples, n);
   }
 
-  int domain_id_;
-  dds_entity_t participant_ = 0;
+  static Entity create_participant(const ParticipantOptions& o) {
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_entity_name(q, o.name.c_str());
+    const dds_entity_t p =
+        dds_create_participant(static_cast<dds_domainid_t>(o.domain_id), q, nullptr);
+    dds_delete_qos(q);
+    return Entity(p, "dds_create_participant(domain " + std::to_string(o.domain_id) + ")", "");
+  }
+
+  // Destroyed in reverse order: the builtin readers, the participant, then the domain.
+  DomainRef domain_;
+  Entity participant_;
   mutable std::mutex discovery_mutex_;
-  mutable dds_entity_t publications_ = 0;
-  mutable dds_entity_t subscriptions_ = 0;
+  mutable Entity publications_;
+  mutable Entity subscriptions_;
 };
 
 }  // namespace

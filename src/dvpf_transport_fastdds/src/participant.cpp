@@ -208,9 +208,39 @@ class OpaqueType final : public dds::TopicDataType {
   bool getKey(void*, rtps::InstanceHandle_t*, bool) override { return false; }
 };
 
+struct ParticipantDeleter {
+  void operator()(dds::DomainParticipant* p) const {
+    p->set_listener(nullptr);
+    p->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(p);
+  }
+};
+using ParticipantPtr = std::unique_ptr<dds::DomainParticipant, ParticipantDeleter>;
+
+class Core;
+
+// One reference to a topic of the Core (Fast DDS allows one Topic object per name), released
+// when the owner goes.
+class TopicRef {
+ public:
+  TopicRef(std::shared_ptr<Core> core, std::string name, dds::Topic* topic)
+      : core_(std::move(core)), name_(std::move(name)), topic_(topic) {}
+  ~TopicRef();
+  TopicRef(const TopicRef&) = delete;
+  TopicRef& operator=(const TopicRef&) = delete;
+  dds::Topic* get() const { return topic_; }
+  const std::string& name() const { return name_; }
+  Core& core() const { return *core_; }
+
+ private:
+  std::shared_ptr<Core> core_;
+  std::string name_;
+  dds::Topic* topic_;
+};
+
 // Owns the DomainParticipant and everything in it; shared by the participant object and its
 // readers and writers so that none of them can outlive the entities they use.
-class Core {
+class Core : public std::enable_shared_from_this<Core> {
  public:
   explicit Core(const ParticipantOptions& o) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
@@ -238,22 +268,15 @@ class Core {
     pq.transport().user_transports.push_back(udp);
     pq.transport().send_socket_buffer_size = kSocketBufferBytes;
     pq.transport().listen_socket_buffer_size = kSocketBufferBytes;
-    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain_id), pq,
-                                               &discovery_, dds::StatusMask::none());
-    if (participant_ == nullptr)
-      fail("create_participant(domain " + std::to_string(o.domain_id) + ")", "");
+    participant_.reset(factory->create_participant(static_cast<dds::DomainId_t>(o.domain_id), pq,
+                                                   &discovery_, dds::StatusMask::none()));
+    if (!participant_) fail("create_participant(domain " + std::to_string(o.domain_id) + ")", "");
+    // Contained in the participant: deleted with it.
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (publisher_ == nullptr || subscriber_ == nullptr) {
-      participant_->delete_contained_entities();
-      factory->delete_participant(participant_);
       fail("create_publisher/create_subscriber", "");
     }
-  }
-  ~Core() {
-    participant_->set_listener(nullptr);
-    participant_->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
   Core(const Core&) = delete;
   Core& operator=(const Core&) = delete;
@@ -261,67 +284,36 @@ class Core {
   dds::Publisher* publisher() const { return publisher_; }
   const DiscoveryListener& discovery() const { return discovery_; }
 
+  dds::Subscriber* subscriber() const { return subscriber_; }
+
   // A topic of the opaque type named `type` (registered on first use; a type registered as
   // a compiled DVPF type in this participant cannot be used raw too).
-  dds::Topic* acquire_raw_topic(const std::string& name, const std::string& type) {
+  std::unique_ptr<TopicRef> acquire_raw_topic(const std::string& name, const std::string& type) {
     std::lock_guard lock(mutex_);
     if (registered_.count(type) != 0) {
       throw TransportError("fastdds: type " + type +
                            " is already used typed in this participant; use another participant "
                            "for raw access");
     }
-    if (raw_registered_.insert(type).second) {
-      dds::TypeSupport ts(new OpaqueType(type));
-      if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
-        raw_registered_.erase(type);
-        fail("register_type(raw " + type + ")", name);
-      }
-    }
-    auto it = topics_.find(name);
-    if (it != topics_.end()) {
-      if (it->second.type != type) {
-        throw TransportError("fastdds: topic '" + name + "' has type " + it->second.type +
-                             ", not " + type);
-      }
-      ++it->second.refs;
-      return it->second.topic;
-    }
-    dds::Topic* t = participant_->create_topic(name, type, dds::TOPIC_QOS_DEFAULT);
-    if (t == nullptr) fail("create_topic(raw " + type + ")", name);
-    topics_[name] = {t, type, 1};
-    return t;
+    register_once(raw_registered_, type, name, "raw " + type,
+                  [&] { return dds::TypeSupport(new OpaqueType(type)); });
+    return acquire_locked(name, type, "raw " + type);
   }
-  dds::Subscriber* subscriber() const { return subscriber_; }
 
-  // Returns the topic (reference-counted; Fast DDS allows one Topic object per name).
+  // A topic of the compiled type T (registered on first use).
   template <class T>
-  dds::Topic* acquire_topic(const std::string& name) {
+  std::unique_ptr<TopicRef> acquire_topic(const std::string& name) {
     std::lock_guard lock(mutex_);
     const std::string type = msg::MsgTraits<T>::name;
     if (raw_registered_.count(type) != 0) {
       throw TransportError("fastdds: type " + type + " is already used raw in this participant");
     }
-    if (registered_.insert(type).second) {
-      dds::TypeSupport ts(new typename FdType<T>::pubsub());
-      if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
-        registered_.erase(type);
-        fail("register_type(" + type + ")", name);
-      }
-    }
-    auto it = topics_.find(name);
-    if (it != topics_.end()) {
-      if (it->second.type != type) {
-        throw TransportError("fastdds: topic '" + name + "' has type " + it->second.type +
-                             ", not " + type);
-      }
-      ++it->second.refs;
-      return it->second.topic;
-    }
-    dds::Topic* t = participant_->create_topic(name, type, dds::TOPIC_QOS_DEFAULT);
-    if (t == nullptr) fail("create_topic(" + type + ")", name);
-    topics_[name] = {t, type, 1};
-    return t;
+    register_once(registered_, type, name, type,
+                  [] { return dds::TypeSupport(new typename FdType<T>::pubsub()); });
+    return acquire_locked(name, type, type);
   }
+
+  // Called by ~TopicRef only.
   void release_topic(const std::string& name) {
     std::lock_guard lock(mutex_);
     auto it = topics_.find(name);
@@ -336,52 +328,111 @@ class Core {
     std::string type;
     int refs = 0;
   };
-  dds::DomainParticipant* participant_ = nullptr;
+  template <class MakeSupport>
+  void register_once(std::set<std::string>& registered, const std::string& type,
+                     const std::string& topic, const std::string& what, MakeSupport make_support) {
+    if (!registered.insert(type).second) return;
+    dds::TypeSupport ts = make_support();
+    if (ts.register_type(participant_.get()) != ReturnCode_t::RETCODE_OK) {
+      registered.erase(type);
+      fail("register_type(" + what + ")", topic);
+    }
+  }
+  // mutex_ held.
+  std::unique_ptr<TopicRef> acquire_locked(const std::string& name, const std::string& type,
+                                           const std::string& what) {
+    auto it = topics_.find(name);
+    if (it != topics_.end()) {
+      if (it->second.type != type) {
+        throw TransportError("fastdds: topic '" + name + "' has type " + it->second.type +
+                             ", not " + type);
+      }
+      ++it->second.refs;
+      return std::make_unique<TopicRef>(shared_from_this(), name, it->second.topic);
+    }
+    dds::Topic* t = participant_->create_topic(name, type, dds::TOPIC_QOS_DEFAULT);
+    if (t == nullptr) fail("create_topic(" + what + ")", name);
+    topics_[name] = {t, type, 1};
+    return std::make_unique<TopicRef>(shared_from_this(), name, t);
+  }
+
+  DiscoveryListener discovery_;  // outlives participant_ (declared first, destroyed last)
+  ParticipantPtr participant_;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::set<std::string> registered_;
   std::set<std::string> raw_registered_;
   std::map<std::string, TopicEntry> topics_;
-  DiscoveryListener discovery_;  // outlives participant_ (deleted in ~Core first)
 };
+
+TopicRef::~TopicRef() { core_->release_topic(name_); }
+
+// A data writer of a topic, deleted (before its topic reference is released) when the owner
+// goes.
+struct WriterDeleter {
+  dds::Publisher* publisher = nullptr;
+  void operator()(dds::DataWriter* w) const { publisher->delete_datawriter(w); }
+};
+using WriterPtr = std::unique_ptr<dds::DataWriter, WriterDeleter>;
+
+struct ReaderDeleter {
+  dds::Subscriber* subscriber = nullptr;
+  void operator()(dds::DataReader* r) const {
+    r->set_listener(nullptr);
+    subscriber->delete_datareader(r);
+  }
+};
+using ReaderPtr = std::unique_ptr<dds::DataReader, ReaderDeleter>;
+
+WriterPtr create_writer(const TopicRef& topic, const Qos& qos, const std::string& what) {
+  dds::Publisher* pub = topic.core().publisher();
+  dds::DataWriterQos q = pub->get_default_datawriter_qos();
+  apply(qos, q);
+  WriterPtr w(pub->create_datawriter(topic.get(), q, nullptr), WriterDeleter{pub});
+  if (!w) fail("create_datawriter(" + what + ")", topic.name());
+  return w;
+}
+
+ReaderPtr create_reader(const TopicRef& topic, const Qos& qos, dds::DataReaderListener* listener,
+                        const std::string& what) {
+  dds::Subscriber* sub = topic.core().subscriber();
+  dds::DataReaderQos q = sub->get_default_datareader_qos();
+  apply(qos, q);
+  ReaderPtr r(sub->create_datareader(topic.get(), q, listener), ReaderDeleter{sub});
+  if (!r) fail("create_datareader(" + what + ")", topic.name());
+  return r;
+}
+
+int matched_readers(const dds::DataWriter& w) {
+  dds::PublicationMatchedStatus st;
+  if (w.get_publication_matched_status(st) != ReturnCode_t::RETCODE_OK) return 0;
+  return st.current_count;
+}
+
+int matched_writers(const dds::DataReader& r) {
+  dds::SubscriptionMatchedStatus st;
+  if (r.get_subscription_matched_status(st) != ReturnCode_t::RETCODE_OK) return 0;
+  return st.current_count;
+}
 
 template <class T>
 class Writer final : public detail::ErasedWriter {
  public:
-  Writer(std::shared_ptr<Core> core, const std::string& topic, const Qos& qos)
-      : core_(std::move(core)), topic_name_(topic), topic_(core_->acquire_topic<T>(topic)) {
-    dds::DataWriterQos q = core_->publisher()->get_default_datawriter_qos();
-    apply(qos, q);
-    writer_ = core_->publisher()->create_datawriter(topic_, q, nullptr);
-    if (writer_ == nullptr) {
-      core_->release_topic(topic_name_);
-      fail(std::string("create_datawriter(") + msg::MsgTraits<T>::name + ")", topic);
-    }
-  }
-  ~Writer() override {
-    core_->publisher()->delete_datawriter(writer_);
-    core_->release_topic(topic_name_);
-  }
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
+  Writer(Core& core, const std::string& topic, const Qos& qos)
+      : topic_(core.acquire_topic<T>(topic)),
+        writer_(create_writer(*topic_, qos, msg::MsgTraits<T>::name)) {}
 
   bool write(const void* m) override {
     typename FdType<T>::type sample;
     to_fd(*static_cast<const T*>(m), sample);
     return writer_->write(&sample);
   }
-  int matched() const override {
-    dds::PublicationMatchedStatus st;
-    if (writer_->get_publication_matched_status(st) != ReturnCode_t::RETCODE_OK) return 0;
-    return st.current_count;
-  }
+  int matched() const override { return matched_readers(*writer_); }
 
  private:
-  std::shared_ptr<Core> core_;
-  std::string topic_name_;
-  dds::Topic* topic_;
-  dds::DataWriter* writer_ = nullptr;
+  std::unique_ptr<TopicRef> topic_;  // keeps the Core alive
+  WriterPtr writer_;                 // declared last: deleted first
 };
 
 class Listener final : public dds::DataReaderListener {
@@ -402,27 +453,10 @@ class Listener final : public dds::DataReaderListener {
 template <class T>
 class Reader final : public detail::ErasedReader {
  public:
-  Reader(std::shared_ptr<Core> core, const std::string& topic, const Qos& qos,
-         detail::ReaderHooks hooks)
-      : core_(std::move(core)),
-        topic_name_(topic),
-        topic_(core_->acquire_topic<T>(topic)),
-        listener_(std::make_unique<Listener>(std::move(hooks))) {
-    dds::DataReaderQos q = core_->subscriber()->get_default_datareader_qos();
-    apply(qos, q);
-    reader_ = core_->subscriber()->create_datareader(topic_, q, listener_.get());
-    if (reader_ == nullptr) {
-      core_->release_topic(topic_name_);
-      fail(std::string("create_datareader(") + msg::MsgTraits<T>::name + ")", topic);
-    }
-  }
-  ~Reader() override {
-    reader_->set_listener(nullptr);
-    core_->subscriber()->delete_datareader(reader_);
-    core_->release_topic(topic_name_);
-  }
-  Reader(const Reader&) = delete;
-  Reader& operator=(const Reader&) = delete;
+  Reader(Core& core, const std::string& topic, const Qos& qos, detail::ReaderHooks hooks)
+      : topic_(core.acquire_topic<T>(topic)),
+        listener_(std::make_unique<Listener>(std::move(hooks))),
+        reader_(create_reader(*topic_, qos, listener_.get(), msg::MsgTraits<T>::name)) {}
 
   bool take(void* out) override {
     std::lock_guard lock(mutex_);
@@ -435,52 +469,28 @@ class Reader final : public detail::ErasedReader {
     }
     return false;
   }
-  int matched() const override {
-    dds::SubscriptionMatchedStatus st;
-    if (reader_->get_subscription_matched_status(st) != ReturnCode_t::RETCODE_OK) return 0;
-    return st.current_count;
-  }
+  int matched() const override { return matched_writers(*reader_); }
 
  private:
-  std::shared_ptr<Core> core_;
-  std::string topic_name_;
-  dds::Topic* topic_;
-  std::unique_ptr<Listener> listener_;
-  dds::DataReader* reader_ = nullptr;
+  std::unique_ptr<TopicRef> topic_;     // keeps the Core alive
+  std::unique_ptr<Listener> listener_;  // outlives reader_
+  ReaderPtr reader_;
   std::mutex mutex_;                 // guards sample_
   typename FdType<T>::type sample_;  // reused buffer for take_next_sample
 };
 
 class RawWriterImpl final : public RawWriter {
  public:
-  RawWriterImpl(std::shared_ptr<Core> core, const std::string& topic, const std::string& type,
-                const Qos& qos)
-      : core_(std::move(core)), topic_name_(topic), topic_(core_->acquire_raw_topic(topic, type)) {
-    dds::DataWriterQos q = core_->publisher()->get_default_datawriter_qos();
-    apply(qos, q);
-    writer_ = core_->publisher()->create_datawriter(topic_, q, nullptr);
-    if (writer_ == nullptr) {
-      core_->release_topic(topic_name_);
-      fail("create_datawriter(raw " + type + ")", topic);
-    }
-  }
-  ~RawWriterImpl() override {
-    core_->publisher()->delete_datawriter(writer_);
-    core_->release_topic(topic_name_);
-  }
-  RawWriterImpl(const RawWriterImpl&) = delete;
-  RawWriterImpl& operator=(const RawWriterImpl&) = delete;
+  RawWriterImpl(Core& core, const std::string& topic, const std::string& type, const Qos& qos)
+      : topic_(core.acquire_raw_topic(topic, type)),
+        writer_(create_writer(*topic_, qos, "raw " + type)) {}
   bool write(std::span<const std::uint8_t> bytes) override {
     if (bytes.size() < 4) return false;
     std::lock_guard lock(mutex_);
     buffer_.bytes.assign(bytes.begin(), bytes.end());
     return writer_->write(&buffer_);
   }
-  int matched() const override {
-    dds::PublicationMatchedStatus st;
-    if (writer_->get_publication_matched_status(st) != ReturnCode_t::RETCODE_OK) return 0;
-    return st.current_count;
-  }
+  int matched() const override { return matched_readers(*writer_); }
   bool wait_for_acknowledgments(Duration timeout) override {
     const auto s = std::chrono::duration_cast<std::chrono::seconds>(timeout);
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout - s);
@@ -490,37 +500,19 @@ class RawWriterImpl final : public RawWriter {
   }
 
  private:
-  std::shared_ptr<Core> core_;
-  std::string topic_name_;
-  dds::Topic* topic_;
-  dds::DataWriter* writer_ = nullptr;
+  std::unique_ptr<TopicRef> topic_;
+  WriterPtr writer_;
   std::mutex mutex_;
   RawBuffer buffer_;
 };
 
 class RawReaderImpl final : public RawReader {
  public:
-  RawReaderImpl(std::shared_ptr<Core> core, const std::string& topic, const std::string& type,
-                const Qos& qos, std::function<void()> on_data)
-      : core_(std::move(core)),
-        topic_name_(topic),
-        topic_(core_->acquire_raw_topic(topic, type)),
-        listener_(std::make_unique<Listener>(detail::ReaderHooks{std::move(on_data), {}})) {
-    dds::DataReaderQos q = core_->subscriber()->get_default_datareader_qos();
-    apply(qos, q);
-    reader_ = core_->subscriber()->create_datareader(topic_, q, listener_.get());
-    if (reader_ == nullptr) {
-      core_->release_topic(topic_name_);
-      fail("create_datareader(raw " + type + ")", topic);
-    }
-  }
-  ~RawReaderImpl() override {
-    reader_->set_listener(nullptr);
-    core_->subscriber()->delete_datareader(reader_);
-    core_->release_topic(topic_name_);
-  }
-  RawReaderImpl(const RawReaderImpl&) = delete;
-  RawReaderImpl& operator=(const RawReaderImpl&) = delete;
+  RawReaderImpl(Core& core, const std::string& topic, const std::string& type, const Qos& qos,
+                std::function<void()> on_data)
+      : topic_(core.acquire_raw_topic(topic, type)),
+        listener_(std::make_unique<Listener>(detail::ReaderHooks{std::move(on_data), {}})),
+        reader_(create_reader(*topic_, qos, listener_.get(), "raw " + type)) {}
   std::optional<RawSample> take() override {
     std::lock_guard lock(mutex_);
     dds::SampleInfo info;
@@ -537,18 +529,12 @@ class RawReaderImpl final : public RawReader {
     }
     return std::nullopt;
   }
-  int matched() const override {
-    dds::SubscriptionMatchedStatus st;
-    if (reader_->get_subscription_matched_status(st) != ReturnCode_t::RETCODE_OK) return 0;
-    return st.current_count;
-  }
+  int matched() const override { return matched_writers(*reader_); }
 
  private:
-  std::shared_ptr<Core> core_;
-  std::string topic_name_;
-  dds::Topic* topic_;
+  std::unique_ptr<TopicRef> topic_;
   std::unique_ptr<Listener> listener_;
-  dds::DataReader* reader_ = nullptr;
+  ReaderPtr reader_;
   std::mutex mutex_;
 };
 
@@ -562,25 +548,25 @@ class FastDdsParticipant final : public Participant {
   std::unique_ptr<detail::ErasedWriter> create_writer(msg::MsgKind kind, const std::string& topic,
                                                       const Qos& qos) override {
     return msg::visit_kind(kind, [&](auto t) -> std::unique_ptr<detail::ErasedWriter> {
-      return std::make_unique<Writer<typename decltype(t)::type>>(core_, topic, qos);
+      return std::make_unique<Writer<typename decltype(t)::type>>(*core_, topic, qos);
     });
   }
   std::unique_ptr<detail::ErasedReader> create_reader(msg::MsgKind kind, const std::string& topic,
                                                       const Qos& qos,
                                                       detail::ReaderHooks hooks) override {
     return msg::visit_kind(kind, [&](auto t) -> std::unique_ptr<detail::ErasedReader> {
-      return std::make_unique<Reader<typename decltype(t)::type>>(core_, topic, qos,
+      return std::make_unique<Reader<typename decltype(t)::type>>(*core_, topic, qos,
                                                                   std::move(hooks));
     });
   }
   std::unique_ptr<RawWriter> create_raw_writer(const std::string& topic, const std::string& type,
                                                const Qos& qos) override {
-    return std::make_unique<RawWriterImpl>(core_, topic, type, qos);
+    return std::make_unique<RawWriterImpl>(*core_, topic, type, qos);
   }
   std::unique_ptr<RawReader> create_raw_reader(const std::string& topic, const std::string& type,
                                                const Qos& qos,
                                                std::function<void()> on_data) override {
-    return std::make_unique<RawReaderImpl>(core_, topic, type, qos, std::move(on_data));
+    return std::make_unique<RawReaderImpl>(*core_, topic, type, qos, std::move(on_data));
   }
   std::vector<EndpointInfo> discovered_endpoints() const override {
     return core_->discovery().endpoints();
