@@ -9,16 +9,19 @@ find_package(dvpf_cmake REQUIRED)
 # docs/ARCHITECTURE.md "DDS domain ids of the tests"); no fixed ids.
 find_package(dvpf_transport REQUIRED)
 find_package(dvpf_transport_dds REQUIRED)
+find_package(dvpf_testing REQUIRED)
 
 include(CTest)
 if(BUILD_TESTING)
   dvpf_add_gtest(dvpf_cross_vendor_test
     SOURCES cross_vendor/cross_vendor_test.cpp
-    LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport)
+    LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport
+      dvpf_testing::dvpf_testing)
   # Raw samples and discovery across vendors.
   dvpf_add_gtest(dvpf_raw_transport_test
     SOURCES cross_vendor/raw_test.cpp
-    LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport)
+    LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport
+      dvpf_testing::dvpf_testing)
   find_package(dvpf_vehicle_link QUIET)
   # Vehicle link node over DDS.
   if(dvpf_vehicle_link_FOUND)

@@ -46,16 +46,19 @@ include(CTest)
 # The bag reader's libFuzzer target (./dvpf fuzz bag with -DDVPF_FUZZ=ON; otherwise a replay test
 # of its checked-in inputs).
 if(DVPF_FUZZ OR BUILD_TESTING)
-  dvpf_add_fuzzer(dvpf_fuzz_bag CORPUS bag SOURCES fuzz/bag_fuzz.cpp LIBS dvpf_bag)
+  find_package(dvpf_testing REQUIRED)
+  dvpf_add_fuzzer(dvpf_fuzz_bag CORPUS bag SOURCES fuzz/bag_fuzz.cpp
+    LIBS dvpf_bag dvpf_testing::dvpf_testing)
 endif()
 if(BUILD_TESTING)
   find_program(DVPF_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
   dvpf_add_gtest(dvpf_bag_storage_test SOURCES test/storage_test.cpp
-    LIBS dvpf_bag dvpf_io::dvpf_io SQLite::SQLite3)
+    LIBS dvpf_bag dvpf_io::dvpf_io SQLite::SQLite3 dvpf_testing::dvpf_testing)
   target_compile_definitions(dvpf_bag_storage_test PRIVATE
     DVPF_PYTHON="${DVPF_SYSTEM_PYTHON}" DVPF_CHECK_SCRIPT="${PROJECT_SOURCE_DIR}/test/check_rosbag2_layout.py")
   dvpf_add_gtest(dvpf_bag_dds_test SOURCES test/record_play_test.cpp
-    LIBS dvpf_bag dvpf_transport_dds::dvpf_transport_dds dvpf_node::dvpf_node SQLite::SQLite3)
+    LIBS dvpf_bag dvpf_transport_dds::dvpf_transport_dds dvpf_node::dvpf_node SQLite::SQLite3
+      dvpf_testing::dvpf_testing)
   target_compile_definitions(dvpf_bag_dds_test PRIVATE
     DVPF_BAG_EXE="$<TARGET_FILE:dvpf_bag_cli>"
     DVPF_PYTHON="${DVPF_SYSTEM_PYTHON}" DVPF_CHECK_SCRIPT="${PROJECT_SOURCE_DIR}/test/check_rosbag2_layout.py")

@@ -12,7 +12,9 @@ dvpf_add_library(dvpf_hdf5 SOURCES src/model_export.cpp
 
 include(CTest)
 if(BUILD_TESTING)
-  dvpf_add_gtest(dvpf_hdf5_test SOURCES test/model_export_test.cpp LIBS dvpf_hdf5 HDF5::HDF5)
+  find_package(dvpf_testing REQUIRED)
+  dvpf_add_gtest(dvpf_hdf5_test SOURCES test/model_export_test.cpp
+    LIBS dvpf_hdf5 HDF5::HDF5 dvpf_testing::dvpf_testing)
   # Debian's interpreter: python3-h5py (installed by ./dvpf) lives there, not in a pyenv.
   find_program(DVPF_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
   target_compile_definitions(dvpf_hdf5_test PRIVATE

@@ -15,11 +15,13 @@ install(PROGRAMS scripts/dvpf_keystore DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 include(CTest)
 if(BUILD_TESTING)
+  find_package(dvpf_testing REQUIRED)
   dvpf_add_gtest(dvpf_launch_file_test SOURCES test/launch_file_test.cpp test/deployment_test.cpp
-    LIBS dvpf_launch_lib)
+    LIBS dvpf_launch_lib dvpf_testing::dvpf_testing)
   target_compile_definitions(dvpf_launch_file_test PRIVATE
     DVPF_LAUNCH_REPO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
-  dvpf_add_gtest(dvpf_launch_process_test SOURCES test/launcher_test.cpp LIBS dvpf_launch_lib)
+  dvpf_add_gtest(dvpf_launch_process_test SOURCES test/launcher_test.cpp
+    LIBS dvpf_launch_lib dvpf_testing::dvpf_testing)
   target_compile_definitions(dvpf_launch_process_test PRIVATE
     DVPF_LAUNCH_EXE="$<TARGET_FILE:dvpf_launch>")
   add_test(NAME dvpf_launch_help COMMAND dvpf_launch --help)

@@ -12,8 +12,10 @@ dvpf_add_library(dvpf_msg_codec SOURCES src/conversions.cpp src/policy_field_cod
 
 include(CTest)
 if(BUILD_TESTING)
+  find_package(dvpf_testing REQUIRED)
   dvpf_add_gtest(dvpf_msg_codec_test
-    SOURCES test/conversions_test.cpp test/policy_field_codec_test.cpp LIBS dvpf_msg_codec)
+    SOURCES test/conversions_test.cpp test/policy_field_codec_test.cpp
+    LIBS dvpf_msg_codec dvpf_testing::dvpf_testing)
 endif()
 
 dvpf_package()

@@ -32,12 +32,13 @@ dvpf_add_executable(dvpf_planner SOURCES src/main.cpp
 
 include(CTest)
 if(BUILD_TESTING)
+  find_package(dvpf_testing REQUIRED)
   dvpf_add_gtest(dvpf_planner_logic_test
     SOURCES test/planner_test.cpp test/circle_expert_test.cpp
-    LIBS dvpf_planner_logic)
+    LIBS dvpf_planner_logic dvpf_testing::dvpf_testing)
   dvpf_add_gtest(dvpf_planner_node_test
     SOURCES test/params_test.cpp test/planner_node_test.cpp
-    LIBS dvpf_planner_node)
+    LIBS dvpf_planner_node dvpf_testing::dvpf_testing)
   target_compile_definitions(dvpf_planner_node_test PRIVATE
     DVPF_PLANNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_test(NAME dvpf_planner_help COMMAND dvpf_planner --help)

@@ -22,9 +22,10 @@ dvpf_add_executable(dvpf_reward_net_main SOURCES src/main.cpp OUTPUT_NAME dvpf_r
 
 include(CTest)
 if(BUILD_TESTING)
+  find_package(dvpf_testing REQUIRED)
   dvpf_add_gtest(dvpf_reward_net_test
     SOURCES test/color_map_test.cpp test/reward_network_test.cpp test/net_trainer_test.cpp
-    LIBS dvpf_reward_net)
+    LIBS dvpf_reward_net dvpf_testing::dvpf_testing)
   add_test(NAME dvpf_reward_net_cli_help COMMAND dvpf_reward_net_main --help)
   add_test(NAME dvpf_reward_net_cli_rejects_unknown_option
     COMMAND dvpf_reward_net_main reward-net --bogus)

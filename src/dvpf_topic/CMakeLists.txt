@@ -22,7 +22,9 @@ dvpf_add_executable(dvpf_topic SOURCES src/main.cpp DT_RPATH
 
 include(CTest)
 if(BUILD_TESTING)
-  dvpf_add_gtest(dvpf_topic_format_test SOURCES test/format_test.cpp LIBS dvpf_topic_format)
+  find_package(dvpf_testing REQUIRED)
+  dvpf_add_gtest(dvpf_topic_format_test SOURCES test/format_test.cpp
+    LIBS dvpf_topic_format dvpf_testing::dvpf_testing)
   add_test(NAME dvpf_topic_help COMMAND dvpf_topic --help)
   add_test(NAME dvpf_topic_echo_help COMMAND dvpf_topic echo --help)
 endif()

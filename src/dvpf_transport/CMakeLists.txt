@@ -17,10 +17,11 @@ dvpf_add_executable(dvpf_domain_lease SOURCES src/domain_lease_main.cpp LIBS dvp
 
 include(CTest)
 if(BUILD_TESTING)
+  find_package(dvpf_testing REQUIRED)
   dvpf_add_gtest(dvpf_transport_test
     SOURCES test/inprocess_test.cpp test/validation_test.cpp test/options_test.cpp
             test/domain_lease_test.cpp test/cdr_test.cpp
-    LIBS dvpf_transport)
+    LIBS dvpf_transport dvpf_testing::dvpf_testing)
   add_test(NAME dvpf_domain_lease_help COMMAND dvpf_domain_lease --help)
   # The command sees its leased id in DVPF_DOMAIN_ID (1..232, never the default 0).
   add_test(NAME dvpf_domain_lease_sets_the_domain

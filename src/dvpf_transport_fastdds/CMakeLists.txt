@@ -14,16 +14,18 @@ dvpf_add_library(dvpf_transport_fastdds SOURCES src/participant.cpp src/convert.
 
 include(CTest)
 if(BUILD_TESTING)
+  find_package(dvpf_testing REQUIRED)
   dvpf_add_gtest(dvpf_transport_fastdds_test SOURCES test/fastdds_test.cpp
-    LIBS dvpf_transport_fastdds dvpf_idl::dvpf_idl_fastdds fastrtps fastcdr)
+    LIBS dvpf_transport_fastdds dvpf_idl::dvpf_idl_fastdds fastrtps fastcdr dvpf_testing::dvpf_testing)
   target_include_directories(dvpf_transport_fastdds_test PRIVATE src)
 endif()
 
 # Fuzz target: every IDL type's receive path (libFuzzer with -DDVPF_FUZZ=ON and clang, see
 # ./dvpf fuzz; otherwise a replay test of its checked-in inputs).
 if(DVPF_FUZZ OR BUILD_TESTING)
+  find_package(dvpf_testing REQUIRED)
   dvpf_add_fuzzer(dvpf_fuzz_fastdds_msg CORPUS msg SOURCES fuzz/msg_fuzz.cpp INCLUDES src
-    LIBS dvpf_transport_fastdds dvpf_idl::dvpf_idl_fastdds fastrtps fastcdr)
+    LIBS dvpf_transport_fastdds dvpf_idl::dvpf_idl_fastdds fastrtps fastcdr dvpf_testing::dvpf_testing)
 endif()
 
 dvpf_package()

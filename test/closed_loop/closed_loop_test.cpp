@@ -31,6 +31,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using testing::Clock;
+using testing::NodeGroup;
 using testing::NodeProcess;
 using testing::wait_until;
 
@@ -119,8 +120,7 @@ class ClosedLoopTest : public ::testing::Test {
         exe,        "--dds",        "cyclonedds", "--domain-id", std::to_string(domain_),
         "--params", params.string()};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
-    nodes_.push_back(std::make_unique<NodeProcess>(name, args, dir_ / (name + ".log")));
-    return *nodes_.back();
+    return nodes_.start(name, args, dir_ / (name + ".log"));
   }
   NodeProcess& start_vehicle_link(const std::string& yaml = "") {
     // The vehicle link's parameter file has no heartbeat_hz key: its own schema.
@@ -128,12 +128,11 @@ class ClosedLoopTest : public ::testing::Test {
     std::ofstream(params) << "node_name: vehicle_link\nmocap: {dropout_probability: 0.0}\n"
                              "rates: {status_hz: 10, heartbeat_hz: 5}\n"
                           << yaml;
-    nodes_.push_back(std::make_unique<NodeProcess>(
+    return nodes_.start(
         "vehicle_link",
         std::vector<std::string>{DVPF_VEHICLE_LINK_EXE, "--dds", "cyclonedds", "--domain-id",
                                  std::to_string(domain_), "--params", params.string()},
-        dir_ / "vehicle_link.log"));
-    return *nodes_.back();
+        dir_ / "vehicle_link.log");
   }
   NodeProcess& start_tracker(const std::string& yaml = "") {
     return start_node("belief_tracker", DVPF_BELIEF_TRACKER_EXE, yaml);
@@ -155,28 +154,11 @@ class ClosedLoopTest : public ::testing::Test {
   }
 
   /// SIGINT to every node (last started first); each must exit 0 and log its counters.
-  void stop_all() {
-    for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
-      const int status = (*it)->stop(15s);
-      EXPECT_EQ(status, 0) << (*it)->name() << " did not exit cleanly on SIGINT";
-      EXPECT_NE((*it)->log().find("stopped by signal"), std::string::npos)
-          << (*it)->name() << " logged no counters at exit";
-    }
-  }
-  NodeProcess* node(const std::string& name) {
-    for (auto& n : nodes_) {
-      if (n->name() == name) return n.get();
-    }
-    return nullptr;
-  }
+  void stop_all() { nodes_.expect_clean_stop(15s); }
+  NodeProcess* node(const std::string& name) { return nodes_.find(name); }
 
   void TearDown() override {
-    for (auto& n : nodes_) {
-      if (n->alive()) n->stop(10s);
-    }
-    if (HasFailure()) {
-      for (auto& n : nodes_) std::cerr << "---- " << n->name() << " log ----\n" << n->log() << "\n";
-    }
+    nodes_.tear_down(HasFailure());
     pose_sub_.reset();
     estimate_sub_.reset();
     command_sub_.reset();
@@ -186,14 +168,13 @@ class ClosedLoopTest : public ::testing::Test {
     extra_belief_pub_.reset();
     extra_model_pub_.reset();
     participant_.reset();
-    nodes_.clear();
     if (!HasFailure()) std::filesystem::remove_all(dir_);
   }
 
   transport::DomainLease lease_;  // this test's own domain id on this host (first in, last out)
   int domain_ = 0;
   std::filesystem::path dir_;
-  std::vector<std::unique_ptr<NodeProcess>> nodes_;
+  NodeGroup nodes_;
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Subscriber<msg::PoseStamped>> pose_sub_;
   std::unique_ptr<transport::Subscriber<msg::Odometry>> estimate_sub_;

@@ -30,6 +30,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using testing::Clock;
+using testing::NodeGroup;
 using testing::NodeProcess;
 using testing::wait_until;
 
@@ -100,37 +101,25 @@ class VehicleLimitsClosedLoopTest : public ::testing::TestWithParam<transport::V
   }
 
   void TearDown() override {
-    for (auto& n : nodes_) {
-      if (n->alive()) n->stop(10s);
-    }
-    if (HasFailure()) {
-      for (auto& n : nodes_) std::cerr << "---- " << n->name() << " log ----\n" << n->log() << "\n";
-    }
+    nodes_.tear_down(HasFailure());
     pose_sub_.reset();
     status_sub_.reset();
     command_sub_.reset();
     heartbeat_sub_.reset();
     participant_.reset();
-    nodes_.clear();
     if (!HasFailure() && !work_.empty()) std::filesystem::remove_all(work_);
   }
 
   NodeProcess& start(const std::string& name, const std::string& exe, const std::string& yaml) {
     const auto params = work_ / (name + ".yaml");
     std::ofstream(params) << "node_name: " << name << "\n" << yaml;
-    nodes_.push_back(std::make_unique<NodeProcess>(
+    return nodes_.start(
         name,
         std::vector<std::string>{exe, "--dds", vendor_, "--domain-id", std::to_string(domain_),
                                  "--params", params.string()},
-        work_ / (name + ".log")));
-    return *nodes_.back();
+        work_ / (name + ".log"));
   }
-  NodeProcess* node(const std::string& name) {
-    for (auto& n : nodes_) {
-      if (n->name() == name) return n.get();
-    }
-    return nullptr;
-  }
+  NodeProcess* node(const std::string& name) { return nodes_.find(name); }
   template <class F>
   auto with(F f) {
     std::lock_guard lock(seen_.mutex);
@@ -141,7 +130,7 @@ class VehicleLimitsClosedLoopTest : public ::testing::TestWithParam<transport::V
   std::filesystem::path dir_, work_;
   std::string vendor_;
   int domain_ = 0;
-  std::vector<std::unique_ptr<NodeProcess>> nodes_;
+  NodeGroup nodes_;
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Subscriber<msg::PoseStamped>> pose_sub_;
   std::unique_ptr<transport::Subscriber<msg::VehicleStatus>> status_sub_;

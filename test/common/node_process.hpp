@@ -1,6 +1,9 @@
 // Test helpers for integration tests that run DVPF nodes as child processes: a node process
-// with its own log file, and condition waits with timeouts (never bare sleeps).
+// with its own log file, the group of a test's nodes, and condition waits with timeouts (never
+// bare sleeps).
 #pragma once
+
+#include <gtest/gtest.h>
 
 #include <fcntl.h>
 #include <signal.h>
@@ -13,6 +16,8 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -111,6 +116,57 @@ class NodeProcess {
   pid_t pid_ = -1;
   bool exited_ = false;
   int status_ = 0;
+};
+
+/// The node processes of one test: started in order, found by name, stopped last-started
+/// first (the vehicle link, usually started first, goes last), their logs printed when the test
+/// failed. Iterates over the processes as std::unique_ptr<NodeProcess>.
+class NodeGroup {
+ public:
+  NodeProcess& start(std::string name, const std::vector<std::string>& args,
+                     const std::filesystem::path& log) {
+    nodes_.push_back(std::make_unique<NodeProcess>(std::move(name), args, log));
+    return *nodes_.back();
+  }
+  /// nullptr when no node of that name was started.
+  NodeProcess* find(const std::string& name) {
+    for (auto& n : nodes_) {
+      if (n->name() == name) return n.get();
+    }
+    return nullptr;
+  }
+  /// SIGINT to every node still running, last started first; each must exit 0 within
+  /// `timeout` and have logged its counters ("stopped by signal").
+  void expect_clean_stop(Clock::duration timeout) {
+    for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
+      const int status = (*it)->stop(timeout);
+      EXPECT_EQ(status, 0) << (*it)->name() << " did not exit cleanly on SIGINT";
+      EXPECT_NE((*it)->log().find("stopped by signal"), std::string::npos)
+          << (*it)->name() << " logged no counters at exit";
+    }
+  }
+  /// For TearDown: stops whatever still runs (SIGINT, then SIGKILL by the destructor), prints
+  /// every node's log when `print_logs` (the test failed), and forgets the nodes.
+  void tear_down(bool print_logs, Clock::duration timeout = std::chrono::seconds(10)) {
+    for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
+      if ((*it)->alive()) (*it)->stop(timeout);
+    }
+    if (print_logs) {
+      for (auto& n : nodes_) std::cerr << "---- " << n->name() << " log ----\n" << n->log() << "\n";
+    }
+    nodes_.clear();
+  }
+
+  auto begin() { return nodes_.begin(); }
+  auto end() { return nodes_.end(); }
+  auto rbegin() { return nodes_.rbegin(); }
+  auto rend() { return nodes_.rend(); }
+  bool empty() const { return nodes_.empty(); }
+  /// Forgets the nodes (a node still running is killed by its destructor).
+  void clear() { nodes_.clear(); }
+
+ private:
+  std::vector<std::unique_ptr<NodeProcess>> nodes_;
 };
 
 }  // namespace dvpf::testing

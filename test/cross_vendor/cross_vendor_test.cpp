@@ -9,7 +9,8 @@
 #include <string>
 #include <thread>
 
-#include "dvpf/msg/testing.hpp"
+#include "dvpf/testing/message_types.hpp"
+#include "dvpf/testing/messages.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
@@ -42,11 +43,7 @@ std::unique_ptr<Participant> participant(Vendor v, int domain, const std::string
 
 template <class T>
 class CrossVendorTypedTest : public ::testing::Test {};
-using AllTypes =
-    ::testing::Types<msg::PoseStamped, msg::Odometry, msg::VelocityCommand, msg::VehicleStatus,
-                     msg::Heartbeat, msg::PointCloud, msg::VoxelGrid, msg::SparseBelief,
-                     msg::TransitionModel, msg::PolicyField, msg::LearnerRequest, msg::LearnerReply,
-                     msg::LearnerProgress, msg::Clock, msg::OperatorRequest, msg::OperatorReply>;
+using AllTypes = msg::testing::MessageTopicTypes;
 TYPED_TEST_SUITE(CrossVendorTypedTest, AllTypes);
 
 template <class T>

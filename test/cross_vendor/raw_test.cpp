@@ -9,7 +9,7 @@
 #include <string>
 
 #include "dvpf/msg/cdr.hpp"
-#include "dvpf/msg/testing.hpp"
+#include "dvpf/testing/messages.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 

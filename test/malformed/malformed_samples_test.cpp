@@ -44,6 +44,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using testing::Clock;
+using testing::NodeGroup;
 using testing::NodeProcess;
 using testing::wait_until;
 
@@ -157,9 +158,6 @@ class MalformedSamplesTest : public ::testing::TestWithParam<transport::Vendor> 
   }
 
   void TearDown() override {
-    if (HasFailure()) {
-      for (auto& n : nodes_) std::cerr << "---- " << n->name() << " log ----\n" << n->log() << "\n";
-    }
     commands_sub_.reset();
     beliefs_sub_.reset();
     heartbeats_sub_.reset();
@@ -170,10 +168,7 @@ class MalformedSamplesTest : public ::testing::TestWithParam<transport::Vendor> 
     cloud_pub_.reset();
     model_pub_.reset();
     participant_.reset();
-    for (auto& n : nodes_) {
-      if (n->alive()) n->stop(10s);
-    }
-    nodes_.clear();
+    nodes_.tear_down(HasFailure());
     if (!HasFailure()) std::filesystem::remove_all(dir_);
   }
 
@@ -183,11 +178,10 @@ class MalformedSamplesTest : public ::testing::TestWithParam<transport::Vendor> 
     return p;
   }
   void start(const std::string& name, const std::string& exe, const std::filesystem::path& p) {
-    nodes_.push_back(std::make_unique<NodeProcess>(
-        name,
-        std::vector<std::string>{exe, "--dds", "cyclonedds", "--domain-id", lease_.id_string(),
-                                 "--params", p.string()},
-        dir_ / (name + ".log")));
+    nodes_.start(name,
+                 std::vector<std::string>{exe, "--dds", "cyclonedds", "--domain-id",
+                                          lease_.id_string(), "--params", p.string()},
+                 dir_ / (name + ".log"));
   }
   std::size_t command_count() {
     std::lock_guard lock(mutex_);
@@ -233,7 +227,7 @@ class MalformedSamplesTest : public ::testing::TestWithParam<transport::Vendor> 
 
   transport::DomainLease lease_;  // first member: taken before the nodes start, given back last
   std::filesystem::path dir_;
-  std::vector<std::unique_ptr<NodeProcess>> nodes_;
+  NodeGroup nodes_;
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Subscriber<msg::VelocityCommand>> commands_sub_;
   std::unique_ptr<transport::Subscriber<msg::SparseBelief>> beliefs_sub_;

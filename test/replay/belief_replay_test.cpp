@@ -65,6 +65,7 @@ namespace dvpf {
 namespace {
 
 using namespace std::chrono_literals;
+using testing::NodeGroup;
 using testing::NodeProcess;
 using testing::wait_until;
 namespace fs = std::filesystem;
@@ -182,18 +183,11 @@ class BeliefReplayTest : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override {
-    for (auto& n : nodes_) {
-      if (n->alive()) n->stop(10s);
-    }
-    if (HasFailure()) {
-      for (auto& n : nodes_) std::cerr << "---- " << n->name() << " log ----\n" << n->log() << "\n";
-    }
-    nodes_.clear();
+    nodes_.tear_down(HasFailure());
     if (!HasFailure()) fs::remove_all(dir_);
   }
   NodeProcess& start(const std::string& name, std::vector<std::string> args) {
-    nodes_.push_back(std::make_unique<NodeProcess>(name, args, dir_ / (name + ".log")));
-    return *nodes_.back();
+    return nodes_.start(name, args, dir_ / (name + ".log"));
   }
   NodeProcess& start_node(const std::string& name, const std::string& exe, int domain,
                           const std::string& yaml) {
@@ -215,7 +209,7 @@ class BeliefReplayTest : public ::testing::Test {
   }
   fs::path dir_;
   fs::path bag_;
-  std::vector<std::unique_ptr<NodeProcess>> nodes_;
+  NodeGroup nodes_;
 };
 
 // Tests that a fresh belief tracker fed the recorded pose, cmd_vel and transition model of a

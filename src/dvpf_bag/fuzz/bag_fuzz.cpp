@@ -24,7 +24,7 @@
 #include "dvpf/bag/export_csv.hpp"
 #include "dvpf/bag/metadata.hpp"
 #include "dvpf/msg/cdr.hpp"
-#include "dvpf/msg/testing.hpp"
+#include "dvpf/testing/messages.hpp"
 
 namespace {
 

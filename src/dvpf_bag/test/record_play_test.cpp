@@ -35,7 +35,8 @@
 #include "dvpf/bag/recorder.hpp"
 #include "dvpf/bag/type_registry.hpp"
 #include "dvpf/msg/cdr.hpp"
-#include "dvpf/msg/testing.hpp"
+#include "dvpf/testing/messages.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/node/node_clock.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
@@ -118,9 +119,10 @@ std::string run_capture(const std::string& cmd) {
   return out;
 }
 
+// An empty folder `name` in this process's scratch folder (removed at exit).
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("dvpf_bag_dds_" + std::to_string(::getpid()) + "_" + name);
+  static const dvpf::testing::TempDir scratch("dvpf_bag_dds");
+  const fs::path d = scratch / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

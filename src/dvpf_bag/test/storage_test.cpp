@@ -28,7 +28,8 @@
 #include "dvpf/bag/type_registry.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/msg/cdr.hpp"
-#include "dvpf/msg/testing.hpp"
+#include "dvpf/testing/messages.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::bag {
 namespace {
@@ -38,17 +39,10 @@ using transport::Qos;
 
 class StorageTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("dvpf_bag_storage_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
+  // A test may leave the folder read-only: give it back before tmp_ removes it.
   void TearDown() override {
     std::error_code ec;
     fs::permissions(root_, fs::perms::owner_all, ec);
-    fs::remove_all(root_, ec);
   }
   static TopicInfo pose_topic() {
     return {"dvpf/vehicle/pose", "dvpf_msgs/msg/PoseStamped", "cdr", {Qos::sensor(5)}};
@@ -71,7 +65,8 @@ class StorageTest : public ::testing::Test {
     }
     return sent;
   }
-  fs::path root_;
+  dvpf::testing::TempDir tmp_{"dvpf_bag_storage"};
+  const fs::path root_ = tmp_.path();
 };
 
 constexpr std::int64_t kT0 = 1'765'800'000'000'000'000;

@@ -14,6 +14,7 @@
 #include "dvpf/io/io_error.hpp"
 #include "dvpf/io/model_file.hpp"
 #include "dvpf/io/policy_file.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::hdf5 {
 namespace {
@@ -25,14 +26,6 @@ const fs::path kFixtures = fs::path(DVPF_READ_SCRIPT).parent_path() / "../../dvp
 
 class ModelExportTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("dvpf_hdf5_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // Runs the Python reader (h5py, no DVPF code) on `file`; returns its exit status.
   static int read_with_python(const fs::path& file, const std::string& kind,
                               const std::string& extra = "") {
@@ -62,7 +55,8 @@ class ModelExportTest : public ::testing::Test {
     return out;
   }
 
-  fs::path dir_;
+  dvpf::testing::TempDir tmp_{"dvpf_hdf5_test"};
+  const fs::path dir_ = tmp_.path();
 };
 
 // Tests that a policy's Q is stored as [action, yaw, z, y, x] with x innermost: element

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "dvpf/launch/launch_file.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::launch {
 namespace {
@@ -145,7 +146,8 @@ TEST(DeploymentTest, FastDdsProfileIsUnicastToEveryHost) {
 // every DVPF node and tool at them.
 TEST(DeploymentTest, WritesTheFilesAndTheEnvironment) {
   const Deployment d = parse_deployment(kTwoHosts, "deploy.yaml");
-  const fs::path dir = fs::temp_directory_path() / ("dvpf_deploy_test_" + std::to_string(getpid()));
+  const dvpf::testing::TempDir tmp("dvpf_deploy_test");
+  const fs::path& dir = tmp.path();
   const auto env = write_dds_config(d, "drone", dir / "nested");
   auto read = [](const fs::path& p) {
     std::ifstream in(p);
@@ -158,7 +160,6 @@ TEST(DeploymentTest, WritesTheFilesAndTheEnvironment) {
   EXPECT_EQ(read(dir / "nested" / "cyclonedds.xml"), cyclonedds_config(d, "drone") + "\n");
   EXPECT_EQ(read(env.at("FASTRTPS_DEFAULT_PROFILES_FILE")), fastdds_profile(d, "drone") + "\n");
   EXPECT_EQ(env.at("DVPF_FASTDDS_PEERS_RANGE"), "20");
-  fs::remove_all(dir);
 }
 
 // Tests the deployment's geofence: read, handed to the nodes as DVPF_GEOFENCE (min then max,

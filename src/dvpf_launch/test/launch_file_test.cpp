@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "dvpf/testing/temp_dir.hpp"
+
 namespace dvpf::launch {
 namespace {
 
@@ -111,8 +113,6 @@ TEST(LaunchFileTest, RejectsMistakesNamingTheKey) {
 class ResolveTest : public ::testing::Test {
  protected:
   ResolveTest() {
-    dir_ = fs::temp_directory_path() / ("dvpf_launch_resolve_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
     fs::create_directories(dir_ / "path");
     fs::create_directories(dir_ / "install" / "dvpf_thing" / "bin");
     fs::create_directories(dir_ / "launch");
@@ -125,7 +125,6 @@ class ResolveTest : public ::testing::Test {
     search_.path_dirs = {dir_ / "path"};
     search_.prefixes = {dir_ / "install"};
   }
-  ~ResolveTest() override { fs::remove_all(dir_); }
   static void make_exe(const fs::path& p) {
     std::ofstream(p) << "#!/bin/sh\n";
     chmod(p.c_str(), 0755);
@@ -137,7 +136,8 @@ class ResolveTest : public ::testing::Test {
     n.package = package;
     return n;
   }
-  fs::path dir_;
+  dvpf::testing::TempDir tmp_{"dvpf_launch_resolve"};
+  const fs::path dir_ = tmp_.path();
   LaunchFile file_;
   SearchPath search_;
 };

@@ -18,6 +18,8 @@
 
 #include <gtest/gtest.h>
 
+#include "dvpf/testing/temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -112,15 +114,6 @@ class Launch {
 
 class LauncherTest : public ::testing::Test {
  protected:
-  LauncherTest() {
-    dir_ = fs::temp_directory_path() /
-           ("dvpf_launch_test_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~LauncherTest() override { fs::remove_all(dir_); }
-
   // A node running `/bin/sh -c script`.
   static std::string sh_node(const std::string& name, const std::string& script,
                              const std::string& more = "") {
@@ -128,7 +121,8 @@ class LauncherTest : public ::testing::Test {
            more;
   }
 
-  fs::path dir_;
+  dvpf::testing::TempDir tmp_{"dvpf_launch_test"};
+  const fs::path dir_ = tmp_.path();
 };
 
 // A long-running shell child that reports SIGINT and exits 0.

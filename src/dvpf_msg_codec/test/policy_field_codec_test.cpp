@@ -7,18 +7,13 @@
 
 #include "dvpf/core/action_basis.hpp"
 #include "dvpf/core/lattice.hpp"
+#include "dvpf/testing/fixtures.hpp"
 
 namespace dvpf::msg_codec {
 namespace {
 
-core::LatticeSpec small_spec() {
-  core::LatticeSpec s;
-  s.x = {-2.0, 2.0, 9};  // 0.5 m cells
-  s.y = {-2.0, 2.0, 9};
-  s.z = {0.0, 2.0, 5};
-  s.yaw_bins = 4;
-  return s;
-}
+// 9 x 9 x 5 x 4, 0.5 m cells.
+core::LatticeSpec small_spec() { return dvpf::testing::small_lattice_spec(); }
 
 // Tests that Q and the speed model survive encode -> decode (cell-major <-> action-major).
 TEST(PolicyFieldCodecTest, RoundTripsQAndSpeedModel) {

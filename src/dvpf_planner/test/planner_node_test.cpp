@@ -10,6 +10,7 @@
 #include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/planner/field_cache.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/transport/inprocess.hpp"
 #include "dvpf/transport/topics.hpp"
 #include "test_fields.hpp"
@@ -71,8 +72,8 @@ TEST_F(PlannerNodeTest, ExpertCommandsCarryThePoseStampAndAreRecorded) {
   p.planner.mode = PlannerMode::kExpert;
   p.input = PlannerInput::kPose;
   p.control_rate_hz = 50.0;
-  p.demo_file = std::filesystem::temp_directory_path() /
-                ("dvpf_planner_node_" + std::to_string(getpid())) / "demo.csv";
+  const dvpf::testing::TempDir tmp("dvpf_planner_node");
+  p.demo_file = tmp / "demo.csv";
   node_ = std::make_unique<PlannerNode>(p, *participant_);
   for (int k = 0; k < 100; ++k) publish_pose(k * 10'000'000LL, 0.0);  // 1 s at 100 Hz
   const auto c = commands();
@@ -85,7 +86,6 @@ TEST_F(PlannerNodeTest, ExpertCommandsCarryThePoseStampAndAreRecorded) {
   node_.reset();
   const io::RawTrajectory raw = io::read_demonstration_csv(p.demo_file);
   EXPECT_EQ(raw.t_s.size(), 50U);
-  std::filesystem::remove_all(p.demo_file.parent_path());
 }
 
 // Tests that dvpf mode waits for the latched field, then commands from beliefs, and that an
@@ -130,9 +130,8 @@ TEST_F(PlannerNodeTest, DvpfUsesTheFieldAndSurvivesBadMessages) {
 // a field then arriving over DDS replaces it and is saved; a corrupt cache is logged, counted
 // and ignored (the planner waits for a field as without one).
 TEST_F(PlannerNodeTest, FieldCacheFliesTheLastFieldAfterARestart) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("dvpf_planner_cache_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
+  const dvpf::testing::TempDir tmp("dvpf_planner_cache");
+  const std::filesystem::path& dir = tmp.path();
   PlannerParams p;
   p.field_cache = dir / "field.dvpf";
   node_ = std::make_unique<PlannerNode>(p, *participant_);
@@ -183,7 +182,6 @@ TEST_F(PlannerNodeTest, FieldCacheFliesTheLastFieldAfterARestart) {
   EXPECT_NE(node_->stats().last_problem.find("field.dvpf"), std::string::npos)
       << node_->stats().last_problem;
   node_.reset();
-  std::filesystem::remove_all(dir);
 }
 
 // Tests that the node takes the limits the vehicle advertises in its status and shapes the

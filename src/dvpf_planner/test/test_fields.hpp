@@ -6,17 +6,12 @@
 #include "dvpf/core/action_basis.hpp"
 #include "dvpf/core/lattice.hpp"
 #include "dvpf/msg_codec/policy_field_codec.hpp"
+#include "dvpf/testing/fixtures.hpp"
 
 namespace dvpf::planner::testing {
 
-inline core::LatticeSpec small_spec() {
-  core::LatticeSpec s;
-  s.x = {-2.0, 2.0, 9};  // 0.5 m cells
-  s.y = {-2.0, 2.0, 9};
-  s.z = {0.0, 2.0, 5};
-  s.yaw_bins = 4;
-  return s;
-}
+/// 9 x 9 x 5 x 4, 0.5 m cells (dvpf_testing's small lattice).
+inline core::LatticeSpec small_spec() { return ::dvpf::testing::small_lattice_spec(); }
 
 /// Q = 1 for action `best` and 0 for the others, in every cell.
 inline msg_codec::DecodedPolicyField prefer_action(const core::LatticeSpec& spec, int best) {

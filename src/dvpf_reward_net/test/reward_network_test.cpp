@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "dvpf/reward_net/reward_network.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::reward_net {
 namespace {
@@ -65,11 +66,10 @@ TEST(RewardNetworkTest, SaveLoadRoundTrip) {
   o.hidden = 4;
   RewardNet net(o);
   const auto x = features_tensor(random_features(lattice, 2));
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("dvpf_reward_net_test_" + std::to_string(::getpid()) + ".pt");
+  const dvpf::testing::TempDir tmp("dvpf_reward_net_test");
+  const auto path = tmp / "net.pt";
   save_reward_net(net, path);
   auto back = load_reward_net(path);
-  std::filesystem::remove(path);
   EXPECT_EQ(back->options().hidden, 4);
   EXPECT_TRUE(torch::allclose(net->forward(x), back->forward(x)));
   EXPECT_THROW(load_reward_net("/nonexistent/dvpf_net.pt"), std::runtime_error);

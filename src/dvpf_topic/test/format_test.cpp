@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dvpf/msg/testing.hpp"
+#include "dvpf/testing/messages.hpp"
 
 namespace dvpf::topic {
 namespace {

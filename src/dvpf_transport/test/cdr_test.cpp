@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dvpf/msg/testing.hpp"
+#include "dvpf/testing/messages.hpp"
 
 namespace dvpf::msg {
 namespace {

@@ -7,7 +7,8 @@
 #include <limits>
 #include <thread>
 
-#include "dvpf/msg/testing.hpp"
+#include "dvpf/testing/message_types.hpp"
+#include "dvpf/testing/messages.hpp"
 #include "dvpf/transport/service.hpp"
 
 namespace dvpf::transport {
@@ -204,11 +205,7 @@ TEST_F(InProcessTest, CallWithoutServerTimesOut) {
 // Tests that every message type passes through the in-process bus intact.
 template <class T>
 class InProcessTypedTest : public InProcessTest {};
-using AllTypes =
-    ::testing::Types<msg::PoseStamped, msg::Odometry, msg::VelocityCommand, msg::VehicleStatus,
-                     msg::Heartbeat, msg::PointCloud, msg::VoxelGrid, msg::SparseBelief,
-                     msg::TransitionModel, msg::PolicyField, msg::LearnerRequest, msg::LearnerReply,
-                     msg::LearnerProgress, msg::Clock, msg::OperatorRequest, msg::OperatorReply>;
+using AllTypes = msg::testing::MessageTopicTypes;
 TYPED_TEST_SUITE(InProcessTypedTest, AllTypes);
 
 TYPED_TEST(InProcessTypedTest, EveryTypeArrivesIntact) {

@@ -23,7 +23,7 @@
 
 #include "convert.hpp"
 #include "dvpf/msg/fields.hpp"
-#include "dvpf/msg/testing.hpp"
+#include "dvpf/testing/messages.hpp"
 #include "dvpf/msg/validation.hpp"
 
 namespace {

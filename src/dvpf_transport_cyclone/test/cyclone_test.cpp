@@ -4,7 +4,8 @@
 #include <thread>
 
 #include "convert.hpp"
-#include "dvpf/msg/testing.hpp"
+#include "dvpf/testing/message_types.hpp"
+#include "dvpf/testing/messages.hpp"
 #include "dvpf/transport/cyclone.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 
@@ -15,11 +16,7 @@ using namespace std::chrono_literals;
 
 template <class T>
 class CycloneConvertTest : public ::testing::Test {};
-using AllTypes =
-    ::testing::Types<msg::PoseStamped, msg::Odometry, msg::VelocityCommand, msg::VehicleStatus,
-                     msg::Heartbeat, msg::PointCloud, msg::VoxelGrid, msg::SparseBelief,
-                     msg::TransitionModel, msg::PolicyField, msg::LearnerRequest, msg::LearnerReply,
-                     msg::LearnerProgress, msg::Clock, msg::OperatorRequest, msg::OperatorReply>;
+using AllTypes = msg::testing::MessageTopicTypes;
 TYPED_TEST_SUITE(CycloneConvertTest, AllTypes);
 
 // Tests that neutral -> C -> neutral keeps every field, for empty and non-empty sequences.

@@ -3,7 +3,8 @@
 #include <chrono>
 
 #include "convert.hpp"
-#include "dvpf/msg/testing.hpp"
+#include "dvpf/testing/message_types.hpp"
+#include "dvpf/testing/messages.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/fastdds.hpp"
 
@@ -14,11 +15,7 @@ using namespace std::chrono_literals;
 
 template <class T>
 class FastDdsConvertTest : public ::testing::Test {};
-using AllTypes =
-    ::testing::Types<msg::PoseStamped, msg::Odometry, msg::VelocityCommand, msg::VehicleStatus,
-                     msg::Heartbeat, msg::PointCloud, msg::VoxelGrid, msg::SparseBelief,
-                     msg::TransitionModel, msg::PolicyField, msg::LearnerRequest, msg::LearnerReply,
-                     msg::LearnerProgress, msg::Clock, msg::OperatorRequest, msg::OperatorReply>;
+using AllTypes = msg::testing::MessageTopicTypes;
 TYPED_TEST_SUITE(FastDdsConvertTest, AllTypes);
 
 // Tests that neutral -> generated -> neutral keeps every field, for empty and non-empty sequences.

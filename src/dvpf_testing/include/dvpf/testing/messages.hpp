@@ -1,4 +1,5 @@
-// Test helpers: fill every field of a message with seeded pseudo-random values, and name the
+// Message generators for tests (dvpf_testing; names dvpf_transport types: the consumer links
+// dvpf_transport): fill every field of a message with seeded pseudo-random values, and name the
 // first field where two messages differ. Header-only; used by the converter and cross-vendor
 // tests (also by node tests that need arbitrary messages).
 #pragma once
