@@ -1,18 +1,15 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <thread>
 
 #include "convert.hpp"
 #include "dvpf/testing/message_types.hpp"
 #include "dvpf/testing/messages.hpp"
+#include "dvpf/testing/participant_checks.hpp"
 #include "dvpf/transport/cyclone.hpp"
-#include "dvpf/transport/domain_lease.hpp"
 
 namespace dvpf::transport::cyclone {
 namespace {
-
-using namespace std::chrono_literals;
 
 template <class T>
 class CycloneConvertTest : public ::testing::Test {};
@@ -32,40 +29,16 @@ TYPED_TEST(CycloneConvertTest, RoundTripKeepsEveryField) {
   }
 }
 
-// Tests a Cyclone-only loopback on a private domain: write, read, compare.
+// The participant checks every backend passes (dvpf/testing/participant_checks.hpp).
 TEST(CycloneParticipantTest, LoopbackPose) {
-  const DomainLease lease;
-  ParticipantOptions o;
-  o.domain_id = lease.id();
-  auto p = make_participant(o);
-  EXPECT_EQ(p->vendor(), "cyclonedds");
-  auto sub = p->create_subscriber<msg::PoseStamped>("dvpf/test/pose", Qos::status());
-  auto pub = p->create_publisher<msg::PoseStamped>("dvpf/test/pose", Qos::status());
-  ASSERT_TRUE(pub->wait_for_subscribers(1, 5s));
-  const auto m = msg::testing::random_message<msg::PoseStamped>(3);
-  ASSERT_TRUE(pub->publish(m));
-  auto got = sub->wait_take(5s);
-  ASSERT_TRUE(got.has_value());
-  EXPECT_EQ(msg::testing::first_difference(m, *got), "");
+  testing::expect_loopback_pose(&make_participant, "cyclonedds");
 }
-
-// Tests that a command subscriber counts missed deadlines once the publisher goes quiet.
 TEST(CycloneParticipantTest, CommandDeadlineMissIsCounted) {
-  const DomainLease lease;
-  ParticipantOptions o;
-  o.domain_id = lease.id();
-  auto p = make_participant(o);
-  auto sub = p->create_subscriber<msg::VelocityCommand>("dvpf/test/cmd", Qos::command(50ms));
-  auto pub = p->create_publisher<msg::VelocityCommand>("dvpf/test/cmd", Qos::command(50ms));
-  ASSERT_TRUE(pub->wait_for_subscribers(1, 5s));
-  ASSERT_TRUE(pub->publish(msg::VelocityCommand{}));
-  ASSERT_TRUE(sub->wait_take(5s).has_value());
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (sub->stats().deadline_missed == 0 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(5ms);
-  }
-  EXPECT_GT(sub->stats().deadline_missed, 0U);
+  testing::expect_deadline_miss_counted(&make_participant);
 }
+// Not checked here: expect_topic_type_mismatch_throws. Cyclone DDS (0.10) accepts a second type
+// on a topic name within one participant, where Fast DDS refuses it: the transport does not
+// make the two agree (found when the checks were shared; behaviour unchanged).
 
 }  // namespace
 }  // namespace dvpf::transport::cyclone

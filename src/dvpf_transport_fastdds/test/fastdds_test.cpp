@@ -5,13 +5,11 @@
 #include "convert.hpp"
 #include "dvpf/testing/message_types.hpp"
 #include "dvpf/testing/messages.hpp"
-#include "dvpf/transport/domain_lease.hpp"
+#include "dvpf/testing/participant_checks.hpp"
 #include "dvpf/transport/fastdds.hpp"
 
 namespace dvpf::transport::fastdds {
 namespace {
-
-using namespace std::chrono_literals;
 
 template <class T>
 class FastDdsConvertTest : public ::testing::Test {};
@@ -30,31 +28,15 @@ TYPED_TEST(FastDdsConvertTest, RoundTripKeepsEveryField) {
   }
 }
 
-// Tests a Fast DDS-only loopback on a private domain: write, read, compare.
+// The participant checks every backend passes (dvpf/testing/participant_checks.hpp).
 TEST(FastDdsParticipantTest, LoopbackPose) {
-  const DomainLease lease;
-  ParticipantOptions o;
-  o.domain_id = lease.id();
-  auto p = make_participant(o);
-  EXPECT_EQ(p->vendor(), "fastdds");
-  auto sub = p->create_subscriber<msg::PoseStamped>("dvpf/test/pose", Qos::status());
-  auto pub = p->create_publisher<msg::PoseStamped>("dvpf/test/pose", Qos::status());
-  ASSERT_TRUE(pub->wait_for_subscribers(1, 5s));
-  const auto m = msg::testing::random_message<msg::PoseStamped>(3);
-  ASSERT_TRUE(pub->publish(m));
-  auto got = sub->wait_take(5s);
-  ASSERT_TRUE(got.has_value());
-  EXPECT_EQ(msg::testing::first_difference(m, *got), "");
+  testing::expect_loopback_pose(&make_participant, "fastdds");
 }
-
-// Tests that reusing a topic name with another type is reported as a TransportError.
+TEST(FastDdsParticipantTest, CommandDeadlineMissIsCounted) {
+  testing::expect_deadline_miss_counted(&make_participant);
+}
 TEST(FastDdsParticipantTest, TopicTypeMismatchThrows) {
-  const DomainLease lease;
-  ParticipantOptions o;
-  o.domain_id = lease.id();
-  auto p = make_participant(o);
-  auto pub = p->create_publisher<msg::PoseStamped>("dvpf/test/t", Qos::sensor());
-  EXPECT_THROW(p->create_subscriber<msg::Heartbeat>("dvpf/test/t", Qos::sensor()), TransportError);
+  testing::expect_topic_type_mismatch_throws(&make_participant);
 }
 
 }  // namespace
