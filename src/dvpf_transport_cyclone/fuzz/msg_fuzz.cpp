@@ -1,5 +1,5 @@
 // libFuzzer target: the receive path of every IDL type through Cyclone DDS. The first input
-// byte picks the type (modulo the 13 topic types); the rest is the serialized sample as it
+// byte picks the type (modulo the number of topic types); the rest is the serialized sample as it
 // arrives on the wire (4-byte encapsulation header, then XCDR1). Path: Cyclone's own checks
 // (dds_stream_normalize, which a reader runs on every received sample before it is stored),
 // the generated C type (dds_stream_read_sample), our converter to the neutral message
@@ -7,7 +7,7 @@
 // read out of bounds, whatever lengths the sequences claim (multi-megabyte types included).
 //
 // DVPF_FUZZ_WRITE_SEEDS=DIR: writes one valid sample per type (small sequences) to DIR as
-// seed corpus and exits.
+// seed corpus and exits (dvpf/testing/msg_fuzz_target.hpp).
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -23,8 +23,8 @@
 
 #include "convert.hpp"
 #include "dvpf/msg/fields.hpp"
-#include "dvpf/testing/messages.hpp"
 #include "dvpf/msg/validation.hpp"
+#include "dvpf/testing/msg_fuzz_target.hpp"
 
 namespace {
 
@@ -50,78 +50,59 @@ struct SerType {
   }
 };
 
+// The wire path of type T: receive (Cyclone's checks, the generated type, from_c, validate)
+// and serialize (a seed as a Cyclone writer puts it on the wire).
 template <class T>
-void receive(const std::uint8_t* data, std::size_t size) {
-  static const SerType type(CType<T>::descriptor());
-  if (size < 4 || size > 64u << 20) return;
-  // Encapsulation header: 00 00 = CDR big endian, 00 01 = CDR little endian (XCDR1).
-  if (data[0] != 0 || (data[1] != 0 && data[1] != 1)) return;
-  const bool bswap = (data[1] == 1) != (DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN);
-  // normalize works in place; never a null buffer (Cyclone's receive buffers never are)
-  std::vector<unsigned char> body;
-  body.reserve(size - 4 + 1);
-  body.assign(data + 4, data + size);
-  std::uint32_t actual = 0;
-  if (!dds_stream_normalize(body.data(), static_cast<std::uint32_t>(body.size()), bswap,
-                            CDR_ENC_VERSION_1, &type.st, false, &actual)) {
-    return;  // Cyclone drops the sample: it never reaches a reader
+struct CycloneWire {
+  static void receive(const std::uint8_t* data, std::size_t size) {
+    static const SerType type(CType<T>::descriptor());
+    if (size < 4 || size > 64u << 20) return;
+    // Encapsulation header: 00 00 = CDR big endian, 00 01 = CDR little endian (XCDR1).
+    if (data[0] != 0 || (data[1] != 0 && data[1] != 1)) return;
+    const bool bswap = (data[1] == 1) != (DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN);
+    // normalize works in place; never a null buffer (Cyclone's receive buffers never are)
+    std::vector<unsigned char> body;
+    body.reserve(size - 4 + 1);
+    body.assign(data + 4, data + size);
+    std::uint32_t actual = 0;
+    if (!dds_stream_normalize(body.data(), static_cast<std::uint32_t>(body.size()), bswap,
+                              CDR_ENC_VERSION_1, &type.st, false, &actual)) {
+      return;  // Cyclone drops the sample: it never reaches a reader
+    }
+    dds_istream_t is;
+    dds_istream_init(&is, actual, body.data(), CDR_ENC_VERSION_1);
+    typename CType<T>::type sample{};
+    dds_stream_read_sample(&is, &sample, &type.st);
+    T m;
+    transport::cyclone::from_c(sample, m);
+    const msg::Validation v = msg::validate(m);
+    (void)v;
+    dds_stream_free_sample(&sample, type.st.type.ops.ops);
+    dds_istream_fini(&is);
   }
-  dds_istream_t is;
-  dds_istream_init(&is, actual, body.data(), CDR_ENC_VERSION_1);
-  typename CType<T>::type sample{};
-  dds_stream_read_sample(&is, &sample, &type.st);
-  T m;
-  transport::cyclone::from_c(sample, m);
-  const msg::Validation v = msg::validate(m);
-  (void)v;
-  dds_stream_free_sample(&sample, type.st.type.ops.ops);
-  dds_istream_fini(&is);
-}
 
-template <class T>
-void write_seed(const std::filesystem::path& dir, int index) {
-  const SerType type(CType<T>::descriptor());
-  for (std::size_t len : {std::size_t{0}, std::size_t{3}}) {
-    const T m = msg::testing::random_message<T>(7 + len, len);
+  static std::string serialize(const T& m) {
+    const SerType type(CType<T>::descriptor());
     transport::cyclone::Arena arena;
     typename CType<T>::type c{};
     transport::cyclone::to_c(m, c, arena);
     dds_ostream_t os;
     dds_ostream_init(&os, 0, CDR_ENC_VERSION_1);
     if (!dds_stream_write_sample(&os, &c, &type.st)) std::abort();
-    std::string bytes(1, static_cast<char>(index));
     const unsigned char header[4] = {0, DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN ? 1 : 0, 0, 0};
-    bytes.append(reinterpret_cast<const char*>(header), 4);
+    std::string bytes(reinterpret_cast<const char*>(header), 4);
     bytes.append(reinterpret_cast<const char*>(os.m_buffer), os.m_index);
     dds_ostream_fini(&os);
-    std::ofstream(dir / (std::string(msg::MsgTraits<T>::name + 11) + "_" + std::to_string(len)),
-                  std::ios::binary)
-        << bytes;
+    return bytes;
   }
-}
+};
 
-using Receive = void (*)(const std::uint8_t*, std::size_t);
-#define DVPF_RECEIVE(T) &receive<msg::T>,
-const Receive kReceive[] = {DVPF_MSG_TOPIC_TYPES(DVPF_RECEIVE)};
-#undef DVPF_RECEIVE
-constexpr std::size_t kTypes = sizeof(kReceive) / sizeof(kReceive[0]);
+using Target = dvpf::testing::MsgFuzzTarget<CycloneWire>;
 
 }  // namespace
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  if (const char* dir = std::getenv("DVPF_FUZZ_WRITE_SEEDS")) {
-    std::filesystem::create_directories(dir);
-    int i = 0;
-#define DVPF_SEED(T) write_seed<msg::T>(dir, i++);
-    DVPF_MSG_TOPIC_TYPES(DVPF_SEED)
-#undef DVPF_SEED
-    std::exit(0);
-  }
-  return 0;
-}
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return Target::initialize(); }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size < 1) return 0;
-  kReceive[data[0] % kTypes](data + 1, size - 1);
-  return 0;
+  return Target::test_one_input(data, size);
 }
