@@ -10,18 +10,18 @@ find_package(dvpf_cmake REQUIRED)
 find_package(dvpf_transport REQUIRED)
 find_package(dvpf_transport_dds REQUIRED)
 find_package(dvpf_testing REQUIRED)
+# Every integration test uses the test support (node processes, waits, message generators).
+link_libraries(dvpf_testing::dvpf_testing)
 
 include(CTest)
 if(BUILD_TESTING)
   dvpf_add_gtest(dvpf_cross_vendor_test
     SOURCES cross_vendor/cross_vendor_test.cpp
-    LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport
-      dvpf_testing::dvpf_testing)
+    LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport)
   # Raw samples and discovery across vendors.
   dvpf_add_gtest(dvpf_raw_transport_test
     SOURCES cross_vendor/raw_test.cpp
-    LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport
-      dvpf_testing::dvpf_testing)
+    LIBS dvpf_transport_dds::dvpf_transport_dds dvpf_transport::dvpf_transport)
   find_package(dvpf_vehicle_link QUIET)
   # Vehicle link node over DDS.
   if(dvpf_vehicle_link_FOUND)

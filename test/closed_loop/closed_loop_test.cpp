@@ -16,11 +16,11 @@
 
 #include <gtest/gtest.h>
 
-#include "../common/node_process.hpp"
 #include "dvpf/core/path_metrics.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/latency/latency.hpp"
 #include "dvpf/planner/circle_expert.hpp"
+#include "dvpf/testing/node_process.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"

@@ -19,7 +19,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../common/node_process.hpp"
+#include "dvpf/testing/node_process.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"

@@ -32,8 +32,8 @@
 
 #include <gtest/gtest.h>
 
-#include "../common/node_process.hpp"
 #include "dvpf/msg/cdr.hpp"
+#include "dvpf/testing/node_process.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/raw.hpp"

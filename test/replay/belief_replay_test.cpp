@@ -50,13 +50,13 @@
 
 #include <gtest/gtest.h>
 
-#include "../common/node_process.hpp"
 #include "dvpf/bag/bag_reader.hpp"
 #include "dvpf/core/belief_tracker.hpp"
 #include "dvpf/core/nominal_model.hpp"
 #include "dvpf/io/config.hpp"
 #include "dvpf/msg/cdr.hpp"
 #include "dvpf/msg_codec/conversions.hpp"
+#include "dvpf/testing/node_process.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/topics.hpp"

@@ -25,7 +25,7 @@
 #include <gtest/gtest.h>
 
 #include "../common/netns.hpp"
-#include "../common/node_process.hpp"
+#include "dvpf/testing/node_process.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 
@@ -357,8 +357,8 @@ TEST_P(TwoHostTest, PlannerOnTheGroundCutHoldsThenLandsAndStaleCommandsAreRefuse
   NodeProcess& drone = *procs_.back();
   NodeProcess& ground = start_ground_launch(dir_ / "ground_planner.yaml");
   NodeProcess& status = start_drone_topic(
-      "drone_status", {"echo", "dvpf/vehicle/status", "--type", "dvpf_msgs::VehicleStatus",
-                       "--csv", "--field", "header.stamp_ns", "mode"});
+      "drone_status", {"echo", "dvpf/vehicle/status", "--type", "dvpf_msgs::VehicleStatus", "--csv",
+                       "--field", "header.stamp_ns", "mode"});
   constexpr int kFlying = 2, kHold = 3, kLanding = 4, kLanded = 5;
   // The ground's planner flies the vehicle (its commands cross the link).
   ASSERT_TRUE(wait_until(

@@ -35,9 +35,10 @@
 #include "dvpf/bag/recorder.hpp"
 #include "dvpf/bag/type_registry.hpp"
 #include "dvpf/msg/cdr.hpp"
-#include "dvpf/testing/messages.hpp"
-#include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/node/node_clock.hpp"
+#include "dvpf/testing/messages.hpp"
+#include "dvpf/testing/node_process.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -48,17 +49,10 @@ namespace {
 namespace fs = std::filesystem;
 namespace tr = dvpf::transport;
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
+using testing::Clock;
 
-/// Polls `pred` every 5 ms until it holds or `timeout` passes.
-bool wait_until(const std::function<bool()>& pred, Clock::duration timeout) {
-  const auto deadline = Clock::now() + timeout;
-  while (!pred()) {
-    if (Clock::now() >= deadline) return pred();
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
+using testing::NodeProcess;
+using testing::wait_until;
 
 /// Collects the raw samples of one reader as they arrive.
 class Collector {
@@ -655,59 +649,6 @@ TEST_F(PlayTest, CommandLinePlaysSelectedTopicsRemapped) {
 
 // ---------------------------------------------------------------- kill -9 drill
 
-/// The dvpf_bag executable as a child process (stdout + stderr to `log`).
-class Child {
- public:
-  Child(const std::vector<std::string>& args, const fs::path& log) : log_(log) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(fd, 1);
-      dup2(fd, 2);
-      std::vector<char*> argv;
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0 && !done_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  /// Sends `sig` and waits; the exit status (128 + signal when killed by one), -1 on timeout.
-  int stop(int sig, Clock::duration timeout) {
-    kill(pid_, sig);
-    int status = 0;
-    const bool ok = wait_until(
-        [&] {
-          if (done_) return true;
-          if (waitpid(pid_, &status, WNOHANG) == pid_) {
-            done_ = true;
-            status_ = status;
-          }
-          return done_;
-        },
-        timeout);
-    if (!ok) return -1;
-    return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
-  }
-  std::string log() const {
-    std::ifstream in(log_);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-
- private:
-  fs::path log_;
-  pid_t pid_ = -1;
-  bool done_ = false;
-  int status_ = 0;
-};
-
 class KillDrillTest : public ::testing::Test {
  protected:
   tr::DomainLease lease_;
@@ -722,9 +663,10 @@ TEST_F(KillDrillTest, KilledRecorderLosesAtMost100Ms) {
   const fs::path dir = root / "flight";
   auto src = tr::make_participant({tr::Vendor::kFastDds, lease_.id(), "vehicle"});
   auto pub = src->create_publisher<msg::PoseStamped>("dvpf/it/pose", tr::Qos::status(10));
-  Child rec({DVPF_BAG_EXE, "record", "-o", dir.string(), "dvpf/it/pose", "--dds", "cyclonedds",
-             "--domain-id", lease_.id_string()},
-            root / "record.log");
+  NodeProcess rec("recorder",
+                  {DVPF_BAG_EXE, "record", "-o", dir.string(), "dvpf/it/pose", "--dds",
+                   "cyclonedds", "--domain-id", lease_.id_string()},
+                  root / "record.log");
   ASSERT_TRUE(wait_until([&] { return pub->matched_subscribers() >= 1; }, 30s)) << rec.log();
   int sent = 0;
   auto next = Clock::now();
@@ -742,7 +684,7 @@ TEST_F(KillDrillTest, KilledRecorderLosesAtMost100Ms) {
   };
   publish_for(2s);
   const int sent_before_kill = sent;
-  EXPECT_EQ(rec.stop(SIGKILL, 10s), 128 + SIGKILL);
+  EXPECT_EQ(rec.stop(10s, SIGKILL), 128 + SIGKILL);
   publish_for(200ms);  // the stream goes on; nobody records it
   // The bag opens (metadata.yaml was written when recording began) ...
   {
@@ -775,7 +717,8 @@ TEST_F(KillDrillTest, KilledRecorderLosesAtMost100Ms) {
   // killed recorder may still count as matched until its lease expires.)
   const fs::path dir2 = root / "clean";
   auto pub2 = src->create_publisher<msg::PoseStamped>("dvpf/it/pose2", tr::Qos::status(10));
-  Child rec2(
+  NodeProcess rec2(
+      "recorder",
       {DVPF_BAG_EXE, "record", "-o", dir2.string(), "--all", "--domain-id", lease_.id_string()},
       root / "record2.log");
   ASSERT_TRUE(wait_until([&] { return pub2->matched_subscribers() >= 1; }, 30s)) << rec2.log();
@@ -783,7 +726,7 @@ TEST_F(KillDrillTest, KilledRecorderLosesAtMost100Ms) {
     pub2->publish(msg::testing::random_message<msg::PoseStamped>(static_cast<std::uint64_t>(i)));
     std::this_thread::sleep_for(10ms);  // a 100 Hz stream
   }
-  EXPECT_EQ(rec2.stop(SIGINT, 20s), 0) << rec2.log();
+  EXPECT_EQ(rec2.stop(20s, SIGINT), 0) << rec2.log();
   BagReader r2(dir2);
   EXPECT_EQ(r2.metadata().message_count, 30U) << rec2.log();
   EXPECT_EQ(r2.count_messages()["dvpf/it/pose2"], 30U);
@@ -812,9 +755,10 @@ TEST_F(KillDrillTest, FullDiskStopsRecordingAndKeepsTheBagReadable) {
   const fs::path dir = disk / "flight";
   auto src = tr::make_participant({tr::Vendor::kCycloneDds, lease_.id(), "camera"});
   auto pub = src->create_publisher<msg::PointCloud>("dvpf/it/cloud", tr::Qos::status(10));
-  Child rec({DVPF_BAG_EXE, "record", "-o", dir.string(), "dvpf/it/cloud", "--dds", "cyclonedds",
-             "--domain-id", lease_.id_string()},
-            root / "record.log");
+  NodeProcess rec("recorder",
+                  {DVPF_BAG_EXE, "record", "-o", dir.string(), "dvpf/it/cloud", "--dds",
+                   "cyclonedds", "--domain-id", lease_.id_string()},
+                  root / "record.log");
   ASSERT_TRUE(wait_until([&] { return pub->matched_subscribers() >= 1; }, 30s)) << rec.log();
   std::atomic<bool> stop{false};
   std::atomic<int> sent{0};
@@ -830,7 +774,7 @@ TEST_F(KillDrillTest, FullDiskStopsRecordingAndKeepsTheBagReadable) {
     }
   });
   // Signal 0: only waits for the recorder to stop by itself.
-  const int status = rec.stop(0, 60s);
+  const int status = rec.stop(60s, 0);
   stop.store(true);
   publisher.join();
   EXPECT_EQ(status, 1) << rec.log();

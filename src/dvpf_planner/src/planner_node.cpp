@@ -183,7 +183,7 @@ void PlannerNode::on_belief(const msg::SparseBelief& m) {
     if (throttled(m.header.stamp_ns)) return;
     v = planner_.decide_belief(m.header.stamp_ns, m);
     const core::State4 mean(m.mean_x_m, m.mean_y_m, m.mean_z_m, m.mean_yaw_rad);
-    decide(m.header.stamp_ns, mean, v);
+    record_decision(m.header.stamp_ns, mean, v);
   }
   if (v) publish_command(m.header.stamp_ns, *v);
 }
@@ -196,7 +196,7 @@ void PlannerNode::on_pose(const msg::PoseStamped& m) {
     if (throttled(m.header.stamp_ns)) return;
     const core::State4 s = msg_codec::to_state(m);
     v = planner_.decide_state(m.header.stamp_ns, s);
-    decide(m.header.stamp_ns, s, v);
+    record_decision(m.header.stamp_ns, s, v);
   }
   if (v) publish_command(m.header.stamp_ns, *v);
 }
@@ -216,8 +216,8 @@ void PlannerNode::publish_command(std::int64_t stamp_ns, const core::Velocity4& 
 }
 
 // Under mutex_: bookkeeping of one decision (rate limit, demonstration row).
-void PlannerNode::decide(std::int64_t t_ns, const core::State4& observed,
-                         const std::optional<core::Velocity4>& command) {
+void PlannerNode::record_decision(std::int64_t t_ns, const core::State4& observed,
+                                  const std::optional<core::Velocity4>& command) {
   if (!command) return;
   last_command_ns_ = t_ns;
   if (recorder_ && !(planner_.last_expert_command() && planner_.last_expert_command()->done)) {

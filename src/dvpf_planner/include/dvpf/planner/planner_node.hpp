@@ -67,8 +67,9 @@ class PlannerNode {
 
  private:
   void publish_command(std::int64_t stamp_ns, const core::Velocity4& v);
-  void decide(std::int64_t t_ns, const core::State4& observed,
-              const std::optional<core::Velocity4>& command);
+  // The bookkeeping of a decision the planner made (rate limit, demonstration row); no command.
+  void record_decision(std::int64_t t_ns, const core::State4& observed,
+                       const std::optional<core::Velocity4>& command);
   bool throttled(std::int64_t t_ns);
 
   PlannerParams params_;

@@ -1,6 +1,5 @@
-// Test helpers for integration tests that run DVPF nodes as child processes: a node process
-// with its own log file, the group of a test's nodes, and condition waits with timeouts (never
-// bare sleeps).
+// Tests that run DVPF executables as child processes: a process with its own log file, and the
+// group of a test's nodes.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -23,19 +22,9 @@
 #include <thread>
 #include <vector>
 
+#include "dvpf/testing/wait.hpp"
+
 namespace dvpf::testing {
-
-using Clock = std::chrono::steady_clock;
-
-/// Polls `pred` every 5 ms until it holds or `timeout` passes; returns its last value.
-inline bool wait_until(const std::function<bool()>& pred, Clock::duration timeout) {
-  const auto deadline = Clock::now() + timeout;
-  while (!pred()) {
-    if (Clock::now() >= deadline) return pred();
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
 
 /// A node executable as a child process; stdout and stderr go to `log`. Killed (SIGKILL) by
 /// the destructor if still running.
