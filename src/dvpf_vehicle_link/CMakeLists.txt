@@ -14,10 +14,13 @@ dvpf_find_package(yaml-cpp)
 # The run-time vendor factory (Cyclone DDS, Fast DDS, in-process).
 dvpf_find_package(dvpf_transport_dds)
 
-# Pure logic: the command watchdog / failsafe, the geofence and the operator gate. No
-# middleware, no clock (the gate uses the neutral message enums of dvpf_transport's headers).
+# Pure logic: the command watchdog / failsafe, the geofence, the operator gate, the status
+# mode, the heartbeat health, the real-time pacing and the latency histogram. No middleware,
+# no clock (time is an argument; the gate and the mode use the message enums of
+# dvpf_transport's headers).
 dvpf_add_library(dvpf_vehicle_link_logic EXPORT_NAME logic
-  SOURCES src/command_watchdog.cpp src/geofence.cpp src/operator_gate.cpp
+  SOURCES src/command_watchdog.cpp src/geofence.cpp src/operator_gate.cpp src/status_mode.cpp
+          src/heartbeat_health.cpp src/realtime_pacer.cpp src/latency_histogram.cpp
   PUBLIC dvpf_transport::dvpf_transport)
 
 # Vehicle backend interface + simulator backend. No middleware.
@@ -27,7 +30,8 @@ dvpf_add_library(dvpf_vehicle_link_backend EXPORT_NAME backend SOURCES src/sim_b
 # The node: params, transport, watchdog and backend together.
 dvpf_add_library(dvpf_vehicle_link_node EXPORT_NAME node
   SOURCES src/params.cpp src/vehicle_link_node.cpp
-  PUBLIC dvpf_vehicle_link_backend dvpf_transport::dvpf_transport Threads::Threads
+  PUBLIC dvpf_vehicle_link_backend dvpf_node::dvpf_node dvpf_transport::dvpf_transport
+         Threads::Threads
   PRIVATE dvpf_io::dvpf_io yaml-cpp)
 
 dvpf_add_executable(dvpf_vehicle_link SOURCES src/main.cpp DT_RPATH
@@ -40,6 +44,8 @@ include(CTest)
 if(BUILD_TESTING)
   dvpf_add_gtest(dvpf_vehicle_link_watchdog_test
     SOURCES test/command_watchdog_test.cpp test/geofence_test.cpp test/operator_gate_test.cpp
+            test/status_mode_test.cpp test/heartbeat_health_test.cpp test/realtime_pacer_test.cpp
+            test/latency_histogram_test.cpp
     LIBS dvpf_vehicle_link_logic)
   dvpf_add_gtest(dvpf_vehicle_link_backend_test SOURCES test/sim_backend_test.cpp
     LIBS dvpf_vehicle_link_backend)

@@ -205,6 +205,28 @@ HeartbeatPublisher::HeartbeatPublisher(transport::Participant& participant, std:
   thread_ = std::thread([this, period] { run(period); });
 }
 
+HeartbeatPublisher::HeartbeatPublisher(transport::Participant& participant, std::string node_name,
+                                       Driven)
+    : node_name_(std::move(node_name)), clock_(&NodeClock::system()) {
+  pub_ = participant.create_publisher<msg::Heartbeat>(topics::kHeartbeat, topics::heartbeat_qos());
+}
+
+bool HeartbeatPublisher::beat(std::int64_t stamp_ns, msg::Health health, std::string detail) {
+  return publish(stamp_ns, health, std::move(detail));
+}
+
+bool HeartbeatPublisher::publish(std::int64_t stamp_ns, msg::Health health, std::string detail) {
+  msg::Heartbeat hb;
+  hb.header.stamp_ns = stamp_ns;
+  hb.node_name = node_name_;
+  hb.counter = counter_.load() + 1;
+  hb.health = static_cast<std::uint8_t>(health);
+  hb.detail = std::move(detail);
+  if (!pub_->publish(hb)) return false;
+  counter_.store(hb.counter);
+  return true;
+}
+
 HeartbeatPublisher::~HeartbeatPublisher() {
   {
     std::lock_guard lock(mutex_);
@@ -219,19 +241,14 @@ void HeartbeatPublisher::run(std::chrono::nanoseconds period) {
   std::unique_lock lock(mutex_);
   while (!stop_) {
     lock.unlock();
-    msg::Heartbeat hb;
-    hb.header.stamp_ns = clock_->now_ns();
-    hb.node_name = node_name_;
-    hb.counter = counter_.load() + 1;
+    const std::int64_t stamp_ns = clock_->now_ns();
+    std::pair<msg::Health, std::string> h{msg::Health::kOk, std::string()};
     try {
-      auto [health, detail] = health_ ? health_() : std::pair{msg::Health::kOk, std::string()};
-      hb.health = static_cast<std::uint8_t>(health);
-      hb.detail = std::move(detail);
+      if (health_) h = health_();
     } catch (const std::exception& e) {
-      hb.health = static_cast<std::uint8_t>(msg::Health::kError);
-      hb.detail = std::string("health check threw: ") + e.what();
+      h = {msg::Health::kError, std::string("health check threw: ") + e.what()};
     }
-    if (pub_->publish(hb)) counter_.store(hb.counter);
+    publish(stamp_ns, h.first, std::move(h.second));
     next += period;
     lock.lock();
     cv_.wait_until(lock, next, [this] { return stop_; });

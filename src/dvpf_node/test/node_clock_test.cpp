@@ -20,6 +20,7 @@ using namespace std::chrono_literals;
 // In-process buses are per process and domain: ids of this file only.
 constexpr int kDomainSimTime = 71;
 constexpr int kDomainHeartbeat = 72;
+constexpr int kDomainDrivenHeartbeat = 73;
 
 // Tests that the default clock is the system clock and has always started.
 TEST(NodeClockTest, SystemClockReadsTheSystemTime) {
@@ -72,6 +73,32 @@ TEST(NodeClockTest, HeartbeatsAreStampedWithSimTime) {
   ASSERT_TRUE(m.has_value());
   EXPECT_EQ(m->header.stamp_ns, 7'000'000'123);
   EXPECT_EQ(m->node_name, "clocked");
+}
+
+// Tests that a driven heartbeat publisher beats only when told, with the given stamp, health
+// and detail, and counts its beats from 1 as the threaded one does.
+TEST(NodeClockTest, DrivenHeartbeatBeatsWhenToldWithTheGivenStamp) {
+  auto a = transport::make_inprocess_participant(kDomainDrivenHeartbeat);
+  auto b = transport::make_inprocess_participant(kDomainDrivenHeartbeat);
+  auto sub = a->create_subscriber<msg::Heartbeat>(topics::kHeartbeat, topics::heartbeat_qos());
+  HeartbeatPublisher hb(*b, "driven", HeartbeatPublisher::Driven{});
+  EXPECT_FALSE(sub->wait_take(200ms).has_value());  // no thread: nothing without beat()
+  EXPECT_EQ(hb.published(), 0U);
+  ASSERT_TRUE(hb.beat(42, msg::Health::kWarn, "first"));
+  ASSERT_TRUE(hb.beat(7, msg::Health::kError, "second"));  // the owner's time, not a clock
+  const auto m1 = sub->wait_take(5s);
+  const auto m2 = sub->wait_take(5s);
+  ASSERT_TRUE(m1.has_value());
+  ASSERT_TRUE(m2.has_value());
+  EXPECT_EQ(m1->header.stamp_ns, 42);
+  EXPECT_EQ(m1->node_name, "driven");
+  EXPECT_EQ(m1->counter, 1U);
+  EXPECT_EQ(m1->health, static_cast<std::uint8_t>(msg::Health::kWarn));
+  EXPECT_EQ(m1->detail, "first");
+  EXPECT_EQ(m2->header.stamp_ns, 7);
+  EXPECT_EQ(m2->counter, 2U);
+  EXPECT_EQ(m2->health, static_cast<std::uint8_t>(msg::Health::kError));
+  EXPECT_EQ(hb.published(), 2U);
 }
 
 /// Sets an environment variable for the scope (unset: nullptr), restoring it after.

@@ -1,6 +1,7 @@
 # Default parameters of dvpf_vehicle_link (every key optional; see params.hpp).
 node_name: vehicle_link
 frame_id: world
+heartbeat_hz: 1.0         # of simulated time; 0 = off
 world_file: ""            # dvpf_sim world YAML, relative to this file; "" = empty arena
 seed: 1
 initial_pose: {x_m: 0.0, y_m: 0.0, z_m: 1.0, yaw_rad: 0.0}
@@ -9,7 +10,6 @@ time_scale: 1.0           # simulated seconds per wall second
 step_period_s: 0.002      # vehicle thread period (wall)
 rates:
   status_hz: 10.0
-  heartbeat_hz: 1.0
   camera_hz: 0.0          # 0 = camera off; 2-10 Hz for perception
 limits:
   max_speed_xy_mps: 2.0

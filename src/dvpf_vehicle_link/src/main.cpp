@@ -1,26 +1,25 @@
 // dvpf_vehicle_link: the simulator behind DDS topics (see vehicle_link_node.hpp, topics.hpp).
+#include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cstdlib>
-#include <exception>
 #include <iostream>
+#include <memory>
 #include <string>
-#include <thread>
 #include <utility>
-#include <vector>
 
-#include "dvpf/io/args.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
+#include "dvpf/node/node_support.hpp"
 #include "dvpf/sim/world_io.hpp"
 #include "dvpf/transport/factory.hpp"
-#include "dvpf/transport/options.hpp"
+#include "dvpf/transport/topics.hpp"
 #include "dvpf/vehicle_link/params.hpp"
 #include "dvpf/vehicle_link/sim_backend.hpp"
 #include "dvpf/vehicle_link/vehicle_link_node.hpp"
 
 namespace vl = dvpf::vehicle_link;
 namespace io = dvpf::io;
+namespace node = dvpf::node;
 
 namespace {
 
@@ -43,54 +42,25 @@ vl::SimBackendConfig backend_config(const vl::VehicleLinkParams& p) {
   return c;
 }
 
-int run(int argc, char** argv) {
-  std::string params_file;
-  std::string dds;
-  int domain_id = -1;
-  bool print_params = false;
-  io::ArgParser parser(
-      "dvpf_vehicle_link",
-      "Runs the quadrotor simulator in (scaled) real time behind DDS topics: publishes the pose "
-      "(100 Hz), vehicle status, heartbeat and camera clouds; takes velocity commands through a "
-      "watchdog that holds position when commands stop and lands after a timeout.");
-  parser.option("--params", "FILE.yaml", "parameter file (see config/vehicle_link.yaml)",
-                &params_file);
-  parser.option("--dds", "VENDOR",
-                "cyclonedds | fastdds | inprocess (default: env DVPF_DDS, "
-                "then the params file, then cyclonedds)",
-                &dds);
-  parser.option("--domain-id", "N",
-                "DDS domain id (default: env DVPF_DOMAIN_ID, then the "
-                "params file, then 0)",
-                &domain_id);
-  parser.flag("--print-params", "print the effective parameters as YAML and exit", &print_params);
-  io::add_log_level_option(parser);
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (!parser.parse(args)) {
-    std::cout << parser.help();
-    return 0;
-  }
-
+int run(const node::NodeCommandLine& cl) {
   vl::VehicleLinkParams params;
-  if (!params_file.empty()) params = vl::load_params(params_file);
+  if (!cl.params_file.empty()) params = vl::load_params(cl.params_file);
   // The deployment's fence (dvpf_launch sets it from the deployment file) wins over the file.
   if (const char* fence = std::getenv("DVPF_GEOFENCE"); fence != nullptr && *fence != '\0') {
     vl::apply_geofence_box(fence, "DVPF_GEOFENCE", params);
   }
-  dvpf::transport::ParticipantOptions defaults;
-  defaults.vendor = dvpf::transport::parse_vendor(params.vendor);
-  defaults.domain_id = params.domain_id;
-  defaults.name = params.node_name;
-  const dvpf::transport::ParticipantOptions popts =
-      dvpf::transport::participant_options_from(argc, argv, defaults);
-  params.vendor = dvpf::transport::to_string(popts.vendor);
-  params.domain_id = popts.domain_id;
-  if (print_params) {
+  const dvpf::transport::ParticipantOptions popts = cl.participant_options(params.common);
+  if (params.common.use_sim_time) {
+    throw node::ParamsError(std::string("--use-sim-time / DVPF_USE_SIM_TIME: the vehicle link is "
+                                        "a time source (its stamps are its backend's time); it "
+                                        "cannot follow ") +
+                            dvpf::topics::kClock);
+  }
+  if (cl.print_params) {
     std::cout << vl::to_yaml(params);
     return 0;
   }
 
-  io::install_stop_handlers();
   vl::SimBackendConfig config = backend_config(params);
   if (params.geofence_from_arena) {  // no box given: the simulated world's arena
     const dvpf::sim::ArenaBounds& a = config.simulator.world.arena;
@@ -98,24 +68,19 @@ int run(int argc, char** argv) {
     params.geofence.max_m = {a.max_m.x(), a.max_m.y(), a.max_m.z()};
   }
   auto participant = dvpf::transport::make_participant(popts);
-  vl::VehicleLinkNode node(params, std::make_unique<vl::SimBackend>(std::move(config)),
+  vl::VehicleLinkNode link(params, std::make_unique<vl::SimBackend>(std::move(config)),
                            *participant);
-  node.start(/*wall_clock_stamps=*/true);
+  link.start(vl::StampClock::kSystemAtStart);
   io::log_info("running (time scale ", params.time_scale, ", step ", params.step_period_s * 1e3,
                " ms, camera ", params.camera_rate_hz, " Hz); Ctrl-C to stop");
-  auto next_report = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!io::stop_requested()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    if (std::chrono::steady_clock::now() >= next_report) {
-      next_report += std::chrono::seconds(10);
-      const vl::NodeStats s = node.stats();
-      io::log_debug("sim ", s.sim_time_ns * 1e-9, " s, rtf ", s.real_time_factor, ", poses ",
-                    s.poses_published, ", commands ", s.commands_accepted, "/", s.commands_received,
-                    ", failsafe ", vl::to_string(s.failsafe));
-    }
-  }
-  node.stop();
-  const vl::NodeStats s = node.stats();
+  node::wait_for_stop(std::chrono::seconds(10), [&] {
+    const vl::NodeStats s = link.stats();
+    io::log_debug("sim ", s.sim_time_ns * 1e-9, " s, rtf ", s.real_time_factor, ", poses ",
+                  s.poses_published, ", commands ", s.commands_accepted, "/", s.commands_received,
+                  ", failsafe ", vl::to_string(s.failsafe));
+  });
+  link.stop();
+  const vl::NodeStats s = link.stats();
   if (s.command_apply_samples > 0) {
     io::log_info("command arrival -> backend: median ", s.command_apply_median_us, " us, p99 ",
                  s.command_apply_p99_us, " us over ", s.command_apply_samples,
@@ -129,25 +94,22 @@ int run(int argc, char** argv) {
                s.statuses_published, ", clouds ", s.clouds_published, " (", s.clouds_skipped,
                " skipped), commands ", s.commands_accepted, " accepted (", s.commands_saturated,
                " saturated) / ", s.commands_rejected, " rejected / ", s.commands_stale, " stale / ",
-               s.commands_ignored,
-               " ignored / ", s.commands_dropped, " dropped, geofence events ", s.geofence_events,
-               " (", s.geofence_limited_steps, " steps limited, ", s.geofence_breaches,
-               " breaches), failsafe events ", s.failsafe_events, ", command deadlines missed ",
-               s.command_deadlines_missed, ", publish failures ", s.publish_failures,
-               ", backend errors ", s.backend_errors);
+               s.commands_ignored, " ignored / ", s.commands_dropped, " dropped, geofence events ",
+               s.geofence_events, " (", s.geofence_limited_steps, " steps limited, ",
+               s.geofence_breaches, " breaches), failsafe events ", s.failsafe_events,
+               ", command deadlines missed ", s.command_deadlines_missed, ", publish failures ",
+               s.publish_failures, ", backend errors ", s.backend_errors);
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const io::UsageError& e) {
-    std::cerr << "dvpf_vehicle_link: " << e.what() << "\nTry 'dvpf_vehicle_link --help'.\n";
-    return 2;
-  } catch (const std::exception& e) {
-    io::log_error("dvpf_vehicle_link: ", e.what());
-    return 1;
-  }
+  return node::node_main(
+      "dvpf_vehicle_link",
+      "Runs the quadrotor simulator in (scaled) real time behind DDS topics: publishes the pose "
+      "(100 Hz), vehicle status, heartbeat and camera clouds; takes velocity commands through a "
+      "watchdog that holds position when commands stop and lands after a timeout. It is a time "
+      "source: --use-sim-time is refused.",
+      argc, argv, run);
 }

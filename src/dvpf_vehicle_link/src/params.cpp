@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cmath>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -10,6 +9,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "dvpf/io/yaml_reader.hpp"
+#include "dvpf/node/node_support.hpp"
+#include "dvpf/transport/topics.hpp"
 
 namespace dvpf::vehicle_link {
 namespace {
@@ -70,13 +71,17 @@ void VehicleLinkParams::validate() const {
           "in [0.0001, 0.05]");
   require(status_rate_hz >= 0.0 && status_rate_hz <= 1000.0, "rates.status_hz", status_rate_hz,
           "in [0, 1000]");
-  require(heartbeat_rate_hz >= 0.0 && heartbeat_rate_hz <= 100.0, "rates.heartbeat_hz",
-          heartbeat_rate_hz, "in [0, 100]");
   require(camera_rate_hz >= 0.0 && camera_rate_hz <= 60.0, "rates.camera_hz", camera_rate_hz,
           "in [0, 60]");
-  require(domain_id >= 0 && domain_id <= 232, "dds.domain_id", domain_id, "in [0, 232]");
   require(max_command_age_s >= 0.0 && max_command_age_s <= 60.0, "failsafe.max_command_age_s",
           max_command_age_s, "in [0, 60]");
+  common.validate();
+  if (common.use_sim_time) {
+    throw std::invalid_argument(
+        "use_sim_time: must be false: the vehicle link is a time source (its stamps are its "
+        "backend's time), it cannot follow " +
+        std::string(topics::kClock));
+  }
   watchdog.validate();
   geofence.validate();
   operator_commands.validate();
@@ -89,18 +94,15 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
   Reader r(source);
   const YAML::Node root = r.load(std::string(yaml));
   if (root.IsNull()) return p;  // empty file: defaults
-  r.check_keys(root, "",
-               {"node_name", "frame_id", "world_file", "seed", "initial_pose", "start",
-                "time_scale", "step_period_s", "rates", "limits", "failsafe", "geofence",
-                "operator", "mocap", "camera", "dds"});
-  r.get(root, "", "node_name", &p.node_name);
-  r.get(root, "", "frame_id", &p.frame_id);
+  std::set<std::string> keys = node::YamlReader::common_keys();
+  keys.insert({"world_file", "seed", "initial_pose", "start", "time_scale", "step_period_s",
+               "rates", "limits", "failsafe", "geofence", "operator", "mocap", "camera"});
+  r.check_keys(root, "", keys);
+  node::YamlReader(source).get_common(root, &p.common);
   std::string world;
   if (root["world_file"]) {
     r.get(root, "", "world_file", &world);
-    p.world_file = world.empty()                                ? std::filesystem::path()
-                   : std::filesystem::path(world).is_absolute() ? std::filesystem::path(world)
-                                                                : base_dir / world;
+    p.world_file = node::resolve_path(world, base_dir);
   }
   r.get(root, "", "seed", &p.seed, "an integer");
   if (const YAML::Node n = root["initial_pose"]) {
@@ -126,8 +128,10 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
   r.get(root, "", "step_period_s", &p.step_period_s);
   if (const YAML::Node n = root["rates"]) {
     r.check_keys(n, "rates", {"status_hz", "heartbeat_hz", "camera_hz"});
+    if (n["heartbeat_hz"]) {
+      r.fail("rates.heartbeat_hz", "moved to the top-level key heartbeat_hz (as every node's)");
+    }
     r.get(n, "rates", "status_hz", &p.status_rate_hz);
-    r.get(n, "rates", "heartbeat_hz", &p.heartbeat_rate_hz);
     r.get(n, "rates", "camera_hz", &p.camera_rate_hz);
   }
   if (const YAML::Node n = root["limits"]) {
@@ -192,11 +196,6 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
     r.get(n, "camera", "min_range_m", &p.camera.min_range_m);
     r.get(n, "camera", "max_range_m", &p.camera.max_range_m);
   }
-  if (const YAML::Node n = root["dds"]) {
-    r.check_keys(n, "dds", {"vendor", "domain_id"});
-    r.get(n, "dds", "vendor", &p.vendor);
-    r.get(n, "dds", "domain_id", &p.domain_id);
-  }
   try {
     p.validate();
   } catch (const std::exception& e) {
@@ -243,11 +242,8 @@ void apply_geofence_box(std::string_view text, const std::string& source,
 }
 
 VehicleLinkParams load_params(const std::filesystem::path& path, VehicleLinkParams base) {
-  std::ifstream in(path);
-  if (!in) throw ParamsError(path.string() + ": cannot open the parameter file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_params(text.str(), path.string(), path.parent_path(), std::move(base));
+  return parse_params(node::read_text_file(path), path.string(), path.parent_path(),
+                      std::move(base));
 }
 
 std::string to_yaml(const VehicleLinkParams& p) {
@@ -259,17 +255,14 @@ std::string to_yaml(const VehicleLinkParams& p) {
     s << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
     return s.str();
   };
-  o << "node_name: " << p.node_name << "\n"
-    << "frame_id: " << p.frame_id << "\n"
-    << "world_file: \"" << p.world_file.string() << "\"\n"
+  o << node::common_to_yaml(p.common) << "world_file: \"" << p.world_file.string() << "\"\n"
     << "seed: " << p.seed << "\n"
     << "initial_pose: {x_m: " << p.initial_x_m << ", y_m: " << p.initial_y_m
     << ", z_m: " << p.initial_z_m << ", yaw_rad: " << p.initial_yaw_rad << "}\n"
     << "start: " << start_name(p.start) << "\n"
     << "time_scale: " << p.time_scale << "\n"
     << "step_period_s: " << p.step_period_s << "\n"
-    << "rates: {status_hz: " << p.status_rate_hz << ", heartbeat_hz: " << p.heartbeat_rate_hz
-    << ", camera_hz: " << p.camera_rate_hz << "}\n"
+    << "rates: {status_hz: " << p.status_rate_hz << ", camera_hz: " << p.camera_rate_hz << "}\n"
     << "limits: {max_speed_xy_mps: " << p.watchdog.max_speed_xy_mps
     << ", max_speed_z_mps: " << p.watchdog.max_speed_z_mps
     << ", max_yaw_rate_radps: " << p.watchdog.max_yaw_rate_radps
@@ -302,8 +295,7 @@ std::string to_yaml(const VehicleLinkParams& p) {
     << ", position_m: " << v3(p.camera.p_W_m) << ", target_m: " << v3(p.camera.target_W_m)
     << ", express_in_world: " << (p.camera.express_in_world ? "true" : "false")
     << ", min_range_m: " << p.camera.min_range_m << ", max_range_m: " << p.camera.max_range_m
-    << "}\n"
-    << "dds: {vendor: " << p.vendor << ", domain_id: " << p.domain_id << "}\n";
+    << "}\n";
   return o.str();
 }
 

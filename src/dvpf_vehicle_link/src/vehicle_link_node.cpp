@@ -4,32 +4,24 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
-#include <vector>
 
 #include "dvpf/io/log.hpp"
+#include "dvpf/node/log_throttle.hpp"
 #include "dvpf/transport/topics.hpp"
+#include "dvpf/vehicle_link/realtime_pacer.hpp"
+#include "dvpf/vehicle_link/status_mode.hpp"
 
 namespace dvpf::vehicle_link {
 namespace {
 
-constexpr std::size_t kInboxCapacity = 64;
-constexpr std::int64_t kMaxStepWallNs = 50'000'000;  // 50 ms
+using node::steady_now_ns;
+using node::system_now_ns;
 
-std::int64_t period_ns(double rate_hz) {
+constexpr std::int64_t kMaxStepWallNs = 50'000'000;  // 50 ms of steady time per step at most
+
+// A period of sim time (0: off).
+std::int64_t period_sim_ns(double rate_hz) {
   return rate_hz > 0.0 ? static_cast<std::int64_t>(std::llround(1e9 / rate_hz)) : 0;
-}
-
-std::int64_t steady_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-// The system clock: operator requests are stamped with it by their client.
-std::int64_t system_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
 }
 
 // The gate's parameters, its take-off height kept under the geofence's ceiling (a take-off
@@ -50,31 +42,32 @@ std::string describe(const Command& c) {
   return o.str();
 }
 
-// Rejections (saturations) logged individually before switching to every 100th (1000th).
-constexpr std::uint64_t kRejectionsLoggedInFull = 10;
-constexpr std::uint64_t kSaturationsLoggedInFull = 5;
-// Geofence events logged individually before switching to every 100th.
-constexpr std::uint64_t kFenceEventsLoggedInFull = 10;
+// Lines that can repeat at the loop rate: logged in full, then every n-th (the counters are
+// the watchdog's, the geofence's and the node's).
+constexpr node::LogThrottle kRejectionLog(10, 100);  // rejected and stale commands
+constexpr node::LogThrottle kSaturationLog(5, 1000);
+constexpr node::LogThrottle kFenceEventLog(10, 100);
+constexpr node::LogThrottle kBackendErrorLog(10, 1000);  // a backend failing every step
 
 }  // namespace
 
 VehicleLinkNode::VehicleLinkNode(const VehicleLinkParams& params,
                                  std::unique_ptr<VehicleBackend> backend,
-                                 transport::Participant& participant, std::int64_t stamp_offset_ns)
+                                 transport::Participant& participant,
+                                 std::int64_t stamp_minus_sim_ns)
     : params_(params),
       backend_(std::move(backend)),
-      stamp_offset_ns_(stamp_offset_ns),
+      stamp_minus_sim_ns_(stamp_minus_sim_ns),
       watchdog_(params.watchdog),
       geofence_(params.geofence),
       gate_(gate_params(params)),
-      started_wall_ns_(system_now_ns()),
-      position_m_{std::nan(""), std::nan(""), std::nan("")} {
+      started_system_ns_(system_now_ns()),
+      position_m_{std::nan(""), std::nan(""), std::nan("")},
+      heartbeat_(participant, params.common.node_name, node::HeartbeatPublisher::Driven{}) {
   params_.validate();
   pose_pub_ = participant.create_publisher<msg::PoseStamped>(topics::kPose, topics::pose_qos());
   status_pub_ = participant.create_publisher<msg::VehicleStatus>(topics::kVehicleStatus,
                                                                  topics::status_qos());
-  heartbeat_pub_ =
-      participant.create_publisher<msg::Heartbeat>(topics::kHeartbeat, topics::heartbeat_qos());
   if (params_.camera_rate_hz > 0.0) {
     cloud_pub_ =
         participant.create_publisher<msg::PointCloud>(topics::kCameraCloud, topics::cloud_qos());
@@ -98,8 +91,8 @@ VehicleLinkNode::VehicleLinkNode(const VehicleLinkParams& params,
     case StartMode::kGround:
       break;
   }
-  io::log_info("vehicle link '", params_.node_name, "' on ", participant.vendor(), " domain ",
-               participant.domain_id(), ": pose on ", topics::kPose, ", commands on ",
+  io::log_info("vehicle link '", params_.common.node_name, "' on ", participant.vendor(),
+               " domain ", participant.domain_id(), ": pose on ", topics::kPose, ", commands on ",
                topics::kVelocityCommand, ", failsafe hold after ", params_.watchdog.hold_after_s,
                " s, land after ", params_.watchdog.land_after_s, " s; limits (advertised in ",
                topics::kVehicleStatus, ") xy ", params_.watchdog.max_speed_xy_mps, " m/s, z ",
@@ -134,17 +127,19 @@ bool VehicleLinkNode::serve_operator() {
   while (auto rq = operator_->wait_request(transport::Duration::zero())) {
     const std::string who = rq->operator_name.empty() ? "an operator" : rq->operator_name;
     const std::string what(to_string(static_cast<msg::OperatorCommand>(rq->command)));
-    const std::int64_t now = system_now_ns();
+    // Requests are stamped with the system clock by their client.
+    const std::int64_t now_system_ns = system_now_ns();
+    const std::int64_t stamp_system_ns = rq->header.stamp_ns;
     const auto max_age_ns =
         static_cast<std::int64_t>(std::llround(gate_.params().max_request_age_s * 1e9));
     OperatorDecision d;
-    if (rq->header.stamp_ns < started_wall_ns_ || now - rq->header.stamp_ns > max_age_ns ||
-        rq->header.stamp_ns - now > max_age_ns) {
+    if (stamp_system_ns < started_system_ns_ || now_system_ns - stamp_system_ns > max_age_ns ||
+        stamp_system_ns - now_system_ns > max_age_ns) {
       ++operator_stale_;
       std::ostringstream o;
-      o << "stale request (stamped " << 1e-9 * static_cast<double>(now - rq->header.stamp_ns)
+      o << "stale request (stamped " << 1e-9 * static_cast<double>(now_system_ns - stamp_system_ns)
         << " s ago"
-        << (rq->header.stamp_ns < started_wall_ns_ ? ", before this vehicle link started" : "")
+        << (stamp_system_ns < started_system_ns_ ? ", before this vehicle link started" : "")
         << "; at most " << gate_.params().max_request_age_s << " s): refused";
       d = {false, o.str()};
     } else {
@@ -157,8 +152,8 @@ bool VehicleLinkNode::serve_operator() {
       io::log_warn("operator command '", what, "' from ", who, " refused: ", d.message);
     }
     msg::OperatorReply reply;
-    reply.header.stamp_ns = now;
-    reply.header.frame_id = params_.frame_id;
+    reply.header.stamp_ns = now_system_ns;
+    reply.header.frame_id = params_.common.frame_id;
     reply.accepted = d.accepted;
     reply.message = d.message;
     reply.mode = static_cast<std::uint8_t>(make_status().mode);
@@ -193,9 +188,9 @@ void VehicleLinkNode::backend_error(const char* what, const char* detail) {
     n = ++stats_.backend_errors;
   }
   // A backend that fails every step would flood the log at the loop rate.
-  if (n <= 10 || n % 1000 == 0) {
-    io::log_error(what, detail, " (", n, " backend errors so far",
-                  n == 10 ? "; logging every 1000th from now on)" : ")");
+  if (kBackendErrorLog.logged(n)) {
+    io::log_error(what, detail, " (", n, " backend errors so far", kBackendErrorLog.switch_note(n),
+                  ")");
   }
 }
 
@@ -208,11 +203,10 @@ Command VehicleLinkNode::fenced(const Command& c) {
   const Command out = geofence_.apply(c, position_m_);
   if (geofence_.events() != events) {
     const std::uint64_t n = geofence_.events();
-    if (n <= kFenceEventsLoggedInFull || n % 100 == 0) {
+    if (kFenceEventLog.logged(n)) {
       io::log_warn("geofence: command ", describe(c), " limited to ", describe(out), " at (",
                    position_m_[0], ", ", position_m_[1], ", ", position_m_[2], ") m (", n,
-                   " fence events so far",
-                   n == kFenceEventsLoggedInFull ? "; logging every 100th from now on)" : ")");
+                   " fence events so far", kFenceEventLog.switch_note(n), ")");
     }
   }
   if (geofence_.breaches() != breaches) {
@@ -248,7 +242,7 @@ void VehicleLinkNode::apply(const Setpoint& sp) {
   }
 }
 
-void VehicleLinkNode::advance(std::int64_t dt_ns) {
+void VehicleLinkNode::advance(std::int64_t dt_sim_ns) {
   // 1. Commands -> watchdog (at the current backend time).
   std::deque<Queued> commands;
   std::uint64_t received = 0;
@@ -259,7 +253,7 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
     received = received_;
     dropped = dropped_;
   }
-  const std::int64_t now_ns = backend_->time_ns();
+  const std::int64_t now_sim_ns = backend_->time_ns();
   // 0. Operator requests first: while the operator is in control (and for the commands that
   // arrived before a resume) the planner's commands do not reach the watchdog.
   const OperatorMode mode_before = gate_.mode();
@@ -272,7 +266,9 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
     commands_overridden_ += commands.size();
     commands.clear();
   }
-  std::vector<std::int64_t> accepted_at_ns;
+  // Arrival (steady clock) of each accepted command; the inbox holds at most kInboxCapacity.
+  std::array<std::int64_t, kInboxCapacity> accepted_received_steady_ns{};
+  std::size_t accepted = 0;
   const auto max_age_ns = static_cast<std::int64_t>(std::llround(params_.max_command_age_s * 1e9));
   for (const Queued& q : commands) {
     const Command& c = q.command;
@@ -281,33 +277,30 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
         (last_pose_stamp_ns_ - q.stamp_ns > max_age_ns ||
          q.stamp_ns - last_pose_stamp_ns_ > max_age_ns)) {
       const std::uint64_t n = ++commands_stale_;
-      if (n <= kRejectionsLoggedInFull || n % 100 == 0) {
+      if (kRejectionLog.logged(n)) {
         io::log_warn("refused a stale velocity command ", describe(c), ": stamped ",
                      1e-9 * static_cast<double>(last_pose_stamp_ns_ - q.stamp_ns),
                      " s before the latest pose (at most ", params_.max_command_age_s, " s; ", n,
-                     " stale so far",
-                     n == kRejectionsLoggedInFull ? "; logging every 100th from now on)" : ")");
+                     " stale so far", kRejectionLog.switch_note(n), ")");
       }
       continue;
     }
-    const CommandVerdict v = watchdog_.on_command(c, now_ns);
+    const CommandVerdict v = watchdog_.on_command(c, now_sim_ns);
     if (is_accepted(v)) {
-      accepted_at_ns.push_back(q.received_steady_ns);
+      accepted_received_steady_ns[accepted++] = q.received_steady_ns;
       if (v == CommandVerdict::kSaturated) {
         const std::uint64_t n = watchdog_.saturated_commands();
-        if (n <= kSaturationsLoggedInFull || n % 1000 == 0) {
+        if (kSaturationLog.logged(n)) {
           io::log_warn("saturated velocity command ", describe(c), " to ",
                        describe(CommandWatchdog::saturate(c, params_.watchdog)), " (", n,
-                       " saturated so far",
-                       n == kSaturationsLoggedInFull ? "; logging every 1000th from now on)" : ")");
+                       " saturated so far", kSaturationLog.switch_note(n), ")");
         }
       }
     } else {
       const std::uint64_t n = watchdog_.rejected_commands();
-      if (n <= kRejectionsLoggedInFull || n % 100 == 0) {
+      if (kRejectionLog.logged(n)) {
         io::log_warn("rejected velocity command ", describe(c), ": ", to_string(v), " (", n,
-                     " rejected so far",
-                     n == kRejectionsLoggedInFull ? "; logging every 100th from now on)" : ")");
+                     " rejected so far", kRejectionLog.switch_note(n), ")");
       }
     }
   }
@@ -315,7 +308,7 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
   // 2. Failsafe state machine -> backend.
   const BackendStatus before = backend_->status();
   const std::optional<Setpoint> op = gate_.setpoint(operator_view());
-  const Setpoint sp = op ? *op : watchdog_.update(now_ns, before.landed);
+  const Setpoint sp = op ? *op : watchdog_.update(now_sim_ns, before.landed);
   if (gate_.mode() != mode_before) {
     io::log_info("operator mode: ", to_string(mode_before), " -> ", to_string(gate_.mode()));
   }
@@ -326,25 +319,24 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
     const FailsafeState s = watchdog_.state();
     if (watchdog_.failsafe_active()) {
       io::log_warn("failsafe: ", to_string(s), " (no valid command for ",
-                   watchdog_.command_age_s(now_ns), " s)");
+                   watchdog_.command_age_s(now_sim_ns), " s)");
     } else {
       io::log_info("command watchdog: ", to_string(s));
     }
   }
   apply(sp);
-  if (!accepted_at_ns.empty()) {
-    const std::int64_t applied_ns = steady_now_ns();
+  if (accepted > 0) {
+    const std::int64_t applied_steady_ns = steady_now_ns();
     std::lock_guard lock(stats_mutex_);
-    for (std::int64_t t : accepted_at_ns) {
-      const std::int64_t bin = std::clamp<std::int64_t>((applied_ns - t) / 50'000, 0, kLatencyBins);
-      ++apply_latency_bins_[static_cast<std::size_t>(bin)];
+    for (std::size_t i = 0; i < accepted; ++i) {
+      apply_latency_.add(applied_steady_ns - accepted_received_steady_ns[i]);
     }
   }
 
   // 3. Step the backend.
-  if (dt_ns > 0) {
+  if (dt_sim_ns > 0) {
     try {
-      backend_->step(dt_ns);
+      backend_->step(dt_sim_ns);
     } catch (const std::exception& e) {
       backend_error("backend step failed: ", e.what());
     }
@@ -352,12 +344,14 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
 
   // 4. Publications.
   publish_poses();
-  const std::int64_t t = backend_->time_ns();
-  if (changed || (period_ns(params_.status_rate_hz) > 0 && t >= next_status_ns_)) {
+  const std::int64_t t_sim_ns = backend_->time_ns();
+  if (changed || (period_sim_ns(params_.status_rate_hz) > 0 && t_sim_ns >= next_status_sim_ns_)) {
     publish_status();
   }
-  if (period_ns(params_.heartbeat_rate_hz) > 0 && t >= next_heartbeat_ns_) publish_heartbeat();
-  if (cloud_pub_ && t >= next_cloud_ns_) publish_cloud();
+  if (period_sim_ns(params_.common.heartbeat_hz) > 0 && t_sim_ns >= next_heartbeat_sim_ns_) {
+    publish_heartbeat();
+  }
+  if (cloud_pub_ && t_sim_ns >= next_cloud_sim_ns_) publish_cloud();
 
   const std::uint64_t deadlines = command_sub_->stats().deadline_missed;
   std::lock_guard lock(stats_mutex_);
@@ -379,7 +373,7 @@ void VehicleLinkNode::advance(std::int64_t dt_ns) {
   stats_.commands_overridden = commands_overridden_;
   stats_.commands_stale = commands_stale_;
   stats_.operator_mode = gate_.mode();
-  stats_.sim_time_ns = t;
+  stats_.sim_time_ns = t_sim_ns;
   stats_.failsafe = watchdog_.state();
 }
 
@@ -388,8 +382,8 @@ void VehicleLinkNode::publish_poses() {
   std::uint64_t failed = 0;
   for (const PoseSample& s : backend_->take_pose_samples()) {
     msg::PoseStamped m;
-    m.header.stamp_ns = stamp(s.t_ns);
-    m.header.frame_id = params_.frame_id;
+    m.header.stamp_ns = stamp_of_sim(s.t_ns);
+    m.header.frame_id = params_.common.frame_id;
     m.x_m = s.x_m;
     m.y_m = s.y_m;
     m.z_m = s.z_m;
@@ -408,10 +402,9 @@ void VehicleLinkNode::publish_poses() {
 msg::VehicleStatus VehicleLinkNode::make_status() const {
   const BackendStatus b = backend_->status();
   msg::VehicleStatus m;
-  m.header.stamp_ns = stamp(b.t_ns);
-  m.header.frame_id = params_.frame_id;
+  m.header.stamp_ns = stamp_of_sim(b.t_ns);
+  m.header.frame_id = params_.common.frame_id;
   m.armed = b.armed;
-  m.failsafe_active = watchdog_.failsafe_active();
   m.battery_fraction = std::clamp(b.battery_fraction, 0.0, 1.0);
   m.last_command_age_s = watchdog_.command_age_s(b.t_ns);
   m.rejected_commands = static_cast<std::uint32_t>(
@@ -424,45 +417,17 @@ msg::VehicleStatus VehicleLinkNode::make_status() const {
   m.max_yaw_rate_radps = lim.max_yaw_rate_radps;
   m.max_accel_mps2 = 0.0;  // the link does not limit acceleration (the controller does)
   m.saturation_bound = lim.saturation_bound;
-  msg::VehicleMode mode = msg::VehicleMode::kIdle;
-  if (b.collided) {
-    mode = msg::VehicleMode::kError;
-  } else {
-    switch (watchdog_.state()) {
-      case FailsafeState::kHold:
-        mode = msg::VehicleMode::kHold;
-        break;
-      case FailsafeState::kLanding:
-        mode = msg::VehicleMode::kLanding;
-        break;
-      case FailsafeState::kLanded:
-        mode = b.landed ? msg::VehicleMode::kLanded : msg::VehicleMode::kLanding;
-        break;
-      case FailsafeState::kWaiting:
-      case FailsafeState::kTracking:
-        switch (b.mode) {
-          case BackendMode::kIdle:
-            mode = msg::VehicleMode::kIdle;
-            break;
-          case BackendMode::kTakeoff:
-            mode = msg::VehicleMode::kArmed;
-            break;
-          case BackendMode::kHold:
-            mode = msg::VehicleMode::kHold;
-            break;
-          case BackendMode::kLand:
-            mode = msg::VehicleMode::kLanding;
-            break;
-          case BackendMode::kVelocity:
-            mode = msg::VehicleMode::kFlying;
-            break;
-        }
-        break;
-    }
-  }
-  if (gate_.overriding() && !b.collided) mode = gate_.vehicle_mode();
-  m.mode = static_cast<std::uint8_t>(mode);
-  if (gate_.overriding()) m.failsafe_active = false;  // the operator, not the failsafe, rules
+  ModeInputs mode_in;
+  mode_in.collided = b.collided;
+  mode_in.landed = b.landed;
+  mode_in.backend = b.mode;
+  mode_in.failsafe = watchdog_.state();
+  mode_in.failsafe_active = watchdog_.failsafe_active();
+  mode_in.operator_overriding = gate_.overriding();
+  mode_in.operator_mode = gate_.vehicle_mode();
+  const ReportedMode mode = reported_mode(mode_in);
+  m.mode = static_cast<std::uint8_t>(mode.mode);
+  m.failsafe_active = mode.failsafe_active;
   std::ostringstream text;
   if (gate_.overriding()) {
     text << "OPERATOR " << to_string(gate_.mode());
@@ -483,48 +448,36 @@ msg::VehicleStatus VehicleLinkNode::make_status() const {
 
 void VehicleLinkNode::publish_status() {
   const bool ok = status_pub_->publish(make_status());
-  next_status_ns_ = backend_->time_ns() + period_ns(params_.status_rate_hz);
+  next_status_sim_ns_ = backend_->time_ns() + period_sim_ns(params_.status_rate_hz);
   std::lock_guard lock(stats_mutex_);
   (ok ? stats_.statuses_published : stats_.publish_failures) += 1;
 }
 
 void VehicleLinkNode::publish_heartbeat() {
   const BackendStatus b = backend_->status();
-  msg::Heartbeat m;
-  m.header.stamp_ns = stamp(b.t_ns);
-  m.header.frame_id = params_.frame_id;
-  m.node_name = params_.node_name;
-  m.counter = ++heartbeat_counter_;
   const std::uint64_t rejected = watchdog_.rejected_commands();
-  NodeStats s = stats();
+  const NodeStats s = stats();
   std::ostringstream detail;
   if (gate_.overriding()) detail << "operator " << to_string(gate_.mode()) << ", ";
   detail << "failsafe " << to_string(watchdog_.state()) << ", poses " << s.poses_published
          << ", commands " << s.commands_accepted << " accepted (" << s.commands_saturated
          << " saturated) / " << rejected << " rejected, geofence events " << s.geofence_events
          << " (breaches " << s.geofence_breaches << "), rtf " << s.real_time_factor;
-  msg::Health h = msg::Health::kOk;
-  if (b.collided || s.backend_errors != backend_errors_at_last_heartbeat_) {
-    h = msg::Health::kError;
-  } else if (gate_.mode() == OperatorMode::kEmergencyStop) {
-    h = msg::Health::kError;
-  } else if (watchdog_.failsafe_active() || rejected != rejected_at_last_heartbeat_ ||
-             s.lagging_steps != lagging_at_last_heartbeat_) {
-    h = msg::Health::kWarn;
-  }
-  rejected_at_last_heartbeat_ = rejected;
-  backend_errors_at_last_heartbeat_ = s.backend_errors;
-  lagging_at_last_heartbeat_ = s.lagging_steps;
-  m.health = static_cast<std::uint8_t>(h);
-  m.detail = detail.str();
-  const bool ok = heartbeat_pub_->publish(m);
-  next_heartbeat_ns_ = b.t_ns + period_ns(params_.heartbeat_rate_hz);
+  HealthInputs in;
+  in.collided = b.collided;
+  in.emergency_stop = gate_.mode() == OperatorMode::kEmergencyStop;
+  in.failsafe_active = watchdog_.failsafe_active();
+  in.backend_errors = s.backend_errors;
+  in.rejected_commands = rejected;
+  in.lagging_steps = s.lagging_steps;
+  const bool ok = heartbeat_.beat(stamp_of_sim(b.t_ns), health_.beat(in), detail.str());
+  next_heartbeat_sim_ns_ = b.t_ns + period_sim_ns(params_.common.heartbeat_hz);
   std::lock_guard lock(stats_mutex_);
   (ok ? stats_.heartbeats_published : stats_.publish_failures) += 1;
 }
 
 void VehicleLinkNode::publish_cloud() {
-  next_cloud_ns_ = backend_->time_ns() + period_ns(params_.camera_rate_hz);
+  next_cloud_sim_ns_ = backend_->time_ns() + period_sim_ns(params_.camera_rate_hz);
   CameraWork work;
   try {
     work.job = backend_->camera_job();
@@ -533,7 +486,7 @@ void VehicleLinkNode::publish_cloud() {
     return;
   }
   if (!work.job) return;
-  work.stamp_ns = stamp(backend_->time_ns());
+  work.stamp_ns = stamp_of_sim(backend_->time_ns());
   if (!camera_thread_.joinable()) {
     render_and_publish(work);  // stepped by hand (tests): deterministic, inline
     return;
@@ -552,22 +505,21 @@ void VehicleLinkNode::publish_cloud() {
 }
 
 void VehicleLinkNode::render_and_publish(CameraWork& work) {
-  using Clock = std::chrono::steady_clock;
   bool ok = false;
   double render_ms = 0.0;
   double publish_ms = 0.0;
   try {
-    const auto t0 = Clock::now();
+    const std::int64_t t0_steady_ns = steady_now_ns();
     work.job(camera_frame_);
-    const auto t1 = Clock::now();
+    const std::int64_t t1_steady_ns = steady_now_ns();
     msg::PointCloud m;
     m.header.stamp_ns = work.stamp_ns;
     m.header.frame_id = camera_frame_.frame_id;
     m.xyz_m = camera_frame_.xyz_m;
     m.rgb = camera_frame_.rgb;
     ok = cloud_pub_->publish(m);
-    render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-    publish_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+    render_ms = 1e-6 * static_cast<double>(t1_steady_ns - t0_steady_ns);
+    publish_ms = 1e-6 * static_cast<double>(steady_now_ns() - t1_steady_ns);
   } catch (const std::exception& e) {
     backend_error("camera render failed: ", e.what());
     return;
@@ -595,27 +547,13 @@ void VehicleLinkNode::camera_loop() {
 NodeStats VehicleLinkNode::stats() const {
   std::lock_guard lock(stats_mutex_);
   NodeStats s = stats_;
-  std::uint64_t total = 0;
-  for (std::uint64_t n : apply_latency_bins_) total += n;
-  s.command_apply_samples = total;
-  if (total > 0) {
-    // Upper edge of the bin holding the q-quantile.
-    const auto quantile_us = [&](double q) {
-      const auto rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(total)));
-      std::uint64_t seen = 0;
-      for (std::size_t b = 0; b < apply_latency_bins_.size(); ++b) {
-        seen += apply_latency_bins_[b];
-        if (seen >= std::max<std::uint64_t>(rank, 1)) return 50.0 * static_cast<double>(b + 1);
-      }
-      return 50.0 * static_cast<double>(apply_latency_bins_.size());
-    };
-    s.command_apply_median_us = quantile_us(0.5);
-    s.command_apply_p99_us = quantile_us(0.99);
-  }
+  s.command_apply_samples = apply_latency_.samples();
+  s.command_apply_median_us = apply_latency_.quantile_us(0.5);
+  s.command_apply_p99_us = apply_latency_.quantile_us(0.99);
   return s;
 }
 
-void VehicleLinkNode::start(bool wall_clock_stamps) {
+void VehicleLinkNode::start(StampClock stamps) {
   if (thread_.joinable()) return;
   {
     std::lock_guard lock(run_mutex_);
@@ -628,7 +566,7 @@ void VehicleLinkNode::start(bool wall_clock_stamps) {
     }
     camera_thread_ = std::thread([this] { camera_loop(); });
   }
-  thread_ = std::thread([this, wall_clock_stamps] { run(wall_clock_stamps); });
+  thread_ = std::thread([this, stamps] { run(stamps); });
 }
 
 void VehicleLinkNode::stop() {
@@ -647,59 +585,41 @@ void VehicleLinkNode::stop() {
   if (camera_thread_.joinable()) camera_thread_.join();
 }
 
-void VehicleLinkNode::run(bool wall_clock_stamps) {
-  using Clock = std::chrono::steady_clock;
-  const auto period = std::chrono::nanoseconds(
-      static_cast<std::int64_t>(std::llround(params_.step_period_s * 1e9)));
-  const auto t0 = Clock::now();
-  const std::int64_t sim0 = backend_->time_ns();
-  if (wall_clock_stamps) {
-    // Only this thread reads stamp_offset_ns_ from now on (advance() runs here).
-    stamp_offset_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                           std::chrono::system_clock::now().time_since_epoch())
-                           .count() -
-                       sim0;
+void VehicleLinkNode::run(StampClock stamps) {
+  const auto period_ns = static_cast<std::int64_t>(std::llround(params_.step_period_s * 1e9));
+  const std::int64_t start_sim_ns = backend_->time_ns();
+  RealTimePacer pacer(period_ns, params_.time_scale, kMaxStepWallNs, steady_now_ns());
+  const bool system_stamps = stamps == StampClock::kSystemAtStart;
+  if (system_stamps) {
+    // Only this thread reads stamp_minus_sim_ns_ from now on (advance() runs here).
+    stamp_minus_sim_ns_ = system_now_ns() - start_sim_ns;
   }
-  std::int64_t wall_done_ns = 0;  // wall time already turned into sim time
-  auto next = t0 + period;
   for (;;) {
     {
+      const std::chrono::steady_clock::time_point wake_at{
+          std::chrono::nanoseconds(pacer.next_wake_steady_ns())};
       std::unique_lock lock(run_mutex_);
-      run_cv_.wait_until(lock, next, [this] { return stop_ || command_pending_; });
+      run_cv_.wait_until(lock, wake_at, [this] { return stop_ || command_pending_; });
       if (stop_) break;
       command_pending_ = false;  // woken early by a command: a short step applies it now
     }
-    const auto now = Clock::now();
-    if (now >= next) {
-      next += period;
-      if (now - next > 4 * period) next = now + period;  // do not burst after a stall
-    }
-    const std::int64_t wall_ns =
-        std::chrono::duration_cast<std::chrono::nanoseconds>(now - t0).count();
-    std::int64_t wall_step_ns = wall_ns - wall_done_ns;
-    std::int64_t dropped_ns = 0;  // wall time that does not become sim time (a stall)
-    if (wall_step_ns > kMaxStepWallNs) {
-      dropped_ns = wall_step_ns - kMaxStepWallNs;
-      wall_step_ns = kMaxStepWallNs;
-      // Stamps stay the samples' wall time after a stall (the sim clock fell behind by the
-      // dropped time): receivers that compare stamps with their clock see no phantom age.
-      if (wall_clock_stamps) stamp_offset_ns_ += dropped_ns;
-    }
-    wall_done_ns = wall_ns;
-    const auto dt_ns = static_cast<std::int64_t>(
-        std::llround(static_cast<double>(wall_step_ns) * params_.time_scale));
-    const auto a0 = Clock::now();
-    if (dt_ns > 0) advance(dt_ns);
-    const double step_ms = std::chrono::duration<double, std::milli>(Clock::now() - a0).count();
+    const PacerStep step = pacer.wake(steady_now_ns());
+    // Stamps stay the samples' system time after a stall (the sim clock fell behind by the
+    // dropped time): receivers that compare stamps with their clock see no phantom age.
+    if (system_stamps) stamp_minus_sim_ns_ += step.dropped_wall_ns;
+    const std::int64_t a0_steady_ns = steady_now_ns();
+    if (step.dt_sim_ns > 0) advance(step.dt_sim_ns);
+    const double step_ms = 1e-6 * static_cast<double>(steady_now_ns() - a0_steady_ns);
     std::lock_guard lock(stats_mutex_);
-    stats_.wall_time_ns = wall_ns;
-    stats_.real_time_factor =
-        wall_ns > 0 ? static_cast<double>(backend_->time_ns() - sim0) / static_cast<double>(wall_ns)
-                    : 0.0;
+    stats_.wall_time_ns = step.wall_elapsed_ns;
+    stats_.real_time_factor = step.wall_elapsed_ns > 0
+                                  ? static_cast<double>(backend_->time_ns() - start_sim_ns) /
+                                        static_cast<double>(step.wall_elapsed_ns)
+                                  : 0.0;
     stats_.max_step_wall_ms = std::max(stats_.max_step_wall_ms, step_ms);
-    if (dropped_ns > 0) {
+    if (step.dropped_wall_ns > 0) {
       ++stats_.lagging_steps;
-      stats_.wall_dropped_ns += dropped_ns;
+      stats_.wall_dropped_ns += step.dropped_wall_ns;
     }
   }
 }

@@ -26,6 +26,7 @@ start: takeoff
 failsafe: {hold_after_s: 0.25, land_after_s: 1.5}
 limits: {max_speed_xy_mps: 1.0}
 rates: {camera_hz: 5}
+heartbeat_hz: 4
 dds: {vendor: fastdds, domain_id: 41}
 camera: {position_m: [1, 2, 3]}
 geofence: {min_m: [-1, -1, 0], max_m: [1, 1, 1.5], approach_time_s: 0.25}
@@ -38,8 +39,9 @@ geofence: {min_m: [-1, -1, 0], max_m: [1, 1, 1.5], approach_time_s: 0.25}
   EXPECT_DOUBLE_EQ(p.watchdog.max_speed_xy_mps, 1.0);
   EXPECT_DOUBLE_EQ(p.watchdog.max_speed_z_mps, 1.0);  // default kept
   EXPECT_DOUBLE_EQ(p.camera_rate_hz, 5.0);
-  EXPECT_EQ(p.vendor, "fastdds");
-  EXPECT_EQ(p.domain_id, 41);
+  EXPECT_EQ(p.common.vendor, "fastdds");
+  EXPECT_EQ(p.common.domain_id, 41);
+  EXPECT_DOUBLE_EQ(p.common.heartbeat_hz, 4.0);
   EXPECT_DOUBLE_EQ(p.camera.p_W_m.z(), 3.0);
   EXPECT_FALSE(p.geofence_from_arena);
   EXPECT_TRUE(p.geofence.enabled);
@@ -69,6 +71,10 @@ TEST(ParamsTest, RejectsMistakesNamingTheKey) {
       {"rates: {camera_hz: -1}", "rates.camera_hz = -1"},
       {"rates: 5", "^src: rates: expected a mapping"},
       {"dds: {domain_id: 300}", "dds.domain_id = 300"},
+      {"heartbeat_hz: 500", "^src: heartbeat_hz = 500"},
+      {"rates: {heartbeat_hz: 2}", "^src: rates.heartbeat_hz: moved to the top-level key"},
+      {"use_sim_time: true", "^src: use_sim_time: must be false: the vehicle link is a time"},
+      {"node_name: \"\"", "^src: node_name: must not be empty"},
       {"camera: {position_m: [1, 2]}", "camera.position_m: expected \\[x, y, z\\]"},
       {"time_scale: 0", "time_scale = 0"},
       {"a: [", "^src: YAML syntax error"},

@@ -124,11 +124,19 @@ void wait_for_stop(std::chrono::milliseconds period = std::chrono::milliseconds(
 /// Publishes msg::Heartbeat on topics::kHeartbeat from its own thread at `rate_hz` (0: off;
 /// the period is on the steady clock: liveness is the process's), stamped by `clock` (which
 /// must outlive the publisher). `health` is asked for each beat (health and detail).
+///
+/// Or driven: no thread, the owner calls beat() (a node that is its own time source, as the
+/// vehicle link: it beats at its backend's time, and stepped by hand in its tests).
 class HeartbeatPublisher {
  public:
   using HealthFn = std::function<std::pair<msg::Health, std::string>()>;
   HeartbeatPublisher(transport::Participant& participant, std::string node_name, double rate_hz,
                      HealthFn health, const NodeClock& clock = NodeClock::system());
+  struct Driven {};
+  HeartbeatPublisher(transport::Participant& participant, std::string node_name, Driven);
+  /// Driven: publishes one beat stamped `stamp_ns` now (its counter is the beats published so
+  /// far + 1, as from the thread). True when published. Not thread-safe: one caller.
+  bool beat(std::int64_t stamp_ns, msg::Health health, std::string detail);
   ~HeartbeatPublisher();
   HeartbeatPublisher(const HeartbeatPublisher&) = delete;
   HeartbeatPublisher& operator=(const HeartbeatPublisher&) = delete;
@@ -136,6 +144,7 @@ class HeartbeatPublisher {
 
  private:
   void run(std::chrono::nanoseconds period);
+  bool publish(std::int64_t stamp_ns, msg::Health health, std::string detail);
   std::unique_ptr<transport::Publisher<msg::Heartbeat>> pub_;
   std::string node_name_;
   HealthFn health_;

@@ -1,17 +1,22 @@
 // Parameters of the vehicle link node, read from YAML (`--params FILE.yaml`).
 //
 // Every key is optional (defaults below, also in config/vehicle_link.yaml); unknown keys and
-// values of the wrong type are rejected with the key path named:
+// values of the wrong type are rejected with the key path named. The keys every node has
+// (node::CommonParams) are at the top level, as for every node:
 //
 //   node_name: vehicle_link        # heartbeat node name
 //   frame_id: world                # frame of poses (and of clouds when camera.express_in_world)
+//   heartbeat_hz: 1.0              # of backend (sim) time; 0 = off
+//   use_sim_time: false            # must stay false: the vehicle link is a time source
+//   dds: {vendor: cyclonedds, domain_id: 0}   # --dds / --domain-id / DVPF_DDS / DVPF_DOMAIN_ID win
 //   world_file: ""                 # dvpf_sim world YAML; relative to the params file; "" = empty
-//   arena seed: 1                        # simulator randomness (wind gusts, noise, dropouts)
+//                                  # arena
+//   seed: 1                        # simulator randomness (wind gusts, noise, dropouts)
 //   initial_pose: {x_m: 0.0, y_m: 0.0, z_m: 1.0, yaw_rad: 0.0}
 //   start: hovering                # hovering (airborne, hold) | takeoff | ground (idle)
 //   time_scale: 1.0                # simulated seconds per wall second (> 0)
 //   step_period_s: 0.002           # wall period of the vehicle thread's loop
-//   rates: {status_hz: 10.0, heartbeat_hz: 1.0, camera_hz: 0.0}   # 0 = off
+//   rates: {status_hz: 10.0, camera_hz: 0.0}   # 0 = off (heartbeat_hz: top level)
 //   limits: {max_speed_xy_mps: 2.0, max_speed_z_mps: 1.0, max_yaw_rate_radps: 2.0,
 //            saturation_bound: 2.0}   # over a limit: saturated; beyond bound x limit: rejected
 //   failsafe: {hold_after_s: 0.5, land_after_s: 3.0, max_command_age_s: 0.5}
@@ -29,7 +34,6 @@
 //           dropout_probability: 0.005, dropout_mean_length_samples: 3.0}
 //   camera: {width_px: 160, height_px: 120, horizontal_fov_rad: 0.995,
 //            position_m: [0, -6, 2.6], target_m: [0, 0, 0.6], express_in_world: true}
-//   dds: {vendor: cyclonedds, domain_id: 0}   # --dds / --domain-id / DVPF_DDS / DVPF_DOMAIN_ID win
 #pragma once
 
 #include <cstdint>
@@ -37,6 +41,7 @@
 #include <string>
 #include <string_view>
 
+#include "dvpf/node/node_support.hpp"
 #include "dvpf/sim/mocap.hpp"
 #include "dvpf/sim/rgbd_camera.hpp"
 #include "dvpf/vehicle_link/command_watchdog.hpp"
@@ -48,8 +53,8 @@ namespace dvpf::vehicle_link {
 enum class StartMode { kHovering, kTakeoff, kGround };
 
 struct VehicleLinkParams {
-  std::string node_name = "vehicle_link";
-  std::string frame_id = "world";
+  /// node_name, frame_id, heartbeat_hz (of backend time), use_sim_time (must be false), dds.
+  node::CommonParams common = node::CommonParams::named("vehicle_link");
   std::filesystem::path world_file;  ///< empty: the default empty arena
   std::uint64_t seed = 1;
   double initial_x_m = 0.0;
@@ -60,7 +65,6 @@ struct VehicleLinkParams {
   double time_scale = 1.0;
   double step_period_s = 0.002;
   double status_rate_hz = 10.0;
-  double heartbeat_rate_hz = 1.0;
   double camera_rate_hz = 0.0;
   WatchdogParams watchdog;
   /// See the schema above (failsafe.max_command_age_s). >= 0; 0: off.
@@ -72,19 +76,15 @@ struct VehicleLinkParams {
   OperatorParams operator_commands;
   sim::MocapParams mocap;
   sim::RgbdCameraParams camera = default_camera();
-  std::string vendor = "cyclonedds";
-  int domain_id = 0;
 
-  /// Throws std::invalid_argument naming the field for an out-of-range value.
+  /// Throws std::invalid_argument (or node::ParamsError for the common keys) naming the field
+  /// for an out-of-range value.
   void validate() const;
   static sim::RgbdCameraParams default_camera();
 };
 
-/// Error in a parameter file: "<source>: <key path>: <problem>".
-class ParamsError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// Error in a parameter file: "<source>: <key path>: <problem>" (the one of every node).
+using node::ParamsError;
 
 /// Parses YAML text over `base` (only the keys present change) and validates the result.
 /// `source` names the input in errors; a relative world_file is resolved against

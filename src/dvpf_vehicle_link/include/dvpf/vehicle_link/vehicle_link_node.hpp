@@ -5,6 +5,14 @@
 // Threading: velocity commands arrive on a middleware thread and are only queued there.
 // Everything else (watchdog, backend, publishing) runs on the caller of advance(), normally
 // the node's vehicle thread started by start(), which paces the backend in (scaled) real time.
+//
+// The logic is in pure pieces (each unit-tested on its own): CommandWatchdog, Geofence,
+// OperatorGate, reported_mode (status_mode.hpp), HeartbeatHealth, RealTimePacer and
+// LatencyHistogram. This class adapts DDS and the backend to them.
+//
+// Clocks: "sim" is the backend's time (advance() steps it); a message stamp is sim time plus
+// an offset (StampClock); "system" is CLOCK_REALTIME (operator requests are stamped with it by
+// their client); "steady" is CLOCK_MONOTONIC (pacing, latencies, durations).
 #pragma once
 
 #include <array>
@@ -19,10 +27,13 @@
 #include <thread>
 
 #include "dvpf/msg/messages.hpp"
+#include "dvpf/node/node_support.hpp"
 #include "dvpf/transport/participant.hpp"
 #include "dvpf/transport/service.hpp"
 #include "dvpf/vehicle_link/command_watchdog.hpp"
 #include "dvpf/vehicle_link/geofence.hpp"
+#include "dvpf/vehicle_link/heartbeat_health.hpp"
+#include "dvpf/vehicle_link/latency_histogram.hpp"
 #include "dvpf/vehicle_link/operator_gate.hpp"
 #include "dvpf/vehicle_link/params.hpp"
 #include "dvpf/vehicle_link/vehicle_backend.hpp"
@@ -38,21 +49,21 @@ struct NodeStats {
   std::uint64_t clouds_published = 0;
   std::uint64_t commands_received = 0;
   std::uint64_t commands_accepted = 0;
-  std::uint64_t commands_rejected = 0;   ///< by the watchdog (NaN/Inf, beyond the sanity bound)
+  std::uint64_t commands_rejected = 0;  ///< by the watchdog (NaN/Inf, beyond the sanity bound)
   /// Refused for their stamp: further than failsafe.max_command_age_s from the latest pose
   /// (stale, e.g. delivered after a link cut, or from the future). Also in the status's
   /// rejected_commands.
   std::uint64_t commands_stale = 0;
-  std::uint64_t commands_saturated = 0;  ///< accepted after saturation to a limit
-  std::uint64_t failsafe_events = 0;     ///< times the failsafe became active (hold or land)
-  std::uint64_t commands_ignored = 0;    ///< valid, during a failsafe landing
-  std::uint64_t commands_dropped = 0;    ///< queue overflow (more than 64 between two steps)
+  std::uint64_t commands_saturated = 0;        ///< accepted after saturation to a limit
+  std::uint64_t failsafe_events = 0;           ///< times the failsafe became active (hold or land)
+  std::uint64_t commands_ignored = 0;          ///< valid, during a failsafe landing
+  std::uint64_t commands_dropped = 0;          ///< queue overflow (more than 64 between two steps)
   std::uint64_t command_deadlines_missed = 0;  ///< command QoS deadline missed (no sender)
   std::uint64_t backend_errors = 0;            ///< exceptions from the backend, caught and logged
   std::uint64_t lagging_steps = 0;             ///< steps where the loop fell behind real time
-  std::int64_t wall_dropped_ns = 0;            ///< wall time those steps lost (not simulated)
+  std::int64_t wall_dropped_ns = 0;            ///< steady time those steps lost (not simulated)
   std::int64_t sim_time_ns = 0;                ///< backend time
-  std::int64_t wall_time_ns = 0;               ///< wall time the vehicle thread ran
+  std::int64_t wall_time_ns = 0;               ///< steady time the vehicle thread ran
   double real_time_factor = 0.0;               ///< sim time / wall time of the vehicle thread
   double max_step_wall_ms = 0.0;               ///< longest advance() call
   double max_cloud_render_ms = 0.0;            ///< longest camera render (camera thread)
@@ -79,30 +90,39 @@ struct NodeStats {
   FailsafeState failsafe = FailsafeState::kWaiting;
 };
 
+/// What the message stamps of a start()ed node are.
+enum class StampClock {
+  /// Sim time plus the constructor's `stamp_minus_sim_ns` (as when stepped by hand).
+  kSim,
+  /// The system clock at the vehicle thread's start plus the sim time elapsed since, so at
+  /// time scale 1 a pose stamp is the system time of the sample (kept so after a stall).
+  kSystemAtStart,
+};
+
 class VehicleLinkNode {
  public:
   /// Creates the publishers and the command subscriber on `participant` (which must outlive
-  /// the node) and applies the start mode to `backend`. Message stamps are backend times plus
-  /// `stamp_offset_ns` (0 in tests), or anchored to the system clock when the vehicle thread
-  /// starts (see start()). Throws TransportError, or std::invalid_argument for invalid params.
+  /// the node) and applies the start mode to `backend`. Message stamps are sim (backend) times
+  /// plus `stamp_minus_sim_ns` (0 in tests), or anchored to the system clock when the vehicle
+  /// thread starts (see start()). Throws TransportError, or std::invalid_argument /
+  /// ParamsError for invalid params.
   VehicleLinkNode(const VehicleLinkParams& params, std::unique_ptr<VehicleBackend> backend,
-                  transport::Participant& participant, std::int64_t stamp_offset_ns = 0);
+                  transport::Participant& participant, std::int64_t stamp_minus_sim_ns = 0);
   ~VehicleLinkNode();
   VehicleLinkNode(const VehicleLinkNode&) = delete;
   VehicleLinkNode& operator=(const VehicleLinkNode&) = delete;
 
-  /// One step of `dt_ns` backend time: drains queued commands into the watchdog, applies its
-  /// set point, steps the backend and publishes what is due. Never throws for a bad message or
-  /// a backend error (logs and counts). Not thread-safe: one caller at a time.
-  void advance(std::int64_t dt_ns);
+  /// One step of `dt_sim_ns` backend time: drains queued commands into the watchdog, applies
+  /// its set point, steps the backend and publishes what is due. Never throws for a bad message
+  /// or a backend error (logs and counts). Not thread-safe: one caller at a time.
+  void advance(std::int64_t dt_sim_ns);
 
-  /// Starts the vehicle thread: advance() every params.step_period_s of wall time, and at once
-  /// when a command arrives (so it reaches the backend without waiting for the period), by the
-  /// wall time elapsed times params.time_scale (at most 50 ms of wall time per step; beyond that
-  /// the simulation lags and `lagging_steps` counts it). With `wall_clock_stamps`, stamps become
-  /// system-clock time at the thread's start + backend time elapsed since (so at time scale 1
-  /// a pose stamp is the wall time of the sample).
-  void start(bool wall_clock_stamps = true);
+  /// Starts the vehicle thread: advance() every params.step_period_s of steady time, and at
+  /// once when a command arrives (so it reaches the backend without waiting for the period), by
+  /// the steady time elapsed times params.time_scale (at most 50 ms of it per step; beyond that
+  /// the simulation lags and `lagging_steps` counts it): RealTimePacer. `stamps` says what the
+  /// message stamps are from then on.
+  void start(StampClock stamps = StampClock::kSystemAtStart);
   /// Stops and joins the vehicle thread (idempotent; also done by the destructor).
   void stop();
 
@@ -118,20 +138,20 @@ class VehicleLinkNode {
   void publish_heartbeat();
   void publish_cloud();
   msg::VehicleStatus make_status() const;
-  std::int64_t stamp(std::int64_t t_ns) const { return stamp_offset_ns_ + t_ns; }
+  std::int64_t stamp_of_sim(std::int64_t t_sim_ns) const { return stamp_minus_sim_ns_ + t_sim_ns; }
   void on_command(const msg::VelocityCommand& m);
   /// Serves the waiting operator requests (vehicle thread). True when one was accepted.
   bool serve_operator();
   OperatorView operator_view() const;
-  void run(bool wall_clock_stamps);
+  void run(StampClock stamps);
 
   VehicleLinkParams params_;
   std::unique_ptr<VehicleBackend> backend_;
-  std::int64_t stamp_offset_ns_;
+  std::int64_t stamp_minus_sim_ns_;  // message stamp = sim time + this
   CommandWatchdog watchdog_;
   Geofence geofence_;
   OperatorGate gate_;
-  std::int64_t started_wall_ns_;  // system clock at construction: older requests are stale
+  std::int64_t started_system_ns_;  // at construction: operator requests stamped before are stale
   std::uint64_t operator_stale_ = 0;
   std::uint64_t commands_overridden_ = 0;
   std::uint64_t commands_stale_ = 0;
@@ -141,7 +161,7 @@ class VehicleLinkNode {
 
   std::unique_ptr<transport::Publisher<msg::PoseStamped>> pose_pub_;
   std::unique_ptr<transport::Publisher<msg::VehicleStatus>> status_pub_;
-  std::unique_ptr<transport::Publisher<msg::Heartbeat>> heartbeat_pub_;
+  node::HeartbeatPublisher heartbeat_;  // driven: beats at sim time from advance()
   std::unique_ptr<transport::Publisher<msg::PointCloud>> cloud_pub_;
   std::unique_ptr<transport::Subscriber<msg::VelocityCommand>> command_sub_;
   std::unique_ptr<transport::ServiceServer<msg::OperatorRequest, msg::OperatorReply>> operator_;
@@ -153,6 +173,7 @@ class VehicleLinkNode {
     std::int64_t stamp_ns = 0;  ///< the command's header stamp (0: unstamped)
     std::int64_t received_steady_ns = 0;
   };
+  static constexpr std::size_t kInboxCapacity = 64;
   std::deque<Queued> inbox_;
   std::uint64_t received_ = 0;
   std::uint64_t dropped_ = 0;
@@ -160,15 +181,10 @@ class VehicleLinkNode {
   // Vehicle-thread state.
   Setpoint::Kind applied_ = Setpoint::Kind::kNone;
   std::uint64_t last_transitions_ = 0;
-  std::int64_t next_status_ns_ = 0;
-  std::int64_t next_heartbeat_ns_ = 0;
-  std::int64_t next_cloud_ns_ = 0;
-  std::uint64_t heartbeat_counter_ = 0;
-  std::uint64_t rejected_logged_ = 0;
-  std::uint64_t saturated_at_last_heartbeat_ = 0;
-  std::uint64_t rejected_at_last_heartbeat_ = 0;
-  std::uint64_t backend_errors_at_last_heartbeat_ = 0;
-  std::uint64_t lagging_at_last_heartbeat_ = 0;
+  std::int64_t next_status_sim_ns_ = 0;
+  std::int64_t next_heartbeat_sim_ns_ = 0;
+  std::int64_t next_cloud_sim_ns_ = 0;
+  HeartbeatHealth health_;
   // Camera: rendered and published on the camera thread while start()ed, inline otherwise.
   struct CameraWork {
     VehicleBackend::CameraJob job;
@@ -185,8 +201,7 @@ class VehicleLinkNode {
 
   mutable std::mutex stats_mutex_;
   NodeStats stats_;
-  static constexpr int kLatencyBins = 1000;  // 50 us each; one more for overflow
-  std::array<std::uint64_t, kLatencyBins + 1> apply_latency_bins_{};
+  LatencyHistogram apply_latency_;  // command arrival -> backend (steady clock)
 
   std::thread thread_;
   std::mutex run_mutex_;
