@@ -123,10 +123,9 @@ class ClosedLoopTest : public ::testing::Test {
     return *nodes_.back();
   }
   NodeProcess& start_vehicle_link(const std::string& yaml = "") {
-    // The vehicle link's parameter file has no heartbeat_hz key: its own schema.
     const auto params = dir_ / "vehicle_link.yaml";
     std::ofstream(params) << "node_name: vehicle_link\nmocap: {dropout_probability: 0.0}\n"
-                             "rates: {status_hz: 10, heartbeat_hz: 5}\n"
+                             "heartbeat_hz: 5\nrates: {status_hz: 10}\n"
                           << yaml;
     nodes_.push_back(std::make_unique<NodeProcess>(
         "vehicle_link",

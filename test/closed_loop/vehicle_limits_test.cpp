@@ -167,12 +167,11 @@ double clockwise_progress_rad(const std::vector<msg::PoseStamped>& poses) {
 TEST_P(VehicleLimitsClosedLoopTest, RealFlightFieldFliesWithinTheLimitsWithoutFailsafe) {
   // Start on the demonstrated circle, heading along it (clockwise at angle 0: yaw -pi/2).
   std::ostringstream link;
-  link << "mocap: {dropout_probability: 0.0}\nrates: {status_hz: 10, heartbeat_hz: 5}\n"
+  link << "mocap: {dropout_probability: 0.0}\nheartbeat_hz: 5\nrates: {status_hz: 10}\n"
        << "initial_pose: {x_m: " << kCx + kRadius << ", y_m: " << kCy << ", z_m: " << kAltitude
        << ", yaw_rad: " << -kPi / 2.0 << "}\n"
        << "limits: {max_speed_xy_mps: 2.0, max_speed_z_mps: 1.0, max_yaw_rate_radps: 2.0,"
           " saturation_bound: 2.0}\n";
-  // The vehicle link's schema has no heartbeat_hz key (its own rates block).
   start("vehicle_link", DVPF_VEHICLE_LINK_EXE, link.str());
   start("belief_tracker", DVPF_BELIEF_TRACKER_EXE, "heartbeat_hz: 5.0\n");
   start("learner_service", DVPF_LEARNER_SERVICE_EXE,

@@ -101,7 +101,7 @@ class MalformedSamplesTest : public ::testing::TestWithParam<transport::Vendor> 
     std::filesystem::create_directories(dir_);
     const auto vl = dir_ / "vehicle_link.yaml";
     std::ofstream(vl) << "node_name: vehicle_link\nmocap: {dropout_probability: 0.0}\n"
-                         "rates: {status_hz: 10, heartbeat_hz: 5, camera_hz: 2}\n"
+                         "heartbeat_hz: 5\nrates: {status_hz: 10, camera_hz: 2}\n"
                          "camera: {width_px: 80, height_px: 60}\n"
                          "failsafe: {hold_after_s: 0.5, land_after_s: 600.0}\n";
     start("vehicle_link", DVPF_VEHICLE_LINK_EXE, vl);

@@ -242,7 +242,7 @@ TEST_F(BeliefReplayTest, FreshTrackerReproducesRecordedEstimates) {
     ASSERT_TRUE(model_pub->publish(model_msg));  // latched: the tracker and recorder get it
     const fs::path link_params = dir_ / "vehicle_link.yaml";
     std::ofstream(link_params) << "node_name: vehicle_link\nmocap: {dropout_probability: 0.0}\n"
-                                  "rates: {status_hz: 10, heartbeat_hz: 5}\n";
+                                  "heartbeat_hz: 5\nrates: {status_hz: 10}\n";
     start("vehicle_link", {DVPF_VEHICLE_LINK_EXE, "--dds", "cyclonedds", "--domain-id",
                            std::to_string(domain), "--params", link_params.string()});
     NodeProcess& tracker =

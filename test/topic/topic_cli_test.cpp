@@ -41,7 +41,7 @@ class TopicCliTest : public ::testing::TestWithParam<Case> {
     std::filesystem::create_directories(dir_);
     const auto params = dir_ / "vehicle_link.yaml";
     std::ofstream(params) << "mocap: {dropout_probability: 0.0}\n"
-                             "rates: {status_hz: 10, heartbeat_hz: 5}\n";
+                             "heartbeat_hz: 5\nrates: {status_hz: 10}\n";
     link_ = std::make_unique<NodeProcess>(
         "vehicle_link",
         std::vector<std::string>{DVPF_VEHICLE_LINK_EXE, "--dds", transport::to_string(c.link),

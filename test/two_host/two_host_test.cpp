@@ -82,7 +82,7 @@ class TwoHostTest : public ::testing::TestWithParam<VendorPair> {
         << "  - {name: drone, address: " << net_->a().address << ", role: drone}\n"
         << "  - {name: ground, address: " << net_->b().address << ", role: ground_station}\n";
     std::ofstream(dir_ / "vehicle_link.yaml")
-        << "mocap: {dropout_probability: 0.0}\nrates: {status_hz: 10, heartbeat_hz: 5}\n"
+        << "mocap: {dropout_probability: 0.0}\nheartbeat_hz: 5\nrates: {status_hz: 10}\n"
         << "initial_pose: {x_m: 0.8, y_m: 0.0, z_m: 1.0, yaw_rad: 0.0}\n";  // on the circle
     std::ofstream(dir_ / "planner.yaml")
         << "mode: expert\ninput: pose\nheartbeat_hz: 5.0\n"

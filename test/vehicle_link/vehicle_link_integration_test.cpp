@@ -95,7 +95,7 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
     std::ofstream(params) << "mocap: {dropout_probability: 0.0}\n"
                              "failsafe: {hold_after_s: 0.5, land_after_s: 3.0}\n"
                              "limits: {max_speed_xy_mps: 2.0, max_speed_z_mps: 1.0}\n"
-                             "rates: {status_hz: 20, heartbeat_hz: 2, camera_hz: 2}\n"
+                             "heartbeat_hz: 2\nrates: {status_hz: 20, camera_hz: 2}\n"
                              "camera: {width_px: 160, height_px: 120}\n";
     node_ = std::make_unique<NodeProcess>(
         "vehicle_link",

@@ -9,11 +9,6 @@
 #include "dvpf/transport/topics.hpp"
 
 namespace dvpf::estimator {
-namespace {
-// Problems are logged one by one up to this many, then every 100th.
-constexpr std::uint64_t kLogEvery = 100;
-constexpr std::uint64_t kLogFirst = 20;
-}  // namespace
 
 std::optional<core::DynamicsModel> initial_model(const BeliefTrackerParams& params) {
   if (!params.model_file.empty()) return io::load_dynamics_model(params.model_file);
@@ -84,8 +79,9 @@ void BeliefTrackerNode::on_rejected(const char* topic, const std::string& proble
     ++stats_.models_rejected;
   }
   stats_.last_problem = t + ": " + problem;
-  if (++logged_problems_ <= kLogFirst || logged_problems_ % kLogEvery == 0) {
-    io::log_warn("rejected a message on ", t, " (", logged_problems_, " so far): ", problem);
+  if (problem_log_.count()) {
+    io::log_warn("rejected a message on ", t, " (", problem_log_.occurrences(),
+                 " so far): ", problem);
   }
 }
 

@@ -11,10 +11,6 @@
 #include "dvpf/transport/topics.hpp"
 
 namespace dvpf::planner {
-namespace {
-constexpr std::uint64_t kLogFirst = 20;
-constexpr std::uint64_t kLogEvery = 100;
-}  // namespace
 
 PlannerNode::PlannerNode(const PlannerParams& params, transport::Participant& participant)
     : params_(params),
@@ -100,8 +96,9 @@ void PlannerNode::on_rejected(const std::string& topic, const std::string& probl
     ++stats_.inputs_rejected;
   }
   stats_.last_problem = topic + ": " + problem;
-  if (++logged_ <= kLogFirst || logged_ % kLogEvery == 0) {
-    io::log_warn("rejected a message on ", topic, " (", logged_, " so far): ", problem);
+  if (rejected_log_.count()) {
+    io::log_warn("rejected a message on ", topic, " (", rejected_log_.occurrences(),
+                 " so far): ", problem);
   }
 }
 

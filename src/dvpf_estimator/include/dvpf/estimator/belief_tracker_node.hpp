@@ -21,6 +21,7 @@
 #include "dvpf/core/belief_tracker.hpp"
 #include "dvpf/estimator/params.hpp"
 #include "dvpf/msg/messages.hpp"
+#include "dvpf/node/log_throttle.hpp"
 #include "dvpf/transport/participant.hpp"
 
 namespace dvpf::estimator {
@@ -67,7 +68,7 @@ class BeliefTrackerNode {
   std::unique_ptr<core::BeliefTracker> tracker_;
   core::Velocity4 last_command_ = core::Velocity4::Zero();
   BeliefTrackerNodeStats stats_;
-  std::uint64_t logged_problems_ = 0;
+  node::LogThrottle problem_log_{20, 100};  // problems: 20 in full, then every 100th
 
   std::unique_ptr<transport::Publisher<msg::SparseBelief>> belief_pub_;
   std::unique_ptr<transport::Publisher<msg::Odometry>> estimate_pub_;

@@ -21,6 +21,7 @@
 
 #include "dvpf/io/demo_recorder.hpp"
 #include "dvpf/msg/messages.hpp"
+#include "dvpf/node/log_throttle.hpp"
 #include "dvpf/planner/params.hpp"
 #include "dvpf/planner/planner.hpp"
 #include "dvpf/transport/participant.hpp"
@@ -78,7 +79,7 @@ class PlannerNode {
   std::unique_ptr<io::DemoRecorder> recorder_;
   std::optional<std::int64_t> last_command_ns_;
   PlannerNodeStats stats_;
-  std::uint64_t logged_ = 0;
+  node::LogThrottle rejected_log_{20, 100};  // rejected messages: 20 in full, then every 100th
 
   std::unique_ptr<transport::Publisher<msg::VelocityCommand>> command_pub_;
   std::unique_ptr<transport::Subscriber<msg::PolicyField>> field_sub_;
