@@ -1,8 +1,7 @@
-// What every DVPF node executable of dvpf_estimator and dvpf_planner shares: the common
-// command line (--help, --params, --dds, --domain-id, --log-level), a YAML parameter reader
-// that names the offending key, the heartbeat publisher and the wall clock.
-//
-// Provisional home (dvpf_io holds no transport code): the planner links this library too.
+// What every DVPF node executable shares (estimator, planner, learner service, vehicle link):
+// the common command line (--help, --params, --dds, --domain-id, --log-level), a YAML
+// parameter reader that names the offending key, the heartbeat publisher and the system and
+// steady clocks. The throttled-log rule is log_throttle.hpp, the node's clock node_clock.hpp.
 #pragma once
 
 #include <atomic>
