@@ -116,7 +116,7 @@ Command CommandWatchdog::saturate(const Command& c, const WatchdogParams& p, Sat
   return out;
 }
 
-CommandVerdict CommandWatchdog::on_command(const Command& command, std::int64_t now_ns) {
+CommandVerdict CommandWatchdog::on_command(const Command& command, std::int64_t now_sim_ns) {
   const CommandVerdict verdict = check(command, params_);
   if (!is_accepted(verdict)) {
     ++rejected_;
@@ -138,16 +138,16 @@ CommandVerdict CommandWatchdog::on_command(const Command& command, std::int64_t 
     return verdict;
   }
   last_command_ = applied;
-  last_command_ns_ = now_ns;
+  last_command_sim_ns_ = now_sim_ns;
   have_command_ = true;
   enter(FailsafeState::kTracking);
   setpoint_ = {Setpoint::Kind::kVelocity, applied};
   return verdict;
 }
 
-Setpoint CommandWatchdog::update(std::int64_t now_ns, bool landed) {
+Setpoint CommandWatchdog::update(std::int64_t now_sim_ns, bool landed) {
   const std::int64_t age_ns =
-      have_command_ && now_ns > last_command_ns_ ? now_ns - last_command_ns_ : 0;
+      have_command_ && now_sim_ns > last_command_sim_ns_ ? now_sim_ns - last_command_sim_ns_ : 0;
   switch (state_) {
     case FailsafeState::kWaiting:
     case FailsafeState::kLanded:
@@ -189,9 +189,9 @@ bool CommandWatchdog::failsafe_active() const {
          state_ == FailsafeState::kLanded;
 }
 
-double CommandWatchdog::command_age_s(std::int64_t now_ns) const {
-  if (!have_command_ || now_ns <= last_command_ns_) return 0.0;
-  return static_cast<double>(now_ns - last_command_ns_) * 1e-9;
+double CommandWatchdog::command_age_s(std::int64_t now_sim_ns) const {
+  if (!have_command_ || now_sim_ns <= last_command_sim_ns_) return 0.0;
+  return static_cast<double>(now_sim_ns - last_command_sim_ns_) * 1e-9;
 }
 
 std::uint64_t CommandWatchdog::saturated(CommandVerdict limit) const {
@@ -206,7 +206,7 @@ void CommandWatchdog::restart() {
   enter(FailsafeState::kWaiting);
   have_command_ = false;
   last_command_ = {};
-  last_command_ns_ = 0;
+  last_command_sim_ns_ = 0;
   setpoint_ = {};
 }
 

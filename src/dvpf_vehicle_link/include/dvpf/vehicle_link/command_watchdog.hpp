@@ -1,7 +1,8 @@
 // The command watchdog / failsafe of the vehicle link: checks every velocity command against
 // limits and decides, from the time since the last valid command, whether the vehicle tracks
 // commands, holds its position or lands. Pure logic: no clock, no middleware; the caller
-// passes `now_ns` (monotonic, int64 nanoseconds) to every call.
+// passes `now_sim_ns` (the vehicle's time, int64 nanoseconds: the backend's sim time in the
+// vehicle link; monotonic) to every call.
 //
 // State machine (times are measured from the last *accepted* command, t_cmd):
 //
@@ -23,7 +24,7 @@
 //   stream never triggers the failsafe. Saturations are counted per limit.
 // - Rejected commands (NaN/Inf, or beyond saturation_bound times a limit) never refresh t_cmd:
 //   a stream of bad commands triggers the failsafe like no commands at all.
-// - Time going backwards (now_ns < t_cmd) is treated as age 0 (never a spurious failsafe).
+// - Time going backwards (now_sim_ns < t_cmd) is treated as age 0 (never a spurious failsafe).
 #pragma once
 
 #include <cstdint>
@@ -109,14 +110,14 @@ class CommandWatchdog {
   /// Validates `params` (throws std::invalid_argument).
   explicit CommandWatchdog(WatchdogParams params);
 
-  /// Checks `command` (received at `now_ns`). When accepted (saturated if over a limit), it
+  /// Checks `command` (received at `now_sim_ns`). When accepted (saturated if over a limit), it
   /// becomes the tracked command and refreshes the timer (unless in kLanding, where it is
   /// ignored and counted). Rejected commands are counted per reason and change nothing else.
-  CommandVerdict on_command(const Command& command, std::int64_t now_ns);
+  CommandVerdict on_command(const Command& command, std::int64_t now_sim_ns);
 
-  /// Advances the state machine to `now_ns`; `landed` is the vehicle's touchdown flag (used
+  /// Advances the state machine to `now_sim_ns`; `landed` is the vehicle's touchdown flag (used
   /// to leave kLanding). Returns the set point for the vehicle. Call it at the control rate.
-  Setpoint update(std::int64_t now_ns, bool landed);
+  Setpoint update(std::int64_t now_sim_ns, bool landed);
 
   /// Back to kWaiting with no command (the counters are kept): after an operator hold, so that
   /// only commands that arrive after the resume fly and their age starts from them.
@@ -125,8 +126,8 @@ class CommandWatchdog {
   FailsafeState state() const { return state_; }
   /// True in kHold, kLanding and kLanded.
   bool failsafe_active() const;
-  /// Seconds since the last accepted command at `now_ns` (0 before the first one).
-  double command_age_s(std::int64_t now_ns) const;
+  /// Seconds since the last accepted command at `now_sim_ns` (0 before the first one).
+  double command_age_s(std::int64_t now_sim_ns) const;
   /// The current set point (as returned by the last update()).
   const Setpoint& setpoint() const { return setpoint_; }
 
@@ -167,7 +168,7 @@ class CommandWatchdog {
   Setpoint setpoint_;
   Command last_command_;
   bool have_command_ = false;
-  std::int64_t last_command_ns_ = 0;
+  std::int64_t last_command_sim_ns_ = 0;
   std::uint64_t accepted_ = 0;
   std::uint64_t rejected_ = 0;
   std::uint64_t rejected_by_reason_[6] = {0, 0, 0, 0, 0, 0};
