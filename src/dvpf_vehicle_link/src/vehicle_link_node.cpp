@@ -287,7 +287,7 @@ void VehicleLinkNode::advance(std::int64_t dt_sim_ns) {
     }
     const CommandVerdict v = watchdog_.on_command(c, now_sim_ns);
     if (is_accepted(v)) {
-      accepted_received_steady_ns[accepted++] = q.received_steady_ns;
+      if (accepted < kInboxCapacity) accepted_received_steady_ns[accepted++] = q.received_steady_ns;
       if (v == CommandVerdict::kSaturated) {
         const std::uint64_t n = watchdog_.saturated_commands();
         if (kSaturationLog.logged(n)) {
