@@ -1,8 +1,7 @@
-// What every DVPF node executable of dvpf_estimator and dvpf_planner shares: the common
-// command line (--help, --params, --dds, --domain-id, --log-level), a YAML parameter reader
-// that names the offending key, the heartbeat publisher and the wall clock.
-//
-// Provisional home (dvpf_io holds no transport code): the planner links this library too.
+// What every DVPF node executable shares (estimator, planner, learner service, vehicle link):
+// the common command line (--help, --params, --dds, --domain-id, --log-level), a YAML
+// parameter reader that names the offending key, the heartbeat publisher and the system and
+// steady clocks. The throttled-log rule is log_throttle.hpp, the node's clock node_clock.hpp.
 #pragma once
 
 #include <atomic>
@@ -124,11 +123,19 @@ void wait_for_stop(std::chrono::milliseconds period = std::chrono::milliseconds(
 /// Publishes msg::Heartbeat on topics::kHeartbeat from its own thread at `rate_hz` (0: off;
 /// the period is on the steady clock: liveness is the process's), stamped by `clock` (which
 /// must outlive the publisher). `health` is asked for each beat (health and detail).
+///
+/// Or driven: no thread, the owner calls beat() (a node that is its own time source, as the
+/// vehicle link: it beats at its backend's time, and stepped by hand in its tests).
 class HeartbeatPublisher {
  public:
   using HealthFn = std::function<std::pair<msg::Health, std::string>()>;
   HeartbeatPublisher(transport::Participant& participant, std::string node_name, double rate_hz,
                      HealthFn health, const NodeClock& clock = NodeClock::system());
+  struct Driven {};
+  HeartbeatPublisher(transport::Participant& participant, std::string node_name, Driven);
+  /// Driven: publishes one beat stamped `stamp_ns` now (its counter is the beats published so
+  /// far + 1, as from the thread). True when published. Not thread-safe: one caller.
+  bool beat(std::int64_t stamp_ns, msg::Health health, std::string detail);
   ~HeartbeatPublisher();
   HeartbeatPublisher(const HeartbeatPublisher&) = delete;
   HeartbeatPublisher& operator=(const HeartbeatPublisher&) = delete;
@@ -136,6 +143,7 @@ class HeartbeatPublisher {
 
  private:
   void run(std::chrono::nanoseconds period);
+  bool publish(std::int64_t stamp_ns, msg::Health health, std::string detail);
   std::unique_ptr<transport::Publisher<msg::Heartbeat>> pub_;
   std::string node_name_;
   HealthFn health_;
