@@ -151,7 +151,6 @@ void Recorder::subscribe(const std::string& topic, const std::string& type,
 }
 
 void Recorder::drain(Subscription* s, bool from_middleware) {
-  if (!s->ready.load()) return;
   // Fast DDS calls on_data_available holding the reader's lock, which take() needs: the
   // middleware thread never waits for drain_mutex (another thread draining takes its sample;
   // the writer thread's periodic drain picks up what a skipped callback left).
@@ -161,6 +160,9 @@ void Recorder::drain(Subscription* s, bool from_middleware) {
   } else {
     guard.lock();
   }
+  // Checked under drain_mutex, where stop() clears it: a drain never runs across the reader's
+  // reset (unique_ptr::reset nulls the pointer before it deletes the reader).
+  if (!s->ready.load()) return;
   std::vector<Item> items;
   while (auto sample = s->reader->take()) {
     const std::int64_t stamp = options_.now_ns ? options_.now_ns() : sample->received_ns;
@@ -229,8 +231,10 @@ void Recorder::stop() {
     }
     for (auto& s : subs) {
       drain(s.get(), false);
-      s->ready.store(false);
-      { std::lock_guard guard(s->drain_mutex); }  // a drain in progress finishes
+      {
+        std::lock_guard guard(s->drain_mutex);  // a drain in progress finishes first
+        s->ready.store(false);
+      }
       s->reader.reset();  // not under drain_mutex: the middleware waits for its callbacks
     }
   }

@@ -64,8 +64,10 @@ class Collector {
     drain(false);
   }
   ~Collector() {
-    ready_.store(false);
-    { std::lock_guard g(drain_mutex_); }
+    {
+      std::lock_guard g(drain_mutex_);  // a drain in progress finishes first
+      ready_.store(false);
+    }
     reader_.reset();
   }
   std::size_t size() {
@@ -84,13 +86,13 @@ class Collector {
   // The middleware thread never waits for drain_mutex_ (Fast DDS calls back holding the
   // reader's lock, which take() on this thread needs).
   void drain(bool from_middleware) {
-    if (!ready_.load()) return;
     std::unique_lock guard(drain_mutex_, std::defer_lock);
     if (from_middleware) {
       if (!guard.try_lock()) return;
     } else {
       guard.lock();
     }
+    if (!ready_.load()) return;  // under drain_mutex_, where the destructor clears it
     while (auto s = reader_->take()) {
       std::lock_guard lock(mutex_);
       samples_.push_back(std::move(*s));

@@ -228,12 +228,19 @@ class Collector {
  public:
   Collector(tr::Participant& p, const std::string& topic, const std::string& type,
             const tr::Qos& qos) {
-    reader_ = p.create_raw_reader(topic, type, qos, [this] { drain(); });
+    reader_ = p.create_raw_reader(topic, type, qos, [this] { drain(true); });
     ready_.store(true);
-    drain();
+    drain(false);
   }
+  // No drain may run once the reader goes: a callback already in drain() finishes under
+  // drain_mutex_ first, a later one sees ready_ false (unique_ptr::reset nulls reader_ before it
+  // deletes the reader, so a drain running across the reset would dereference null: seen as a
+  // SIGSEGV of `dvpf_topic echo` when it was stopped).
   ~Collector() {
-    ready_.store(false);
+    {
+      std::lock_guard guard(drain_mutex_);
+      ready_.store(false);
+    }
     reader_.reset();
   }
   /// Waits up to `timeout` for samples; returns all collected so far.
@@ -246,9 +253,17 @@ class Collector {
   }
 
  private:
-  void drain() {
+  // From the middleware's thread only try the lock: Fast DDS calls on_data_available holding
+  // the reader's lock that take() needs, so waiting here for a drain of another thread (which
+  // waits for that lock in take()) would deadlock; that drain takes the samples anyway.
+  void drain(bool from_middleware) {
+    std::unique_lock guard(drain_mutex_, std::defer_lock);
+    if (from_middleware) {
+      if (!guard.try_lock()) return;
+    } else {
+      guard.lock();
+    }
     if (!ready_.load()) return;
-    std::lock_guard guard(drain_mutex_);
     bool any = false;
     while (auto s = reader_->take()) {
       std::lock_guard lock(mutex_);
