@@ -21,6 +21,7 @@
 #include "dvpf/latency/latency.hpp"
 #include "dvpf/planner/circle_expert.hpp"
 #include "dvpf/testing/node_process.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
@@ -70,9 +71,7 @@ class ClosedLoopTest : public ::testing::Test {
  protected:
   void start_system() {
     domain_ = lease_.id();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("dvpf_closed_loop_" + std::to_string(getpid()) + "_" + std::to_string(domain_));
-    std::filesystem::create_directories(dir_);
+    dir_ = tmp_.path();
     participant_ = transport::make_participant(
         transport::ParticipantOptions{transport::Vendor::kCycloneDds, domain_, "closed_loop_test"});
     transport::SubscriberOptions<msg::PoseStamped> po;
@@ -167,11 +166,12 @@ class ClosedLoopTest : public ::testing::Test {
     extra_belief_pub_.reset();
     extra_model_pub_.reset();
     participant_.reset();
-    if (!HasFailure()) std::filesystem::remove_all(dir_);
+    if (HasFailure()) tmp_.keep();  // the logs stay for the reader
   }
 
   transport::DomainLease lease_;  // this test's own domain id on this host (first in, last out)
   int domain_ = 0;
+  dvpf::testing::TempDir tmp_{"dvpf_closed_loop"};  // kept when the test fails
   std::filesystem::path dir_;
   NodeGroup nodes_;
   std::unique_ptr<transport::Participant> participant_;

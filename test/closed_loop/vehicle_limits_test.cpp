@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include "dvpf/testing/node_process.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/service.hpp"
@@ -66,9 +67,7 @@ class VehicleLimitsClosedLoopTest : public ::testing::TestWithParam<transport::V
     vendor_ = transport::to_string(GetParam());
     lease_.emplace();
     domain_ = lease_->id();
-    work_ = std::filesystem::temp_directory_path() /
-            ("dvpf_limits_loop_" + std::to_string(getpid()) + "_" + vendor_);
-    std::filesystem::create_directories(work_);
+    work_ = tmp_.path();
     participant_ = transport::make_participant({GetParam(), domain_, "vehicle_limits_test"});
     transport::SubscriberOptions<msg::PoseStamped> po;
     po.on_message = [this](const msg::PoseStamped& m) {
@@ -107,7 +106,7 @@ class VehicleLimitsClosedLoopTest : public ::testing::TestWithParam<transport::V
     command_sub_.reset();
     heartbeat_sub_.reset();
     participant_.reset();
-    if (!HasFailure() && !work_.empty()) std::filesystem::remove_all(work_);
+    if (HasFailure()) tmp_.keep();  // the logs stay for the reader
   }
 
   NodeProcess& start(const std::string& name, const std::string& exe, const std::string& yaml) {
@@ -126,7 +125,8 @@ class VehicleLimitsClosedLoopTest : public ::testing::TestWithParam<transport::V
     return f();
   }
 
-  std::optional<transport::DomainLease> lease_;  // taken in SetUp (after the skip check)
+  std::optional<transport::DomainLease> lease_;     // taken in SetUp (after the skip check)
+  dvpf::testing::TempDir tmp_{"dvpf_limits_loop"};  // kept when the test fails
   std::filesystem::path dir_, work_;
   std::string vendor_;
   int domain_ = 0;

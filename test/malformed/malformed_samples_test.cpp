@@ -34,6 +34,7 @@
 
 #include "dvpf/msg/cdr.hpp"
 #include "dvpf/testing/node_process.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/raw.hpp"
@@ -97,9 +98,7 @@ std::vector<std::vector<std::uint8_t>> corrupted(const std::vector<std::uint8_t>
 class MalformedSamplesTest : public ::testing::TestWithParam<transport::Vendor> {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("dvpf_malformed_" + std::to_string(getpid()) + "_" + lease_.id_string());
-    std::filesystem::create_directories(dir_);
+    dir_ = tmp_.path();
     const auto vl = dir_ / "vehicle_link.yaml";
     std::ofstream(vl) << "node_name: vehicle_link\nmocap: {dropout_probability: 0.0}\n"
                          "heartbeat_hz: 5\nrates: {status_hz: 10, camera_hz: 2}\n"
@@ -169,7 +168,7 @@ class MalformedSamplesTest : public ::testing::TestWithParam<transport::Vendor> 
     model_pub_.reset();
     participant_.reset();
     nodes_.tear_down(HasFailure());
-    if (!HasFailure()) std::filesystem::remove_all(dir_);
+    if (HasFailure()) tmp_.keep();  // the logs stay for the reader
   }
 
   std::filesystem::path params(const std::string& name, const std::string& yaml) {
@@ -226,6 +225,7 @@ class MalformedSamplesTest : public ::testing::TestWithParam<transport::Vendor> 
   }
 
   transport::DomainLease lease_;  // first member: taken before the nodes start, given back last
+  dvpf::testing::TempDir tmp_{"dvpf_malformed"};  // kept when the test fails
   std::filesystem::path dir_;
   NodeGroup nodes_;
   std::unique_ptr<transport::Participant> participant_;

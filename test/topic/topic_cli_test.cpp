@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "dvpf/testing/node_process.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -36,9 +37,7 @@ class TopicCliTest : public ::testing::TestWithParam<Case> {
  protected:
   void SetUp() override {
     const Case& c = GetParam();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("dvpf_topic_cli_" + std::to_string(getpid()) + "_" + c.name);
-    std::filesystem::create_directories(dir_);
+    dir_ = tmp_.path();
     const auto params = dir_ / "vehicle_link.yaml";
     std::ofstream(params) << "mocap: {dropout_probability: 0.0}\n"
                              "heartbeat_hz: 5\nrates: {status_hz: 10}\n";
@@ -70,7 +69,7 @@ class TopicCliTest : public ::testing::TestWithParam<Case> {
     if (HasFailure() && link_) std::cerr << "---- vehicle link ----\n" << link_->log() << "\n";
     pose_sub_.reset();
     participant_.reset();
-    if (!HasFailure()) std::filesystem::remove_all(dir_);
+    if (HasFailure()) tmp_.keep();  // the logs stay for the reader
   }
 
   /// Runs `dvpf_topic args...` on the case's tool vendor; returns its exit status and output.
@@ -96,6 +95,7 @@ class TopicCliTest : public ::testing::TestWithParam<Case> {
   }
 
   transport::DomainLease lease_;  // first: taken before the nodes start, given back last
+  dvpf::testing::TempDir tmp_{"dvpf_topic_cli"};  // kept when the test fails
   std::filesystem::path dir_;
   std::unique_ptr<NodeProcess> link_;
   std::unique_ptr<transport::Participant> participant_;

@@ -26,6 +26,7 @@
 
 #include "../common/netns.hpp"
 #include "dvpf/testing/node_process.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 
@@ -74,9 +75,7 @@ class TwoHostTest : public ::testing::TestWithParam<VendorPair> {
     if (!net_->available()) {
       GTEST_SKIP() << "two-host tests need network namespaces: " << net_->why_not();
     }
-    dir_ = fs::temp_directory_path() /
-           ("dvpf_two_host_" + std::to_string(::getpid()) + "_" + GetParam().name);
-    fs::create_directories(dir_);
+    dir_ = tmp_.path();
     std::ofstream(dir_ / "deployment.yaml")
         << "name: two_host_test\nparticipants_per_host: 8\nhosts:\n"
         << "  - {name: drone, address: " << net_->a().address << ", role: drone}\n"
@@ -145,7 +144,7 @@ class TwoHostTest : public ::testing::TestWithParam<VendorPair> {
     }
     procs_.clear();
     net_.reset();
-    if (!HasFailure() && !dir_.empty()) fs::remove_all(dir_);
+    if (HasFailure()) tmp_.keep();  // the logs stay for the reader
   }
 
   NodeProcess& start_drone(const fs::path& keystore = {}) {
@@ -201,6 +200,7 @@ class TwoHostTest : public ::testing::TestWithParam<VendorPair> {
   std::string ground_vendor_;  ///< the ground tools'
   transport::DomainLease lease_;
   std::unique_ptr<NetnsPair> net_;
+  dvpf::testing::TempDir tmp_{"dvpf_two_host"};  // kept when the test fails
   fs::path dir_;
   std::vector<std::string> ground_env_;
   std::string domain_override_;  ///< a second lease's id (secure cases need an id <= 230)

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "dvpf/testing/node_process.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -25,10 +26,7 @@ using testing::wait_until;
 class OperatorCliTest : public ::testing::TestWithParam<transport::Vendor> {
  protected:
   void SetUp() override {
-    dir_ =
-        std::filesystem::temp_directory_path() /
-        ("dvpf_operator_cli_" + std::to_string(getpid()) + "_" + transport::to_string(GetParam()));
-    std::filesystem::create_directories(dir_);
+    dir_ = tmp_.path();
     const auto params = dir_ / "vehicle_link.yaml";
     std::ofstream(params) << "start: ground\ninitial_pose: {z_m: 0.0}\n"
                              "mocap: {dropout_probability: 0.0}\n";
@@ -54,7 +52,7 @@ class OperatorCliTest : public ::testing::TestWithParam<transport::Vendor> {
     if (HasFailure() && link_) std::cerr << "---- vehicle link ----\n" << link_->log() << "\n";
     pose_sub_.reset();
     participant_.reset();
-    if (!HasFailure()) std::filesystem::remove_all(dir_);
+    if (HasFailure()) tmp_.keep();  // the logs stay for the reader
   }
   std::size_t poses() {
     std::lock_guard lock(mutex_);
@@ -78,6 +76,7 @@ class OperatorCliTest : public ::testing::TestWithParam<transport::Vendor> {
   }
 
   transport::DomainLease lease_;  // first: taken before the nodes start, given back last
+  dvpf::testing::TempDir tmp_{"dvpf_operator_cli"};  // kept when the test fails
   std::filesystem::path dir_;
   std::unique_ptr<NodeProcess> link_;
   std::unique_ptr<transport::Participant> participant_;

@@ -27,6 +27,7 @@
 #include <gtest/gtest.h>
 
 #include "dvpf/testing/node_process.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/transport/domain_lease.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -88,9 +89,7 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
  protected:
   void SetUp() override {
     domain_ = lease_.id();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("dvpf_vl_it_" + std::to_string(getpid()) + "_" + std::to_string(domain_));
-    std::filesystem::create_directories(dir_);
+    dir_ = tmp_.path();
     const auto params = dir_ / "params.yaml";
     std::ofstream(params) << "mocap: {dropout_probability: 0.0}\n"
                              "failsafe: {hold_after_s: 0.5, land_after_s: 3.0}\n"
@@ -167,7 +166,6 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
     cloud_sub_.reset();
     heartbeat_sub_.reset();
     participant_.reset();
-    std::filesystem::remove_all(dir_);
   }
 
   void start_sending(double vx, double vy) {
@@ -201,6 +199,7 @@ class VehicleLinkIntegrationTest : public ::testing::TestWithParam<transport::Ve
 
   transport::DomainLease lease_;  // this test's own domain id on this host (first in, last out)
   int domain_ = 0;
+  dvpf::testing::TempDir tmp_{"dvpf_vl_it"};  // kept when the test fails
   std::filesystem::path dir_;
   std::unique_ptr<NodeProcess> node_;
   std::unique_ptr<transport::Participant> participant_;

@@ -16,22 +16,22 @@ DecodedPolicyField decode_policy_field(const msg::PolicyField& m) {
   try {
     cells = core::Lattice(d.lattice).size();
   } catch (const std::invalid_argument& e) {
-    throw PolicyFieldError(std::string("PolicyField lattice: ") + e.what());
+    throw ConversionError(std::string("PolicyField lattice: ") + e.what());
   }
   const std::uint32_t vpc = m.values_per_cell;
   if (vpc != kValuesPerCellQOnly && vpc != kValuesPerCellWithSpeed) {
-    throw PolicyFieldError("PolicyField.values_per_cell = " + std::to_string(vpc) +
-                           ": must be 8 (Q) or 10 (Q + speed model)");
+    throw ConversionError("PolicyField.values_per_cell = " + std::to_string(vpc) +
+                          ": must be 8 (Q) or 10 (Q + speed model)");
   }
   if (m.values.size() != cells * vpc) {
-    throw PolicyFieldError("PolicyField.values.size() = " + std::to_string(m.values.size()) +
-                           " but the lattice needs " + std::to_string(cells * vpc));
+    throw ConversionError("PolicyField.values.size() = " + std::to_string(m.values.size()) +
+                          " but the lattice needs " + std::to_string(cells * vpc));
   }
   FieldParameters& fp = d.parameters;
   const auto param = [](const char* name, double v) {
     if (!(std::isfinite(v) && v >= 0.0)) {
-      throw PolicyFieldError(std::string("PolicyField.") + name + " = " + std::to_string(v) +
-                             ": must be finite and >= 0 (0: not given)");
+      throw ConversionError(std::string("PolicyField.") + name + " = " + std::to_string(v) +
+                            ": must be finite and >= 0 (0: not given)");
     }
     return v;
   };
@@ -43,7 +43,7 @@ DecodedPolicyField decode_policy_field(const msg::PolicyField& m) {
       param("action_scale[2]", m.action_scale[2]), param("action_scale[3]", m.action_scale[3])};
   if (fp.has_scale() && !(fp.scale.vx_mps > 0.0 && fp.scale.vy_mps > 0.0 && fp.scale.vz_mps > 0.0 &&
                           fp.scale.yaw_rate_radps > 0.0)) {
-    throw PolicyFieldError("PolicyField.action_scale: all four entries must be > 0 (or all 0)");
+    throw ConversionError("PolicyField.action_scale: all four entries must be > 0 (or all 0)");
   }
   d.q.resize(cells * core::kNumActions);
   if (vpc == kValuesPerCellWithSpeed) {
@@ -54,8 +54,8 @@ DecodedPolicyField decode_policy_field(const msg::PolicyField& m) {
     const float* v = m.values.data() + s * vpc;
     for (std::size_t a = 0; a < static_cast<std::size_t>(core::kNumActions); ++a) {
       if (!std::isfinite(v[a])) {
-        throw PolicyFieldError("PolicyField Q of cell " + std::to_string(s) + " action " +
-                               std::to_string(a) + " is not finite");
+        throw ConversionError("PolicyField Q of cell " + std::to_string(s) + " action " +
+                              std::to_string(a) + " is not finite");
       }
       d.q[a * cells + s] = v[a];
     }
@@ -63,9 +63,9 @@ DecodedPolicyField decode_policy_field(const msg::PolicyField& m) {
       const double w = static_cast<double>(v[8]);
       const double ws = static_cast<double>(v[9]);
       if (!(std::isfinite(w) && w >= 0.0 && std::isfinite(ws) && ws >= 0.0)) {
-        throw PolicyFieldError("PolicyField speed model of cell " + std::to_string(s) +
-                               " is negative or not finite (" + std::to_string(w) + ", " +
-                               std::to_string(ws) + ")");
+        throw ConversionError("PolicyField speed model of cell " + std::to_string(s) +
+                              " is negative or not finite (" + std::to_string(w) + ", " +
+                              std::to_string(ws) + ")");
       }
       d.speed_weight[s] = w;
       d.speed_weighted[s] = ws;
@@ -79,12 +79,12 @@ msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<con
                                      const msg::Header& header, const FieldParameters& parameters) {
   const std::size_t cells = lattice.size();
   if (q.size() != cells * core::kNumActions) {
-    throw PolicyFieldError("encode_policy_field: q has " + std::to_string(q.size()) +
-                           " values, the lattice needs " +
-                           std::to_string(cells * core::kNumActions));
+    throw ConversionError("encode_policy_field: q has " + std::to_string(q.size()) +
+                          " values, the lattice needs " +
+                          std::to_string(cells * core::kNumActions));
   }
   if (speed != nullptr && !(speed->lattice().spec() == lattice.spec())) {
-    throw PolicyFieldError("encode_policy_field: the speed model is on another lattice");
+    throw ConversionError("encode_policy_field: the speed model is on another lattice");
   }
   msg::PolicyField m;
   m.header = header;

@@ -67,15 +67,15 @@ TEST(PolicyFieldCodecTest, CarriesTheRunTimeParameters) {
   try {
     decode_policy_field(bad);
     FAIL() << "no exception";
-  } catch (const PolicyFieldError& e) {
+  } catch (const ConversionError& e) {
     EXPECT_NE(std::string(e.what()).find("PolicyField.dt_s"), std::string::npos) << e.what();
   }
   bad = m;
   bad.action_scale[2] = 0.0;  // partial scale
-  EXPECT_THROW(decode_policy_field(bad), PolicyFieldError);
+  EXPECT_THROW(decode_policy_field(bad), ConversionError);
   bad = m;
   bad.temperature = std::numeric_limits<double>::infinity();
-  EXPECT_THROW(decode_policy_field(bad), PolicyFieldError);
+  EXPECT_THROW(decode_policy_field(bad), ConversionError);
 }
 
 // Tests that fields outside the agreed layout are refused with the problem named.
@@ -86,14 +86,14 @@ TEST(PolicyFieldCodecTest, RejectsFieldsOutsideTheLayout) {
   msg::PolicyField bad = m;
   bad.values_per_cell = 1;
   bad.values.resize(l.size());
-  EXPECT_THROW(decode_policy_field(bad), PolicyFieldError);
+  EXPECT_THROW(decode_policy_field(bad), ConversionError);
   bad = m;
   bad.values.pop_back();
-  EXPECT_THROW(decode_policy_field(bad), PolicyFieldError);
+  EXPECT_THROW(decode_policy_field(bad), ConversionError);
   bad = m;
   bad.values[5] = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_THROW(decode_policy_field(bad), PolicyFieldError);
-  EXPECT_THROW(encode_policy_field(l, std::vector<float>(3), nullptr, 1), PolicyFieldError);
+  EXPECT_THROW(decode_policy_field(bad), ConversionError);
+  EXPECT_THROW(encode_policy_field(l, std::vector<float>(3), nullptr, 1), ConversionError);
 }
 
 }  // namespace

@@ -31,6 +31,19 @@ TEST(TempDirTest, FreshDistinctAndRemoved) {
   EXPECT_FALSE(std::filesystem::exists(kept));
 }
 
+// Tests that a kept TempDir stays on disk with its contents.
+TEST(TempDirTest, KeptFolderStays) {
+  std::filesystem::path kept;
+  {
+    TempDir a("dvpf_testing_test");
+    a.write("log.txt", "x");
+    a.keep();
+    kept = a.path();
+  }
+  EXPECT_TRUE(std::filesystem::exists(kept / "log.txt"));
+  std::filesystem::remove_all(kept);
+}
+
 // Tests that error_of gives the message of the expected type and "" when nothing is thrown.
 TEST(ExpectThrowTest, ErrorOfGivesTheMessage) {
   EXPECT_EQ(error_of<std::invalid_argument>([] { throw std::invalid_argument("gamma = 2"); }),

@@ -3,21 +3,15 @@
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 
 #include "dvpf/core/belief.hpp"
 #include "dvpf/core/lattice.hpp"
 #include "dvpf/core/transition_model.hpp"
 #include "dvpf/msg/messages.hpp"
+#include "dvpf/msg_codec/error.hpp"
 
 namespace dvpf::msg_codec {
-
-/// A message that cannot become a core value (the message names the field and the value).
-class ConversionError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
 
 core::LatticeSpec to_core(const msg::LatticeSpec& m);
 msg::LatticeSpec to_msg(const core::LatticeSpec& s);

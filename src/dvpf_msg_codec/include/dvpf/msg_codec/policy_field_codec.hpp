@@ -19,23 +19,17 @@
 
 #include <cstdint>
 #include <span>
-#include <stdexcept>
 #include <vector>
 
 #include "dvpf/core/lattice.hpp"
 #include "dvpf/core/qmdp_policy.hpp"
 #include "dvpf/msg/messages.hpp"
+#include "dvpf/msg_codec/error.hpp"
 
 namespace dvpf::msg_codec {
 
 inline constexpr std::uint32_t kValuesPerCellQOnly = 8;
 inline constexpr std::uint32_t kValuesPerCellWithSpeed = 10;
-
-/// A field message that does not follow the layout above (the message names the problem).
-class PolicyFieldError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
 
 /// The run-time parameters a field was learned with. 0 (all-zero scale): not given.
 struct FieldParameters {
@@ -60,13 +54,13 @@ struct DecodedPolicyField {
   bool has_speed_model() const { return !speed_weight.empty(); }
 };
 
-/// Throws PolicyFieldError on a bad lattice, values_per_cell other than 8 or 10, a size
+/// Throws ConversionError on a bad lattice, values_per_cell other than 8 or 10, a size
 /// mismatch, non-finite values, negative speed-model entries, or negative / non-finite
 /// parameters (an action scale must be all zero or all positive).
 DecodedPolicyField decode_policy_field(const msg::PolicyField& m);
 
 /// The message of a field: q action-major (8 * cells); `speed` may be null (Q only).
-/// Throws PolicyFieldError on a size mismatch or a speed model on another lattice.
+/// Throws ConversionError on a size mismatch or a speed model on another lattice.
 msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<const float> q,
                                      const core::SpeedModel* speed, std::uint64_t version,
                                      const msg::Header& header = {},

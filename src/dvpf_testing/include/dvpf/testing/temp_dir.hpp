@@ -1,6 +1,6 @@
 // A temporary folder per test: unique on the host (process id, a per-process counter and a
 // random part), so concurrent test processes and checkouts never share one; removed with
-// everything in it when the object goes.
+// everything in it when the object goes (unless kept).
 #pragma once
 
 #include <unistd.h>
@@ -8,6 +8,7 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <random>
 #include <string>
 #include <string_view>
@@ -26,6 +27,10 @@ class TempDir {
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {
+    if (keep_) {
+      std::cerr << "[dvpf_testing] kept " << path_.string() << "\n";
+      return;
+    }
     std::error_code ec;
     std::filesystem::remove_all(path_, ec);
   }
@@ -33,6 +38,8 @@ class TempDir {
   TempDir& operator=(const TempDir&) = delete;
 
   const std::filesystem::path& path() const { return path_; }
+  /// Leaves the folder on disk (e.g. a failed test's logs); its path is printed at the end.
+  void keep() { keep_ = true; }
   /// path() / name.
   std::filesystem::path operator/(const std::filesystem::path& name) const { return path_ / name; }
   /// Writes `content` (bytes as given) to path() / name, creating parent folders; returns it.
@@ -45,6 +52,7 @@ class TempDir {
 
  private:
   std::filesystem::path path_;
+  bool keep_ = false;
 };
 
 }  // namespace dvpf::testing
