@@ -6,15 +6,17 @@ find_package(dvpf_cmake REQUIRED)
 # It is the layer that touches files, clocks and signals so that dvpf_core does not.
 dvpf_find_package(dvpf_core)
 dvpf_find_package(yaml-cpp)
+# JSON (io/json.hpp, header-only): public, the metrics writers and their tests build on it.
+dvpf_find_package(nlohmann_json)
 
 file(GLOB DVPF_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 dvpf_add_library(dvpf_io STATIC SOURCES ${DVPF_IO_SOURCES}
-  PUBLIC dvpf_core::dvpf_core PRIVATE yaml-cpp)
+  PUBLIC dvpf_core::dvpf_core nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 
 include(CTest)
 if(BUILD_TESTING)
   set(DVPF_IO_TESTS demonstration_csv config section_file model_file policy_file log args stop_signal
-    json_writer progress real_flights yaml_reader demo_recorder)
+    json progress real_flights yaml_reader demo_recorder)
   foreach(t ${DVPF_IO_TESTS})
     dvpf_add_gtest(dvpf_io_${t}_test SOURCES test/${t}_test.cpp LIBS dvpf_io)
     # Paths relative to this source tree (never an absolute machine path in git).

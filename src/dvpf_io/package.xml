@@ -8,6 +8,7 @@
   <buildtool_depend>cmake</buildtool_depend>
   <depend>dvpf_core</depend>
   <depend>yaml-cpp</depend>
+  <depend>nlohmann-json-dev</depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>

@@ -6,13 +6,15 @@ dvpf_find_package(Eigen3 NO_MODULE)
 dvpf_find_package(yaml-cpp)
 # Only PCL common: the camera's point type. No other PCL module is used.
 dvpf_find_package(PCL 1.10 COMPONENTS common)
+# dvpf_sim (the executable only): io::UsageError, the command line's one error type.
+dvpf_find_package(dvpf_io PRIVATE)
 
 file(GLOB DVPF_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 dvpf_add_library(dvpf_sim SOURCES ${DVPF_SIM_SOURCES} SYSTEM_INCLUDES ${PCL_INCLUDE_DIRS}
   PUBLIC Eigen3::Eigen ${PCL_LIBRARIES} PRIVATE yaml-cpp)
 
 dvpf_add_executable(dvpf_sim_main SOURCES apps/dvpf_sim_main.cpp OUTPUT_NAME dvpf_sim
-  LIBS dvpf_sim yaml-cpp)
+  LIBS dvpf_sim dvpf_io::dvpf_io yaml-cpp)
 
 include(CTest)
 if(BUILD_TESTING)

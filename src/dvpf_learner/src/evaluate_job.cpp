@@ -7,7 +7,7 @@
 
 #include "dvpf/core/lattice.hpp"
 #include "dvpf/core/path_metrics.hpp"
-#include "dvpf/io/json_writer.hpp"
+#include "dvpf/io/json.hpp"
 #include "dvpf/learner/reward_job.hpp"
 
 namespace dvpf::learner {
@@ -72,25 +72,16 @@ std::string demo_name(std::span<const core::Demonstration> demos, std::size_t i)
   return "demo " + std::to_string(i);
 }
 
-void rate(io::JsonWriter& j, const char* key, double v) {
-  j.key(key);
-  if (std::isnan(v)) {
-    j.null();
-  } else {
-    j.value(v);
-  }
-}
-
-void means_json(io::JsonWriter& j, const core::MetricMeans& m) {
-  j.key("progress").value(m.progress);
-  j.key("symmetric_deviation").value(m.symmetric);
-  j.key("stuck_fraction").value(m.stuck_fraction);
-  rate(j, "takeoff", m.takeoff_rate);
-  rate(j, "landing", m.landing_rate);
-  j.key("to_path_deviation").value(m.to_path);
-  j.key("coverage").value(m.coverage);
-  j.key("max_accel").value(m.max_accel);
-  j.key("rollouts").value(static_cast<std::uint64_t>(m.rollouts));
+io::Json means_json(const core::MetricMeans& m) {
+  return {{"progress", m.progress},
+          {"symmetric_deviation", m.symmetric},
+          {"stuck_fraction", m.stuck_fraction},
+          {"takeoff", m.takeoff_rate},
+          {"landing", m.landing_rate},
+          {"to_path_deviation", m.to_path},
+          {"coverage", m.coverage},
+          {"max_accel", m.max_accel},
+          {"rollouts", m.rollouts}};
 }
 
 }  // namespace
@@ -98,56 +89,41 @@ void means_json(io::JsonWriter& j, const core::MetricMeans& m) {
 void write_table2_json(std::ostream& out, const core::Table2& t, std::size_t demonstrations,
                        const EvaluateJobOptions& options,
                        std::span<const core::Demonstration> demos) {
-  io::JsonWriter j(out);
-  j.begin_object();
-  j.key("table2").begin_object();
+  io::Json j;
   for (const auto& [name, m] : {std::pair{"dvpf", &t.dvpf}, {"vanilla", &t.vanilla}}) {
-    j.key(name).begin_object();
-    j.key("deviation").value(m->deviation).key("max_accel").value(m->max_accel);
-    j.end_object();
+    j["table2"][name] = {{"deviation", m->deviation}, {"max_accel", m->max_accel}};
   }
-  j.end_object();
-  j.key("rollouts").value(static_cast<std::uint64_t>(t.dvpf.rollouts));
-  j.key("demonstrations").value(static_cast<std::uint64_t>(demonstrations));
-  j.key("seeds").value(options.rollout.seeds);
+  j["rollouts"] = t.dvpf.rollouts;
+  j["demonstrations"] = demonstrations;
+  j["seeds"] = options.rollout.seeds;
   const char* metric = "to_path";
   if (options.rollout.deviation == core::DeviationMetric::kSymmetric) metric = "symmetric";
   if (options.rollout.deviation == core::DeviationMetric::kTimeAligned) metric = "time_aligned";
-  j.key("deviation_metric").value(metric);
+  j["deviation_metric"] = metric;
   // Outside "table2" so that object keeps the exact shape.
-  j.key("coverage").begin_object();
-  j.key("dvpf").value(t.dvpf.coverage).key("vanilla").value(t.vanilla.coverage);
-  j.end_object();
-  j.key("metrics").begin_object();
+  j["coverage"] = {{"dvpf", t.dvpf.coverage}, {"vanilla", t.vanilla.coverage}};
   for (const auto& [name, m] : {std::pair{"dvpf", &t.dvpf}, {"vanilla", &t.vanilla}}) {
-    j.key(name).begin_object();
-    means_json(j, *m);
-    j.key("per_demo").begin_array();
+    io::Json& p = j["metrics"][name];
+    p = means_json(*m);
+    p["per_demo"] = io::Json::array();
     for (std::size_t i = 0; i < m->per_demo.size(); ++i) {
-      j.begin_object();
-      j.key("demo").value(demo_name(demos, i));
-      means_json(j, m->per_demo[i]);
-      j.end_object();
+      io::Json d = {{"demo", demo_name(demos, i)}};
+      d.update(means_json(m->per_demo[i]));
+      p["per_demo"].push_back(std::move(d));
     }
-    j.end_array();
-    j.end_object();
   }
-  j.key("demonstrations").begin_array();
+  io::Json& shown = j["metrics"]["demonstrations"] = io::Json::array();
   const core::PathMetricOptions& po = options.rollout.path;
   for (std::size_t i = 0; i < demos.size(); ++i) {
     const core::Demonstration& d = demos[i];
-    j.begin_object();
-    j.key("name").value(demo_name(demos, i));
-    j.key("arc_length_m").value(d.state.empty() ? 0.0 : core::path_arc_length(d.state, po));
-    j.key("stuck_fraction")
-        .value(d.state.empty() ? 0.0 : core::stuck_fraction(d.state, d.dt_s, po));
-    j.key("takeoff").value(core::has_takeoff(d.state, po));
-    j.key("landing").value(core::has_landing(d.state, po));
-    j.end_object();
+    shown.push_back(
+        {{"name", demo_name(demos, i)},
+         {"arc_length_m", d.state.empty() ? 0.0 : core::path_arc_length(d.state, po)},
+         {"stuck_fraction", d.state.empty() ? 0.0 : core::stuck_fraction(d.state, d.dt_s, po)},
+         {"takeoff", core::has_takeoff(d.state, po)},
+         {"landing", core::has_landing(d.state, po)}});
   }
-  j.end_array();
-  j.end_object();
-  j.end_object();
+  out << io::json_text(std::move(j));
 }
 
 std::string format_path_metrics(const core::Table2& t, std::span<const core::Demonstration> demos) {

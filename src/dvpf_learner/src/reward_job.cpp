@@ -9,7 +9,7 @@
 #include "dvpf/core/action_basis.hpp"
 #include "dvpf/core/lattice.hpp"
 #include "dvpf/core/step_selection.hpp"
-#include "dvpf/io/json_writer.hpp"
+#include "dvpf/io/json.hpp"
 
 namespace dvpf::learner {
 
@@ -162,62 +162,49 @@ RewardJobResult learn_rewards(std::span<const core::Demonstration> demos,
 
 void write_reward_metrics_json(std::ostream& out, const RewardJobResult& r,
                                const RewardJobOptions& options) {
-  io::JsonWriter j(out);
-  j.begin_object();
+  io::Json j;
   const auto policy = [&](const char* name, double final_loss, std::size_t samples,
                           const std::vector<core::RewardEpochReport>& epochs) {
-    j.key(name).begin_object();
-    j.key("final_loss").value(final_loss);
-    j.key("samples").value(static_cast<std::uint64_t>(samples));
-    j.key("epoch_loss").begin_array();
-    for (const auto& e : epochs) j.value(e.mean_loss);
-    j.end_array();
-    j.end_object();
+    io::Json& p = j[name];
+    p["final_loss"] = final_loss;
+    p["samples"] = samples;
+    p["epoch_loss"] = io::Json::array();
+    for (const auto& e : epochs) p["epoch_loss"].push_back(e.mean_loss);
   };
   policy("dvpf", r.dvpf_final_loss, r.dvpf_samples, r.dvpf_epochs);
   policy("vanilla", r.vanilla_final_loss, r.vanilla_samples, r.vanilla_epochs);
-  j.key("demonstrations").value(static_cast<std::uint64_t>(r.demonstrations));
-  j.key("epochs").value(options.train.epochs);
-  j.key("seed").value(static_cast<std::uint64_t>(options.train.seed));
-  j.key("temperature").value(options.train.temperature);
-  j.key("gamma").value(options.train.vi.gamma);
-  j.key("learning_rate").value(options.train.learning_rate);
-  j.key("gradient")
-      .value(options.train.gradient == core::RewardTrainOptions::Gradient::kFixedPoint
-                 ? "fixed-point"
-                 : "held-fixed");
-  j.key("soft_backup").value(options.train.vi.soft_temperature);
-  j.key("dt_s").value(r.policy.dynamics.dt_s);
+  j["demonstrations"] = r.demonstrations;
+  j["epochs"] = options.train.epochs;
+  j["seed"] = options.train.seed;
+  j["temperature"] = options.train.temperature;
+  j["gamma"] = options.train.vi.gamma;
+  j["learning_rate"] = options.train.learning_rate;
+  j["gradient"] = options.train.gradient == core::RewardTrainOptions::Gradient::kFixedPoint
+                      ? "fixed-point"
+                      : "held-fixed";
+  j["soft_backup"] = options.train.vi.soft_temperature;
+  j["dt_s"] = r.policy.dynamics.dt_s;
   const core::LatticeSpec& l = r.policy.dynamics.lattice;
-  const auto axis = [&](const char* name, const core::AxisSpec& a) {
-    j.key(name).begin_object();
-    j.key("min_m").value(a.min_m).key("max_m").value(a.max_m).key("bins").value(a.bins);
-    j.end_object();
+  const auto axis = [](const core::AxisSpec& a) {
+    return io::Json{{"min_m", a.min_m}, {"max_m", a.max_m}, {"bins", a.bins}};
   };
-  j.key("lattice").begin_object();
-  axis("x", l.x);
-  axis("y", l.y);
-  axis("z", l.z);
-  j.key("yaw_bins").value(l.yaw_bins);
-  j.end_object();
+  j["lattice"] = {{"x", axis(l.x)}, {"y", axis(l.y)}, {"z", axis(l.z)}, {"yaw_bins", l.yaw_bins}};
   const core::VehicleLimits& vl = options.vehicle_limits;
   const LimitReport& lr = r.limits;
-  j.key("vehicle_limits").begin_object();
-  j.key("max_speed_xy_mps").value(vl.max_speed_xy_mps);
-  j.key("max_speed_z_mps").value(vl.max_speed_z_mps);
-  j.key("max_yaw_rate_radps").value(vl.max_yaw_rate_radps);
-  j.key("max_accel_mps2").value(vl.max_accel_mps2);
-  j.key("steps").value(static_cast<std::uint64_t>(lr.steps));
-  j.key("over_limits").value(static_cast<std::uint64_t>(lr.over_limits));
-  j.key("fraction_over").value(lr.fraction_over());
-  j.key("over_xy").value(static_cast<std::uint64_t>(lr.over_xy));
-  j.key("over_z").value(static_cast<std::uint64_t>(lr.over_z));
-  j.key("over_yaw_rate").value(static_cast<std::uint64_t>(lr.over_yaw_rate));
-  j.key("max_xy_mps").value(lr.max_xy_mps);
-  j.key("max_z_mps").value(lr.max_z_mps);
-  j.key("max_yaw_rate_radps_seen").value(lr.max_yaw_rate_radps);
-  j.end_object();
-  j.end_object();
+  j["vehicle_limits"] = {{"max_speed_xy_mps", vl.max_speed_xy_mps},
+                         {"max_speed_z_mps", vl.max_speed_z_mps},
+                         {"max_yaw_rate_radps", vl.max_yaw_rate_radps},
+                         {"max_accel_mps2", vl.max_accel_mps2},
+                         {"steps", lr.steps},
+                         {"over_limits", lr.over_limits},
+                         {"fraction_over", lr.fraction_over()},
+                         {"over_xy", lr.over_xy},
+                         {"over_z", lr.over_z},
+                         {"over_yaw_rate", lr.over_yaw_rate},
+                         {"max_xy_mps", lr.max_xy_mps},
+                         {"max_z_mps", lr.max_z_mps},
+                         {"max_yaw_rate_radps_seen", lr.max_yaw_rate_radps}};
+  out << io::json_text(std::move(j));
 }
 
 }  // namespace dvpf::learner

@@ -9,7 +9,7 @@
 
 #include "dvpf/core/action_basis.hpp"
 #include "dvpf/core/lattice.hpp"
-#include "dvpf/io/json_writer.hpp"
+#include "dvpf/io/json.hpp"
 
 namespace dvpf::learner {
 
@@ -179,112 +179,80 @@ std::string format_comparison(const core::TransitionComparison& c, const std::st
 
 namespace {
 
-void write_table1(io::JsonWriter& j, const char* key, const core::Table1& t) {
-  j.key(key).begin_object();
+// Table 1 with null for an action (or "all") without samples.
+io::Json table1_json(const core::Table1& t) {
+  io::Json j;
   for (std::size_t a = 0; a < core::kNumActions; ++a) {
-    j.key(core::kActionNames[a]);
-    if (t.count[a] == 0) {
-      j.null();
-    } else {
-      j.value(t.cosine[a]);
-    }
+    j[std::string(core::kActionNames[a])] = t.count[a] == 0 ? io::Json() : io::Json(t.cosine[a]);
   }
-  j.key("all");
-  if (t.samples == 0) {
-    j.null();
-  } else {
-    j.value(t.all);
-  }
-  j.end_object();
+  j["all"] = t.samples == 0 ? io::Json() : io::Json(t.all);
+  return j;
 }
 
-void write_number(io::JsonWriter& j, const char* key, double v) {
-  j.key(key);
-  if (std::isfinite(v)) {
-    j.value(v);
-  } else {
-    j.null();
-  }
+io::Json score_json(const core::TransitionScore& s) {
+  return {{"cosine_all", s.table1.samples ? s.table1.all : kNaN},
+          {"cosine_moving", s.table1_moving.samples ? s.table1_moving.all : kNaN},
+          {"velocity_rmse_mps", s.velocity_rmse_mps},
+          {"velocity_rmse_relative", s.velocity_rmse_relative},
+          {"log_likelihood", s.log_likelihood},
+          {"tracking_error_m", s.tracking_error_m},
+          {"table1", table1_json(s.table1)},
+          {"table1_moving", table1_json(s.table1_moving)}};
 }
 
-void write_score(io::JsonWriter& j, const char* key, const core::TransitionScore& s) {
-  j.key(key).begin_object();
-  write_number(j, "cosine_all", s.table1.samples ? s.table1.all : kNaN);
-  write_number(j, "cosine_moving", s.table1_moving.samples ? s.table1_moving.all : kNaN);
-  write_number(j, "velocity_rmse_mps", s.velocity_rmse_mps);
-  write_number(j, "velocity_rmse_relative", s.velocity_rmse_relative);
-  write_number(j, "log_likelihood", s.log_likelihood);
-  write_number(j, "tracking_error_m", s.tracking_error_m);
-  write_table1(j, "table1", s.table1);
-  write_table1(j, "table1_moving", s.table1_moving);
-  j.end_object();
-}
-
-void write_comparison(io::JsonWriter& j, const char* key, const core::TransitionComparison& c) {
-  j.key(key).begin_object();
-  write_score(j, "learned", c.learned);
-  write_score(j, "nominal", c.nominal);
-  write_score(j, "linear", c.linear);
-  j.key("samples").value(static_cast<std::uint64_t>(c.learned.samples));
-  j.key("moving_samples").value(static_cast<std::uint64_t>(c.learned.table1_moving.samples));
-  j.key("tracking_steps").value(static_cast<std::uint64_t>(c.learned.tracking_steps));
-  j.end_object();
+io::Json comparison_json(const core::TransitionComparison& c) {
+  return {{"learned", score_json(c.learned)},
+          {"nominal", score_json(c.nominal)},
+          {"linear", score_json(c.linear)},
+          {"samples", c.learned.samples},
+          {"moving_samples", c.learned.table1_moving.samples},
+          {"tracking_steps", c.learned.tracking_steps}};
 }
 
 }  // namespace
 
 void write_metrics_json(std::ostream& out, const TransitionJobResult& r,
                         const io::DvpfConfig& config) {
-  io::JsonWriter j(out);
   const core::Table1& t = r.table1;
-  j.begin_object();
-  write_table1(j, "table1", t);
-  j.key("samples").value(static_cast<std::uint64_t>(t.samples));
-  j.key("counts").begin_object();
+  io::Json j;
+  j["table1"] = table1_json(t);
+  j["samples"] = t.samples;
   for (std::size_t a = 0; a < core::kNumActions; ++a) {
-    j.key(core::kActionNames[a]).value(static_cast<std::uint64_t>(t.count[a]));
+    j["counts"][std::string(core::kActionNames[a])] = t.count[a];
   }
-  j.end_object();
-  j.key("training_samples").value(static_cast<std::uint64_t>(r.training_samples));
-  j.key("skipped_samples").value(static_cast<std::uint64_t>(r.skipped_samples));
-  j.key("clamped_states").value(static_cast<std::uint64_t>(r.clamped_states));
-  j.key("final_loss").value(r.final_loss);
-  j.key("dt_s").value(config.dt_s);
-  j.key("epochs").value(config.training.epochs);
-  j.key("speed_scaled").value(r.model.speed_scaled);
-  j.key("seed").value(static_cast<std::uint64_t>(config.training.seed));
-  const auto axis = [&](const char* name, const core::AxisSpec& a) {
-    j.key(name).begin_object();
-    j.key("min_m").value(a.min_m).key("max_m").value(a.max_m).key("bins").value(a.bins);
-    j.end_object();
+  j["training_samples"] = r.training_samples;
+  j["skipped_samples"] = r.skipped_samples;
+  j["clamped_states"] = r.clamped_states;
+  j["final_loss"] = r.final_loss;
+  j["dt_s"] = config.dt_s;
+  j["epochs"] = config.training.epochs;
+  j["speed_scaled"] = r.model.speed_scaled;
+  j["seed"] = config.training.seed;
+  const auto axis = [](const core::AxisSpec& a) {
+    return io::Json{{"min_m", a.min_m}, {"max_m", a.max_m}, {"bins", a.bins}};
   };
-  j.key("lattice").begin_object();
-  axis("x", config.lattice.x);
-  axis("y", config.lattice.y);
-  axis("z", config.lattice.z);
-  j.key("yaw_bins").value(config.lattice.yaw_bins);
-  j.end_object();
-  if (r.train) write_table1(j, "table1_moving", r.train->learned.table1_moving);
-  j.key("moving_speed_mps").value(metrics_options(config).steps.moving_speed_mps);
-  j.key("commanded_actions").value(r.commanded_actions);
-  j.key("warnings").begin_array();
+  j["lattice"] = {{"x", axis(config.lattice.x)},
+                  {"y", axis(config.lattice.y)},
+                  {"z", axis(config.lattice.z)},
+                  {"yaw_bins", config.lattice.yaw_bins}};
+  if (r.train) j["table1_moving"] = table1_json(r.train->learned.table1_moving);
+  j["moving_speed_mps"] = metrics_options(config).steps.moving_speed_mps;
+  j["commanded_actions"] = r.commanded_actions;
+  j["warnings"] = io::Json::array();
   if (!r.commanded_actions) {
-    j.value(
-        std::string("actions are executed velocities (no commanded velocity in the "
-                    "demonstrations): Table 1's cosine is not evidence of learning"));
+    j["warnings"].push_back(
+        "actions are executed velocities (no commanded velocity in the "
+        "demonstrations): Table 1's cosine is not evidence of learning");
   }
-  j.end_array();
   const auto& w = r.linear.matrix();
-  j.key("linear_map").begin_array();
+  j["linear_map"] = io::Json::array();
   for (int row = 0; row < 4; ++row) {
-    j.begin_array();
-    for (int col = 0; col < 5; ++col) j.value(w(row, col));
-    j.end_array();
+    io::Json& cols = j["linear_map"].emplace_back(io::Json::array());
+    for (int col = 0; col < 5; ++col) cols.push_back(w(row, col));
   }
-  j.end_array();
-  if (r.train) write_comparison(j, "train", *r.train);
-  if (r.eval) write_comparison(j, "eval", *r.eval);
-  j.end_object();
+  if (r.train) j["train"] = comparison_json(*r.train);
+  if (r.eval) j["eval"] = comparison_json(*r.eval);
+  out << io::json_text(std::move(j));
 }
 
 }  // namespace dvpf::learner

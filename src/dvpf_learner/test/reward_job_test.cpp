@@ -11,6 +11,7 @@
 
 #include "test_util.hpp"
 
+#include "dvpf/io/json.hpp"
 #include "dvpf/learner/evaluate_job.hpp"
 #include "dvpf/learner/reward_job.hpp"
 #include "dvpf/learner/transition_job.hpp"
@@ -90,6 +91,12 @@ TEST_F(RewardJobTest, TrainsDvpfAndVanillaIntoOneBundle) {
       std::regex_search(compact(json.str()), std::regex("\"dvpf\":\\{\"final_loss\":[0-9.e+-]+")))
       << json.str();
   EXPECT_NE(compact(json.str()).find("\"epochs\":15"), std::string::npos);
+  // Read back: the values themselves, not only their text.
+  const io::Json back = io::Json::parse(json.str());
+  EXPECT_EQ(back.at("epochs"), 15);
+  EXPECT_EQ(back.at("dvpf").at("epoch_loss").size(), r.dvpf_epochs.size());
+  EXPECT_EQ(back.at("dvpf").at("final_loss").get<double>(), r.dvpf_final_loss);
+  EXPECT_EQ(back.at("vanilla").at("samples"), r.vanilla_samples);
 }
 
 // Tests Table 2 on the synthetic circle: DVPF follows the circle more closely and smoothly than
@@ -219,6 +226,8 @@ TEST_F(RewardJobTest, VehicleLimitsBoundTheSpeedModelAndAreReported) {
   std::ostringstream json;
   write_reward_metrics_json(json, r, limited);
   EXPECT_NE(compact(json.str()).find("\"fraction_over\":1"), std::string::npos) << json.str();
+  EXPECT_EQ(io::Json::parse(json.str()).at("vehicle_limits").at("fraction_over").get<double>(),
+            r.limits.fraction_over());
   limited.vehicle_limits.max_speed_z_mps = -1.0;
   EXPECT_THROW(learn_rewards(demos_, model_, limited), std::invalid_argument);
 }

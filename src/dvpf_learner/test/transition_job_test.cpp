@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "dvpf/io/json.hpp"
+
 namespace dvpf::learner {
 namespace {
 
@@ -110,6 +112,14 @@ TEST(TransitionJobTest, WritesMetricsJson) {
                         "\"all\": 0.875\n  },\n  \"samples\": 7,", "\"training_samples\": 9"}) {
     EXPECT_NE(j.find(s), std::string::npos) << s << " in\n" << j;
   }
+  // Read back: null where an action has no samples, counts and numbers as written.
+  const io::Json back = io::Json::parse(j);
+  EXPECT_EQ(back.begin().key(), "table1");
+  EXPECT_TRUE(back.at("table1").at("-yaw").is_null());
+  EXPECT_EQ(back.at("table1").at("+x").get<double>(), 0.5);
+  EXPECT_EQ(back.at("counts").at("-yaw"), 0);
+  EXPECT_EQ(back.at("samples"), 7);
+  EXPECT_EQ(back.at("training_samples"), 9);
 }
 
 }  // namespace

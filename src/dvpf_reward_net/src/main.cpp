@@ -13,7 +13,7 @@
 #include "dvpf/core/reward_learner.hpp"
 #include "dvpf/io/args.hpp"
 #include "dvpf/io/atomic_file.hpp"
-#include "dvpf/io/json_writer.hpp"
+#include "dvpf/io/json.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/io/yaml_reader.hpp"
@@ -286,15 +286,13 @@ Scores evaluate_worlds(const std::vector<GoalWorld>& worlds, RewardNet& net,
   return s;
 }
 
-void write_score(io::JsonWriter& j, const GoalScore& s) {
-  j.begin_object();
-  j.key("distance").value(s.distance);
-  j.key("distance_m").value(s.distance_m);
-  j.key("success").value(s.success);
-  j.key("success_0.25m").value(s.success_tight);
-  j.key("collision_rate").value(s.collision_rate);
-  j.key("rollouts").value(static_cast<std::uint64_t>(s.rollouts));
-  j.end_object();
+io::Json score_json(const GoalScore& s) {
+  return {{"distance", s.distance},
+          {"distance_m", s.distance_m},
+          {"success", s.success},
+          {"success_0.25m", s.success_tight},
+          {"collision_rate", s.collision_rate},
+          {"rollouts", s.rollouts}};
 }
 
 int run_evaluate(std::span<const std::string> args) {
@@ -363,30 +361,20 @@ int run_evaluate(std::span<const std::string> args) {
 
   const Scores st = evaluate_worlds(train, net, {}, params, mean_speed, "train");
   const Scores sn = evaluate_worlds(novel, net, vanilla_q, params, mean_speed, "novel");
-  std::ostringstream out;
-  io::JsonWriter j(out);
-  j.begin_object().key("table3").begin_object();
-  const auto method = [&](const char* name, const GoalScore& a, const GoalScore& b) {
-    j.key(name).begin_object();
-    j.key("train");
-    write_score(j, a);
-    j.key("novel");
-    write_score(j, b);
-    j.end_object();
+  io::Json j;
+  const auto method = [](const GoalScore& a, const GoalScore& b) {
+    return io::Json{{"train", score_json(a)}, {"novel", score_json(b)}};
   };
-  method("dvpf", st.dvpf, sn.dvpf);
-  method("vanilla", st.vanilla, sn.vanilla);
-  method("handcrafted", st.handcrafted, sn.handcrafted);
-  j.end_object();
-  j.key("rollouts").value(static_cast<std::uint64_t>(st.dvpf.rollouts + sn.dvpf.rollouts));
-  j.key("train_worlds").value(static_cast<std::uint64_t>(train.size()));
-  j.key("novel_worlds").value(static_cast<std::uint64_t>(novel.size()));
-  j.key("success_radius_m").value(task.success_radius_m);
-  j.key("train_seeds").value(train_seeds);
-  j.key("novel_seeds").value(novel_seeds);
-  j.end_object();
-  out << '\n';
-  io::write_file_atomic(json_path, out.str());
+  j["table3"] = {{"dvpf", method(st.dvpf, sn.dvpf)},
+                 {"vanilla", method(st.vanilla, sn.vanilla)},
+                 {"handcrafted", method(st.handcrafted, sn.handcrafted)}};
+  j["rollouts"] = st.dvpf.rollouts + sn.dvpf.rollouts;
+  j["train_worlds"] = train.size();
+  j["novel_worlds"] = novel.size();
+  j["success_radius_m"] = task.success_radius_m;
+  j["train_seeds"] = train_seeds;
+  j["novel_seeds"] = novel_seeds;
+  io::write_file_atomic(json_path, io::json_text(std::move(j)));
   std::cout << "Table 3 (distance = final distance / 5 m; success within 0.5 m | 0.25 m)\n";
   const auto row = [](const char* worlds, const char* name, const GoalScore& s) {
     std::cout << std::left << std::setw(8) << worlds << std::setw(13) << name << std::fixed

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "dvpf/io/args.hpp"
 #include "dvpf/sim/circle_expert.hpp"
 #include "dvpf/sim/dataset.hpp"
 #include "dvpf/sim/error.hpp"
@@ -77,10 +78,7 @@ struct Args {
   }
 };
 
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using dvpf::io::UsageError;
 
 Args parse(int argc, char** argv) {
   Args a;
