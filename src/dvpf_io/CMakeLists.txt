@@ -8,6 +8,11 @@ dvpf_find_package(dvpf_core)
 dvpf_find_package(yaml-cpp)
 # JSON (io/json.hpp, header-only): public, the metrics writers and their tests build on it.
 dvpf_find_package(nlohmann_json)
+# Weighed and not taken (issue 9, measured): CLI11 for args.cpp (it takes "--out" as the value
+# of a list option, accepts "--flag=yes", words every error differently, and its help is not
+# ours: more code to keep the messages than it removes; 4.7x the compile time of args.cpp);
+# spdlog for log.cpp (no rate limiting, "warning" for "[warn]" needs a custom flag formatter,
+# 95 lines for today's 60, and two more shared libraries in every executable).
 
 file(GLOB DVPF_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 dvpf_add_library(dvpf_io STATIC SOURCES ${DVPF_IO_SOURCES}
