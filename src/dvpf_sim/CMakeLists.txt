@@ -2,6 +2,8 @@ cmake_minimum_required(VERSION 3.22)
 project(dvpf_sim VERSION 0.1.0 LANGUAGES CXX)
 find_package(dvpf_cmake REQUIRED)
 
+dvpf_find_package(dvpf_core)   # angles, durations, the reference-tracking law
+dvpf_find_package(dvpf_io)     # the demonstration CSV writer, the YAML reading base
 dvpf_find_package(Eigen3 NO_MODULE)
 dvpf_find_package(yaml-cpp)
 # Only PCL common: the camera's point type. No other PCL module is used.
@@ -9,7 +11,7 @@ dvpf_find_package(PCL 1.10 COMPONENTS common)
 
 file(GLOB DVPF_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 dvpf_add_library(dvpf_sim SOURCES ${DVPF_SIM_SOURCES} SYSTEM_INCLUDES ${PCL_INCLUDE_DIRS}
-  PUBLIC Eigen3::Eigen ${PCL_LIBRARIES} PRIVATE yaml-cpp)
+  PUBLIC dvpf_core::dvpf_core dvpf_io::dvpf_io Eigen3::Eigen ${PCL_LIBRARIES} PRIVATE yaml-cpp)
 
 dvpf_add_executable(dvpf_sim_main SOURCES apps/dvpf_sim_main.cpp OUTPUT_NAME dvpf_sim
   LIBS dvpf_sim yaml-cpp)

@@ -6,6 +6,8 @@
   <maintainer email="dvpf@example.com">DVPF</maintainer>
   <license>Apache-2.0</license>
   <buildtool_depend>cmake</buildtool_depend>
+  <depend>dvpf_core</depend>
+  <depend>dvpf_io</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>libpcl-all-dev</depend>

@@ -14,6 +14,7 @@
 #include "dvpf/bag/export_csv.hpp"
 #include "dvpf/bag/player.hpp"
 #include "dvpf/bag/recorder.hpp"
+#include "dvpf/core/duration.hpp"
 #include "dvpf/io/args.hpp"
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/log.hpp"
@@ -185,7 +186,10 @@ int cmd_record(std::span<const std::string> args) {
   }
   const double dur = max_duration_s >= 0.0 ? max_duration_s : params.max_bag_duration_s;
   if (!(dur >= 0.0)) throw io::UsageError("--max-bag-duration must be >= 0");
-  ro.writer.max_bag_duration_ns = static_cast<std::int64_t>(dur * 1e9);
+  if (!(dur <= dvpf::core::kMaxDurationSeconds)) {
+    throw io::UsageError("--max-bag-duration must be at most 9.2e9 s");
+  }
+  ro.writer.max_bag_duration_ns = dvpf::core::to_nanos(dur);
   if (!(clock_wait_s > 0.0)) throw io::UsageError("--clock-wait-s: must be > 0");
   auto participant = open_participant(params, args);
   std::unique_ptr<dvpf::node::NodeClock> clock;

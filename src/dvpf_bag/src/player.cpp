@@ -9,6 +9,7 @@
 
 #include "dvpf/bag/error.hpp"
 #include "dvpf/bag/type_registry.hpp"
+#include "dvpf/core/duration.hpp"
 #include "dvpf/msg/cdr.hpp"
 #include "dvpf/transport/raw.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -219,7 +220,7 @@ PlayStats Player::play() {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));  // discovery polling
   }
   const BagMetadata& md = reader_.metadata();
-  const std::int64_t offset_ns = static_cast<std::int64_t>(options_.start_offset_s * 1e9);
+  const std::int64_t offset_ns = core::to_nanos(options_.start_offset_s);
   const std::int64_t base = md.starting_time_ns + offset_ns;
   // The readers' side of the match (see PlayerOptions::delay_s): not observable from here.
   // The clock already runs, standing at the start (as a paused rosbag2 player's), so that

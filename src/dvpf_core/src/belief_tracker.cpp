@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dvpf/core/duration.hpp"
 #include "dvpf/core/transition_learner.hpp"
 
 namespace dvpf::core {
@@ -73,7 +74,7 @@ bool BeliefTracker::on_pose(std::int64_t t_ns, const State4& pose) {
     return true;
   }
   last_pose_ns_ = t_ns;
-  const auto dt_ns = static_cast<std::int64_t>(std::llround(model_.dt_s * 1e9));
+  const std::int64_t dt_ns = to_nanos(model_.dt_s);
   const std::int64_t steps = (t_ns - last_step_ns_) / dt_ns;
   if (steps < 1) return false;
   const bool fresh =

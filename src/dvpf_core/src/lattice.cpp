@@ -8,14 +8,6 @@
 
 namespace dvpf::core {
 
-double wrap_angle(double angle_rad) {
-  double a = std::fmod(angle_rad + kPi, kTwoPi);
-  if (a < 0.0) a += kTwoPi;
-  a -= kPi;
-  // fmod can round up to exactly +pi; keep the half-open interval.
-  return a >= kPi ? -kPi : a;
-}
-
 bool LatticeSpec::operator==(const LatticeSpec& o) const {
   const auto eq = [](const AxisSpec& a, const AxisSpec& b) {
     return a.min_m == b.min_m && a.max_m == b.max_m && a.bins == b.bins;

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "dvpf/core/duration.hpp"
 #include "dvpf/io/config.hpp"
 
 namespace dvpf::estimator {
@@ -88,8 +89,8 @@ BeliefTrackerParams parse_belief_tracker_params(std::string_view yaml, const std
       if (!(timeout_s > 0.0 && timeout_s < 3600.0))
         r.fail("tracker.command_timeout_s", "must be in (0, 3600)");
       if (!(gap_s > 0.0 && gap_s < 3600.0)) r.fail("tracker.max_gap_s", "must be in (0, 3600)");
-      p.tracker.command_timeout_ns = static_cast<std::int64_t>(timeout_s * 1e9);
-      p.tracker.max_gap_ns = static_cast<std::int64_t>(gap_s * 1e9);
+      p.tracker.command_timeout_ns = core::to_nanos(timeout_s);
+      p.tracker.max_gap_ns = core::to_nanos(gap_s);
     }
   }
   p.config_file = node::resolve_path(config, base_dir);

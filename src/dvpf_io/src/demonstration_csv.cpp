@@ -5,6 +5,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "dvpf/io/atomic_file.hpp"
@@ -56,6 +57,17 @@ int column_id(const std::string& name) {
 }
 
 }  // namespace
+
+void write_demo_row(std::ostream& out, double t_s, const core::State4& s,
+                    const core::Velocity4& v) {
+  // + 0.0 turns -0 into 0 (no "-0" in the files); every other value is unchanged.
+  char line[512];
+  const int n =
+      std::snprintf(line, sizeof(line), "%.9f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                    t_s + 0.0, s[0] + 0.0, s[1] + 0.0, s[2] + 0.0, s[3] + 0.0, v[0] + 0.0,
+                    v[1] + 0.0, v[2] + 0.0, v[3] + 0.0);
+  out.write(line, n);
+}
 
 void unwrap_angles(std::span<double> a) {
   for (std::size_t i = 1; i < a.size(); ++i) {

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <mutex>
 
+#include "dvpf/core/duration.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/latency/latency.hpp"
@@ -43,7 +44,7 @@ int main(int argc, char** argv) {
         std::mutex mutex;
         lat::LatencyMatcher matcher;
         const std::int64_t start_ns = steady_ns();
-        const auto warm = static_cast<std::int64_t>(warmup_s * 1e9);
+        const std::int64_t warm = dvpf::core::to_nanos(warmup_s);
         std::uint64_t poses = 0;
         {
           dvpf::transport::SubscriberOptions<dvpf::msg::PoseStamped> po;
@@ -63,8 +64,7 @@ int main(int argc, char** argv) {
               dvpf::topics::kPose, dvpf::topics::pose_qos(), po);
           auto cmd_sub = participant->create_subscriber<dvpf::msg::VelocityCommand>(
               dvpf::topics::kVelocityCommand, dvpf::topics::command_qos(), co);
-          const auto end = std::chrono::steady_clock::now() +
-                           std::chrono::nanoseconds(static_cast<std::int64_t>(duration_s * 1e9));
+          const auto end = std::chrono::steady_clock::now() + dvpf::core::to_duration(duration_s);
           while (!dvpf::io::stop_requested() && std::chrono::steady_clock::now() < end) {
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
           }

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "dvpf/core/duration.hpp"
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/io_error.hpp"
 #include "dvpf/io/log.hpp"
@@ -201,7 +202,7 @@ HeartbeatPublisher::HeartbeatPublisher(transport::Participant& participant, std:
     : node_name_(std::move(node_name)), health_(std::move(health)), clock_(&clock) {
   if (!(rate_hz > 0.0)) return;
   pub_ = participant.create_publisher<msg::Heartbeat>(topics::kHeartbeat, topics::heartbeat_qos());
-  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate_hz));
+  const auto period = core::to_duration(1.0 / rate_hz);
   thread_ = std::thread([this, period] { run(period); });
 }
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dvpf/core/reference_tracking.hpp"
 #include "dvpf/sim/circle_expert.hpp"
-#include "dvpf/sim/sim_time.hpp"
 
 namespace dvpf::planner {
 
@@ -71,7 +71,6 @@ double CircleExpert::distance_to_circle_m(const std::array<double, 3>& p) const 
 ExpertCommand CircleExpert::command(double t_s, const std::array<double, 4>& obs) const {
   const sim::CircleExpertParams& p = impl_->params;
   const sim::CircleTrajectory& tr = impl_->trajectory;
-  constexpr double kYawRateStep_s = 0.01;
   ExpertCommand c;
   const double t = impl_->t_start_s + std::max(0.0, t_s);
   const bool hold = t >= impl_->t_end_s;
@@ -80,16 +79,20 @@ ExpertCommand CircleExpert::command(double t_s, const std::array<double, 4>& obs
   c.reference_m = {ref.p_W_m.x(), ref.p_W_m.y(), ref.p_W_m.z()};
   c.in_laps = ref.in_laps;
   const Eigen::Vector3d p_obs(obs[0], obs[1], obs[2]);
-  Eigen::Vector3d v = p.position_gain_1ps * (ref.p_W_m - p_obs);
-  double yaw_ff = 0.0;
-  if (!hold) {
-    v += tr.at(std::min(tr_t + p.lookahead_s, impl_->t_end_s)).v_W_mps;
-    yaw_ff = (tr.at(tr_t + kYawRateStep_s).yaw_rad - ref.yaw_rad) / kYawRateStep_s;
+  core::TrackingReference tracked;
+  tracked.p_W_m = ref.p_W_m;
+  tracked.yaw_rad = ref.yaw_rad;
+  if (!hold) {  // holding at the end: position and yaw only, no lead, no feed-forward
+    tracked.lead_v_W_mps = tr.at(core::lead_time_s(tr_t, p.lookahead_s, impl_->t_end_s)).v_W_mps;
+    tracked.yaw_rate_ff_radps =
+        core::yaw_feed_forward(ref.yaw_rad, tr.at(tr_t + core::kYawFeedForwardStep_s).yaw_rad);
   }
-  const double n = v.norm();
-  if (n > p.max_command_speed_mps) v *= p.max_command_speed_mps / n;
-  const double yaw_rate = yaw_ff + p.yaw_gain_1ps * sim::wrap_angle(ref.yaw_rad - obs[3]);
-  c.velocity = {v.x(), v.y(), v.z(), yaw_rate};
+  core::TrackingGains gains;
+  gains.position_gain_1ps = p.position_gain_1ps;
+  gains.yaw_gain_1ps = p.yaw_gain_1ps;
+  gains.max_speed_mps = p.max_command_speed_mps;
+  const core::TrackingCommand law = core::track_reference(tracked, p_obs, obs[3], gains);
+  c.velocity = {law.v_W_mps.x(), law.v_W_mps.y(), law.v_W_mps.z(), law.yaw_rate_radps};
   c.done = hold;
   if (ref.done && p_obs.z() < 0.05) {
     c.velocity = {0.0, 0.0, 0.0, 0.0};

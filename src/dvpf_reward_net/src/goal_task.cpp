@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "dvpf/core/duration.hpp"
 #include "dvpf/core/rollout.hpp"
 #include "dvpf/core/transition_metrics.hpp"
 #include "dvpf/sim/goal_expert.hpp"
@@ -177,7 +178,7 @@ GoalScore evaluate_goal_policy(core::VelocityPolicy& policy, const GoalWorld& wo
   std::normal_distribution<double> noise(0.0, options.start_noise_m);
   const auto steps =
       static_cast<std::size_t>(std::lround(options.rollout_duration_s / options.dt_s));
-  const auto dt_ns = static_cast<std::int64_t>(std::llround(options.dt_s * 1e9));
+  const std::int64_t dt_ns = core::to_nanos(options.dt_s);
   GoalScore score;
   for (int k = 0; k < starts; ++k) {
     Eigen::Vector3d start = *world.world.start_m;

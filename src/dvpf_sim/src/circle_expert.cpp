@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "dvpf/core/reference_tracking.hpp"
 #include "dvpf/sim/error.hpp"
 #include "dvpf/sim/sim_time.hpp"
 
@@ -178,6 +179,10 @@ Demonstration fly_circle(Simulator& sim, const CircleExpertParams& params,
   double yaw_obs = sim.true_state().yaw_rad();
   bool have_obs = false;
   const auto max_steps = static_cast<std::size_t>((traj.duration_s() + 10.0) * params.rate_hz);
+  core::TrackingGains gains;
+  gains.position_gain_1ps = params.position_gain_1ps;
+  gains.yaw_gain_1ps = params.yaw_gain_1ps;
+  gains.max_speed_mps = params.max_command_speed_mps;
   for (std::size_t k = 0; k < max_steps; ++k) {
     if (stop && stop->load()) break;
     const double t = to_seconds(sim.time_ns() - t0_ns);
@@ -190,14 +195,17 @@ Demonstration fly_circle(Simulator& sim, const CircleExpertParams& params,
       have_obs = true;
     }
     const CircleReference ref = traj.at(t);
-    const CircleReference next = traj.at(t + dt_s);
+    core::TrackingReference tracked;
+    tracked.p_W_m = ref.p_W_m;
+    tracked.lead_v_W_mps =
+        traj.at(core::lead_time_s(t, params.lookahead_s, traj.duration_s())).v_W_mps;
+    tracked.yaw_rad = ref.yaw_rad;
+    tracked.yaw_rate_ff_radps =
+        core::yaw_feed_forward(ref.yaw_rad, traj.at(t + core::kYawFeedForwardStep_s).yaw_rad);
+    const core::TrackingCommand law = core::track_reference(tracked, p_obs, yaw_obs, gains);
     VelocityCommand cmd;
-    const CircleReference lead = traj.at(t + params.lookahead_s);
-    cmd.v_W_mps = lead.v_W_mps + params.position_gain_1ps * (ref.p_W_m - p_obs);
-    const double n = cmd.v_W_mps.norm();
-    if (n > params.max_command_speed_mps) cmd.v_W_mps *= params.max_command_speed_mps / n;
-    cmd.yaw_rate_radps = (next.yaw_rad - ref.yaw_rad) / dt_s +
-                         params.yaw_gain_1ps * wrap_angle(ref.yaw_rad - yaw_obs);
+    cmd.v_W_mps = law.v_W_mps;
+    cmd.yaw_rate_radps = law.yaw_rate_radps;
     if (ref.done && sim.status().landed) {
       cmd = VelocityCommand{};
     }

@@ -6,6 +6,7 @@
 #include <random>
 #include <sstream>
 
+#include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/sim/circle_expert.hpp"
 #include "dvpf/sim/error.hpp"
 #include "dvpf/sim/goal_expert.hpp"
@@ -123,7 +124,7 @@ std::string manifest_yaml(const DatasetOptions& o, const DatasetSummary& s) {
   os << "format: dvpf_sim_dataset/1\n";
   os << "seed: " << o.seed << "\n";
   os << "small: " << (o.small ? "true" : "false") << "\n";
-  os << "csv_columns: \"t,x,y,z,yaw,vx,vy,vz,yaw_rate\"\n";
+  os << "csv_columns: \"" << io::kDemoCsvHeader << "\"\n";
   os << "files:\n";
   for (const auto& e : s.entries) {
     os << "  - {file: " << e.file << ", kind: " << e.kind << ", seed: " << e.seed

@@ -1,30 +1,21 @@
 #include "dvpf/sim/demonstration.hpp"
 
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/sim/error.hpp"
 #include "dvpf/sim/sim_time.hpp"
 
 namespace dvpf::sim {
-namespace {
-
-// Avoids "-0.000000": values that round to zero print as zero.
-double clean(double v) { return std::abs(v) < 5e-7 ? 0.0 : v; }
-
-}  // namespace
 
 void write_demonstration_csv(const Demonstration& demo, std::ostream& out) {
-  out << kDemoCsvHeader << '\n';
-  char line[256];
+  out << io::kDemoCsvHeader << '\n';
   for (const auto& s : demo.samples) {
-    std::snprintf(line, sizeof(line), "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
-                  clean(s.t_s), clean(s.p_W_m.x()), clean(s.p_W_m.y()), clean(s.p_W_m.z()),
-                  clean(wrap_angle(s.yaw_rad)), clean(s.command.v_W_mps.x()),
-                  clean(s.command.v_W_mps.y()), clean(s.command.v_W_mps.z()),
-                  clean(s.command.yaw_rate_radps));
-    out << line;
+    const core::State4 state(s.p_W_m.x(), s.p_W_m.y(), s.p_W_m.z(), wrap_angle(s.yaw_rad));
+    const core::Velocity4 command(s.command.v_W_mps.x(), s.command.v_W_mps.y(),
+                                  s.command.v_W_mps.z(), s.command.yaw_rate_radps);
+    io::write_demo_row(out, s.t_s, state, command);
   }
 }
 
@@ -39,9 +30,9 @@ std::vector<DemoSample> load_demonstration_csv(const std::filesystem::path& path
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileFormatError(path.string() + ": cannot open demonstration CSV");
   std::string line;
-  if (!std::getline(in, line) || line != kDemoCsvHeader) {
+  if (!std::getline(in, line) || line != io::kDemoCsvHeader) {
     throw FileFormatError(path.string() + ": line 1: expected header '" +
-                          std::string(kDemoCsvHeader) + "'");
+                          std::string(io::kDemoCsvHeader) + "'");
   }
   std::vector<DemoSample> out;
   for (int n = 2; std::getline(in, line); ++n) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "dvpf/core/reference_tracking.hpp"
 #include "dvpf/sim/error.hpp"
 #include "dvpf/sim/sim_time.hpp"
 
@@ -49,6 +50,11 @@ std::optional<Demonstration> fly_to_goal(Simulator& sim, const GoalExpertParams&
   double err_sum = 0.0, ref_sum = 0.0;
   std::size_t n = 0;
   double settled_s = -1.0;
+  core::TrackingGains gains;
+  gains.position_gain_1ps = params.position_gain_1ps;
+  gains.yaw_gain_1ps = params.yaw_gain_1ps;
+  gains.max_speed_mps = params.max_command_speed_mps;
+  gains.max_yaw_rate_radps = params.max_yaw_rate_radps;
   for (int k = 0; k < params.max_steps; ++k) {
     if (stop && stop->load()) break;
     const double t = to_seconds(sim.time_ns() - t0_ns);
@@ -60,18 +66,17 @@ std::optional<Demonstration> fly_to_goal(Simulator& sim, const GoalExpertParams&
     }
     Eigen::Vector3d p_ref, v_ref;
     traj.sample(t, p_ref, v_ref);
-    Eigen::Vector3d p_lead, v_lead;
-    traj.sample(t + params.lookahead_s, p_lead, v_lead);
+    core::TrackingReference tracked;
+    tracked.p_W_m = p_ref;
+    Eigen::Vector3d p_lead;
+    traj.sample(core::lead_time_s(t, params.lookahead_s, traj.duration_s()), p_lead,
+                tracked.lead_v_W_mps);
+    // Face the direction of travel while moving (no feed-forward); else keep the heading.
+    tracked.yaw_rad = v_ref.head<2>().norm() > 0.1 ? std::atan2(v_ref.y(), v_ref.x()) : yaw_obs;
+    const core::TrackingCommand law = core::track_reference(tracked, p_obs, yaw_obs, gains);
     VelocityCommand cmd;
-    cmd.v_W_mps = v_lead + params.position_gain_1ps * (p_ref - p_obs);
-    const double speed = cmd.v_W_mps.norm();
-    if (speed > params.max_command_speed_mps) cmd.v_W_mps *= params.max_command_speed_mps / speed;
-    // Face the direction of travel while moving.
-    if (v_ref.head<2>().norm() > 0.1) {
-      const double heading = std::atan2(v_ref.y(), v_ref.x());
-      cmd.yaw_rate_radps = std::clamp(params.yaw_gain_1ps * wrap_angle(heading - yaw_obs),
-                                      -params.max_yaw_rate_radps, params.max_yaw_rate_radps);
-    }
+    cmd.v_W_mps = law.v_W_mps;
+    cmd.yaw_rate_radps = law.yaw_rate_radps;
     sim.set_velocity_command(cmd);
     if (fresh) demo.samples.push_back(DemoSample{t, p_obs, yaw_obs, cmd});
 

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <random>
 
+#include "dvpf/core/angle.hpp"
+
 namespace dvpf::sim::detail {
 
 /// SplitMix64: derives independent sub-seeds from one seed and a stream id.
@@ -37,7 +39,7 @@ inline double gaussian(std::mt19937_64& rng) {
   double u1 = uniform01(rng);
   if (u1 < 1e-300) u1 = 1e-300;
   const double u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(core::kTwoPi * u2);
 }
 
 }  // namespace dvpf::sim::detail

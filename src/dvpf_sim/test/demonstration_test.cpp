@@ -13,19 +13,21 @@
 namespace dvpf::sim {
 namespace {
 
-// Tests the exact bytes: header, %.6f numbers, yaw wrapped to [-pi, pi), no "-0.000000".
+// Tests the exact bytes: header, t "%.9f" and the rest "%.17g" (dvpf_io's one writer), yaw
+// wrapped to [-pi, pi), no "-0".
 TEST(DemonstrationTest, WritesExactFormat) {
   Demonstration d;
   d.samples.push_back(DemoSample{0.0, Eigen::Vector3d(1.0, -2.5, 0.75), 3.5,
                                  VelocityCommand{Eigen::Vector3d(0.1, -1e-9, 1.25), -0.5}});
   d.samples.push_back(DemoSample{0.02, Eigen::Vector3d(0.0, 0.0, 0.0), kPi,
-                                 VelocityCommand{Eigen::Vector3d::Zero(), 0.0}});
+                                 VelocityCommand{Eigen::Vector3d(-0.0, 0.0, 0.0), -0.0}});
   std::ostringstream os;
   write_demonstration_csv(d, os);
   EXPECT_EQ(os.str(),
             "t,x,y,z,yaw,vx,vy,vz,yaw_rate\n"
-            "0.000000,1.000000,-2.500000,0.750000,-2.783185,0.100000,0.000000,1.250000,-0.500000\n"
-            "0.020000,0.000000,0.000000,0.000000,-3.141593,0.000000,0.000000,0.000000,0.000000\n");
+            "0.000000000,1,-2.5,0.75,-2.7831853071795862,0.10000000000000001,-1.0000000000000001e-"
+            "09,1.25,-0.5\n"
+            "0.020000000,0,0,0,-3.1415926535897931,0,0,0,0\n");
 }
 
 // Tests that a written file reads back, and that bad files name the file and line.

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "dvpf/core/angle.hpp"
+
 namespace dvpf::core {
 
 /// A continuous state (x_m, y_m, z_m, yaw_rad) in the world frame. Yaw is any real number;
@@ -16,12 +18,6 @@ using State4 = Eigen::Vector4d;
 
 /// A velocity (vx_mps, vy_mps, vz_mps, yaw_rate_radps) in the world frame.
 using Velocity4 = Eigen::Vector4d;
-
-inline constexpr double kPi = 3.14159265358979323846;
-inline constexpr double kTwoPi = 2.0 * kPi;
-
-/// Wraps an angle onto [-pi, pi).
-double wrap_angle(double angle_rad);
 
 /// One metric axis of the lattice: `bins` points from `min_m` to `max_m`, both included.
 struct AxisSpec {

@@ -12,7 +12,8 @@
 //     yaw_bins: 16                              # circular, points at -pi + k 2pi / yaw_bins
 //   dt_s: 0.0625                  # filter / resampling step in seconds
 //   observation:
-//     sigma_fraction: 0.5         # observation standard deviation as a fraction of a cell
+//     sigma_fraction: 0.5         # observation std. dev. as a fraction of a cell: the BP
+//                                 # filter of the Table 1 tracking run (metrics_options)
 //   demonstrations:
 //     command_sampling: zero_order_hold   # or step_average (see demonstration_csv.hpp)
 //   training:                     # core::TransitionTrainOptions

@@ -1,5 +1,5 @@
 // Writes a demonstration as it is flown (the planner's expert mode) as demonstration CSV
-// (dvpf/io/demonstration_csv.hpp): header `t,x,y,z,yaw,vx,vy,vz,yaw_rate`, one row per
+// (dvpf/io/demonstration_csv.hpp, its one writer): header kDemoCsvHeader, one row per
 // command: t in seconds since the first row, the observed state the command was computed from
 // and the commanded velocity (world frame). Rows are flushed as they are written, so a killed
 // planner leaves a readable file; times that do not increase are skipped (counted).
@@ -12,13 +12,9 @@
 #include <string>
 
 #include "dvpf/core/lattice.hpp"
+#include "dvpf/io/demonstration_csv.hpp"
 
 namespace dvpf::io {
-
-inline constexpr const char* kDemoCsvHeader = "t,x,y,z,yaw,vx,vy,vz,yaw_rate";
-
-/// One CSV row (no newline), full double precision.
-std::string format_demo_row(double t_s, const core::State4& state, const core::Velocity4& command);
 
 class DemoRecorder {
  public:

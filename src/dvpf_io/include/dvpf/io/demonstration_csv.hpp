@@ -34,10 +34,16 @@
 //   - commanded column absent: the executed velocity (state[k+1] - state[k]) / dt_s, with the
 //     unwrapped yaw (so the yaw rate is right across +-pi).
 // The result has K + 1 states and K actions, yaw left unwrapped (the core wraps as needed).
+//
+// ## Writing
+// Every DVPF writer of the format (dvpf_sim's experts and `dvpf_sim dataset`, the planner's
+// DemoRecorder) writes kDemoCsvHeader and write_demo_row's rows: t "%.9f" (nanoseconds),
+// every other value "%.17g" (round-trips a double exactly), negative zero as 0, '\n' line ends.
 #pragma once
 
 #include <array>
 #include <filesystem>
+#include <ostream>
 #include <span>
 #include <string>
 #include <string_view>
@@ -73,6 +79,14 @@ struct RawTrajectory {
 
   bool has_command() const { return commanded[0] || commanded[1] || commanded[2] || commanded[3]; }
 };
+
+/// The header line (no newline) every DVPF writer writes.
+inline constexpr const char* kDemoCsvHeader = "t,x,y,z,yaw,vx,vy,vz,yaw_rate";
+
+/// Writes one row (with its '\n') in the columns of kDemoCsvHeader: t_s "%.9f", the state
+/// (x, y, z, yaw as given) and the command (vx, vy, vz, yaw_rate) "%.17g". No allocation.
+void write_demo_row(std::ostream& out, double t_s, const core::State4& state,
+                    const core::Velocity4& command);
 
 /// Parses CSV text. `source` names the input in error messages. Throws IoError.
 RawTrajectory parse_demonstration_csv(std::string_view text, const std::string& source);

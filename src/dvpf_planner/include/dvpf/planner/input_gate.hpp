@@ -19,6 +19,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "dvpf/core/duration.hpp"
 #include "dvpf/msg/messages.hpp"
 
 namespace dvpf::planner {
@@ -50,9 +51,9 @@ struct InputGateCounters {
 class InputGate {
  public:
   /// Throws std::invalid_argument on bad options.
-  explicit InputGate(const InputGateOptions& options = {})
-      : options_(options), max_jump_ns_(static_cast<std::int64_t>(options.max_stamp_jump_s * 1e9)) {
+  explicit InputGate(const InputGateOptions& options = {}) : options_(options) {
     options_.validate();
+    max_jump_ns_ = core::to_nanos(options_.max_stamp_jump_s);
   }
 
   /// True: act on this sample. `lattice` is the belief's, nullopt for a pose.
@@ -105,7 +106,7 @@ class InputGate {
   }
 
   InputGateOptions options_;
-  std::int64_t max_jump_ns_;
+  std::int64_t max_jump_ns_ = 0;
   std::optional<Stream> stream_;
   std::optional<Stream> candidate_;
   std::uint32_t run_ = 0;

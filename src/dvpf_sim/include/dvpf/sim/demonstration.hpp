@@ -40,15 +40,15 @@ struct Demonstration {
   double mean_reference_error_m = 0.0;
 };
 
-/// The CSV header line (without newline): "t,x,y,z,yaw,vx,vy,vz,yaw_rate".
-inline constexpr const char* kDemoCsvHeader = "t,x,y,z,yaw,vx,vy,vz,yaw_rate";
-
-/// Writes the header and one row per sample, every number "%.6f", yaw wrapped to [-pi, pi),
-/// '\n' line ends. The same samples always give the same bytes.
+/// Writes the header and one row per sample in dvpf_io's demonstration CSV (its one writer:
+/// io::kDemoCsvHeader, io::write_demo_row: t "%.9f", the rest "%.17g"), yaw wrapped to
+/// [-pi, pi). The same samples always give the same bytes.
 void write_demonstration_csv(const Demonstration& demo, std::ostream& out);
 /// write_demonstration_csv into a file; throws SimError when it cannot be written.
 void save_demonstration_csv(const Demonstration& demo, const std::filesystem::path& path);
-/// Reads a demonstration CSV (header checked). Throws FileFormatError naming file and line.
+/// Reads a demonstration CSV as written above (header io::kDemoCsvHeader checked, the rows as
+/// they are: yaw not unwrapped, one row is enough; the learner reads with
+/// io::read_demonstration_csv). Throws FileFormatError naming file and line.
 std::vector<DemoSample> load_demonstration_csv(const std::filesystem::path& path);
 
 }  // namespace dvpf::sim
