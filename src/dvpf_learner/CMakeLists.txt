@@ -14,6 +14,7 @@ dvpf_find_package(dvpf_bag)           # --demos BAG_DIR: a recorded flight as a 
 # The learning jobs as a library (no argument parsing, no files): tests call them directly.
 dvpf_add_library(dvpf_learner_lib STATIC NO_INSTALL
   SOURCES src/transition_job.cpp src/reward_job.cpp src/evaluate_job.cpp src/demo_source.cpp
+          src/job_options.cpp
   PUBLIC dvpf_core::dvpf_core dvpf_io::dvpf_io dvpf_bag::dvpf_bag)
 
 # dvpf_learn: one source file per subcommand (src/<name>_command.cpp), registered in main.cpp.
@@ -23,7 +24,9 @@ dvpf_add_executable(dvpf_learn SOURCES src/main.cpp ${DVPF_LEARN_COMMANDS}
 
 # The learner service: the jobs behind DDS topics (no vendor code: the executable links the
 # factory, the unit tests the in-process transport).
-dvpf_add_library(dvpf_learner_service_lib STATIC NO_INSTALL SOURCES src/learner_service.cpp
+# Its dispatch and jobs, its YAML parameters and its request parameters: one file each.
+dvpf_add_library(dvpf_learner_service_lib STATIC NO_INSTALL
+  SOURCES src/learner_service.cpp src/service_params.cpp src/request_params.cpp
   PUBLIC dvpf_learner_lib dvpf_node::dvpf_node dvpf_msg_codec::dvpf_msg_codec
          dvpf_transport::dvpf_transport)
 dvpf_add_executable(dvpf_learner_service SOURCES src/service_main.cpp
@@ -64,6 +67,12 @@ if(BUILD_TESTING)
       DVPF_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     add_dependencies(dvpf_learner_${t}_test dvpf_learner_service)
   endforeach()
+  # One bad option value refused alike by dvpf_learn, the YAML parameters and a request.
+  dvpf_add_gtest(dvpf_learner_job_options_test SOURCES test/job_options_test.cpp
+    LIBS dvpf_learner_service_lib dvpf_transport::dvpf_transport)
+  target_compile_definitions(dvpf_learner_job_options_test PRIVATE
+    DVPF_LEARN_EXE="$<TARGET_FILE:dvpf_learn>")
+  add_dependencies(dvpf_learner_job_options_test dvpf_learn)
   dvpf_add_gtest(dvpf_learner_client_dds_test SOURCES test/learner_client_dds_test.cpp
     LIBS dvpf_transport::dvpf_transport)
   target_compile_definitions(dvpf_learner_client_dds_test PRIVATE

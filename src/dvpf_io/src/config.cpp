@@ -10,20 +10,24 @@
 
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/io_error.hpp"
+#include "dvpf/io/yaml_reader.hpp"
 
 namespace dvpf::io {
 namespace {
 
+// The DvpfConfig layout on the one YAML base (io::YamlReader): errors are IoErrors with the
+// line and column of the offending node, "<file>:<line>:<col> (<key>): <problem>".
+[[noreturn]] void raise_io_error(const YamlIssue& issue) {
+  throw IoError({issue.source, issue.line, issue.column, issue.path}, issue.problem);
+}
+
 class Parser {
  public:
-  explicit Parser(std::string source) : source_(std::move(source)) {}
+  explicit Parser(std::string source) : reader_(std::move(source), &raise_io_error) {}
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
                          const std::string& message) const {
-    const YAML::Mark m = node.Mark();
-    const std::size_t line = m.line >= 0 ? static_cast<std::size_t>(m.line) + 1 : 0;
-    const std::size_t col = m.column >= 0 ? static_cast<std::size_t>(m.column) + 1 : 0;
-    throw IoError({source_, line, col, key}, message);
+    reader_.fail_at(node, key, message);
   }
 
   // Checks that `node` is a map whose keys are all in `allowed`.
@@ -35,7 +39,7 @@ class Parser {
       if (!allowed.contains(key)) {
         std::string list;
         for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, path.empty() ? key : path + "." + key,
+        fail(kv.first, YamlReader::join(path, key),
              "unknown key '" + key + "' (expected one of: " + list + ")");
       }
     }
@@ -45,18 +49,14 @@ class Parser {
   void read(const YAML::Node& map, const std::string& path, const char* key, T& out) const {
     const YAML::Node node = map[key];
     if (!node) return;
-    const std::string full = path.empty() ? key : path + "." + key;
+    const std::string full = YamlReader::join(path, key);
     if (!node.IsScalar()) fail(node, full, "expected a scalar value");
     if constexpr (std::is_unsigned_v<T>) {
       if (!node.Scalar().empty() && node.Scalar().front() == '-') {
         fail(node, full, "expected a nonnegative integer, got '" + node.Scalar() + "'");
       }
     }
-    try {
-      out = node.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(node, full, std::string("expected ") + type_name<T>() + ", got '" + node.Scalar() + "'");
-    }
+    out = reader_.value<T>(node, full, type_name<T>());
     if constexpr (std::is_floating_point_v<T>) {
       if (!std::isfinite(out))
         fail(node, full, "value must be finite, got '" + node.Scalar() + "'");
@@ -169,7 +169,7 @@ class Parser {
   }
 
  private:
-  std::string source_;
+  YamlReader reader_;
 };
 
 }  // namespace

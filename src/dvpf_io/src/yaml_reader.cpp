@@ -6,15 +6,31 @@ YAML::Node YamlReader::load(const std::string& text) const {
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    raise_(source_ + ": YAML syntax error: " + e.what());
+    if (raise_issue_ == nullptr) raise_(source_ + ": YAML syntax error: " + e.what());
+    const std::string problem = std::string("YAML syntax error: ") + e.what();
+    report({source_, "", problem});
   }
   throw YamlError(source_ + ": YAML syntax error");  // only if raise_ returned
 }
 
+void YamlReader::report(const YamlIssue& issue) const {
+  if (raise_issue_ != nullptr) {
+    raise_issue_(issue);
+  } else {
+    raise_(issue.source + ": " + issue.path + ": " + issue.problem);
+  }
+  throw YamlError(issue.source + ": " + issue.path + ": " + issue.problem);  // raise returned
+}
+
 void YamlReader::fail(const std::string& path, const std::string& problem) const {
-  const std::string message = source_ + ": " + path + ": " + problem;
-  raise_(message);
-  throw YamlError(message);  // only if raise_ returned
+  report({source_, path, problem});
+}
+
+void YamlReader::fail_at(const YAML::Node& node, const std::string& path,
+                         const std::string& problem) const {
+  const YAML::Mark m = node.Mark();
+  report({source_, path, problem, m.line >= 0 ? static_cast<std::size_t>(m.line) + 1 : 0,
+         m.column >= 0 ? static_cast<std::size_t>(m.column) + 1 : 0});
 }
 
 void YamlReader::check_keys(const YAML::Node& map, const std::string& path,

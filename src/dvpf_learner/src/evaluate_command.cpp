@@ -11,6 +11,7 @@
 #include "dvpf/io/policy_file.hpp"
 #include "dvpf/io/progress.hpp"
 #include "dvpf/learner/evaluate_job.hpp"
+#include "dvpf/learner/job_options.hpp"
 #include "subcommands.hpp"
 
 namespace dvpf::learner {
@@ -20,9 +21,7 @@ int run_evaluate(std::span<const std::string> args) {
   std::vector<std::string> demo_paths;
   std::string policy_path, json_path, rollouts_path, domain = "kinematic point";
   EvaluateJobOptions options;
-  int seeds = 0;
-  std::uint64_t seed = 0;
-  double noise_m = 0.0, lag_s = 0.0;
+  EvaluateJobOptions parsed;  // the table's flags land here; apply_flags copies what was given
   io::ArgParser p(
       "dvpf_learn evaluate",
       "Rolls out the DVPF policy and the vanilla QMDP-RCNN baseline of a DVPF-POLICY\n"
@@ -46,11 +45,7 @@ int run_evaluate(std::span<const std::string> args) {
            "also write every rollout and the demonstrated paths as CSV "
            "(policy,demo,seed,t,x,y,z,yaw; policy dvpf, vanilla or demonstration)",
            &rollouts_path);
-  p.option("--seeds", "N", "rollouts per demonstration (default 5)", &seeds);
-  p.option("--seed", "N", "seed of the start-state noise (default 1)", &seed);
-  p.option("--start-noise", "M", "start-state noise stddev on x, y, z in m (default 0.05)",
-           &noise_m);
-  p.option("--lag", "S", "first-order velocity lag of the plant in s (default 0)", &lag_s);
+  add_flags(p, evaluate_options(), &parsed);
   p.custom("--deviation", "METRIC",
            "to_path (default: rollout -> demonstrated path), symmetric or time_aligned",
            [&](const std::string& v) {
@@ -86,19 +81,7 @@ int run_evaluate(std::span<const std::string> args) {
     std::cout << p.help();
     return 0;
   }
-  if (p.given("--seeds")) {
-    if (seeds < 1) throw io::UsageError("--seeds: must be >= 1");
-    options.rollout.seeds = seeds;
-  }
-  if (p.given("--seed")) options.rollout.seed = seed;
-  if (p.given("--start-noise")) {
-    if (!(noise_m >= 0.0)) throw io::UsageError("--start-noise: must be >= 0");
-    options.rollout.start_noise_m = noise_m;
-  }
-  if (p.given("--lag")) {
-    if (!(lag_s >= 0.0)) throw io::UsageError("--lag: must be >= 0");
-    options.plant_lag_s = lag_s;
-  }
+  apply_flags(p, evaluate_options(), parsed, &options);
 
   io::PolicyBundle policy = io::load_policy(policy_path);
   if (p.given("--vanilla-speed")) policy.options.vanilla_scaled_speed = vanilla_speed;

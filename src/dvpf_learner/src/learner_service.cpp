@@ -1,8 +1,9 @@
+// The learner service's dispatch and jobs. Its YAML parameters are in service_params.cpp, its
+// request parameters in request_params.cpp, the job options of both in job_options.cpp.
 #include "dvpf/learner/learner_service.hpp"
 
 #include <exception>
 #include <filesystem>
-#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -14,22 +15,15 @@
 #include "dvpf/io/model_file.hpp"
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/learner/demo_source.hpp"
+#include "dvpf/learner/job_options.hpp"
 #include "dvpf/learner/transition_job.hpp"
 #include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/msg_codec/policy_field_codec.hpp"
 #include "dvpf/transport/topics.hpp"
+#include "request_params.hpp"
 
 namespace dvpf::learner {
 namespace {
-
-using node::ParamsError;
-using node::YamlReader;
-
-// A request that cannot be served as asked (kBadRequest).
-class BadRequest : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // Files of the persisted state (LearnerServiceParams::persist_dir).
 constexpr const char* kPersistedModel = "last_transition.dvpf";
@@ -42,176 +36,11 @@ core::PolicyKind parse_kind(const std::string& v, const std::string& what) {
   throw BadRequest(what + ": expected dvpf or vanilla, got '" + v + "'");
 }
 
-// The request's parameters: typed access, unknown keys rejected.
-class RequestParams {
- public:
-  RequestParams(const std::vector<msg::KeyValue>& kv, std::initializer_list<const char*> allowed) {
-    for (const msg::KeyValue& p : kv) {
-      bool ok = false;
-      for (const char* a : allowed) ok = ok || p.key == a;
-      if (!ok) {
-        std::string list;
-        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-        throw BadRequest("unknown parameter '" + p.key + "' (this request takes: " + list + ")");
-      }
-      if (values_.count(p.key) != 0) throw BadRequest("parameter '" + p.key + "' given twice");
-      values_[p.key] = p.value;
-    }
-  }
-  const std::string* find(const std::string& key) const {
-    const auto it = values_.find(key);
-    return it == values_.end() ? nullptr : &it->second;
-  }
-  void get(const std::string& key, std::string* out) const {
-    if (const std::string* v = find(key)) *out = *v;
-  }
-  void get(const std::string& key, double* out) const {
-    if (const std::string* v = find(key)) {
-      std::size_t used = 0;
-      double d = 0.0;
-      try {
-        d = std::stod(*v, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != v->size() || !std::isfinite(d)) {
-        throw BadRequest("parameter '" + key + "': expected a number, got '" + *v + "'");
-      }
-      *out = d;
-    }
-  }
-  void get(const std::string& key, int* out) const {
-    double d = *out;
-    get(key, &d);
-    if (d != static_cast<double>(static_cast<int>(d))) {
-      throw BadRequest("parameter '" + key + "': expected an integer, got '" + *find(key) + "'");
-    }
-    *out = static_cast<int>(d);
-  }
-  void get(const std::string& key, std::uint64_t* out) const {
-    int v = static_cast<int>(*out);
-    get(key, &v);
-    if (v < 0) throw BadRequest("parameter '" + key + "': must be >= 0");
-    *out = static_cast<std::uint64_t>(v);
-  }
-
- private:
-  std::map<std::string, std::string> values_;
-};
-
 void add(msg::LearnerReply& r, const std::string& name, double value) {
   r.metrics.push_back({name, value});
 }
 
 }  // namespace
-
-// ---------------------------------------------------------------- parameters
-
-LearnerServiceParams parse_learner_service_params(std::string_view yaml, const std::string& source,
-                                                  const std::filesystem::path& base_dir) {
-  LearnerServiceParams p;
-  const YamlReader r(source);
-  const YAML::Node root = r.load(std::string(yaml));
-  if (!root.IsNull()) {
-    auto keys = YamlReader::common_keys();
-    keys.insert({"config", "output_dir", "publish_field", "persist_dir", "reward", "evaluate",
-                 "vehicle_limits"});
-    r.check_keys(root, "", keys);
-    r.get_common(root, &p.common);
-    std::string config, out = p.output_dir.string(),
-                        field = std::string(policy_kind_name(p.publish_field));
-    r.get(root, "", "config", &config);
-    r.get(root, "", "output_dir", &out);
-    r.get(root, "", "publish_field", &field);
-    std::string persist;
-    r.get(root, "", "persist_dir", &persist);
-    p.persist_dir =
-        persist.empty() ? std::filesystem::path() : node::resolve_path(persist, base_dir);
-    p.config_file = node::resolve_path(config, base_dir);
-    p.output_dir = out;
-    if (field != "dvpf" && field != "vanilla") {
-      r.fail("publish_field", "expected dvpf or vanilla, got '" + field + "'");
-    }
-    p.publish_field = field == "dvpf" ? core::PolicyKind::kDvpf : core::PolicyKind::kVanilla;
-    if (const YAML::Node n = root["reward"]) {
-      r.check_keys(n, "reward",
-                   {"epochs", "seed", "temperature", "gamma", "learning_rate", "min_speed_mps",
-                    "min_altitude_m"});
-      core::RewardTrainOptions& t = p.reward.train;
-      r.get(n, "reward", "epochs", &t.epochs);
-      r.get(n, "reward", "seed", &t.seed);
-      r.get(n, "reward", "temperature", &t.temperature);
-      r.get(n, "reward", "gamma", &t.vi.gamma);
-      r.get(n, "reward", "learning_rate", &t.learning_rate);
-      r.get(n, "reward", "min_speed_mps", &t.steps.min_window_speed_mps);
-      r.get(n, "reward", "min_altitude_m", &t.steps.min_altitude_m);
-      if (!(t.steps.min_window_speed_mps >= 0.0)) r.fail("reward.min_speed_mps", "must be >= 0");
-      if (t.epochs < 0) r.fail("reward.epochs", "must be >= 0");
-      if (!(t.temperature > 0.0)) r.fail("reward.temperature", "must be > 0");
-      if (!(t.vi.gamma >= 0.0 && t.vi.gamma < 1.0)) r.fail("reward.gamma", "must be in [0, 1)");
-      if (!(t.learning_rate > 0.0)) r.fail("reward.learning_rate", "must be > 0");
-    }
-    if (const YAML::Node n = root["vehicle_limits"]) {
-      r.check_keys(n, "vehicle_limits",
-                   {"max_speed_xy_mps", "max_speed_z_mps", "max_yaw_rate_radps", "max_accel_mps2",
-                    "from_vehicle"});
-      core::VehicleLimits& l = p.reward.vehicle_limits;
-      r.get(n, "vehicle_limits", "max_speed_xy_mps", &l.max_speed_xy_mps);
-      r.get(n, "vehicle_limits", "max_speed_z_mps", &l.max_speed_z_mps);
-      r.get(n, "vehicle_limits", "max_yaw_rate_radps", &l.max_yaw_rate_radps);
-      r.get(n, "vehicle_limits", "max_accel_mps2", &l.max_accel_mps2);
-      r.get(n, "vehicle_limits", "from_vehicle", &p.limits_from_vehicle);
-      try {
-        l.validate();
-      } catch (const std::invalid_argument& e) {
-        r.fail("vehicle_limits", e.what());
-      }
-    }
-    if (const YAML::Node n = root["evaluate"]) {
-      r.check_keys(n, "evaluate", {"seeds", "seed", "start_noise_m"});
-      core::RolloutOptions& o = p.evaluate.rollout;
-      r.get(n, "evaluate", "seeds", &o.seeds);
-      r.get(n, "evaluate", "seed", &o.seed);
-      r.get(n, "evaluate", "start_noise_m", &o.start_noise_m);
-      if (o.seeds < 1) r.fail("evaluate.seeds", "must be >= 1");
-      if (!(o.start_noise_m >= 0.0)) r.fail("evaluate.start_noise_m", "must be >= 0");
-    }
-  }
-  p.common.validate();
-  if (!p.config_file.empty()) p.config = io::load_config(p.config_file);
-  return p;
-}
-
-LearnerServiceParams load_learner_service_params(const std::filesystem::path& path) {
-  if (path.empty()) return parse_learner_service_params("", "<defaults>", ".");
-  return parse_learner_service_params(node::read_text_file(path), path.string(),
-                                      path.parent_path());
-}
-
-std::string to_yaml(const LearnerServiceParams& p) {
-  std::ostringstream s;
-  s.precision(12);
-  const core::RewardTrainOptions& t = p.reward.train;
-  const core::RolloutOptions& e = p.evaluate.rollout;
-  s << node::common_to_yaml(p.common) << "config: \"" << p.config_file.string() << "\"\n"
-    << "output_dir: \"" << p.output_dir.string() << "\"\n"
-    << "publish_field: " << policy_kind_name(p.publish_field) << "\n"
-    << "persist_dir: \"" << p.persist_dir.string() << "\"\n"
-    << "reward: {epochs: " << t.epochs << ", seed: " << t.seed << ", temperature: " << t.temperature
-    << ", gamma: " << t.vi.gamma << ", learning_rate: " << t.learning_rate
-    << ", min_speed_mps: " << t.steps.min_window_speed_mps
-    << ", min_altitude_m: " << t.steps.min_altitude_m << "}\n"
-    << "evaluate: {seeds: " << e.seeds << ", seed: " << e.seed
-    << ", start_noise_m: " << e.start_noise_m << "}\n";
-  const core::VehicleLimits& l = p.reward.vehicle_limits;
-  s << "vehicle_limits: {max_speed_xy_mps: " << l.max_speed_xy_mps
-    << ", max_speed_z_mps: " << l.max_speed_z_mps
-    << ", max_yaw_rate_radps: " << l.max_yaw_rate_radps << ", max_accel_mps2: " << l.max_accel_mps2
-    << ", from_vehicle: " << (p.limits_from_vehicle ? "true" : "false") << "}\n";
-  return s.str();
-}
-
-// ---------------------------------------------------------------- service
 
 struct LearnerService::Job {
   const msg::LearnerRequest& request;
@@ -379,23 +208,19 @@ msg::LearnerReply LearnerService::handle(const msg::LearnerRequest& request) {
 }
 
 msg::LearnerReply LearnerService::learn_transition(Job& job) {
-  const RequestParams rp(job.request.parameters, {"config", "epochs", "seed", "dt_s"});
+  const RequestParams rp(job.request.parameters, request_keys({"config"}, transition_options()));
   io::DvpfConfig config = params_.config;
   if (const std::string* c = rp.find("config")) {
     if (!std::filesystem::is_regular_file(*c))
       throw BadRequest("config '" + *c + "' does not exist");
     config = io::load_config(*c);
   }
-  rp.get("epochs", &config.training.epochs);
-  rp.get("seed", &config.training.seed);
-  rp.get("dt_s", &config.dt_s);
-  if (config.training.epochs < 0) throw BadRequest("parameter 'epochs': must be >= 0");
+  read_request_options(rp, transition_options(), &config);
   if (config.training.speed_scaled) {
     throw BadRequest(
         "config training.speed_scaled: the TransitionModel message does not carry speed-scaled "
         "kernels yet (the tracker would misuse them); learn them with dvpf_learn transition");
   }
-  if (!(config.dt_s > 0.0)) throw BadRequest("parameter 'dt_s': must be > 0");
   job.require_demos();
   set_stage("transition");
   const std::vector<core::Demonstration> demos =
@@ -429,9 +254,8 @@ msg::LearnerReply LearnerService::learn_transition(Job& job) {
 
 msg::LearnerReply LearnerService::learn_reward(Job& job) {
   const RequestParams rp(job.request.parameters,
-                         {"transition", "epochs", "seed", "temperature", "gamma", "learning_rate",
-                          "min_speed_mps", "min_altitude_m", "field", "max_speed_xy_mps",
-                          "max_speed_z_mps", "max_yaw_rate_radps", "max_accel_mps2"});
+                         request_keys(request_keys({"transition", "field"}, reward_options()),
+                                      vehicle_limit_options()));
   RewardJobOptions options = params_.reward;
   bool limits_from_vehicle = false;
   {
@@ -444,10 +268,7 @@ msg::LearnerReply LearnerService::learn_reward(Job& job) {
   {
     core::VehicleLimits& l = options.vehicle_limits;
     const core::VehicleLimits before = l;
-    rp.get("max_speed_xy_mps", &l.max_speed_xy_mps);
-    rp.get("max_speed_z_mps", &l.max_speed_z_mps);
-    rp.get("max_yaw_rate_radps", &l.max_yaw_rate_radps);
-    rp.get("max_accel_mps2", &l.max_accel_mps2);
+    read_request_options(rp, vehicle_limit_options(), &options);
     if (!(l == before)) limits_from_vehicle = false;
     try {
       l.validate();
@@ -455,13 +276,7 @@ msg::LearnerReply LearnerService::learn_reward(Job& job) {
       throw BadRequest(std::string("vehicle limit parameters: ") + e.what());
     }
   }
-  rp.get("epochs", &options.train.epochs);
-  rp.get("seed", &options.train.seed);
-  rp.get("temperature", &options.train.temperature);
-  rp.get("gamma", &options.train.vi.gamma);
-  rp.get("learning_rate", &options.train.learning_rate);
-  rp.get("min_speed_mps", &options.train.steps.min_window_speed_mps);
-  rp.get("min_altitude_m", &options.train.steps.min_altitude_m);
+  read_request_options(rp, reward_options(), &options);
   try {
     options.train.steps.validate();
   } catch (const std::invalid_argument& e) {
@@ -469,7 +284,6 @@ msg::LearnerReply LearnerService::learn_reward(Job& job) {
   }
   core::PolicyKind field = params_.publish_field;
   if (const std::string* f = rp.find("field")) field = parse_kind(*f, "parameter 'field'");
-  if (options.train.epochs < 0) throw BadRequest("parameter 'epochs': must be >= 0");
   core::DynamicsModel model;
   if (const std::string* t = rp.find("transition")) {
     if (!std::filesystem::is_regular_file(*t)) {
@@ -526,11 +340,10 @@ msg::LearnerReply LearnerService::learn_reward(Job& job) {
 }
 
 msg::LearnerReply LearnerService::plan(Job& job) {
-  const RequestParams rp(job.request.parameters, {"policy", "field", "seeds", "seed"});
+  const RequestParams rp(job.request.parameters,
+                         request_keys({"policy", "field"}, evaluate_options()));
   EvaluateJobOptions options = params_.evaluate;
-  rp.get("seeds", &options.rollout.seeds);
-  rp.get("seed", &options.rollout.seed);
-  if (options.rollout.seeds < 1) throw BadRequest("parameter 'seeds': must be >= 1");
+  read_request_options(rp, evaluate_options(), &options);
   core::PolicyKind field = params_.publish_field;
   if (const std::string* f = rp.find("field")) field = parse_kind(*f, "parameter 'field'");
   std::string policy_path;

@@ -19,6 +19,7 @@
 #include "dvpf/io/progress.hpp"
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/learner/demo_source.hpp"
+#include "dvpf/learner/job_options.hpp"
 #include "dvpf/learner/reward_job.hpp"
 #include "subcommands.hpp"
 
@@ -45,10 +46,8 @@ int run_reward(std::span<const std::string> args) {
   std::vector<std::string> demo_paths;
   std::string model_path, out_path, json_path, params_path;
   RewardJobOptions options;
-  int epochs = 0;
-  std::uint64_t seed = 0;
-  double temperature = 0.0, gamma = 0.0, learning_rate = 0.0, reward_decay = 0.0;
-  double min_altitude = 0.0, cruise_band = 0.0, min_speed = 0.0, speed_window = 0.0;
+  RewardJobOptions parsed;  // the table's flags land here; apply_flags copies what was given
+  double cruise_band = 0.0;
   bool zero_mean = false, no_zero_mean = false;
   io::ArgParser p("dvpf_learn reward",
                   "Learns the reward R(s, a) of DVPF (soft targets beta(a_t), continuous field)\n"
@@ -72,12 +71,8 @@ int run_reward(std::span<const std::string> args) {
            "DVPF config (lattice and dt_s checked against the model; "
            "demonstrations.command_sampling used)",
            &params_path);
-  p.option("--epochs", "N", "training epochs of each policy (default 20)", &epochs);
-  p.option("--seed", "N", "seed of the chunk shuffling (default 1)", &seed);
-  p.option("--temperature", "T", "softmax temperature, training and run time (default 1)",
-           &temperature);
-  p.option("--gamma", "G", "discount of value iteration in [0, 1) (default 0.9)", &gamma);
-  p.option("--lr", "RATE", "learning rate of the optimiser (default 0.05)", &learning_rate);
+  add_flags(p, reward_options(), &parsed);
+  add_flags(p, vehicle_limit_options(), &parsed);
   p.custom("--optimizer", "NAME", "sgd, rmsprop or adam (default sgd)", [&](const std::string& v) {
     using O = core::RewardTrainOptions::Optimizer;
     if (v == "sgd") {
@@ -104,11 +99,6 @@ int run_reward(std::span<const std::string> args) {
                throw io::UsageError("--gradient: '" + v + "': must be held-fixed or fixed-point");
              }
            });
-  int forward_sweeps = 0, adjoint_sweeps = 0;
-  p.option("--forward-sweeps", "N", "fixed-point: VI sweeps before each update (default 10)",
-           &forward_sweeps);
-  p.option("--adjoint-sweeps", "N", "fixed-point: adjoint iterations per update (default 10)",
-           &adjoint_sweeps);
   bool skip_landing = false, keep_landing = false;
   p.flag("--skip-landing",
          "do not train on each demonstration's landing (final hover, descent, rest): a "
@@ -120,35 +110,12 @@ int run_reward(std::span<const std::string> args) {
          "fixed-point: update R only at states the demonstrations' beliefs touch (R stays 0 "
          "elsewhere)",
          &visited_only);
-  double visit_prior = 0.0;
-  p.option("--visit-prior", "P",
-           "fixed-point: the update of R(s, .) is the summed gradient / (belief mass at s + P) "
-           "(default 1; 0: no preconditioning)",
-           &visit_prior);
-  p.option("--reward-decay", "D", "decoupled weight decay of R (default 0)", &reward_decay);
   p.flag("--zero-mean-reward", "re-centre R(s, .) to zero mean after every update", &zero_mean);
   p.flag("--no-zero-mean-reward", "do not re-centre R(s, .)", &no_zero_mean);
-  p.option("--min-altitude", "M",
-           "train only on steps with z >= M (default 0.3; below the floor, e.g. -1: all steps)",
-           &min_altitude);
   p.option("--cruise-band", "M",
            "train only on steps within M below each demonstration's highest z "
            "(default: all steps; a negative M: all steps)",
            &cruise_band);
-  p.option("--min-speed", "MPS",
-           "train only on steps whose net speed over the speed window is >= MPS "
-           "(leaves out hovers; default 0.2; 0: all steps)",
-           &min_speed);
-  p.option("--speed-window", "S", "window of --min-speed in s (default 1)", &speed_window);
-  double soft_backup = 0.0, vanilla_speed = 0.0;
-  p.option("--soft-backup", "T",
-           "soft (log-sum-exp) Bellman backup at temperature T in value iteration (default 0: "
-           "V = max_a Q)",
-           &soft_backup);
-  p.option("--vanilla-speed", "S",
-           "scaled L1 speed of the vanilla command (1: one lattice cell per step; <= 0: the "
-           "demonstrations' mean speed, the default)",
-           &vanilla_speed);
   p.custom("--vanilla-target", "KIND",
            "vanilla targets: cell-move (the cell-to-cell moves of the discretised "
            "demonstration, default) or dominant (the dominant basis action of each step)",
@@ -167,72 +134,19 @@ int run_reward(std::span<const std::string> args) {
            &vanilla_min_speed);
   p.option("--vanilla-min-altitude", "M", "as --min-altitude, for the vanilla run only",
            &vanilla_min_altitude);
-  p.option("--vanilla-loop-max", "M",
-           "cell-move: erase loops of the discretised demonstration spanning <= M metres on "
-           "x, y and z (hover jitter; default 0.5; < 0: none)",
-           &options.vanilla_loop_max_m);
-  core::VehicleLimits& limits = options.vehicle_limits;
-  p.option("--max-speed-xy", "MPS",
-           "the vehicle's horizontal speed limit: the speed model is fitted on demonstrated "
-           "actions shaped to the limits and every command of the field is shaped to them "
-           "(the planner's rule; stored in the policy; default 0: none)",
-           &limits.max_speed_xy_mps);
-  p.option("--max-speed-z", "MPS", "the vehicle's vertical speed limit (default 0: none)",
-           &limits.max_speed_z_mps);
-  p.option("--max-yaw-rate", "RADPS", "the vehicle's yaw-rate limit (default 0: none)",
-           &limits.max_yaw_rate_radps);
   io::add_log_level_option(p);
   if (!p.parse(args)) {
     std::cout << p.help();
     return 0;
   }
-  for (const auto& [flag, value] : {std::pair{"--max-speed-xy", limits.max_speed_xy_mps},
-                                    {"--max-speed-z", limits.max_speed_z_mps},
-                                    {"--max-yaw-rate", limits.max_yaw_rate_radps}}) {
-    if (!(value >= 0.0) || !std::isfinite(value)) {
-      throw io::UsageError(std::string(flag) + ": must be finite and >= 0 (0: no limit)");
-    }
-  }
-  if (p.given("--min-speed")) {
-    if (!(min_speed >= 0.0)) throw io::UsageError("--min-speed: must be >= 0");
-    options.train.steps.min_window_speed_mps = min_speed;
-  }
-  if (p.given("--speed-window")) {
-    if (!(speed_window >= 0.0)) throw io::UsageError("--speed-window: must be >= 0");
-    options.train.steps.speed_window_s = speed_window;
-  }
-  if (p.given("--soft-backup")) {
-    if (!(soft_backup >= 0.0)) throw io::UsageError("--soft-backup: must be >= 0");
-    options.train.vi.soft_temperature = soft_backup;
-  }
-  if (p.given("--vanilla-speed")) options.policy.vanilla_scaled_speed = vanilla_speed;
+  apply_flags(p, vehicle_limit_options(), parsed, &options);
+  apply_flags(p, reward_options(), parsed, &options);
+  core::VehicleLimits& limits = options.vehicle_limits;
   if (skip_landing) options.train.steps.skip_landing = true;
   if (keep_landing) options.train.steps.skip_landing = false;
   if (visited_only) options.train.update_unvisited = false;
-  if (p.given("--visit-prior")) {
-    if (!(visit_prior >= 0.0)) throw io::UsageError("--visit-prior: must be >= 0");
-    options.train.visit_prior = visit_prior;
-  }
-  if (p.given("--forward-sweeps")) {
-    if (forward_sweeps < 1) throw io::UsageError("--forward-sweeps: must be >= 1");
-    options.train.forward_sweeps = forward_sweeps;
-  }
-  if (p.given("--adjoint-sweeps")) {
-    if (adjoint_sweeps < 1) throw io::UsageError("--adjoint-sweeps: must be >= 1");
-    options.train.adjoint_sweeps = adjoint_sweeps;
-  }
-  if (p.given("--epochs")) {
-    if (epochs < 0) throw io::UsageError("--epochs: must be >= 0");
-    options.train.epochs = epochs;
-  }
-  if (p.given("--seed")) options.train.seed = seed;
-  if (p.given("--temperature")) options.train.temperature = temperature;
-  if (p.given("--gamma")) options.train.vi.gamma = gamma;
-  if (p.given("--lr")) options.train.learning_rate = learning_rate;
-  if (p.given("--reward-decay")) options.train.reward_decay = reward_decay;
   if (zero_mean) options.train.zero_mean_reward = true;
   if (no_zero_mean) options.train.zero_mean_reward = false;
-  if (p.given("--min-altitude")) options.train.steps.min_altitude_m = min_altitude;
   if (p.given("--cruise-band")) {
     options.train.steps.cruise_band_m =
         cruise_band < 0.0 ? std::numeric_limits<double>::infinity() : cruise_band;

@@ -14,6 +14,7 @@
 #include "dvpf/io/progress.hpp"
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/learner/demo_source.hpp"
+#include "dvpf/learner/job_options.hpp"
 #include "dvpf/learner/transition_job.hpp"
 #include "subcommands.hpp"
 
@@ -31,9 +32,7 @@ int run_transition(std::span<const std::string> args) {
   std::string json_path;
   std::string params_path;
   std::string lattice_path;
-  double dt_s = 0.0;
-  int epochs = 0;
-  std::uint64_t seed = 0;
+  io::DvpfConfig parsed;  // the table's flags land here; apply_flags copies what was given
   io::ArgParser p("dvpf_learn transition",
                   "Learns the 8 transition kernels from demonstrations (executed or commanded\n"
                   "velocities as actions), saves a DVPF-TRANSITION model file, prints paper\n"
@@ -57,9 +56,7 @@ int run_transition(std::span<const std::string> args) {
   p.option("--json", "METRICS", "metrics JSON file to write", &json_path).required();
   p.option("--params", "YAML", "DVPF config file (lattice, dt_s, training, ...)", &params_path);
   p.option("--lattice", "YAML", "config file whose `lattice` section is used", &lattice_path);
-  p.option("--dt", "S", "resampling / filter step in seconds (default 0.0625)", &dt_s);
-  p.option("--epochs", "N", "training epochs (default 30)", &epochs);
-  p.option("--seed", "N", "seed of the initial kernels and the shuffling (default 1)", &seed);
+  add_flags(p, transition_options(), &parsed);
   io::add_log_level_option(p);
   if (!p.parse(args)) {
     std::cout << p.help();
@@ -69,15 +66,7 @@ int run_transition(std::span<const std::string> args) {
   io::DvpfConfig config;
   if (!params_path.empty()) config = io::load_config(params_path, config);
   if (!lattice_path.empty()) config.lattice = io::load_config(lattice_path, config).lattice;
-  if (p.given("--dt")) {
-    if (!(dt_s > 0.0)) throw io::UsageError("--dt: must be > 0");
-    config.dt_s = dt_s;
-  }
-  if (p.given("--epochs")) {
-    if (epochs < 0) throw io::UsageError("--epochs: must be >= 0");
-    config.training.epochs = epochs;
-  }
-  if (p.given("--seed")) config.training.seed = seed;
+  apply_flags(p, transition_options(), parsed, &config);
   const core::Lattice lattice(config.lattice);
   io::log_info("lattice ", lattice.describe(), ", dt ", config.dt_s, " s, ", config.training.epochs,
                " epochs, seed ", config.training.seed);

@@ -132,8 +132,7 @@ Demonstration fly_whole_flight(Simulator& sim, const WholeFlightParams& p,
         c.v_W_mps[a] = -std::max(std::abs(c.v_W_mps[a]), floor_mps);
       } else if (p_obs[a] < lo[a]) {
         c.v_W_mps[a] = std::max(std::abs(c.v_W_mps[a]), floor_mps);
-      } else if ((end[a] < lo[a] && c.v_W_mps[a] < 0.0) ||
-                 (end[a] > hi[a] && c.v_W_mps[a] > 0.0)) {
+      } else if ((end[a] < lo[a] && c.v_W_mps[a] < 0.0) || (end[a] > hi[a] && c.v_W_mps[a] > 0.0)) {
         c.v_W_mps[a] = -c.v_W_mps[a];
       }
     }

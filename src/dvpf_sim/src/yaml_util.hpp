@@ -1,4 +1,5 @@
-// Private helpers for reading YAML with errors that name the source and the field.
+// Private: dvpf_sim's YAML reading on the one YAML base of DVPF (io::YamlReader), in
+// dvpf_sim's message layout "<file>: field '<path>': <problem>", thrown as FileFormatError.
 #pragma once
 
 #include <cmath>
@@ -8,28 +9,28 @@
 #include <yaml-cpp/yaml.h>
 #include <Eigen/Core>
 
+#include "dvpf/io/yaml_reader.hpp"
 #include "dvpf/sim/error.hpp"
 
 namespace dvpf::sim::detail {
 
+[[noreturn]] inline void raise_file_format_error(const io::YamlIssue& issue) {
+  throw FileFormatError(issue.source + ": field '" + issue.path + "': " + issue.problem);
+}
+
 class YamlReader {
  public:
-  explicit YamlReader(std::string source) : source_(std::move(source)) {}
+  explicit YamlReader(std::string source) : base_(std::move(source), &raise_file_format_error) {}
 
   [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw FileFormatError(source_ + ": field '" + field + "': " + what);
+    base_.fail(field, what);
   }
 
-  const std::string& source() const { return source_; }
+  const std::string& source() const { return base_.source(); }
 
   double number(const YAML::Node& node, const std::string& field) const {
-    if (!node || !node.IsScalar()) fail(field, "expected a number");
-    double v = 0.0;
-    try {
-      v = node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(field, "expected a number, got '" + node.Scalar() + "'");
-    }
+    if (!node) fail(field, "expected a number");
+    const double v = base_.value<double>(node, field, "a number");
     if (!std::isfinite(v)) fail(field, "expected a finite number, got '" + node.Scalar() + "'");
     return v;
   }
@@ -42,8 +43,8 @@ class YamlReader {
   }
 
   std::string text(const YAML::Node& node, const std::string& field) const {
-    if (!node || !node.IsScalar()) fail(field, "expected a string");
-    return node.Scalar();
+    if (!node) fail(field, "expected a string");
+    return base_.value<std::string>(node, field, "a string");
   }
 
   template <int N>
@@ -58,20 +59,14 @@ class YamlReader {
     return v;
   }
 
-  /// Fails on keys of `map` outside `allowed` (catches typos).
+  /// Fails on keys of `map` outside `allowed` (catches typos): "unknown key (known: ...)".
   void only_keys(const YAML::Node& map, const std::string& field,
                  const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) fail(field.empty() ? "<root>" : field, "expected a mapping");
-    for (const auto& kv : map) {
-      const std::string key = kv.first.Scalar();
-      if (!allowed.count(key)) {
-        fail(field.empty() ? key : field + "." + key, "unknown key");
-      }
-    }
+    base_.check_keys(map, field, allowed);
   }
 
  private:
-  std::string source_;
+  io::YamlReader base_;
 };
 
 }  // namespace dvpf::sim::detail

@@ -6,6 +6,11 @@
 // Every error is "<source>: <path>: <problem>" and is thrown as the caller's own exception type
 // (see throw_as), so each package keeps its LaunchError / ParamsError.
 //
+// It is the one YAML reading base of DVPF: the DvpfConfig parser (io/src/config.cpp) and
+// dvpf_sim's world / parameter files read through it too, keeping their own message layout
+// with a RaiseIssue ("<file>:<line>:<col> (<key>): <problem>" as io::IoError, and
+// "<file>: field '<path>': <problem>").
+//
 // The header uses yaml-cpp: a target that includes it links yaml-cpp itself (dvpf_io links it
 // privately).
 #pragma once
@@ -41,16 +46,32 @@ enum class NonScalarText {
   kKind,        ///< "expected a number, got '<sequence>'" (anything else: '<mapping>')
 };
 
+/// One problem found by a YamlReader: where (line and column 1-based, 0 when unknown) and what.
+struct YamlIssue {
+  const std::string& source;
+  const std::string& path;
+  const std::string& problem;
+  std::size_t line = 0;
+  std::size_t column = 0;
+};
+
 class YamlReader {
  public:
   /// Throws an exception with what() == message. Must not return.
   using Raise = void (*)(const std::string& message);
+  /// Throws the caller's exception for an issue, in the caller's message layout. Must not
+  /// return.
+  using RaiseIssue = void (*)(const YamlIssue& issue);
 
   /// `source` prefixes every message (usually the file name). `raise` throws the caller's
   /// exception type, e.g. `io::throw_as<ParamsError>`.
   explicit YamlReader(std::string source, Raise raise = &throw_as<YamlError>,
                       NonScalarText non_scalar = NonScalarText::kOmit)
       : source_(std::move(source)), raise_(raise), non_scalar_(non_scalar) {}
+  /// Every problem goes to `raise_issue` (the message layout is the caller's).
+  YamlReader(std::string source, RaiseIssue raise_issue,
+             NonScalarText non_scalar = NonScalarText::kOmit)
+      : source_(std::move(source)), raise_issue_(raise_issue), non_scalar_(non_scalar) {}
 
   const std::string& source() const { return source_; }
 
@@ -60,6 +81,10 @@ class YamlReader {
 
   /// Raises "<source>: <path>: <problem>".
   [[noreturn]] void fail(const std::string& path, const std::string& problem) const;
+  /// fail() with the line and column of `node` (a RaiseIssue sees them; the default message
+  /// layout has no place for them).
+  [[noreturn]] void fail_at(const YAML::Node& node, const std::string& path,
+                            const std::string& problem) const;
 
   /// Raises "<path>: expected a mapping" ("<document>" for the empty path) unless `map` is a
   /// mapping, and "<path>.<key>: unknown key (known: a, b, c)" for a key not in `allowed`.
@@ -73,11 +98,11 @@ class YamlReader {
   /// (a non-scalar worded as the reader's NonScalarText says).
   template <class T>
   T value(const YAML::Node& n, const std::string& path, const std::string& what) const {
-    if (!n.IsScalar()) fail(path, "expected " + what + non_scalar_suffix(n));
+    if (!n.IsScalar()) fail_at(n, path, "expected " + what + non_scalar_suffix(n));
     try {
       return n.as<T>();
     } catch (const YAML::Exception&) {
-      fail(path, "expected " + what + ", got '" + n.Scalar() + "'");
+      fail_at(n, path, "expected " + what + ", got '" + n.Scalar() + "'");
     }
   }
 
@@ -91,7 +116,7 @@ class YamlReader {
     if (!n) return false;
     *out = value<T>(n, join(path, key), what != nullptr ? std::string(what) : type_name<T>());
     if constexpr (std::is_floating_point_v<T>) {
-      if (!std::isfinite(*out)) fail(join(path, key), "must be finite");
+      if (!std::isfinite(*out)) fail_at(n, join(path, key), "must be finite");
     }
     return true;
   }
@@ -115,8 +140,11 @@ class YamlReader {
   /// "", ", got '<not a scalar>'" or ", got '<sequence>'" / ", got '<mapping>'".
   std::string non_scalar_suffix(const YAML::Node& n) const;
 
+  [[noreturn]] void report(const YamlIssue& issue) const;
+
   std::string source_;
-  Raise raise_;
+  Raise raise_ = &throw_as<YamlError>;
+  RaiseIssue raise_issue_ = nullptr;
   NonScalarText non_scalar_;
 };
 
