@@ -140,5 +140,23 @@ TEST(YamlReaderTest, TypeErrors) {
             "p.yaml: n: expected a string, got '<mapping>'");
 }
 
+// Tests that a RaiseIssue gets the parts of every problem (source, key path, problem, the
+// node's line and column) and lays the message out itself, as config.cpp and dvpf_sim do.
+TEST(YamlReaderTest, RaiseIssueGetsThePartsAndTheLine) {
+  const YamlReader r(
+      "p.yaml", +[](const YamlIssue& i) {
+        throw TestError(i.source + "|" + i.path + "|" + i.problem + "|" + std::to_string(i.line) +
+                        ":" + std::to_string(i.column));
+      });
+  const YAML::Node root = r.load("a: 1\nb:\n  c: big\n");
+  double v = 0.0;
+  EXPECT_EQ(error_of([&] { r.get(root["b"], "b", "c", &v); }),
+            "p.yaml|b.c|expected a number, got 'big'|3:6");
+  EXPECT_EQ(error_of([&] { r.check_keys(root, "", {"a"}); }),
+            "p.yaml|b|unknown key (known: a)|0:0");
+  EXPECT_EQ(error_of([&] { r.fail_at(root["a"], "a", "too small"); }), "p.yaml|a|too small|1:4");
+  EXPECT_EQ(error_of([&] { (void)r.load("a: [1,"); }).rfind("p.yaml||YAML syntax error: ", 0), 0U);
+}
+
 }  // namespace
 }  // namespace dvpf::io
