@@ -77,8 +77,12 @@ TEST(JobOptionsTest, TablesAreConsistent) {
     for (const auto& o : table) {
       SCOPED_TRACE(o.key);
       EXPECT_TRUE(keys.insert(o.key).second);
-      if (o.flag != nullptr) EXPECT_TRUE(flags.insert(o.flag).second);
-      if ((o.paths & kCommandLine) != 0U) EXPECT_NE(o.flag, nullptr);
+      if (o.flag != nullptr) {
+        EXPECT_TRUE(flags.insert(o.flag).second);
+      }
+      if ((o.paths & kCommandLine) != 0U) {
+        EXPECT_NE(o.flag, nullptr);
+      }
       EXPECT_EQ(option_problem(o, defaults), "");
     }
   };
