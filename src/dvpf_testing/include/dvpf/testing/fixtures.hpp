@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <string>
 
+#include "dvpf/core/angle.hpp"
 #include "dvpf/core/demonstration.hpp"
 #include "dvpf/core/lattice.hpp"
 
