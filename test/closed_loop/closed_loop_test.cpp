@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dvpf/core/angle.hpp"
 #include "dvpf/core/path_metrics.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/latency/latency.hpp"
@@ -406,7 +407,7 @@ TEST_F(ClosedLoopTest, FailsafeHoldsThenLandsWhenThePlannerIsKilled) {
 /// The learned-field flight has to fly at least this share of the demonstrated lap along the
 /// demonstrated path (core::path_progress times the path's arc length).
 constexpr double kMinLapShare = 0.8;
-constexpr double kPi = 3.14159265358979323846;
+using dvpf::core::kPi;
 
 /// Mean and max distance (m, x/y/z) from each point to the polyline through `path`.
 std::pair<double, double> distance_to_path(const std::vector<Eigen::Vector3d>& points,

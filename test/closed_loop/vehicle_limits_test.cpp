@@ -19,6 +19,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dvpf/core/angle.hpp"
 #include "dvpf/testing/node_process.hpp"
 #include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/transport/domain_lease.hpp"
@@ -35,7 +36,7 @@ using testing::NodeGroup;
 using testing::NodeProcess;
 using testing::wait_until;
 
-constexpr double kPi = 3.14159265358979323846;
+using dvpf::core::kPi;
 // The real circles (data README): centre about (-0.1, -0.1), radius 1.71-1.76 m, altitude
 // 0.75-0.79 m, clockwise.
 constexpr double kCx = -0.1, kCy = -0.1, kRadius = 1.75, kAltitude = 0.77;

@@ -17,6 +17,7 @@
 
 #include "dvpf/bag/bag_writer.hpp"
 #include "dvpf/bag/error.hpp"
+#include "dvpf/core/angle.hpp"
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/io_error.hpp"
 #include "dvpf/learner/demo_source.hpp"
@@ -30,7 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kPi = 3.14159265358979323846;
+using dvpf::core::kPi;
 constexpr std::int64_t kT0 = 1'765'800'000'000'000'000;
 constexpr const char* kPose = "dvpf/vehicle/pose";
 constexpr const char* kCmd = "dvpf/vehicle/cmd_vel";

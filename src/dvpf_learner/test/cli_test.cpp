@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dvpf/core/angle.hpp"
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/model_file.hpp"
 
@@ -36,9 +37,9 @@ class CliTest : public ::testing::Test {
     csv << "k,t,x,y,z,yaw\n";
     for (int k = 0; k <= 2000; ++k) {
       const double t = 0.01 * k;
-      const double phi = t * 2.0 * 3.14159265358979 / 10.0;
+      const double phi = t * core::kTwoPi / 10.0;
       csv << k << ',' << t << ',' << 1.2 * std::cos(phi) << ',' << 1.2 * std::sin(phi) << ','
-          << 0.6 + 0.02 * t << ',' << std::remainder(phi + 1.57, 2 * 3.14159265358979) << '\n';
+          << 0.6 + 0.02 * t << ',' << std::remainder(phi + 1.57, core::kTwoPi) << '\n';
     }
   }
   void TearDown() override {

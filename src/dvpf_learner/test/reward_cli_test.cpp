@@ -16,6 +16,7 @@
 
 #include "test_util.hpp"
 
+#include "dvpf/core/angle.hpp"
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/policy_file.hpp"
 
@@ -23,7 +24,7 @@ namespace dvpf::learner {
 namespace {
 
 const std::string kExe = DVPF_LEARN_EXE;
-constexpr double kPi = 3.14159265358979323846;
+using dvpf::core::kPi;
 
 using testing::compact;
 

@@ -11,6 +11,7 @@
 
 #include "test_util.hpp"
 
+#include "dvpf/core/angle.hpp"
 #include "dvpf/io/json.hpp"
 #include "dvpf/learner/evaluate_job.hpp"
 #include "dvpf/learner/reward_job.hpp"
@@ -19,7 +20,7 @@
 namespace dvpf::learner {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using dvpf::core::kPi;
 
 using testing::compact;
 

@@ -7,12 +7,14 @@
 #include <fstream>
 #include <string>
 
+#include "dvpf/core/angle.hpp"
+
 namespace dvpf::learner::testing {
 
 /// A 1.5 m circle at 0.8 m altitude, 0.8 rad/s, yaw tangent, sampled at 100 Hz:
 /// rows k = 0 .. samples of `t,x,y,z,yaw`.
 inline void write_circle_csv(const std::filesystem::path& path, int samples) {
-  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kPi = core::kPi;
   std::ofstream csv(path);
   csv << "t,x,y,z,yaw\n";
   for (int k = 0; k <= samples; ++k) {
