@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <mutex>
+#include <numbers>
 #include <optional>
 #include <regex>
 #include <set>
@@ -19,7 +20,6 @@
 
 #include <gtest/gtest.h>
 
-#include "dvpf/core/angle.hpp"
 #include "dvpf/testing/node_process.hpp"
 #include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/transport/domain_lease.hpp"
@@ -36,7 +36,7 @@ using testing::NodeGroup;
 using testing::NodeProcess;
 using testing::wait_until;
 
-using dvpf::core::kPi;
+constexpr double kPi = std::numbers::pi;
 // The real circles (data README): centre about (-0.1, -0.1), radius 1.71-1.76 m, altitude
 // 0.75-0.79 m, clockwise.
 constexpr double kCx = -0.1, kCy = -0.1, kRadius = 1.75, kAltitude = 0.77;

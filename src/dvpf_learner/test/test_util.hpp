@@ -5,16 +5,16 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
 
-#include "dvpf/core/angle.hpp"
 
 namespace dvpf::learner::testing {
 
 /// A 1.5 m circle at 0.8 m altitude, 0.8 rad/s, yaw tangent, sampled at 100 Hz:
 /// rows k = 0 .. samples of `t,x,y,z,yaw`.
 inline void write_circle_csv(const std::filesystem::path& path, int samples) {
-  constexpr double kPi = core::kPi;
+  constexpr double kPi = std::numbers::pi;
   std::ofstream csv(path);
   csv << "t,x,y,z,yaw\n";
   for (int k = 0; k <= samples; ++k) {
