@@ -14,6 +14,7 @@ dvpf_add_library(dvpf_core STATIC SOURCES ${DVPF_CORE_SOURCES}
 
 include(CTest)
 if(BUILD_TESTING)
+  find_package(dvpf_testing REQUIRED)
   file(GLOB DVPF_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cpp)
   dvpf_add_gtest(dvpf_core_test SOURCES ${DVPF_CORE_TESTS} LIBS dvpf_core)
 
@@ -32,7 +33,8 @@ if(BUILD_TESTING)
     add_executable(dvpf_core_test_asan ${DVPF_CORE_TESTS})
     dvpf_project_target(dvpf_core_test_asan)
     target_compile_definitions(dvpf_core_test_asan PRIVATE DVPF_SANITIZER_BUILD=1)
-    target_link_libraries(dvpf_core_test_asan PRIVATE dvpf_core_asan GTest::gtest GTest::gtest_main)
+    target_link_libraries(dvpf_core_test_asan PRIVATE dvpf_core_asan GTest::gtest GTest::gtest_main
+      dvpf_testing::dvpf_testing)
     # One ctest entry: the whole suite under the sanitizers.
     add_test(NAME dvpf_core_test_asan COMMAND dvpf_core_test_asan --gtest_brief=1)
     set_tests_properties(dvpf_core_test_asan PROPERTIES TIMEOUT 900

@@ -20,6 +20,7 @@ dvpf_add_library(dvpf_io STATIC SOURCES ${DVPF_IO_SOURCES}
 
 include(CTest)
 if(BUILD_TESTING)
+  find_package(dvpf_testing REQUIRED)
   set(DVPF_IO_TESTS demonstration_csv config section_file model_file policy_file log args stop_signal
     json progress real_flights yaml_reader demo_recorder)
   foreach(t ${DVPF_IO_TESTS})

@@ -38,6 +38,7 @@ dvpf_add_executable(dvpf_learner_client SOURCES src/client_main.cpp
 
 include(CTest)
 if(BUILD_TESTING)
+  find_package(dvpf_testing REQUIRED)
   foreach(t transition_job reward_job table1_real_flights table2_real_flights cli reward_cli)
     dvpf_add_gtest(dvpf_learner_${t}_test SOURCES test/${t}_test.cpp LIBS dvpf_learner_lib)
     target_compile_definitions(dvpf_learner_${t}_test PRIVATE

@@ -15,6 +15,7 @@ dvpf_add_library(dvpf_node SOURCES src/node_support.cpp src/node_clock.cpp
 
 include(CTest)
 if(BUILD_TESTING)
+  find_package(dvpf_testing REQUIRED)
   dvpf_add_gtest(dvpf_node_test
     SOURCES test/node_support_test.cpp test/node_clock_test.cpp test/log_throttle_test.cpp
     LIBS dvpf_node)

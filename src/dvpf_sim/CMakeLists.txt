@@ -18,6 +18,7 @@ dvpf_add_executable(dvpf_sim_main SOURCES apps/dvpf_sim_main.cpp OUTPUT_NAME dvp
 
 include(CTest)
 if(BUILD_TESTING)
+  find_package(dvpf_testing REQUIRED)
   set(DVPF_SIM_TESTS
     quadrotor_model flight_controller wind_field mocap control_noise world world_io
     world_generator simulator rgbd_camera occupancy_grid path_planner circle_expert goal_expert

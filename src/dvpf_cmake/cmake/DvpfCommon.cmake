@@ -64,6 +64,11 @@ function(dvpf_add_gtest name)
   add_executable(${name} ${ARG_SOURCES})
   dvpf_project_target(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  # The test support of every package's tests, when the package found it
+  # (find_package(dvpf_testing REQUIRED) inside if(BUILD_TESTING)).
+  if(TARGET dvpf_testing::dvpf_testing)
+    target_link_libraries(${name} PRIVATE dvpf_testing::dvpf_testing)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 

@@ -9,27 +9,16 @@
 #include <utility>
 
 #include "dvpf/core/rollout.hpp"
+#include "dvpf/testing/fixtures.hpp"
 #include "test_util.hpp"
 
 namespace dvpf::core {
 namespace {
 
-// A synthetic horizontal circle like the real flights: radius 1.75 m around the origin,
-// 1.4 m/s, z = 0.75 m, yaw tangent, sampled at 16 Hz; actions are the executed velocities.
+// A synthetic horizontal circle like the real flights (dvpf_testing's: radius 1.75 m around
+// the origin, 1.4 m/s, z = 0.75 m, yaw tangent, 16 Hz; actions are the executed velocities).
 Demonstration circle_demo(double laps, double phase0_rad = 0.0) {
-  Demonstration d;
-  d.name = "circle";
-  d.dt_s = 1.0 / 16.0;
-  const double radius = 1.75, speed = 1.4;
-  const double omega = speed / radius;
-  const auto steps = static_cast<std::size_t>(laps * kTwoPi / omega / d.dt_s);
-  for (std::size_t t = 0; t <= steps; ++t) {
-    const double phase = phase0_rad + omega * d.dt_s * static_cast<double>(t);
-    d.state.emplace_back(radius * std::cos(phase), radius * std::sin(phase), 0.75,
-                         wrap_angle(phase + kPi / 2.0));
-  }
-  for (std::size_t t = 0; t < steps; ++t) d.action.push_back(d.executed_velocity(t));
-  return d;
+  return dvpf::testing::circle_demonstration({.phase0_rad = phase0_rad, .laps = laps});
 }
 
 LatticeSpec circle_spec() {

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "dvpf/io/io_error.hpp"
-#include "test_util.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::io {
 namespace {
@@ -114,7 +114,7 @@ TEST(ConfigTest, DefaultFileEqualsBuiltInDefaults) {
 
 // Tests that a missing file is reported with its path.
 TEST(ConfigTest, MissingFileNamesPath) {
-  test::TempDir dir;
+  const dvpf::testing::TempDir dir("dvpf_io_test");
   EXPECT_THROW(load_config(dir.path() / "absent.yaml"), IoError);
 }
 

@@ -6,14 +6,15 @@
 #include <gtest/gtest.h>
 
 #include "dvpf/io/demonstration_csv.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::io {
 namespace {
 
 // Tests that the recorded file is a demonstration CSV that dvpf_io reads back exactly.
 TEST(DemoRecorderTest, WritesReadableDemonstrationCsv) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("dvpf_demo_" + std::to_string(getpid())) / "circle.csv";
+  const dvpf::testing::TempDir tmp("dvpf_demo_recorder");
+  const auto path = tmp / "circle.csv";
   {
     DemoRecorder r(path);
     for (int k = 0; k < 10; ++k) {
@@ -31,7 +32,6 @@ TEST(DemoRecorderTest, WritesReadableDemonstrationCsv) {
   EXPECT_NEAR(raw.state[9][0], 0.9, 1e-12);
   EXPECT_TRUE(raw.has_command());
   EXPECT_DOUBLE_EQ(raw.command[3][3], 0.5);
-  std::filesystem::remove_all(path.parent_path());
 }
 
 }  // namespace

@@ -14,7 +14,7 @@
 
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/io_error.hpp"
-#include "test_util.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::io {
 namespace {
@@ -217,7 +217,7 @@ TEST(DemonstrationCsvTest, RejectsBadStep) {
 
 // Tests that files load by path, are named after their stem, and a missing file names the path.
 TEST(DemonstrationCsvTest, LoadsFilesAndNamesMissingOnes) {
-  test::TempDir dir;
+  const dvpf::testing::TempDir dir("dvpf_io_test");
   const auto p = dir.write("flight_a.csv", "t,x,y,z,yaw\n0,0,0,0,0\n1,1,0,0,0\n");
   const core::Demonstration d = load_demonstration_csv(p, {});
   EXPECT_EQ(d.name, "flight_a");
@@ -269,9 +269,8 @@ TEST(DemonstrationCsvTest, RefusesAbsurdMagnitudes) {
 // Tests that a file above kMaxDemonstrationFileBytes is refused before it is read, with the file
 // and the limit named (a sparse file: no disk is used), and one just at the limit is read.
 TEST(DemonstrationCsvTest, RefusesFilesAboveTheSizeLimit) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("dvpf_csv_limit_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const dvpf::testing::TempDir tmp("dvpf_csv_limit");
+  const std::filesystem::path& dir = tmp.path();
   const std::filesystem::path big = dir / "huge.csv";
   { std::ofstream(big) << "t,x,y,z,yaw\n0,0,0,1,0\n"; }
   std::filesystem::resize_file(big, kMaxDemonstrationFileBytes + 1);
@@ -286,7 +285,6 @@ TEST(DemonstrationCsvTest, RefusesFilesAboveTheSizeLimit) {
   EXPECT_THROW((void)read_file(big, 100), IoError);
   std::filesystem::resize_file(big, 24);
   EXPECT_EQ(read_file(big, 24).size(), 24U);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -11,7 +11,7 @@
 
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/io_error.hpp"
-#include "test_util.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::io {
 namespace {
@@ -61,7 +61,7 @@ std::string error_of(const std::string& bytes) {
 
 // Tests that save -> load reproduces a random model bit for bit, via the atomic write.
 TEST(ModelFileTest, RoundTripsExactly) {
-  test::TempDir dir;
+  const dvpf::testing::TempDir dir("dvpf_io_test");
   core::DynamicsModel m = fixture_model();
   m.transition = core::TransitionModel::random(7, 0.8);
   const auto path = dir.path() / "model.dvpf";
@@ -163,7 +163,7 @@ TEST(ModelFileTest, RejectsWrongOrCorruptFiles) {
 
 // Tests that loading a missing file and saving into a missing folder name the path.
 TEST(ModelFileTest, FileErrorsNameThePath) {
-  test::TempDir dir;
+  const dvpf::testing::TempDir dir("dvpf_io_test");
   const auto missing = dir.path() / "none.dvpf";
   EXPECT_THROW(load_dynamics_model(missing), IoError);
   try {

@@ -12,7 +12,7 @@
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/io_error.hpp"
 #include "dvpf/io/model_file.hpp"
-#include "test_util.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::io {
 namespace {
@@ -136,7 +136,7 @@ std::string with_section(const std::string& name, DType dtype, std::vector<std::
 
 // Tests that save -> load reproduces a policy bit for bit.
 TEST(PolicyFileTest, RoundTripsExactly) {
-  test::TempDir dir;
+  const dvpf::testing::TempDir dir("dvpf_io_test");
   PolicyBundle b = fixture_policy();
   b.dynamics.transition = core::TransitionModel::random(3, 0.7);
   b.dvpf.q[5] = -1.0e-7f;
@@ -218,7 +218,7 @@ TEST(PolicyFileTest, RejectsWrongOrCorruptFiles) {
 
 // Tests that a bundle whose tables do not fit its lattice is refused before writing.
 TEST(PolicyFileTest, EncodeRejectsInconsistentBundles) {
-  test::TempDir dir;
+  const dvpf::testing::TempDir dir("dvpf_io_test");
   PolicyBundle b = fixture_policy();
   b.vanilla.value.pop_back();
   EXPECT_THROW(encode_policy(b), std::invalid_argument);

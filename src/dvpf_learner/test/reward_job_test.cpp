@@ -16,6 +16,7 @@
 #include "dvpf/learner/evaluate_job.hpp"
 #include "dvpf/learner/reward_job.hpp"
 #include "dvpf/learner/transition_job.hpp"
+#include "dvpf/testing/fixtures.hpp"
 
 namespace dvpf::learner {
 namespace {
@@ -24,21 +25,10 @@ using dvpf::core::kPi;
 
 using testing::compact;
 
-// A horizontal circle: radius 1.75 m around the origin, 1.4 m/s, z = 0.75 m, yaw tangent,
-// sampled at 16 Hz; actions are the executed velocities.
+// A horizontal circle (dvpf_testing's: radius 1.75 m around the origin, 1.4 m/s, z = 0.75 m,
+// yaw tangent; actions are the executed velocities).
 core::Demonstration circle_demo(double laps, double dt_s = 1.0 / 16.0) {
-  core::Demonstration d;
-  d.name = "circle";
-  d.dt_s = dt_s;
-  const double radius = 1.75, omega = 1.4 / radius;
-  const auto steps = static_cast<std::size_t>(laps * 2.0 * kPi / omega / d.dt_s);
-  for (std::size_t t = 0; t <= steps; ++t) {
-    const double phase = omega * d.dt_s * static_cast<double>(t);
-    d.state.emplace_back(radius * std::cos(phase), radius * std::sin(phase), 0.75,
-                         std::remainder(phase + kPi / 2.0, 2.0 * kPi));
-  }
-  for (std::size_t t = 0; t < steps; ++t) d.action.push_back(d.executed_velocity(t));
-  return d;
+  return dvpf::testing::circle_demonstration({.dt_s = dt_s, .laps = laps});
 }
 
 io::DvpfConfig circle_config() {

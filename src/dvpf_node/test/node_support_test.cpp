@@ -1,4 +1,5 @@
 #include "dvpf/node/node_support.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 #include <unistd.h>
 
@@ -80,8 +81,8 @@ TEST(NodeSupportTest, ResolvesPathsAndNamesMissingFiles) {
 
 // Tests that a parameter file above 16 MiB is refused before it is read, naming file and limit.
 TEST(NodeSupportTest, RefusesParameterFilesAboveTheSizeLimit) {
-  const std::filesystem::path f = std::filesystem::temp_directory_path() /
-                                  ("dvpf_node_big_params_" + std::to_string(::getpid()) + ".yaml");
+  const dvpf::testing::TempDir tmp("dvpf_node_big_params");
+  const std::filesystem::path f = tmp / "big.yaml";
   { std::ofstream(f) << "node_name: n\n"; }
   std::filesystem::resize_file(f, (std::uint64_t{16} << 20) + 1);  // sparse: no disk used
   const std::string e = error_of([&] { (void)read_text_file(f); });
@@ -90,7 +91,6 @@ TEST(NodeSupportTest, RefusesParameterFilesAboveTheSizeLimit) {
       << e;
   std::filesystem::resize_file(f, 12);
   EXPECT_EQ(read_text_file(f), "node_name: n");
-  std::filesystem::remove(f);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "dvpf/sim/demonstration.hpp"
 #include "dvpf/sim/error.hpp"
 #include "dvpf/sim/world_io.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::sim {
 namespace {
@@ -33,15 +34,8 @@ std::map<std::string, std::string> read_tree(const fs::path& root) {
 
 class DatasetTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("dvpf_sim_dataset_test_" +
-             std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-  }
-  void TearDown() override { fs::remove_all(root_); }
-  fs::path root_;
+  dvpf::testing::TempDir tmp_{"dvpf_sim_dataset_test"};
+  const fs::path root_ = tmp_ / "run";
 };
 
 // Tests that the same seed gives byte-identical small datasets and another seed differs.

@@ -9,6 +9,7 @@
 
 #include "dvpf/sim/error.hpp"
 #include "dvpf/sim/sim_time.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::sim {
 namespace {
@@ -35,7 +36,8 @@ TEST(DemonstrationTest, RoundTripAndBadFiles) {
   Demonstration d;
   d.samples.push_back(DemoSample{0.5, Eigen::Vector3d(1, 2, 0.5), 0.25,
                                  VelocityCommand{Eigen::Vector3d(0.5, 0, 0), 0.1}});
-  const auto path = std::filesystem::temp_directory_path() / "dvpf_sim_demo_test.csv";
+  const dvpf::testing::TempDir tmp("dvpf_sim_demo_test");
+  const auto path = tmp / "demo.csv";
   save_demonstration_csv(d, path);
   const auto rows = load_demonstration_csv(path);
   ASSERT_EQ(rows.size(), 1u);
@@ -56,7 +58,6 @@ TEST(DemonstrationTest, RoundTripAndBadFiles) {
   } catch (const FileFormatError& e) {
     EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
   }
-  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "dvpf/sim/dataset.hpp"
 #include "dvpf/sim/error.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::sim {
 namespace {
@@ -78,9 +79,8 @@ TEST(WholeFlightExpertTest, RejectsBadParameters) {
 // Tests that the dataset writes the condition flights with their condition in the manifest,
 // refuses an unknown condition and leaves the paper's sets out when asked for none.
 TEST(WholeFlightExpertTest, DatasetWritesConditionFlights) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("dvpf_whole_flight_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
+  const dvpf::testing::TempDir tmp("dvpf_whole_flight");
+  const std::filesystem::path dir = tmp / "dataset";
   DatasetOptions o;
   o.seed = 2;
   o.small = true;
@@ -100,7 +100,6 @@ TEST(WholeFlightExpertTest, DatasetWritesConditionFlights) {
   EXPECT_NE(manifest.str().find("condition: push}"), std::string::npos) << manifest.str();
   o.conditions = {"bogus"};
   EXPECT_THROW(generate_dataset(o, dir), SimError);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "dvpf/sim/error.hpp"
 #include "dvpf/sim/world_generator.hpp"
+#include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::sim {
 namespace {
@@ -28,10 +29,10 @@ TEST(WorldIoTest, RoundTripIsExact) {
   EXPECT_NEAR((back.goal->center_m - w.goal->center_m).norm(), 0.0, 1e-6);
   EXPECT_EQ(back.cylinders[0].color, w.cylinders[0].color);
 
-  const auto path = std::filesystem::temp_directory_path() / "dvpf_sim_world_io_test.yaml";
+  const dvpf::testing::TempDir tmp("dvpf_sim_world_io_test");
+  const auto path = tmp / "world.yaml";
   save_world(w, path);
   EXPECT_EQ(world_to_yaml(load_world(path)), text);
-  std::filesystem::remove(path);
 }
 
 // Tests that malformed files are rejected with the file name and the offending field.
