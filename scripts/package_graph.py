@@ -5,7 +5,8 @@ dvpf_find_package calls), as the Markdown block docs/ARCHITECTURE.md keeps.
   scripts/package_graph.py            prints the block
   scripts/package_graph.py --check F  exits 1 (and prints both) when F's block differs
 
-Only DVPF packages are shown; dvpf_cmake is left out (every package depends on it).
+Only DVPF packages are shown; dvpf_cmake is left out (every package depends on it), and the
+test-only dvpf_testing is named once, with the packages whose tests use it.
 """
 import pathlib
 import re
@@ -27,9 +28,16 @@ def graph():
         deps.setdefault(a, set()).add(b)
     skip = {"dvpf_cmake"}
     lines = ["```", "package                  : the DVPF packages it depends on (direct)"]
+    # dvpf_testing is found only inside if(BUILD_TESTING) (test support, never linked by
+    # product code); colcon cannot tell such a dependency from a build one, so it is listed once
+    # here rather than beside nearly every package.
+    test_only = {"dvpf_testing"}
     for name in sorted(n for n in deps if n not in skip):
-        direct = sorted(d for d in deps[name] if d not in skip)
+        direct = sorted(d for d in deps[name] if d not in skip and d not in test_only)
         lines.append(f"{name:24s} : {', '.join(direct) if direct else '(none)'}")
+    users = sorted(n for n in deps if test_only & deps[n])
+    lines.append("")
+    lines.append("tests only (found inside if(BUILD_TESTING)): dvpf_testing, by " + ", ".join(users))
     lines.append("```")
     return "\n".join(lines)
 
