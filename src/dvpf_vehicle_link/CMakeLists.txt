@@ -6,6 +6,7 @@ find_package(dvpf_cmake REQUIRED)
 # simulator backend, the node (transport) and its executable. Its integration tests over DDS
 # live in the workspace's test/ package.
 dvpf_find_package(Threads)
+dvpf_find_package(dvpf_core)   # durations (seconds -> nanoseconds)
 dvpf_find_package(dvpf_transport)
 dvpf_find_package(dvpf_sim)
 dvpf_find_package(dvpf_io)

@@ -4,14 +4,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dvpf/core/duration.hpp"
+
 namespace dvpf::vehicle_link {
 namespace {
 
 // Within this relative distance of a limit a command counts as at it (rounding in a sender
 // that shapes to the limit exactly must not count as a saturation).
 constexpr double kLimitTolerance = 1e-9;
-
-std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
 void require(bool ok, const char* field, double value, const char* rule) {
   if (ok) return;
@@ -73,8 +73,8 @@ std::string_view to_string(CommandVerdict verdict) {
 
 CommandWatchdog::CommandWatchdog(WatchdogParams params) : params_(params) {
   params_.validate();
-  hold_after_ns_ = seconds_to_ns(params_.hold_after_s);
-  land_after_ns_ = seconds_to_ns(params_.land_after_s);
+  hold_after_ns_ = core::to_nanos(params_.hold_after_s);
+  land_after_ns_ = core::to_nanos(params_.land_after_s);
 }
 
 CommandVerdict CommandWatchdog::check(const Command& c, const WatchdogParams& p) {

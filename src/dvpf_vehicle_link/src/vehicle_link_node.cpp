@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "dvpf/core/duration.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/node/log_throttle.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -21,7 +22,7 @@ constexpr std::int64_t kMaxStepWallNs = 50'000'000;  // 50 ms of steady time per
 
 // A period of sim time (0: off).
 std::int64_t period_sim_ns(double rate_hz) {
-  return rate_hz > 0.0 ? static_cast<std::int64_t>(std::llround(1e9 / rate_hz)) : 0;
+  return rate_hz > 0.0 ? core::to_nanos(1.0 / rate_hz) : 0;
 }
 
 // The gate's parameters, its take-off height kept under the geofence's ceiling (a take-off
@@ -130,8 +131,7 @@ bool VehicleLinkNode::serve_operator() {
     // Requests are stamped with the system clock by their client.
     const std::int64_t now_system_ns = system_now_ns();
     const std::int64_t stamp_system_ns = rq->header.stamp_ns;
-    const auto max_age_ns =
-        static_cast<std::int64_t>(std::llround(gate_.params().max_request_age_s * 1e9));
+    const auto max_age_ns = core::to_nanos(gate_.params().max_request_age_s);
     OperatorDecision d;
     if (stamp_system_ns < started_system_ns_ || now_system_ns - stamp_system_ns > max_age_ns ||
         stamp_system_ns - now_system_ns > max_age_ns) {
@@ -269,7 +269,7 @@ void VehicleLinkNode::advance(std::int64_t dt_sim_ns) {
   // Arrival (steady clock) of each accepted command; the inbox holds at most kInboxCapacity.
   std::array<std::int64_t, kInboxCapacity> accepted_received_steady_ns{};
   std::size_t accepted = 0;
-  const auto max_age_ns = static_cast<std::int64_t>(std::llround(params_.max_command_age_s * 1e9));
+  const auto max_age_ns = core::to_nanos(params_.max_command_age_s);
   for (const Queued& q : commands) {
     const Command& c = q.command;
     // Stale (or future) stamps: a command is flown only near the pose it was made from.
@@ -586,7 +586,7 @@ void VehicleLinkNode::stop() {
 }
 
 void VehicleLinkNode::run(StampClock stamps) {
-  const auto period_ns = static_cast<std::int64_t>(std::llround(params_.step_period_s * 1e9));
+  const auto period_ns = core::to_nanos(params_.step_period_s);
   const std::int64_t start_sim_ns = backend_->time_ns();
   RealTimePacer pacer(period_ns, params_.time_scale, kMaxStepWallNs, steady_now_ns());
   const bool system_stamps = stamps == StampClock::kSystemAtStart;
