@@ -87,9 +87,9 @@ int run(const node::NodeCommandLine& cl) {
                  " commands (50 us bins)");
   }
   io::log_info("stopped by signal ", io::stop_signal(), ": sim ", s.sim_time_ns * 1e-9,
-               " s in wall ", s.wall_time_ns * 1e-9, " s (real-time factor ", s.real_time_factor,
-               ", longest step ", s.max_step_wall_ms, " ms, lagging steps ", s.lagging_steps,
-               ", longest cloud render ", s.max_cloud_render_ms, " ms / publish ",
+               " s in wall ", s.steady_elapsed_ns * 1e-9, " s (real-time factor ",
+               s.real_time_factor, ", longest step ", s.max_step_steady_ms, " ms, lagging steps ",
+               s.lagging_steps, ", longest cloud render ", s.max_cloud_render_ms, " ms / publish ",
                s.max_cloud_publish_ms, " ms); poses ", s.poses_published, ", statuses ",
                s.statuses_published, ", clouds ", s.clouds_published, " (", s.clouds_skipped,
                " skipped), commands ", s.commands_accepted, " accepted (", s.commands_saturated,

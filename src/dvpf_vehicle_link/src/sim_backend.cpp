@@ -92,7 +92,7 @@ std::vector<PoseSample> SimBackend::take_pose_samples() {
   std::vector<PoseSample> out;
   for (const sim::MocapSample& s : sim_->take_mocap_samples()) {
     PoseSample p;
-    p.t_ns = s.t_ns;
+    p.t_sim_ns = s.t_ns;
     p.sequence = s.sequence;
     p.x_m = s.p_W_m.x();
     p.y_m = s.p_W_m.y();
@@ -111,7 +111,7 @@ std::vector<PoseSample> SimBackend::take_pose_samples() {
 BackendStatus SimBackend::status() const {
   const sim::VehicleStatus s = sim_->status();
   BackendStatus b;
-  b.t_ns = s.t_ns;
+  b.t_sim_ns = s.t_ns;
   b.mode = from_sim(s.mode);
   b.armed = s.armed;
   b.landed = s.landed;
@@ -127,13 +127,13 @@ VehicleBackend::CameraJob SimBackend::camera_job() {
   const sim::RgbdCamera* camera = &*camera_;
   const sim::World* world = &sim_->world();
   const Eigen::Vector3d p_W_m = sim_->true_state().p_W_m;
-  const std::int64_t t_ns = sim_->time_ns();
+  const std::int64_t t_sim_ns = sim_->time_ns();
   const std::uint64_t seed = config_.simulator.seed * 1'000'003ULL + frames_++;
   const double radius_m = config_.vehicle_radius_m;
-  return [camera, world, p_W_m, t_ns, seed, radius_m](CloudFrame& out) {
+  return [camera, world, p_W_m, t_sim_ns, seed, radius_m](CloudFrame& out) {
     pcl::PointCloud<pcl::PointXYZRGB> cloud;
     camera->render(*world, p_W_m, radius_m, seed, cloud);
-    out.t_ns = t_ns;
+    out.t_sim_ns = t_sim_ns;
     out.frame_id = camera->params().express_in_world ? "world" : "camera_optical";
     out.xyz_m.clear();
     out.rgb.clear();

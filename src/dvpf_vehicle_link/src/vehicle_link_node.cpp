@@ -253,7 +253,7 @@ void VehicleLinkNode::advance(std::int64_t dt_sim_ns) {
     received = received_;
     dropped = dropped_;
   }
-  const std::int64_t now_sim_ns = backend_->time_ns();
+  const std::int64_t now_sim_ns = backend_->sim_time_ns();
   // 0. Operator requests first: while the operator is in control (and for the commands that
   // arrived before a resume) the planner's commands do not reach the watchdog.
   const OperatorMode mode_before = gate_.mode();
@@ -344,7 +344,7 @@ void VehicleLinkNode::advance(std::int64_t dt_sim_ns) {
 
   // 4. Publications.
   publish_poses();
-  const std::int64_t t_sim_ns = backend_->time_ns();
+  const std::int64_t t_sim_ns = backend_->sim_time_ns();
   if (changed || (period_sim_ns(params_.status_rate_hz) > 0 && t_sim_ns >= next_status_sim_ns_)) {
     publish_status();
   }
@@ -382,7 +382,7 @@ void VehicleLinkNode::publish_poses() {
   std::uint64_t failed = 0;
   for (const PoseSample& s : backend_->take_pose_samples()) {
     msg::PoseStamped m;
-    m.header.stamp_ns = stamp_of_sim(s.t_ns);
+    m.header.stamp_ns = stamp_of_sim(s.t_sim_ns);
     m.header.frame_id = params_.common.frame_id;
     m.x_m = s.x_m;
     m.y_m = s.y_m;
@@ -402,11 +402,11 @@ void VehicleLinkNode::publish_poses() {
 msg::VehicleStatus VehicleLinkNode::make_status() const {
   const BackendStatus b = backend_->status();
   msg::VehicleStatus m;
-  m.header.stamp_ns = stamp_of_sim(b.t_ns);
+  m.header.stamp_ns = stamp_of_sim(b.t_sim_ns);
   m.header.frame_id = params_.common.frame_id;
   m.armed = b.armed;
   m.battery_fraction = std::clamp(b.battery_fraction, 0.0, 1.0);
-  m.last_command_age_s = watchdog_.command_age_s(b.t_ns);
+  m.last_command_age_s = watchdog_.command_age_s(b.t_sim_ns);
   m.rejected_commands = static_cast<std::uint32_t>(
       std::min<std::uint64_t>(watchdog_.rejected_commands() + commands_stale_, UINT32_MAX));
   m.saturated_commands = static_cast<std::uint32_t>(
@@ -448,7 +448,7 @@ msg::VehicleStatus VehicleLinkNode::make_status() const {
 
 void VehicleLinkNode::publish_status() {
   const bool ok = status_pub_->publish(make_status());
-  next_status_sim_ns_ = backend_->time_ns() + period_sim_ns(params_.status_rate_hz);
+  next_status_sim_ns_ = backend_->sim_time_ns() + period_sim_ns(params_.status_rate_hz);
   std::lock_guard lock(stats_mutex_);
   (ok ? stats_.statuses_published : stats_.publish_failures) += 1;
 }
@@ -470,14 +470,14 @@ void VehicleLinkNode::publish_heartbeat() {
   in.backend_errors = s.backend_errors;
   in.rejected_commands = rejected;
   in.lagging_steps = s.lagging_steps;
-  const bool ok = heartbeat_.beat(stamp_of_sim(b.t_ns), health_.beat(in), detail.str());
-  next_heartbeat_sim_ns_ = b.t_ns + period_sim_ns(params_.common.heartbeat_hz);
+  const bool ok = heartbeat_.beat(stamp_of_sim(b.t_sim_ns), health_.beat(in), detail.str());
+  next_heartbeat_sim_ns_ = b.t_sim_ns + period_sim_ns(params_.common.heartbeat_hz);
   std::lock_guard lock(stats_mutex_);
   (ok ? stats_.heartbeats_published : stats_.publish_failures) += 1;
 }
 
 void VehicleLinkNode::publish_cloud() {
-  next_cloud_sim_ns_ = backend_->time_ns() + period_sim_ns(params_.camera_rate_hz);
+  next_cloud_sim_ns_ = backend_->sim_time_ns() + period_sim_ns(params_.camera_rate_hz);
   CameraWork work;
   try {
     work.job = backend_->camera_job();
@@ -486,7 +486,7 @@ void VehicleLinkNode::publish_cloud() {
     return;
   }
   if (!work.job) return;
-  work.stamp_ns = stamp_of_sim(backend_->time_ns());
+  work.stamp_ns = stamp_of_sim(backend_->sim_time_ns());
   if (!camera_thread_.joinable()) {
     render_and_publish(work);  // stepped by hand (tests): deterministic, inline
     return;
@@ -587,7 +587,7 @@ void VehicleLinkNode::stop() {
 
 void VehicleLinkNode::run(StampClock stamps) {
   const auto period_ns = core::to_nanos(params_.step_period_s);
-  const std::int64_t start_sim_ns = backend_->time_ns();
+  const std::int64_t start_sim_ns = backend_->sim_time_ns();
   RealTimePacer pacer(period_ns, params_.time_scale, kMaxStepWallNs, steady_now_ns());
   const bool system_stamps = stamps == StampClock::kSystemAtStart;
   if (system_stamps) {
@@ -611,15 +611,15 @@ void VehicleLinkNode::run(StampClock stamps) {
     if (step.dt_sim_ns > 0) advance(step.dt_sim_ns);
     const double step_ms = 1e-6 * static_cast<double>(steady_now_ns() - a0_steady_ns);
     std::lock_guard lock(stats_mutex_);
-    stats_.wall_time_ns = step.wall_elapsed_ns;
+    stats_.steady_elapsed_ns = step.wall_elapsed_ns;
     stats_.real_time_factor = step.wall_elapsed_ns > 0
-                                  ? static_cast<double>(backend_->time_ns() - start_sim_ns) /
+                                  ? static_cast<double>(backend_->sim_time_ns() - start_sim_ns) /
                                         static_cast<double>(step.wall_elapsed_ns)
                                   : 0.0;
-    stats_.max_step_wall_ms = std::max(stats_.max_step_wall_ms, step_ms);
+    stats_.max_step_steady_ms = std::max(stats_.max_step_steady_ms, step_ms);
     if (step.dropped_wall_ns > 0) {
       ++stats_.lagging_steps;
-      stats_.wall_dropped_ns += step.dropped_wall_ns;
+      stats_.steady_dropped_ns += step.dropped_wall_ns;
     }
   }
 }

@@ -36,7 +36,7 @@ TEST(SimBackendTest, HoveringStartDeliversPoseSamplesAtTheMocapRate) {
   EXPECT_NEAR(s.roll_rad, 0.0, 0.05);
   EXPECT_NEAR(s.pitch_rad, 0.0, 0.05);
   for (std::size_t i = 1; i < samples.size(); ++i) {
-    EXPECT_GT(samples[i].t_ns, samples[i - 1].t_ns);
+    EXPECT_GT(samples[i].t_sim_ns, samples[i - 1].t_sim_ns);
     EXPECT_EQ(samples[i].sequence, samples[i - 1].sequence + 1);  // no dropouts configured
   }
   EXPECT_TRUE(b.take_pose_samples().empty());
@@ -93,7 +93,7 @@ TEST(SimBackendTest, RendersFiniteCameraClouds) {
   b.step(kSecond);  // the job renders the moment it was made, whatever the backend does since
   CloudFrame f;
   job(f);
-  EXPECT_EQ(f.t_ns, 0);
+  EXPECT_EQ(f.t_sim_ns, 0);
   EXPECT_EQ(f.frame_id, "world");
   ASSERT_GT(f.xyz_m.size(), 300U);
   EXPECT_EQ(f.xyz_m.size() % 3, 0U);

@@ -400,15 +400,15 @@ TEST_F(VehicleLinkNodeTest, RealTimeThreadKeepsPaceAndStops) {
   // Pacing: every nanosecond of wall time becomes time_scale ns of sim time, except the wall
   // time the thread declares lost to stalls (steps longer than 50 ms are cut). This holds on
   // a loaded machine too, where the factor itself depends on what the scheduler gave us.
-  const double wall_ns = static_cast<double>(s.wall_time_ns);
+  const double wall_ns = static_cast<double>(s.steady_elapsed_ns);
   const double sim_ns = s.real_time_factor * wall_ns;
-  EXPECT_NEAR(sim_ns, 2.0 * (wall_ns - static_cast<double>(s.wall_dropped_ns)), 10e6)
-      << "lagging steps " << s.lagging_steps << ", dropped " << s.wall_dropped_ns * 1e-6 << " ms";
+  EXPECT_NEAR(sim_ns, 2.0 * (wall_ns - static_cast<double>(s.steady_dropped_ns)), 10e6)
+      << "lagging steps " << s.lagging_steps << ", dropped " << s.steady_dropped_ns * 1e-6 << " ms";
   EXPECT_LT(s.real_time_factor, 2.0 + 0.01);  // never ahead of time_scale x wall
-  EXPECT_LT(static_cast<double>(s.wall_dropped_ns), 0.5 * wall_ns)
+  EXPECT_LT(static_cast<double>(s.steady_dropped_ns), 0.5 * wall_ns)
       << "the vehicle thread lost more than half its wall time to stalls";
   std::cout << "[measured] real-time factor " << s.real_time_factor << " (time scale 2), "
-            << s.lagging_steps << " lagging steps, " << s.wall_dropped_ns * 1e-6
+            << s.lagging_steps << " lagging steps, " << s.steady_dropped_ns * 1e-6
             << " ms dropped of " << wall_ns * 1e-6 << " ms\n";
   EXPECT_GT(s.poses_published, 95U);
 }
@@ -490,11 +490,11 @@ class FakeBackend final : public VehicleBackend {
     t_ns_ += dt_ns;
     if (log_->fail_step) throw std::runtime_error("link lost");
   }
-  std::int64_t time_ns() const override { return t_ns_; }
+  std::int64_t sim_time_ns() const override { return t_ns_; }
   std::vector<PoseSample> take_pose_samples() override { return {}; }
   BackendStatus status() const override {
     BackendStatus s;
-    s.t_ns = t_ns_;
+    s.t_sim_ns = t_ns_;
     s.mode = mode_;
     s.armed = true;
     s.landed = false;

@@ -31,7 +31,7 @@ class SimBackend final : public VehicleBackend {
   void set_mode(BackendMode mode) override;
   void set_velocity_command(const Command& command) override;
   void step(std::int64_t dt_ns) override;
-  std::int64_t time_ns() const override { return sim_->time_ns(); }
+  std::int64_t sim_time_ns() const override { return sim_->time_ns(); }
   std::vector<PoseSample> take_pose_samples() override;
   BackendStatus status() const override;
   CameraJob camera_job() override;

@@ -25,14 +25,14 @@ const char* to_string(BackendMode mode);
 
 /// One pose measurement of the vehicle in the world frame.
 struct PoseSample {
-  std::int64_t t_ns = 0;       ///< backend time of the measurement
+  std::int64_t t_sim_ns = 0;   ///< backend (sim) time of the measurement
   std::uint64_t sequence = 0;  ///< counts every sample slot; gaps are dropouts
   double x_m = 0.0, y_m = 0.0, z_m = 0.0;
   double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
 };
 
 struct BackendStatus {
-  std::int64_t t_ns = 0;
+  std::int64_t t_sim_ns = 0;  ///< backend (sim) time of the status
   BackendMode mode = BackendMode::kIdle;
   bool armed = false;
   bool landed = true;     ///< touching the ground
@@ -42,7 +42,7 @@ struct BackendStatus {
 
 /// A point cloud with colours, world or camera frame as `frame_id` says.
 struct CloudFrame {
-  std::int64_t t_ns = 0;
+  std::int64_t t_sim_ns = 0;  ///< backend (sim) time of the frame
   std::string frame_id;
   std::vector<float> xyz_m;       ///< 3N, all finite
   std::vector<std::uint8_t> rgb;  ///< 3N
@@ -59,8 +59,9 @@ class VehicleBackend {
   virtual void set_velocity_command(const Command& command) = 0;
   /// Advances the backend by dt_ns > 0: the simulator integrates, a real vehicle polls.
   virtual void step(std::int64_t dt_ns) = 0;
-  /// Backend time [ns] (simulation time for the simulator).
-  virtual std::int64_t time_ns() const = 0;
+  /// Backend time [ns]: the sim time every backend stamp is in (simulation time for the
+  /// simulator, the vehicle's clock for a real one).
+  virtual std::int64_t sim_time_ns() const = 0;
   /// Pose samples produced since the last call, oldest first.
   virtual std::vector<PoseSample> take_pose_samples() = 0;
   virtual BackendStatus status() const = 0;

@@ -61,11 +61,11 @@ struct NodeStats {
   std::uint64_t command_deadlines_missed = 0;  ///< command QoS deadline missed (no sender)
   std::uint64_t backend_errors = 0;            ///< exceptions from the backend, caught and logged
   std::uint64_t lagging_steps = 0;             ///< steps where the loop fell behind real time
-  std::int64_t wall_dropped_ns = 0;            ///< steady time those steps lost (not simulated)
+  std::int64_t steady_dropped_ns = 0;          ///< steady time those steps lost (not simulated)
   std::int64_t sim_time_ns = 0;                ///< backend time
-  std::int64_t wall_time_ns = 0;               ///< steady time the vehicle thread ran
+  std::int64_t steady_elapsed_ns = 0;          ///< steady time the vehicle thread ran
   double real_time_factor = 0.0;               ///< sim time / wall time of the vehicle thread
-  double max_step_wall_ms = 0.0;               ///< longest advance() call
+  double max_step_steady_ms = 0.0;             ///< longest advance() call
   double max_cloud_render_ms = 0.0;            ///< longest camera render (camera thread)
   double max_cloud_publish_ms = 0.0;           ///< longest cloud publish (camera thread)
   std::uint64_t clouds_skipped = 0;  ///< frames replaced before the camera thread took them
