@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "dvpf/core/belief_filter.hpp"
+#include "table1_accumulator.hpp"
 
 namespace dvpf::core {
 
@@ -214,9 +215,7 @@ TransitionModel train_transition_model(
 Table1 evaluate_table1(const Lattice& lattice, const ActionBasis& basis,
                        const TransitionModel& model, std::span<const Demonstration> demos,
                        double min_speed_mps, bool speed_scaled) {
-  Table1 table;
-  std::array<double, kNumActions> sum{};
-  double all = 0.0;
+  detail::Table1Accumulator acc;
   for (const Demonstration& d : demos) {
     d.validate();
     for (std::size_t t = 0; t < d.steps(); ++t) {
@@ -226,22 +225,10 @@ Table1 evaluate_table1(const Lattice& lattice, const ActionBasis& basis,
           expected_offset_cells(prediction_kernel(model, basis, d.action[t], speed_scaled));
       const Eigen::Vector3d q(off[0] * lattice.cell(0) / d.dt_s, off[1] * lattice.cell(1) / d.dt_s,
                               off[2] * lattice.cell(2) / d.dt_s);
-      if (v.norm() < min_speed_mps || q.norm() < 1e-12) continue;
-      const double c = v.dot(q) / (v.norm() * q.norm());
-      const auto j = static_cast<std::size_t>(ActionBasis::dominant(beta));
-      sum[j] += c;
-      ++table.count[j];
-      all += c;
-      ++table.samples;
+      acc.add(v, q, beta, min_speed_mps);
     }
   }
-  for (std::size_t j = 0; j < kNumActions; ++j) {
-    table.cosine[j] = table.count[j] > 0 ? sum[j] / static_cast<double>(table.count[j])
-                                         : std::numeric_limits<double>::quiet_NaN();
-  }
-  table.all = table.samples > 0 ? all / static_cast<double>(table.samples)
-                                : std::numeric_limits<double>::quiet_NaN();
-  return table;
+  return acc.finish();
 }
 
 }  // namespace dvpf::core

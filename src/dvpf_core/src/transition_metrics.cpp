@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "dvpf/core/belief.hpp"
+#include "table1_accumulator.hpp"
 
 namespace dvpf::core {
 
@@ -135,34 +136,7 @@ void TransitionMetricsOptions::validate() const {
   observation.validate();
 }
 
-namespace {
-
-struct Table1Accumulator {
-  std::array<double, kNumActions> sum{};
-  double all = 0.0;
-  Table1 table;
-
-  void add(const Eigen::Vector3d& v, const Eigen::Vector3d& q, const Beta& beta, double min_speed) {
-    if (v.norm() < min_speed || q.norm() < 1e-12) return;
-    const double c = v.dot(q) / (v.norm() * q.norm());
-    const auto j = static_cast<std::size_t>(ActionBasis::dominant(beta));
-    sum[j] += c;
-    ++table.count[j];
-    all += c;
-    ++table.samples;
-  }
-  Table1 finish() const {
-    Table1 t = table;
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    for (std::size_t j = 0; j < kNumActions; ++j) {
-      t.cosine[j] = t.count[j] > 0 ? sum[j] / static_cast<double>(t.count[j]) : nan;
-    }
-    t.all = t.samples > 0 ? all / static_cast<double>(t.samples) : nan;
-    return t;
-  }
-};
-
-}  // namespace
+using detail::Table1Accumulator;
 
 TransitionScore score_transition_model(const Lattice& lattice, const ActionBasis& basis,
                                        const TransitionPredictor& predictor,
