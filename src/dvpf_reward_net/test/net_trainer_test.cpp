@@ -9,22 +9,10 @@
 #include "dvpf/core/qmdp_policy.hpp"
 #include "dvpf/reward_net/goal_task.hpp"
 #include "dvpf/reward_net/net_trainer.hpp"
+#include "test_features.hpp"
 
 namespace dvpf::reward_net {
 namespace {
-
-FeatureGrid random_features(const core::Lattice& lattice, std::uint64_t seed) {
-  FeatureGrid g;
-  g.nx = lattice.nx();
-  g.ny = lattice.ny();
-  g.nz = lattice.nz();
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<float> u(0.0F, 1.0F);
-  const std::size_t n = static_cast<std::size_t>(kFeatureChannels) * g.cells();
-  g.data.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) g.data.push_back(u(rng));
-  return g;
-}
 
 double chain_loss(RewardNet& net, const torch::Tensor& x, core::ValueIteration& vi,
                   const std::vector<float>& v0, const std::vector<NetSample>& samples,

@@ -8,24 +8,12 @@
 
 #include "dvpf/reward_net/reward_network.hpp"
 #include "dvpf/testing/temp_dir.hpp"
+#include "test_features.hpp"
 
 namespace dvpf::reward_net {
 namespace {
 
 const core::LatticeSpec kTiny{{0.0, 1.0, 5}, {0.0, 1.0, 4}, {0.0, 1.0, 3}, 3};
-
-FeatureGrid random_features(const core::Lattice& lattice, std::uint64_t seed) {
-  FeatureGrid g;
-  g.nx = lattice.nx();
-  g.ny = lattice.ny();
-  g.nz = lattice.nz();
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<float> u(0.0F, 1.0F);
-  const std::size_t n = static_cast<std::size_t>(kFeatureChannels) * g.cells();
-  g.data.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) g.data.push_back(u(rng));
-  return g;
-}
 
 // Tests that the network keeps the lattice size and outputs the 8 actions.
 TEST(RewardNetworkTest, OutputShape) {
