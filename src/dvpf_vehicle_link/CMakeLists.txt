@@ -22,7 +22,7 @@ dvpf_find_package(dvpf_transport_dds)
 dvpf_add_library(dvpf_vehicle_link_logic EXPORT_NAME logic
   SOURCES src/command_watchdog.cpp src/geofence.cpp src/operator_gate.cpp src/status_mode.cpp
           src/heartbeat_health.cpp src/realtime_pacer.cpp src/latency_histogram.cpp
-  PUBLIC dvpf_transport::dvpf_transport)
+  PUBLIC dvpf_transport::dvpf_transport PRIVATE dvpf_core::dvpf_core)
 
 # Vehicle backend interface + simulator backend. No middleware.
 dvpf_add_library(dvpf_vehicle_link_backend EXPORT_NAME backend SOURCES src/sim_backend.cpp
