@@ -337,7 +337,8 @@ std::int64_t wall_ns() {
 // land 3 s after the last command (its watchdog), seen in the status on the drone; commands
 // that arrive late (stamped before the cut) are refused by their stamp
 // (failsafe.max_command_age_s) and never fly; the flight stack survives and the ground's
-// commands are received again after the link returns.
+// commands are received again after the link returns, but after the failsafe landing only the
+// ground's operator re-launches the vehicle (take-off and resume across the link).
 TEST_P(TwoHostTest, PlannerOnTheGroundCutHoldsThenLandsAndStaleCommandsAreRefused) {
   std::ofstream(dir_ / "drone_link_only.yaml")
       << "name: drone_link_only\ndds: " << vendor_ << "\ndomain_id: " << lease_.id()
@@ -377,15 +378,65 @@ TEST_P(TwoHostTest, PlannerOnTheGroundCutHoldsThenLandsAndStaleCommandsAreRefuse
   const auto cut_start = testing::Clock::now();
   ASSERT_TRUE(wait_until([&] { return testing::Clock::now() - cut_start >= 5s; }, 10s));
   ASSERT_TRUE(net_->set_link(true));
-  // After the link returns: the ground's commands reach the vehicle again (fresh ones: the
-  // vehicle flies after its touchdown, the watchdog's re-launch rule).
+  // After the link returns the ground's fresh commands reach the vehicle again, but a failsafe
+  // landing waits for the operator (failsafe.relaunch: operator): it stays on the floor for 3 s
+  // of them; then the ground's operator takes off and resumes across the link, and the
+  // ground's planner flies it again.
+  std::int64_t touchdown_ns = -1;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        for (const StatusRow& r : status_rows(status.log())) {
+          if (r.stamp_ns > cut_ns && r.mode == kLanded) {
+            touchdown_ns = r.stamp_ns;
+            return true;
+          }
+        }
+        return false;
+      },
+      30s))
+      << "no touchdown after the cut";
   ASSERT_TRUE(wait_until(
       [&] {
         const auto r = status_rows(status.log());
-        return !r.empty() && r.back().mode == kFlying && r.back().stamp_ns > cut_ns + 5'000'000'000;
+        return !r.empty() && r.back().stamp_ns > touchdown_ns + 3'000'000'000 &&
+               wall_ns() > cut_ns + 8'000'000'000;  // the link has been back for >= 3 s
       },
-      60s))
-      << "the ground's commands did not reach the vehicle again";
+      30s));
+  for (const StatusRow& r : status_rows(status.log())) {
+    if (r.stamp_ns >= touchdown_ns) {
+      ASSERT_EQ(r.mode, kLanded) << "the vehicle re-launched without the operator";
+    }
+  }
+  const auto ground_operator = [&](const std::string& command, int attempt) {
+    std::vector<std::string> argv{"/usr/bin/env"};
+    argv.insert(argv.end(), ground_env_.begin(), ground_env_.end());
+    argv.insert(argv.end(),
+                {DVPF_OPERATOR_EXE, "--command", command, "--height-m", "1.0", "--timeout-s", "10",
+                 "--dds", ground_vendor_, "--domain-id", lease_.id_string()});
+    NodeProcess op("operator", NetnsPair::in(net_->b(), argv),
+                   dir_ / ("operator_" + command + std::to_string(attempt) + ".log"));
+    const int rc = op.stop(30s, 0);
+    if (rc != 0) std::cerr << op.log();
+    return rc;
+  };
+  ASSERT_EQ(ground_operator("takeoff", 0), 0) << "the ground operator's take-off was refused";
+  // The take-off climbs to 1 m (at 0.5 m/s) and holds; resume is accepted from the hold.
+  int resume_rc = -1;
+  for (int attempt = 1; attempt <= 20 && resume_rc != 0; ++attempt) {
+    resume_rc = ground_operator("resume", attempt);
+    if (resume_rc != 0) {
+      const auto t = testing::Clock::now();
+      ASSERT_TRUE(wait_until([&] { return testing::Clock::now() - t >= 500ms; }, 2s));
+    }
+  }
+  ASSERT_EQ(resume_rc, 0) << "the ground operator's resume was never accepted";
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const auto r = status_rows(status.log());
+        return !r.empty() && r.back().mode == kFlying && r.back().stamp_ns > touchdown_ns;
+      },
+      30s))
+      << "the ground's planner did not fly the vehicle after the operator's resume";
   ASSERT_TRUE(drone.alive());
   ASSERT_TRUE(ground.alive());
   EXPECT_EQ(status.stop(10s), 0);

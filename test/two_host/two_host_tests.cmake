@@ -13,6 +13,7 @@ dvpf_add_gtest(dvpf_two_host_test
   LIBS dvpf_transport::dvpf_transport dvpf_transport_dds::dvpf_transport_dds)
 target_compile_definitions(dvpf_two_host_test PRIVATE
   DVPF_VEHICLE_LINK_EXE="${dvpf_vehicle_link_EXECUTABLE}"
+  DVPF_OPERATOR_EXE="${dvpf_operator_EXECUTABLE}"
   DVPF_PLANNER_EXE="${dvpf_planner_EXECUTABLE}"
   DVPF_TOPIC_EXE="${dvpf_topic_EXECUTABLE}"
   DVPF_LAUNCH_EXE="${dvpf_launch_EXECUTABLE}")

@@ -20,6 +20,8 @@ failsafe:
   hold_after_s: 0.5       # no valid command for this long: hold position
   land_after_s: 3.0       # no valid command for this long: land
   max_command_age_s: 0.5  # a command stamped further than this from the latest pose: refused
+  relaunch: operator      # after a failsafe landing: stay down until the operator takes off
+                          # and resumes (operator), or fly the next valid command (command)
 geofence:                 # the box the vehicle stays in whatever it is commanded
   enabled: true
   # min_m: [-2.5, -2.5, 0.0]   # omit both: the simulated world's arena; the deployment's

@@ -53,6 +53,22 @@ std::string_view to_string(FailsafeState state) {
   return "unknown";
 }
 
+std::string_view to_string(Relaunch relaunch) {
+  switch (relaunch) {
+    case Relaunch::kOperator:
+      return "operator";
+    case Relaunch::kCommand:
+      return "command";
+  }
+  return "unknown";
+}
+
+std::optional<Relaunch> parse_relaunch(std::string_view text) {
+  if (text == "operator") return Relaunch::kOperator;
+  if (text == "command") return Relaunch::kCommand;
+  return std::nullopt;
+}
+
 std::string_view to_string(CommandVerdict verdict) {
   switch (verdict) {
     case CommandVerdict::kAccepted:
@@ -133,7 +149,8 @@ CommandVerdict CommandWatchdog::on_command(const Command& command, std::int64_t 
     if (which.z) ++saturated_by_limit_[static_cast<int>(CommandVerdict::kSpeedZLimit)];
     if (which.yaw_rate) ++saturated_by_limit_[static_cast<int>(CommandVerdict::kYawRateLimit)];
   }
-  if (state_ == FailsafeState::kLanding) {
+  if (state_ == FailsafeState::kLanding ||
+      (state_ == FailsafeState::kLanded && params_.relaunch == Relaunch::kOperator)) {
     ++ignored_;
     return verdict;
   }

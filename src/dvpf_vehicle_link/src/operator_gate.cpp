@@ -131,6 +131,9 @@ OperatorDecision OperatorGate::request(std::uint8_t command, double height_m,
       if (mode_ == OperatorMode::kLand) return refuse("landing is latched until touchdown");
       return accept(OperatorMode::kHold, "holding the position");
     case msg::OperatorCommand::kResume:
+      if (mode_ == OperatorMode::kAuto && v.failsafe_landed) {
+        return refuse("landed by the failsafe: take off first, then resume");
+      }
       if (mode_ == OperatorMode::kAuto) return accept(mode_, "the planner is in control already");
       if (mode_ != OperatorMode::kHold || v.landed) {
         return refuse("resume only from a hold in the air (" + now + ")");

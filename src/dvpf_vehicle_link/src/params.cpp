@@ -143,10 +143,17 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
     r.get(n, "limits", "saturation_bound", &p.watchdog.saturation_bound);
   }
   if (const YAML::Node n = root["failsafe"]) {
-    r.check_keys(n, "failsafe", {"hold_after_s", "land_after_s", "max_command_age_s"});
+    r.check_keys(n, "failsafe", {"hold_after_s", "land_after_s", "max_command_age_s", "relaunch"});
     r.get(n, "failsafe", "max_command_age_s", &p.max_command_age_s);
     r.get(n, "failsafe", "hold_after_s", &p.watchdog.hold_after_s);
     r.get(n, "failsafe", "land_after_s", &p.watchdog.land_after_s);
+    if (n["relaunch"]) {
+      std::string s;
+      r.get(n, "failsafe", "relaunch", &s);
+      const std::optional<Relaunch> relaunch = parse_relaunch(s);
+      if (!relaunch) r.fail("failsafe.relaunch", "'" + s + "' is not one of operator, command");
+      p.watchdog.relaunch = relaunch.value_or(Relaunch::kOperator);
+    }
   }
   if (const YAML::Node n = root["geofence"]) {
     r.check_keys(n, "geofence",
@@ -269,7 +276,8 @@ std::string to_yaml(const VehicleLinkParams& p) {
     << ", saturation_bound: " << p.watchdog.saturation_bound << "}\n"
     << "failsafe: {hold_after_s: " << p.watchdog.hold_after_s
     << ", land_after_s: " << p.watchdog.land_after_s
-    << ", max_command_age_s: " << p.max_command_age_s << "}\n"
+    << ", max_command_age_s: " << p.max_command_age_s
+    << ", relaunch: " << to_string(p.watchdog.relaunch) << "}\n"
     << "geofence: {enabled: " << (p.geofence.enabled ? "true" : "false");
   if (!p.geofence_from_arena) {
     const auto a3 = [](const std::array<double, 3>& v) {

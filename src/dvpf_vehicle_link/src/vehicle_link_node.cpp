@@ -120,6 +120,8 @@ OperatorView VehicleLinkNode::operator_view() const {
   v.landed = backend_->status().landed;
   v.have_position = std::isfinite(position_m_[2]);
   v.z_m = v.have_position ? position_m_[2] : 0.0;
+  v.failsafe_landed = watchdog_.state() == FailsafeState::kLanded &&
+                      params_.watchdog.relaunch == Relaunch::kOperator;
   return v;
 }
 
@@ -312,12 +314,18 @@ void VehicleLinkNode::advance(std::int64_t dt_sim_ns) {
   if (gate_.mode() != mode_before) {
     io::log_info("operator mode: ", to_string(mode_before), " -> ", to_string(gate_.mode()));
   }
-  const bool changed = watchdog_.transitions() != last_transitions_ ||
-                       gate_.mode() != mode_before || operator_changed;
+  const bool watchdog_changed = watchdog_.transitions() != last_transitions_;
+  const bool changed = watchdog_changed || gate_.mode() != mode_before || operator_changed;
   if (changed) {
     last_transitions_ = watchdog_.transitions();
     const FailsafeState s = watchdog_.state();
-    if (watchdog_.failsafe_active()) {
+    if (s == FailsafeState::kLanded && params_.watchdog.relaunch == Relaunch::kOperator) {
+      if (watchdog_changed) {
+        io::log_warn(
+            "failsafe: landed; the planner's commands are ignored until the operator "
+            "takes off and resumes (failsafe.relaunch: operator)");
+      }
+    } else if (watchdog_.failsafe_active()) {
       io::log_warn("failsafe: ", to_string(s), " (no valid command for ",
                    watchdog_.command_age_s(now_sim_ns), " s)");
     } else {

@@ -63,12 +63,13 @@ TEST(CommandWatchdogTest, FollowsTheDocumentedStateMachine) {
         {1100, true, kForward, false, S::kTracking, Kind::kVelocity},
         {1500, false, {}, false, S::kTracking, Kind::kVelocity},
         {1600, false, {}, false, S::kHold, Kind::kHold}}},
-      {"a command during landing is ignored until touchdown",
+      {"a command during landing is ignored, and after touchdown (the operator re-launches)",
        {{0, true, kForward, false, S::kTracking, Kind::kVelocity},
         {3000, false, {}, false, S::kLanding, Kind::kLand},
         {3100, true, kForward, false, S::kLanding, Kind::kLand},
         {3200, false, {}, true, S::kLanded, Kind::kNone},
-        {3300, true, kForward, false, S::kTracking, Kind::kVelocity}}},
+        {3300, true, kForward, false, S::kLanded, Kind::kNone},
+        {60'000, true, kForward, true, S::kLanded, Kind::kNone}}},
       {"a long gap jumps straight from tracking to landing",
        {{0, true, kForward, false, S::kTracking, Kind::kVelocity},
         {10'000, false, {}, false, S::kLanding, Kind::kLand}}},
@@ -104,6 +105,59 @@ TEST(CommandWatchdogTest, FollowsTheDocumentedStateMachine) {
       }
     }
   }
+}
+
+// Tests the re-launch rule after a failsafe landing: by default (Relaunch::kOperator) no
+// command flies the vehicle again, however fresh, until restart() (the operator's resume);
+// then the next command tracks. With Relaunch::kCommand the next valid command re-launches.
+TEST(CommandWatchdogTest, AfterAFailsafeLandingOnlyTheOperatorRelaunchesByDefault) {
+  const auto land = [](CommandWatchdog& w) {
+    w.on_command(kForward, 0);
+    w.update(0, false);
+    w.update(3000 * kMs, false);
+    ASSERT_EQ(w.state(), S::kLanding);
+    w.update(4000 * kMs, true);
+    ASSERT_EQ(w.state(), S::kLanded);
+  };
+  {
+    CommandWatchdog w(WatchdogParams{});
+    EXPECT_EQ(w.params().relaunch, Relaunch::kOperator);
+    land(w);
+    for (int i = 0; i < 50; ++i) {
+      const std::int64_t t = (4100 + 20 * i) * kMs;
+      EXPECT_TRUE(is_accepted(w.on_command(kForward, t)));  // valid, but not flown
+      EXPECT_EQ(w.update(t, true).kind, Kind::kNone);
+      EXPECT_EQ(w.state(), S::kLanded);
+    }
+    EXPECT_EQ(w.ignored_commands(), 50U);
+    EXPECT_EQ(w.failsafe_events(), 1U);
+    w.restart();  // the operator took off and resumed
+    EXPECT_EQ(w.state(), S::kWaiting);
+    EXPECT_FALSE(w.failsafe_active());
+    w.on_command(kForward, 6000 * kMs);
+    const Setpoint sp = w.update(6000 * kMs, false);
+    EXPECT_EQ(w.state(), S::kTracking);
+    EXPECT_EQ(sp.kind, Kind::kVelocity);
+    EXPECT_EQ(sp.velocity, kForward);
+    // And the failsafe works again after the re-launch.
+    w.update(6500 * kMs, false);
+    EXPECT_EQ(w.state(), S::kHold);
+    EXPECT_EQ(w.failsafe_events(), 2U);
+  }
+  {
+    WatchdogParams p;
+    p.relaunch = Relaunch::kCommand;
+    CommandWatchdog w(p);
+    land(w);
+    w.on_command(kForward, 4100 * kMs);
+    EXPECT_EQ(w.update(4100 * kMs, true).kind, Kind::kVelocity);
+    EXPECT_EQ(w.state(), S::kTracking);
+    EXPECT_EQ(w.ignored_commands(), 0U);
+  }
+  EXPECT_EQ(parse_relaunch("operator"), Relaunch::kOperator);
+  EXPECT_EQ(parse_relaunch("command"), Relaunch::kCommand);
+  EXPECT_EQ(parse_relaunch("Operator"), std::nullopt);
+  EXPECT_EQ(to_string(Relaunch::kCommand), "command");
 }
 
 struct VerdictCase {

@@ -57,6 +57,28 @@ TEST(OperatorGateTest, HoldResumeAndLandInTheAir) {
   EXPECT_EQ(g.vehicle_mode(), msg::VehicleMode::kIdle);
 }
 
+// Tests the operator's side of the re-launch rule: after a failsafe landing (the watchdog
+// waits for the operator) a resume from the ground is refused with the way out; a take-off
+// from there is accepted, and the resume after it hands control back to the planner.
+TEST(OperatorGateTest, AfterAFailsafeLandingResumeNeedsATakeOffFirst) {
+  OperatorGate g({});
+  OperatorView landed = ground();
+  landed.failsafe_landed = true;
+  const auto d = g.request(c(Cmd::kResume), 0, landed);
+  EXPECT_FALSE(d.accepted);
+  EXPECT_NE(d.message.find("take off first, then resume"), std::string::npos) << d.message;
+  EXPECT_EQ(g.mode(), OperatorMode::kAuto);
+  EXPECT_FALSE(g.take_resumed());
+  ASSERT_TRUE(g.request(c(Cmd::kTakeOff), 1.0, landed).accepted);
+  for (int i = 0; i < 10000 && g.mode() == OperatorMode::kTakeOff; ++i) g.setpoint(air(1.0));
+  ASSERT_EQ(g.mode(), OperatorMode::kHold);
+  OperatorView held = air(1.0);
+  held.failsafe_landed = true;  // the watchdog still waits until the resume restarts it
+  ASSERT_TRUE(g.request(c(Cmd::kResume), 0, held).accepted);
+  EXPECT_TRUE(g.take_resumed());
+  EXPECT_EQ(g.mode(), OperatorMode::kAuto);
+}
+
 // Tests the ground sequence disarmed -> arm -> take off -> hold -> resume, with the refusals a
 // confused operator meets on the way (every refusal changes nothing and says why).
 TEST(OperatorGateTest, ArmTakeOffAndTheRefusalsOnTheGround) {

@@ -23,7 +23,7 @@ TEST(ParamsTest, OverridesKeysAndResolvesTheWorldFile) {
   const VehicleLinkParams p = parse_params(R"(
 world_file: worlds/a.yaml
 start: takeoff
-failsafe: {hold_after_s: 0.25, land_after_s: 1.5}
+failsafe: {hold_after_s: 0.25, land_after_s: 1.5, relaunch: command}
 limits: {max_speed_xy_mps: 1.0}
 rates: {camera_hz: 5}
 heartbeat_hz: 4
@@ -36,6 +36,7 @@ geofence: {min_m: [-1, -1, 0], max_m: [1, 1, 1.5], approach_time_s: 0.25}
   EXPECT_EQ(p.start, StartMode::kTakeoff);
   EXPECT_DOUBLE_EQ(p.watchdog.hold_after_s, 0.25);
   EXPECT_DOUBLE_EQ(p.watchdog.land_after_s, 1.5);
+  EXPECT_EQ(p.watchdog.relaunch, Relaunch::kCommand);
   EXPECT_DOUBLE_EQ(p.watchdog.max_speed_xy_mps, 1.0);
   EXPECT_DOUBLE_EQ(p.watchdog.max_speed_z_mps, 1.0);  // default kept
   EXPECT_DOUBLE_EQ(p.camera_rate_hz, 5.0);
@@ -68,6 +69,8 @@ TEST(ParamsTest, RejectsMistakesNamingTheKey) {
       {"failsafe: {hold_after_s: .nan}", "failsafe.hold_after_s: must be finite"},
       {"failsafe: {hold_after_s: 2, land_after_s: 1}", "WatchdogParams.land_after_s = 1"},
       {"start: flying", "^src: start: 'flying' is not one of"},
+      {"failsafe: {relaunch: planner}",
+       "^src: failsafe.relaunch: 'planner' is not one of operator, command"},
       {"rates: {camera_hz: -1}", "rates.camera_hz = -1"},
       {"rates: 5", "^src: rates: expected a mapping"},
       {"dds: {domain_id: 300}", "dds.domain_id = 300"},

@@ -68,6 +68,29 @@ class VehicleLinkNodeTest : public ::testing::Test {
     }
   }
 
+  // Sends an operator request (stamped age_ns ago) over the service and returns the answer
+  // (the node serves it in one step; in-process, the reply is delivered at once).
+  msg::OperatorReply ask(msg::OperatorCommand c, double h = 0.0, std::int64_t age_ns = 0) {
+    if (!operator_) {
+      operator_ =
+          std::make_unique<transport::ServiceClient<msg::OperatorRequest, msg::OperatorReply>>(
+              *participant_, topics::kOperatorService, "test/1/operator");
+    }
+    msg::OperatorRequest rq;
+    rq.header.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count() -
+                         age_ns;
+    rq.command = static_cast<std::uint8_t>(c);
+    rq.height_m = h;
+    rq.operator_name = "test";
+    const std::uint64_t id = operator_->send(rq);
+    node_->advance(kStep);
+    auto r = operator_->wait_reply(id, std::chrono::milliseconds(500));  // already delivered
+    EXPECT_TRUE(r.has_value());
+    return r.value_or(msg::OperatorReply{});
+  }
+
   static msg::VelocityCommand command(double vx, double vy = 0.0, double vz = 0.0) {
     msg::VelocityCommand c;
     c.vx_mps = vx;
@@ -88,6 +111,7 @@ class VehicleLinkNodeTest : public ::testing::Test {
   std::vector<msg::Heartbeat> heartbeat_log_;
   std::vector<msg::PointCloud> cloud_log_;
   std::unique_ptr<VehicleLinkNode> node_;
+  std::unique_ptr<transport::ServiceClient<msg::OperatorRequest, msg::OperatorReply>> operator_;
 };
 
 // Tests that poses come at 100 Hz, status at 10 Hz and heartbeats at 1 Hz of simulated time.
@@ -137,6 +161,54 @@ TEST_F(VehicleLinkNodeTest, TracksCommandsThenHoldsThenLandsWhenTheyStop) {
   EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kLanded));
   EXPECT_FALSE(status_log_.back().armed);
   EXPECT_LT(pose_log_.back().z_m, 0.2);
+}
+
+// Tests the re-launch rule (failsafe.relaunch: operator, the default): after a failsafe
+// landing, fresh planner commands do not launch the vehicle (counted as ignored); the operator
+// takes off and resumes, and then the planner's commands fly it again.
+TEST_F(VehicleLinkNodeTest, AfterAFailsafeLandingOnlyTheOperatorRelaunches) {
+  make_node();
+  const msg::VelocityCommand fwd = command(0.5);
+  run_ms(1000, &fwd);
+  run_ms(9000);  // hold, land, touch down
+  ASSERT_EQ(node_->stats().failsafe, FailsafeState::kLanded);
+  const std::uint64_t ignored_before = node_->stats().commands_ignored;
+  const msg::VelocityCommand climb = command(0.3, 0.0, 0.5);
+  run_ms(3000, &climb);  // a link that came back: fresh commands, 50 per second
+  EXPECT_EQ(node_->stats().failsafe, FailsafeState::kLanded);
+  EXPECT_LT(pose_log_.back().z_m, 0.2) << "a fresh command re-launched the vehicle";
+  EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kLanded));
+  EXPECT_GE(node_->stats().commands_ignored - ignored_before, 140U);
+
+  msg::OperatorReply r = ask(msg::OperatorCommand::kResume);
+  EXPECT_FALSE(r.accepted) << "resume from the ground: " << r.message;
+  r = ask(msg::OperatorCommand::kTakeOff, 1.0);
+  ASSERT_TRUE(r.accepted) << r.message;
+  run_ms(5000, &climb);  // the operator flies; the planner's commands are overridden
+  EXPECT_NEAR(pose_log_.back().z_m, 1.0, 0.1);
+  EXPECT_EQ(node_->stats().operator_mode, OperatorMode::kHold);
+  r = ask(msg::OperatorCommand::kResume);
+  ASSERT_TRUE(r.accepted) << r.message;
+  const double x0 = pose_log_.back().x_m;
+  run_ms(1000, &fwd);
+  EXPECT_EQ(node_->stats().failsafe, FailsafeState::kTracking);
+  EXPECT_GT(pose_log_.back().x_m - x0, 0.3) << "the planner does not fly after the resume";
+  EXPECT_EQ(status_log_.back().mode, static_cast<std::uint8_t>(msg::VehicleMode::kFlying));
+}
+
+// Tests the old rule (failsafe.relaunch: command): the next valid command after a failsafe
+// landing flies the vehicle again (unattended simulations).
+TEST_F(VehicleLinkNodeTest, RelaunchOnCommandFliesTheNextCommandAfterALanding) {
+  params_.watchdog.relaunch = Relaunch::kCommand;
+  make_node();
+  const msg::VelocityCommand fwd = command(0.5);
+  run_ms(1000, &fwd);
+  run_ms(9000);
+  ASSERT_EQ(node_->stats().failsafe, FailsafeState::kLanded);
+  const msg::VelocityCommand climb = command(0.0, 0.0, 0.5);
+  run_ms(2000, &climb);
+  EXPECT_EQ(node_->stats().failsafe, FailsafeState::kTracking);
+  EXPECT_GT(pose_log_.back().z_m, 0.5);
 }
 
 // Tests that the status advertises the limits, that commands over a limit (within 2x) are
@@ -211,25 +283,6 @@ TEST_F(VehicleLinkNodeTest, GeofenceHoldsTheVehicleAtTheFence) {
 TEST_F(VehicleLinkNodeTest, OperatorTakesOffHoldsResumesStopsAndLands) {
   params_.start = StartMode::kGround;
   make_node();
-  transport::ServiceClient<msg::OperatorRequest, msg::OperatorReply> op(
-      *participant_, topics::kOperatorService, "test/1/operator");
-  const auto wall_ns = [] {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-  };
-  const auto ask = [&](msg::OperatorCommand c, double h = 0.0, std::int64_t age_ns = 0) {
-    msg::OperatorRequest rq;
-    rq.header.stamp_ns = wall_ns() - age_ns;
-    rq.command = static_cast<std::uint8_t>(c);
-    rq.height_m = h;
-    rq.operator_name = "test";
-    const std::uint64_t id = op.send(rq);
-    node_->advance(kStep);  // the node serves it (in-process: the reply is delivered at once)
-    auto r = op.wait_reply(id, std::chrono::milliseconds(500));  // already delivered
-    EXPECT_TRUE(r.has_value());
-    return r.value_or(msg::OperatorReply{});
-  };
   const auto mode = [&] { return node_->stats().operator_mode; };
   run_ms(1000);
   ASSERT_LT(pose_log_.back().z_m, 0.2);

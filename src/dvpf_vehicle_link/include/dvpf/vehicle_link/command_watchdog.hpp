@@ -11,12 +11,18 @@
 //   kHold --valid command--> kTracking
 //   kHold --now - t_cmd >= land_after_s--> kLanding              (failsafe_active)
 //   kLanding --vehicle reports landed--> kLanded                 (failsafe_active)
-//   kLanded --valid command--> kTracking                         (explicit re-launch)
+//   kLanded --restart() (the operator's resume)--> kWaiting      (Relaunch::kOperator, default)
+//   kLanded --valid command--> kTracking                         (Relaunch::kCommand)
 //
 // - kWaiting (no command yet) asks for nothing: the vehicle stays in its start mode.
 // - In kLanding, commands are checked and counted but ignored (`ignored_commands()`): a
 //   failsafe landing is latched until touchdown, so a stuttering command source cannot
 //   bounce the vehicle between landing and flight.
+// - After a failsafe landing (kLanded) the vehicle stays on the ground until the operator
+//   flies it again (Relaunch::kOperator, the default: commands are ignored and counted as in
+//   kLanding; the vehicle link restarts the watchdog on the operator's resume): a link that
+//   comes back after a failsafe must not launch the vehicle on its own. Relaunch::kCommand is
+//   the old rule (the next valid command re-launches), for simulations that fly unattended.
 // - Limits (what a flight stack does: PX4 constrains velocity set points to its maxima): a
 //   finite command over a limit but within `saturation_bound` times it is SATURATED (the
 //   horizontal velocity scaled back to max_speed_xy_mps along its direction, vz and the yaw
@@ -28,6 +34,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -42,6 +49,16 @@ struct Command {
   bool operator==(const Command&) const = default;
 };
 
+/// Who may fly the vehicle again after a failsafe landing.
+enum class Relaunch {
+  kOperator,  ///< only the operator (take off, then resume: CommandWatchdog::restart())
+  kCommand,   ///< the next valid command
+};
+/// "operator", "command".
+std::string_view to_string(Relaunch relaunch);
+/// Parses "operator" / "command"; std::nullopt for anything else.
+std::optional<Relaunch> parse_relaunch(std::string_view text);
+
 struct WatchdogParams {
   /// No accepted command for this long: hold position. > 0.
   double hold_after_s = 0.5;
@@ -55,6 +72,8 @@ struct WatchdogParams {
   /// Sanity bound, a factor of each limit: beyond saturation_bound * limit a command is
   /// rejected (a sender that far off is broken, not eager). >= 1 (1: reject every excess).
   double saturation_bound = 2.0;
+  /// After a failsafe landing: wait for the operator (default) or re-launch on a command.
+  Relaunch relaunch = Relaunch::kOperator;
 
   /// Throws std::invalid_argument naming the field and the value when a value is non-finite
   /// or out of range.
@@ -62,6 +81,7 @@ struct WatchdogParams {
 };
 
 enum class FailsafeState { kWaiting, kTracking, kHold, kLanding, kLanded };
+
 /// "waiting", "tracking", "hold", "landing", "landed".
 std::string_view to_string(FailsafeState state);
 
@@ -139,7 +159,8 @@ class CommandWatchdog {
   std::uint64_t saturated(CommandVerdict limit) const;
   std::uint64_t rejected_commands() const { return rejected_; }
   std::uint64_t rejected(CommandVerdict reason) const;
-  /// Valid commands that arrived during a failsafe landing.
+  /// Valid commands that arrived during a failsafe landing, or after it while waiting for the
+  /// operator (Relaunch::kOperator).
   std::uint64_t ignored_commands() const { return ignored_; }
   /// Times the failsafe became active (entered kHold or kLanding from a tracking or waiting
   /// state).

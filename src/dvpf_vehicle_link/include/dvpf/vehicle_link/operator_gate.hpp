@@ -19,6 +19,7 @@
 // Requests and when they are accepted (refusals name the reason; nothing changes then):
 //   hold        airborne, not landing / stopped           -> kHold
 //   resume      in kHold (airborne)                      -> kAuto; the node restarts the
+//               (refused in kAuto after a failsafe landing: take off first)
 //               watchdog, so only commands that arrive after the resume fly (take_resumed())
 //   take off H  on the ground, armed (kArmed, or kAuto), 0 < H <= max_height_m -> kTakeOff
 //   land        airborne, not stopped                    -> kLand
@@ -64,6 +65,9 @@ struct OperatorView {
   bool landed = true;
   bool have_position = false;
   double z_m = 0.0;
+  /// The watchdog landed the vehicle and waits for the operator (failsafe.relaunch:
+  /// operator): a resume is refused until a take-off.
+  bool failsafe_landed = false;
 };
 
 /// The answer to a request.

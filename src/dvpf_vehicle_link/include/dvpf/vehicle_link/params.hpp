@@ -19,7 +19,11 @@
 //   rates: {status_hz: 10.0, camera_hz: 0.0}   # 0 = off (heartbeat_hz: top level)
 //   limits: {max_speed_xy_mps: 2.0, max_speed_z_mps: 1.0, max_yaw_rate_radps: 2.0,
 //            saturation_bound: 2.0}   # over a limit: saturated; beyond bound x limit: rejected
-//   failsafe: {hold_after_s: 0.5, land_after_s: 3.0, max_command_age_s: 0.5}
+//   failsafe: {hold_after_s: 0.5, land_after_s: 3.0, max_command_age_s: 0.5,
+//              relaunch: operator}
+//                                  # relaunch: after a failsafe landing the vehicle stays on
+//                                  # the ground until the operator takes off and resumes
+//                                  # (operator), or the next valid command flies it (command)
 //                                  # a command stamped further than max_command_age_s from the
 //                                  # latest pose (older: stale, e.g. delivered after a link
 //                                  # cut; or newer) is refused; unstamped (0) ones are not
