@@ -7,7 +7,9 @@
 # Stage `build` builds the workspace with the same script as the README (./dvpf), for a
 # stated CPU baseline instead of the build host's (-march=native would make an image that
 # dies with SIGILL on an older CPU): DVPF_MARCH, default x86-64-v3 (Haswell and later; for an
-# arm64 drone computer build natively on arm64 with DVPF_MARCH=armv8-a, see README). Stage
+# arm64 drone computer build natively on arm64 with DVPF_MARCH=armv8-a, see README); the VI
+# sweep picks its AVX-512 variant at run time where the CPU has it (its cost measured in
+# src/dvpf_bench/README.md, "What a portable CPU baseline costs"). Stage
 # `runtime` holds only the installed workspace plus the Debian runtime packages it links
 # (docker/runtime-packages.txt). The install keeps the path it was built at (/dvpf/install):
 # colcon's per-package prefixes find each other by absolute RPATH.

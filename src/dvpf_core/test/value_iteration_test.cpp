@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "dvpf/testing/expect_throw.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -102,6 +106,65 @@ TEST_F(ValueIterationTest, SweepMatchesNaiveReference) {
   }
 }
 
+// Tests that every sweep-kernel variant this build and CPU have gives the scalar kernel's Q and
+// V (bit-identical when the build has FMA: every variant then contracts alike; within float
+// rounding otherwise, where only the AVX2 / AVX-512 variants fuse), on x rows of a block and a
+// tail, with the hard and the soft backup; that a variant the CPU or build lacks is refused
+// naming it; and that auto and build are always there.
+TEST_F(ValueIterationTest, EveryKernelVariantGivesTheSameFloats) {
+  const TransitionModel model = TransitionModel::random(11, 1.0);
+  const Lattice& lattice = lattice_;  // x rows of 20: one full 16-float block and a tail
+  for (const double soft : {0.0, 0.5}) {
+    SCOPED_TRACE("soft_temperature " + std::to_string(soft));
+    const auto run = [&](SweepKernel k) {
+      ValueIterationOptions options;
+      options.gamma = 0.9;
+      options.soft_temperature = soft;
+      options.kernel = k;
+      ValueIteration vi(lattice, model, options);
+      std::mt19937_64 rng(5);
+      std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+      std::vector<float> v0(lattice.size());
+      for (auto& x : v0) x = u(rng);
+      for (auto& x : vi.reward()) x = u(rng);
+      vi.set_value(v0);
+      for (int it = 0; it < 4; ++it) vi.sweep();
+      std::vector<float> out(vi.q().begin(), vi.q().end());
+      out.insert(out.end(), vi.value().begin(), vi.value().end());
+      return out;
+    };
+    const std::vector<float> reference = run(SweepKernel::kScalar);
+    int compared = 0;
+    for (const SweepKernel k :
+         {SweepKernel::kAuto, SweepKernel::kBuild, SweepKernel::kAvx2, SweepKernel::kAvx512}) {
+      SCOPED_TRACE(std::string(to_string(k)));
+      if (!sweep_kernel_available(k)) {
+        ValueIterationOptions options;
+        options.kernel = k;
+        const std::string what = dvpf::testing::error_of<std::invalid_argument>(
+            [&] { ValueIteration vi(lattice, model, options); });
+        EXPECT_NE(what.find("kernel = " + std::string(to_string(k))), std::string::npos) << what;
+        continue;
+      }
+      const std::vector<float> got = run(k);
+      ASSERT_EQ(got.size(), reference.size());
+      for (std::size_t i = 0; i < got.size(); ++i) {
+#if defined(__FMA__)
+        ASSERT_EQ(got[i], reference[i]) << "element " << i;
+#else
+        ASSERT_NEAR(got[i], reference[i], kFloatRelTol * (std::abs(double{reference[i]}) + 1.0))
+            << "element " << i;
+#endif
+      }
+      ++compared;
+    }
+    std::cout << "[measured] sweep kernels equal to scalar: " << compared << " (auto, build"
+              << (sweep_kernel_available(SweepKernel::kAvx2) ? ", avx2" : "")
+              << (sweep_kernel_available(SweepKernel::kAvx512) ? ", avx512" : "") << ")\n";
+    EXPECT_GE(compared, 2);  // auto and build always
+  }
+}
+
 // Tests that the soft (log-sum-exp) backup matches the naive double reference, and that it
 // lies between max_a Q and max_a Q + tau log 8.
 TEST_F(ValueIterationTest, SoftBackupMatchesNaiveReference) {
@@ -177,9 +240,10 @@ TEST(ValueIterationAdjointTest, IsTheTransposeOfTheBackup) {
           scale += std::abs(static_cast<double>(w[i]) * static_cast<double>(vi.q()[i]));
         }
         vi.adjoint(w, out);
-        for (std::size_t s = 0; s < n; ++s) lhs += static_cast<double>(out[s]) * static_cast<double>(v[s]);
-        EXPECT_NEAR(lhs, rhs, 1e-5 * scale) << "lattice of " << n << " cells, " << threads
-                                            << " threads";
+        for (std::size_t s = 0; s < n; ++s)
+          lhs += static_cast<double>(out[s]) * static_cast<double>(v[s]);
+        EXPECT_NEAR(lhs, rhs, 1e-5 * scale)
+            << "lattice of " << n << " cells, " << threads << " threads";
         outs.push_back(out);
       }
       EXPECT_EQ(outs[0], outs[1]);

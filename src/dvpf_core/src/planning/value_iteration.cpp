@@ -31,14 +31,36 @@ inline float fmadd(float a, float b, float c) {
 // acc[a][x] = sum over groups g of w_g[a][0] p_g[x] + w_g[a][1] p_g[x + 1] + w_g[a][2] p_g[x + 2]
 // with p_g = src[g] + xb, for one block of kBlock x values and all 8 actions. The sum runs over
 // groups in a fixed order, so the result does not depend on the thread that computes it.
-#if defined(__GNUC__) && (defined(__AVX512F__) || defined(__AVX2__))
-// GCC/Clang vector extensions: one 16-float vector per action (one zmm with AVX-512).
+// Every variant below adds in the same order (see SweepKernel on contraction).
+void accumulate_block_scalar(const float* const* src, const float* const* wsrc, std::size_t ngroups,
+                             std::size_t xb, float (&acc)[kNumActions][kBlock]) {
+  for (auto& row : acc) std::fill(std::begin(row), std::end(row), 0.0f);
+  for (std::size_t gi = 0; gi < ngroups; ++gi) {
+    const float* p = src[gi] + xb;
+    const float* w = wsrc[gi];
+    for (int a = 0; a < kNumActions; ++a) {
+      const float wm = w[3 * a], w0 = w[3 * a + 1], wp = w[3 * a + 2];
+      float* acc_a = acc[a];
+      for (int x = 0; x < kBlock; ++x) {
+        acc_a[x] = ((acc_a[x] + wm * p[x]) + w0 * p[x + 1]) + wp * p[x + 2];
+      }
+    }
+  }
+}
+
+#if defined(__GNUC__)
+// GCC/Clang vector extensions: one 16-float vector per action (one zmm with AVX-512, two ymm
+// with AVX2). Inlined into each instruction-set variant, which compiles it for its own ISA.
 typedef float Vec16 __attribute__((vector_size(64)));
 // Loads through an out-parameter: a 64-byte vector returned by value has no AVX2 register
 // ABI (GCC's -Wpsabi, an error here) on machines without AVX-512.
-inline void load16(Vec16& v, const float* p) { std::memcpy(&v, p, sizeof v); }
-inline void accumulate_block(const float* const* src, const float* const* wsrc, std::size_t ngroups,
-                             std::size_t xb, float (&out)[kNumActions][kBlock]) {
+[[gnu::always_inline]] inline void load16(Vec16& v, const float* p) {
+  std::memcpy(&v, p, sizeof v);
+}
+[[gnu::always_inline]] inline void accumulate_block_vector(const float* const* src,
+                                                           const float* const* wsrc,
+                                                           std::size_t ngroups, std::size_t xb,
+                                                           float (&out)[kNumActions][kBlock]) {
   static_assert(kBlock == 16);
   Vec16 acc[kNumActions] = {};
   for (std::size_t gi = 0; gi < ngroups; ++gi) {
@@ -57,23 +79,81 @@ inline void accumulate_block(const float* const* src, const float* const* wsrc, 
   }
   std::memcpy(out, acc, sizeof out);
 }
+#endif
+
+// The variants this build has. The build's own (-march) is always there; on x86-64 a build
+// for a baseline without AVX-512 (the images' x86-64-v3) or without AVX2 also carries those
+// variants, chosen at run time from the CPU (measured: -march=x86-64-v3 without the AVX-512
+// variant made the dense sweep 3.1-4.1x slower on an AVX-512 host; src/dvpf_bench/scripts/
+// march_cost.sh).
+void accumulate_block_build(const float* const* src, const float* const* wsrc, std::size_t ngroups,
+                            std::size_t xb, float (&acc)[kNumActions][kBlock]) {
+#if defined(__GNUC__) && (defined(__AVX512F__) || defined(__AVX2__))
+  accumulate_block_vector(src, wsrc, ngroups, xb, acc);
 #else
-inline void accumulate_block(const float* const* src, const float* const* wsrc, std::size_t ngroups,
-                             std::size_t xb, float (&acc)[kNumActions][kBlock]) {
-  for (auto& row : acc) std::fill(std::begin(row), std::end(row), 0.0f);
-  for (std::size_t gi = 0; gi < ngroups; ++gi) {
-    const float* p = src[gi] + xb;
-    const float* w = wsrc[gi];
-    for (int a = 0; a < kNumActions; ++a) {
-      const float wm = w[3 * a], w0 = w[3 * a + 1], wp = w[3 * a + 2];
-      float* acc_a = acc[a];
-      for (int x = 0; x < kBlock; ++x) {
-        acc_a[x] = fmadd(wp, p[x + 2], fmadd(w0, p[x + 1], fmadd(wm, p[x], acc_a[x])));
-      }
-    }
-  }
+  accumulate_block_scalar(src, wsrc, ngroups, xb, acc);
+#endif
+}
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX512F__)
+#define DVPF_VI_AVX512_VARIANT 1
+[[gnu::target("avx512f")]] void accumulate_block_avx512(const float* const* src,
+                                                        const float* const* wsrc,
+                                                        std::size_t ngroups, std::size_t xb,
+                                                        float (&acc)[kNumActions][kBlock]) {
+  accumulate_block_vector(src, wsrc, ngroups, xb, acc);
 }
 #endif
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
+#define DVPF_VI_AVX2_VARIANT 1
+[[gnu::target("avx2")]] void accumulate_block_avx2(const float* const* src,
+                                                   const float* const* wsrc, std::size_t ngroups,
+                                                   std::size_t xb,
+                                                   float (&acc)[kNumActions][kBlock]) {
+  accumulate_block_vector(src, wsrc, ngroups, xb, acc);
+}
+#endif
+
+using AccumulateBlock = void (*)(const float* const*, const float* const*, std::size_t, std::size_t,
+                                 float (&)[kNumActions][kBlock]);
+
+[[maybe_unused]] bool cpu_has(SweepKernel k) {
+#if defined(__GNUC__) && defined(__x86_64__)
+  if (k == SweepKernel::kAvx512) return __builtin_cpu_supports("avx512f");
+  if (k == SweepKernel::kAvx2) return __builtin_cpu_supports("avx2");
+#endif
+  return k == SweepKernel::kBuild || k == SweepKernel::kScalar || k == SweepKernel::kAuto;
+}
+
+// The variant for a choice; nullptr when this build or this CPU does not have it.
+AccumulateBlock variant(SweepKernel k) {
+  switch (k) {
+    case SweepKernel::kScalar:
+      return accumulate_block_scalar;
+    case SweepKernel::kBuild:
+      return accumulate_block_build;
+    case SweepKernel::kAvx512:
+#if defined(__AVX512F__)
+      return accumulate_block_build;
+#elif defined(DVPF_VI_AVX512_VARIANT)
+      return cpu_has(k) ? accumulate_block_avx512 : nullptr;
+#else
+      return nullptr;
+#endif
+    case SweepKernel::kAvx2:
+#if defined(__AVX2__) && !defined(__AVX512F__)
+      return accumulate_block_build;  // this build's own variant is the AVX2 one
+#elif defined(DVPF_VI_AVX2_VARIANT)
+      return cpu_has(k) ? accumulate_block_avx2 : nullptr;
+#else
+      return nullptr;  // an AVX-512 build has no AVX2-only variant
+#endif
+    case SweepKernel::kAuto:
+      if (AccumulateBlock f = variant(SweepKernel::kAvx512)) return f;
+      if (AccumulateBlock f = variant(SweepKernel::kAvx2)) return f;
+      return accumulate_block_build;
+  }
+  return nullptr;
+}
 
 void validate(const ValueIterationOptions& o) {
   const auto fail = [](const char* field, double value, const char* want) {
@@ -90,16 +170,41 @@ void validate(const ValueIterationOptions& o) {
     fail("tap_tolerance", o.tap_tolerance, "in [0, 1/81]");
   if (!(o.soft_temperature >= 0.0) || !std::isfinite(o.soft_temperature))
     fail("soft_temperature", o.soft_temperature, "finite and >= 0");
+  if (variant(o.kernel) == nullptr) {
+    std::ostringstream os;
+    os << "ValueIterationOptions.kernel = " << to_string(o.kernel)
+       << ": not available in this build on this CPU (use auto)";
+    throw std::invalid_argument(os.str());
+  }
 }
 
 }  // namespace
 
+std::string_view to_string(SweepKernel kernel) {
+  switch (kernel) {
+    case SweepKernel::kAuto:
+      return "auto";
+    case SweepKernel::kBuild:
+      return "build";
+    case SweepKernel::kScalar:
+      return "scalar";
+    case SweepKernel::kAvx2:
+      return "avx2";
+    case SweepKernel::kAvx512:
+      return "avx512";
+  }
+  return "unknown";
+}
+
+bool sweep_kernel_available(SweepKernel kernel) { return variant(kernel) != nullptr; }
+
 struct ValueIteration::Impl {
   Impl(const Lattice& l, const ValueIterationOptions& o)
-      : lattice(l), options(o), pool(o.threads) {}
+      : lattice(l), options(o), accumulate_block(variant(o.kernel)), pool(o.threads) {}
 
   Lattice lattice;
   ValueIterationOptions options;
+  AccumulateBlock accumulate_block;  // the sweep kernel's variant (never null: validated)
   std::array<Kernel, kNumActions> kernels{};
   // Gamma-scaled float weights: weights[g][a][dx + 1].
   std::array<std::array<std::array<float, 3>, kNumActions>, kGroups> weights{};
@@ -189,6 +294,7 @@ struct ValueIteration::Impl {
       wsrc[gi] = weights[static_cast<std::size_t>(active[gi])][0].data();
     }
     double residual = 0.0;
+    const bool build_kernel = accumulate_block == &accumulate_block_build;
     const auto soft = static_cast<float>(options.soft_temperature);
     for (int slab = slab_begin; slab < slab_end; ++slab) {
       const int iyaw = slab / nz;
@@ -211,7 +317,12 @@ struct ValueIteration::Impl {
         const std::size_t base = row * static_cast<std::size_t>(nx);
         for (int xb = 0; xb < nxr; xb += kBlock) {
           alignas(64) float acc[kNumActions][kBlock];
-          accumulate_block(src.data(), wsrc.data(), ngroups, static_cast<std::size_t>(xb), acc);
+          if (build_kernel) {  // inlined: the default (-march=native) build pays no call
+            accumulate_block_build(src.data(), wsrc.data(), ngroups, static_cast<std::size_t>(xb),
+                                   acc);
+          } else {
+            accumulate_block(src.data(), wsrc.data(), ngroups, static_cast<std::size_t>(xb), acc);
+          }
           const int count = std::min(kBlock, nx - xb);
           alignas(64) float vmax[kBlock];
           for (int x = 0; x < kBlock; ++x) vmax[x] = -std::numeric_limits<float>::infinity();
@@ -290,8 +401,9 @@ struct ValueIteration::Impl {
       const int iyaw = slab / nz;
       const int iz = slab % nz;
       for (int iy = 0; iy < ny; ++iy) {
-        float* out = adj_out + (static_cast<std::size_t>(slab) * ny + static_cast<std::size_t>(iy)) *
-                                   static_cast<std::size_t>(nx);
+        float* out =
+            adj_out + (static_cast<std::size_t>(slab) * ny + static_cast<std::size_t>(iy)) *
+                          static_cast<std::size_t>(nx);
         std::fill(out, out + nx, 0.0f);
         for (const int g : active) {
           const int dy = g % 3 - 1, dz = (g / 3) % 3 - 1, dyaw = g / 9 - 1;
@@ -423,9 +535,8 @@ double ValueIteration::sweep() { return impl_->sweep(); }
 void ValueIteration::adjoint(std::span<const float> w, std::span<float> out) {
   if (w.size() != kNumActions * n_ || out.size() != n_) {
     throw std::invalid_argument("ValueIteration::adjoint: w has " + std::to_string(w.size()) +
-                                " entries (want " + std::to_string(kNumActions * n_) +
-                                "), out " + std::to_string(out.size()) + " (want " +
-                                std::to_string(n_) + ")");
+                                " entries (want " + std::to_string(kNumActions * n_) + "), out " +
+                                std::to_string(out.size()) + " (want " + std::to_string(n_) + ")");
   }
   impl_->write_w_pad(w);
   impl_->adj_out = out.data();

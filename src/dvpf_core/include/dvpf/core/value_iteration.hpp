@@ -4,11 +4,28 @@
 #include <cstddef>
 #include <memory>
 #include <span>
+#include <string_view>
 
 #include "dvpf/core/lattice.hpp"
 #include "dvpf/core/transition_model.hpp"
 
 namespace dvpf::core {
+
+/// The instruction-set variant of the sweep's inner kernel. Every variant adds in the same
+/// order, so they give the same floats when the build has FMA (the compiler contracts every
+/// variant alike); in a build without it (x86-64 v1) only the AVX2 / AVX-512 variants fuse
+/// multiply-adds, and results differ in the last bits. They differ in speed only.
+enum class SweepKernel {
+  kAuto,    ///< the fastest this build and this CPU have (AVX-512, else AVX2, else the build's)
+  kBuild,   ///< the build's own (-march, DVPF_MARCH)
+  kScalar,  ///< plain scalar loops (the reference)
+  kAvx2,    ///< 2 x 8-float vectors (x86-64 CPUs with AVX2)
+  kAvx512,  ///< one 16-float vector (x86-64 CPUs with AVX-512F)
+};
+/// "auto", "build", "scalar", "avx2", "avx512".
+std::string_view to_string(SweepKernel kernel);
+/// True when this build has `kernel` and this CPU runs it (kAuto, kBuild, kScalar: always).
+bool sweep_kernel_available(SweepKernel kernel);
 
 struct ValueIterationOptions {
   /// Discount factor, in [0, 1).
@@ -31,6 +48,9 @@ struct ValueIterationOptions {
   /// of the softmax policy at that temperature (maximum-entropy RL): with the policy's
   /// temperature the field's softmax is consistent with the values it comes from.
   double soft_temperature = 0.0;
+  /// The sweep kernel's variant (benchmarks and tests pick one; a variant this build or CPU
+  /// lacks is refused by the constructor).
+  SweepKernel kernel = SweepKernel::kAuto;
 };
 
 /// Value iteration (the VI-RCNN):
