@@ -265,6 +265,10 @@ Validation validate(const PolicyField& m) {
   DVPF_CHECK(param("temperature", m.temperature));
   DVPF_CHECK(param("speed_prior_weight", m.speed_prior_weight));
   for (double v : m.action_scale) DVPF_CHECK(param("action_scale", v));
+  DVPF_CHECK(param("limits.max_speed_xy_mps", m.limits.max_speed_xy_mps));
+  DVPF_CHECK(param("limits.max_speed_z_mps", m.limits.max_speed_z_mps));
+  DVPF_CHECK(param("limits.max_yaw_rate_radps", m.limits.max_yaw_rate_radps));
+  DVPF_CHECK(param("limits.max_accel_mps2", m.limits.max_accel_mps2));
   const std::uint64_t expected = cell_count(m.lattice) * m.values_per_cell;
   if (m.values.size() != expected) {
     return Validation::Fail("PolicyField.values.size() = " + str(m.values.size()) +
@@ -278,6 +282,12 @@ Validation validate(const PolicyField& m) {
     }
   }
   return Validation::Ok();
+}
+
+Validation validate(const FieldApproval& m) { return client_id("FieldApproval", m.correlation); }
+
+Validation validate(const FieldApprovalReply& m) {
+  return client_id("FieldApprovalReply", m.correlation);
 }
 
 Validation validate(const OperatorRequest& m) {

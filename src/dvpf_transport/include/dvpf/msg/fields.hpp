@@ -25,10 +25,15 @@
   X(LearnerRequest)             \
   X(LearnerReply)               \
   X(LearnerProgress)            \
-  X(Clock)
+  X(Clock)                      \
+  X(FieldApproval)              \
+  X(FieldApprovalReply)
 
 // Structs only used as members.
-#define DVPF_MSG_NESTED_TYPES(X) X(Header) X(LatticeSpec) X(Correlation) X(KeyValue) X(Metric)
+#define DVPF_MSG_NESTED_TYPES(X)                                                        \
+  X(Header)                                                                             \
+  X(LatticeSpec) X(Correlation) X(KeyValue) X(Metric) X(DemonstrationRef) X(Provenance) \
+      X(VehicleLimits)
 
 #define DVPF_MSG_ALL_TYPES(X) DVPF_MSG_NESTED_TYPES(X) DVPF_MSG_TOPIC_TYPES(X)
 
@@ -39,14 +44,20 @@
 #define DVPF_FIELDS_Correlation(F) F(client_id) F(request_id)
 #define DVPF_FIELDS_KeyValue(F) F(key) F(value)
 #define DVPF_FIELDS_Metric(F) F(name) F(value)
+#define DVPF_FIELDS_DemonstrationRef(F) F(name) F(steps) F(digest)
+#define DVPF_FIELDS_Provenance(F) \
+  F(learner_version) F(created_ns) F(host) F(job) F(request) F(demonstrations)
+#define DVPF_FIELDS_VehicleLimits(F) \
+  F(max_speed_xy_mps) F(max_speed_z_mps) F(max_yaw_rate_radps) F(max_accel_mps2)
 #define DVPF_FIELDS_PoseStamped(F) \
   F(header) F(x_m) F(y_m) F(z_m) F(roll_rad) F(pitch_rad) F(yaw_rad)
-#define DVPF_FIELDS_Odometry(F)                                                              \
-  F(header)                                                                                  \
-  F(child_frame_id)                                                                          \
-  F(x_m)                                                                                     \
-  F(y_m)                                                                                     \
-  F(z_m) F(roll_rad) F(pitch_rad) F(yaw_rad) F(vx_mps) F(vy_mps) F(vz_mps) F(yaw_rate_radps) \
+#define DVPF_FIELDS_Odometry(F)                                                       \
+  F(header)                                                                           \
+  F(child_frame_id)                                                                   \
+  F(x_m)                                                                              \
+  F(y_m)                                                                              \
+  F(z_m)                                                                              \
+  F(roll_rad) F(pitch_rad) F(yaw_rad) F(vx_mps) F(vy_mps) F(vz_mps) F(yaw_rate_radps) \
       F(covariance)
 #define DVPF_FIELDS_VelocityCommand(F) F(header) F(vx_mps) F(vy_mps) F(vz_mps) F(yaw_rate_radps)
 #define DVPF_FIELDS_VehicleStatus(F)                                                              \
@@ -54,9 +65,9 @@
   F(mode)                                                                                         \
   F(armed)                                                                                        \
   F(failsafe_active)                                                                              \
-  F(battery_fraction) F(last_command_age_s) F(rejected_commands) F(message) F(saturated_commands) \
-      F(max_speed_xy_mps) F(max_speed_z_mps) F(max_yaw_rate_radps) F(max_accel_mps2)              \
-          F(saturation_bound)
+  F(battery_fraction)                                                                             \
+  F(last_command_age_s) F(rejected_commands) F(message) F(saturated_commands) F(max_speed_xy_mps) \
+      F(max_speed_z_mps) F(max_yaw_rate_radps) F(max_accel_mps2) F(saturation_bound)
 #define DVPF_FIELDS_Heartbeat(F) F(header) F(node_name) F(counter) F(health) F(detail)
 #define DVPF_FIELDS_OperatorRequest(F) \
   F(correlation) F(header) F(command) F(height_m) F(operator_name)
@@ -66,12 +77,17 @@
 #define DVPF_FIELDS_SparseBelief(F) \
   F(header)                         \
   F(lattice) F(indices) F(probabilities) F(mean_x_m) F(mean_y_m) F(mean_z_m) F(mean_yaw_rad)
-#define DVPF_FIELDS_TransitionModel(F) F(header) F(lattice) F(dt_s) F(version) F(kernels)
+#define DVPF_FIELDS_TransitionModel(F) \
+  F(header) F(lattice) F(dt_s) F(version) F(kernels) F(provenance)
 #define DVPF_FIELDS_PolicyField(F) \
   F(header)                        \
   F(lattice)                       \
   F(version)                       \
-  F(values_per_cell) F(values) F(dt_s) F(temperature) F(speed_prior_weight) F(action_scale)
+  F(values_per_cell)               \
+  F(values) F(dt_s) F(temperature) F(speed_prior_weight) F(action_scale) F(limits) F(provenance)
+#define DVPF_FIELDS_FieldApproval(F) F(correlation) F(header) F(version) F(approve) F(operator_name)
+#define DVPF_FIELDS_FieldApprovalReply(F) \
+  F(correlation) F(header) F(accepted) F(message) F(flying_version) F(pending_version)
 #define DVPF_FIELDS_LearnerRequest(F) \
   F(correlation) F(header) F(kind) F(demonstration_files) F(output_dir) F(parameters)
 #define DVPF_FIELDS_LearnerReply(F) \

@@ -57,6 +57,34 @@ struct Clock {
   bool operator==(const Clock&) const = default;
 };
 
+/// One demonstration a model was learned from (digest "fnv1a64:<16 hex>"; Common.idl).
+struct DemonstrationRef {
+  std::string name;  ///< base name of the file or bag folder
+  std::uint64_t steps = 0;
+  std::string digest;
+  bool operator==(const DemonstrationRef&) const = default;
+};
+
+/// Who made a model or field, from what (empty / 0: unknown).
+struct Provenance {
+  std::string learner_version;  ///< "<package version>+<git commit>", or "unknown"
+  std::int64_t created_ns = 0;  ///< system clock
+  std::string host;
+  std::string job;  ///< "learn transition", "learn reward", "plan"
+  Correlation request;
+  std::vector<DemonstrationRef> demonstrations;
+  bool operator==(const Provenance&) const = default;
+};
+
+/// Limits of a vehicle (0: none), as core::VehicleLimits.
+struct VehicleLimits {
+  double max_speed_xy_mps = 0.0;
+  double max_speed_z_mps = 0.0;
+  double max_yaw_rate_radps = 0.0;
+  double max_accel_mps2 = 0.0;
+  bool operator==(const VehicleLimits&) const = default;
+};
+
 // ---- Vehicle.idl
 
 struct PoseStamped {
@@ -211,6 +239,7 @@ struct TransitionModel {
   std::uint64_t version = 0;
   /// kernels[a * 81 + t]: tap t of basis action a (tap order in Planning.idl).
   std::array<double, kTransitionKernels * kTransitionTaps> kernels{};
+  Provenance provenance;
   bool operator==(const TransitionModel&) const = default;
 };
 
@@ -225,7 +254,30 @@ struct PolicyField {
   double temperature = 0.0;
   double speed_prior_weight = 0.0;
   std::array<double, 4> action_scale{};  ///< vx, vy, vz (m/s), yaw rate (rad/s) of one unit
+  /// The vehicle limits the field was shaped within (0: none).
+  VehicleLimits limits;
+  Provenance provenance;
   bool operator==(const PolicyField&) const = default;
+};
+
+/// An operator's decision on a planner's pending field (topics::kFieldApprovalService).
+struct FieldApproval {
+  Correlation correlation;
+  Header header;
+  std::uint64_t version = 0;
+  bool approve = false;
+  std::string operator_name;
+  bool operator==(const FieldApproval&) const = default;
+};
+
+struct FieldApprovalReply {
+  Correlation correlation;
+  Header header;
+  bool accepted = false;
+  std::string message;
+  std::uint64_t flying_version = 0;   ///< 0: none
+  std::uint64_t pending_version = 0;  ///< 0: none
+  bool operator==(const FieldApprovalReply&) const = default;
 };
 
 // ---- Learner.idl

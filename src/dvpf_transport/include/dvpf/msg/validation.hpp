@@ -38,7 +38,10 @@ std::uint64_t cell_count_xyz(const LatticeSpec& spec);
 //   summing to 1 within kBeliefMassTolerance (when not empty).
 // - TransitionModel: dt_s > 0, kernel taps >= 0.
 // - PolicyField: values_per_cell >= 1, values.size() == cells * values_per_cell; dt_s,
-//   temperature, speed_prior_weight and action_scale finite and >= 0 (0: not given).
+//   temperature, speed_prior_weight, action_scale and limits finite and >= 0 (0: not given).
+//   The provenance is not checked here (an old sender's empty one is valid on the wire): the
+//   planner's field checks refuse a field without one.
+// - FieldApproval, FieldApprovalReply: correlation.client_id not empty.
 // - Learner messages: correlation.client_id not empty; progress fraction in [0, 1].
 //   An unknown LearnerRequest::kind is valid here: the server must answer it with an error.
 Validation validate(const LatticeSpec& m);
@@ -58,5 +61,7 @@ Validation validate(const LearnerProgress& m);
 Validation validate(const Clock& m);
 Validation validate(const OperatorRequest& m);
 Validation validate(const OperatorReply& m);
+Validation validate(const FieldApproval& m);
+Validation validate(const FieldApprovalReply& m);
 
 }  // namespace dvpf::msg

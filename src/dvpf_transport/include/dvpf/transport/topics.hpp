@@ -57,6 +57,11 @@ inline constexpr const char* kEstimate = "dvpf/belief/estimate";
 inline constexpr const char* kTransitionModel = "dvpf/model/transition";
 /// msg::PolicyField. Publisher: learner service. Latched-model QoS.
 inline constexpr const char* kPolicyField = "dvpf/model/policy_field";
+/// The planner's field approval service (msg::FieldApproval / msg::FieldApprovalReply on
+/// `<this>/request` and `<this>/reply`, transport/service.hpp): with field_update: operator, an
+/// operator approves (or discards) the field the planner holds pending. Server: planner;
+/// client: `dvpf_field_approve`, tests.
+inline constexpr const char* kFieldApprovalService = "dvpf/planner/field_approval";
 /// The learner service (request / reply / progress topics: see transport/service.hpp).
 inline constexpr const char* kLearnerService = "dvpf/learner";
 
