@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "dvpf/core/action_basis.hpp"
@@ -19,6 +21,21 @@ template <class... Args>
 }
 
 }  // namespace
+
+core::VehicleLimits to_core(const msg::VehicleLimits& m) {
+  const core::VehicleLimits l{m.max_speed_xy_mps, m.max_speed_z_mps, m.max_yaw_rate_radps,
+                              m.max_accel_mps2};
+  try {
+    l.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConversionError(std::string("VehicleLimits: ") + e.what());
+  }
+  return l;
+}
+
+msg::VehicleLimits to_msg(const core::VehicleLimits& l) {
+  return {l.max_speed_xy_mps, l.max_speed_z_mps, l.max_yaw_rate_radps, l.max_accel_mps2};
+}
 
 core::LatticeSpec to_core(const msg::LatticeSpec& m) {
   core::LatticeSpec s;
@@ -73,11 +90,13 @@ core::DynamicsModel to_dynamics_model(const msg::TransitionModel& m) {
   return model;
 }
 
-msg::TransitionModel to_msg(const core::DynamicsModel& model, std::uint64_t version) {
+msg::TransitionModel to_msg(const core::DynamicsModel& model, std::uint64_t version,
+                            const msg::Provenance& provenance) {
   msg::TransitionModel m;
   m.lattice = to_msg(model.lattice);
   m.dt_s = model.dt_s;
   m.version = version;
+  m.provenance = provenance;
   for (int a = 0; a < core::kNumActions; ++a) {
     for (int t = 0; t < core::kKernelTaps; ++t) {
       m.kernels[static_cast<std::size_t>(a * msg::kTransitionTaps + t)] =

@@ -12,6 +12,7 @@ DecodedPolicyField decode_policy_field(const msg::PolicyField& m) {
   DecodedPolicyField d;
   d.lattice = to_core(m.lattice);
   d.version = m.version;
+  d.provenance = m.provenance;
   std::size_t cells = 0;
   try {
     cells = core::Lattice(d.lattice).size();
@@ -45,6 +46,7 @@ DecodedPolicyField decode_policy_field(const msg::PolicyField& m) {
                           fp.scale.yaw_rate_radps > 0.0)) {
     throw ConversionError("PolicyField.action_scale: all four entries must be > 0 (or all 0)");
   }
+  fp.limits = to_core(m.limits);
   d.q.resize(cells * core::kNumActions);
   if (vpc == kValuesPerCellWithSpeed) {
     d.speed_weight.resize(cells);
@@ -76,7 +78,8 @@ DecodedPolicyField decode_policy_field(const msg::PolicyField& m) {
 
 msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<const float> q,
                                      const core::SpeedModel* speed, std::uint64_t version,
-                                     const msg::Header& header, const FieldParameters& parameters) {
+                                     const msg::Header& header, const FieldParameters& parameters,
+                                     const msg::Provenance& provenance) {
   const std::size_t cells = lattice.size();
   if (q.size() != cells * core::kNumActions) {
     throw ConversionError("encode_policy_field: q has " + std::to_string(q.size()) +
@@ -96,6 +99,8 @@ msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<con
   m.speed_prior_weight = parameters.speed_prior_weight;
   m.action_scale = {parameters.scale.vx_mps, parameters.scale.vy_mps, parameters.scale.vz_mps,
                     parameters.scale.yaw_rate_radps};
+  m.limits = to_msg(parameters.limits);
+  m.provenance = provenance;
   m.values.resize(cells * m.values_per_cell);
   for (std::size_t s = 0; s < cells; ++s) {
     float* v = m.values.data() + s * m.values_per_cell;

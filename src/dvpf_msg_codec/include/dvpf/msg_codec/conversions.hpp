@@ -8,6 +8,7 @@
 #include "dvpf/core/belief.hpp"
 #include "dvpf/core/lattice.hpp"
 #include "dvpf/core/transition_model.hpp"
+#include "dvpf/core/vehicle_limits.hpp"
 #include "dvpf/msg/messages.hpp"
 #include "dvpf/msg_codec/error.hpp"
 
@@ -15,6 +16,10 @@ namespace dvpf::msg_codec {
 
 core::LatticeSpec to_core(const msg::LatticeSpec& m);
 msg::LatticeSpec to_msg(const core::LatticeSpec& s);
+
+/// Vehicle limits. Throws ConversionError naming the field when one is negative or not finite.
+core::VehicleLimits to_core(const msg::VehicleLimits& m);
+msg::VehicleLimits to_msg(const core::VehicleLimits& l);
 
 /// The state (x_m, y_m, z_m, yaw_rad) of a pose (roll and pitch dropped).
 core::State4 to_state(const msg::PoseStamped& m);
@@ -26,8 +31,9 @@ core::Velocity4 to_velocity(const msg::VelocityCommand& m);
 /// ConversionError when the lattice, dt_s or a kernel is unusable (a kernel must sum to 1
 /// within 1e-6, taps >= 0).
 core::DynamicsModel to_dynamics_model(const msg::TransitionModel& m);
-/// The message of a model (kernels as probabilities).
-msg::TransitionModel to_msg(const core::DynamicsModel& model, std::uint64_t version);
+/// The message of a model (kernels as probabilities) with its provenance.
+msg::TransitionModel to_msg(const core::DynamicsModel& model, std::uint64_t version,
+                            const msg::Provenance& provenance = {});
 
 /// A belief message as a core belief on `lattice`. Throws ConversionError when the message's
 /// lattice differs from `lattice`, the sizes differ, an index is out of range or repeated, or

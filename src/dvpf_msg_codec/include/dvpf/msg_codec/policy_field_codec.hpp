@@ -11,7 +11,9 @@
 // (SpeedModel::fit adds memberships summing to 1 per step). The run-time parameters the field
 // was learned with (FieldParameters: filter step, temperature, speed prior weight, action
 // scale) travel in the message's own fields; 0 there means "not given" (the planner's
-// parameters apply).
+// parameters apply). So do the vehicle limits the field was shaped within (PolicyField.limits,
+// 0: none) and its provenance (who learned it from what: msg_codec/provenance.hpp), which the
+// planner checks before the field flies.
 //
 // Pure functions (no transport). The core keeps Q action-major (a * cells + s); the message
 // is cell-major, so encode/decode transpose.
@@ -23,6 +25,7 @@
 
 #include "dvpf/core/lattice.hpp"
 #include "dvpf/core/qmdp_policy.hpp"
+#include "dvpf/core/vehicle_limits.hpp"
 #include "dvpf/msg/messages.hpp"
 #include "dvpf/msg_codec/error.hpp"
 
@@ -37,6 +40,8 @@ struct FieldParameters {
   double temperature = 0.0;
   double speed_prior_weight = 0.0;
   core::ActionScale scale{0.0, 0.0, 0.0, 0.0};
+  /// The vehicle limits the field's speed model was shaped within (0: none / not given).
+  core::VehicleLimits limits;
   bool has_scale() const {
     return scale.vx_mps > 0.0 || scale.vy_mps > 0.0 || scale.vz_mps > 0.0 ||
            scale.yaw_rate_radps > 0.0;
@@ -47,6 +52,7 @@ struct DecodedPolicyField {
   core::LatticeSpec lattice;
   FieldParameters parameters;
   std::uint64_t version = 0;
+  msg::Provenance provenance;
   std::vector<float> q;  ///< action-major, 8 * cells
   /// Empty when the message had no speed model (values_per_cell = 8).
   std::vector<double> speed_weight;
@@ -56,7 +62,8 @@ struct DecodedPolicyField {
 
 /// Throws ConversionError on a bad lattice, values_per_cell other than 8 or 10, a size
 /// mismatch, non-finite values, negative speed-model entries, or negative / non-finite
-/// parameters (an action scale must be all zero or all positive).
+/// parameters or limits (an action scale must be all zero or all positive). The provenance is
+/// copied as it is (the planner's field checks judge it).
 DecodedPolicyField decode_policy_field(const msg::PolicyField& m);
 
 /// The message of a field: q action-major (8 * cells); `speed` may be null (Q only).
@@ -64,6 +71,7 @@ DecodedPolicyField decode_policy_field(const msg::PolicyField& m);
 msg::PolicyField encode_policy_field(const core::Lattice& lattice, std::span<const float> q,
                                      const core::SpeedModel* speed, std::uint64_t version,
                                      const msg::Header& header = {},
-                                     const FieldParameters& parameters = {});
+                                     const FieldParameters& parameters = {},
+                                     const msg::Provenance& provenance = {});
 
 }  // namespace dvpf::msg_codec
