@@ -112,6 +112,14 @@ TEST(ValidationTest, OperatorTable) {
   OperatorReply rp;
   rp.correlation = {"host/1/1", 1};
   run_table<OperatorReply>(rp, {{"unknown mode", [](auto& m) { m.mode = 9; }, "mode = 9"}});
+  FieldApproval fa;
+  fa.correlation = {"host/1/1", 1};
+  run_table<FieldApproval>(
+      fa, {{"no client", [](auto& m) { m.correlation.client_id.clear(); }, "FieldApproval"}});
+  FieldApprovalReply far;
+  far.correlation = {"host/1/1", 1};
+  run_table<FieldApprovalReply>(
+      far, {{"no client", [](auto& m) { m.correlation.client_id.clear(); }, "FieldApprovalReply"}});
 }
 
 // Tests the clock check: a negative time is rejected, the largest is valid.
@@ -222,6 +230,9 @@ TEST(ValidationTest, ModelAndPolicyTable) {
              {"negative dt", [](auto& m) { m.dt_s = -0.1; }, "PolicyField.dt_s"},
              {"nan temperature", [](auto& m) { m.temperature = kNaN; }, "temperature"},
              {"negative scale", [](auto& m) { m.action_scale[3] = -1.0; }, "action_scale"},
+             {"negative limit", [](auto& m) { m.limits.max_speed_z_mps = -1.0; },
+              "PolicyField.limits.max_speed_z_mps"},
+             {"nan limit", [](auto& m) { m.limits.max_accel_mps2 = kNaN; }, "max_accel_mps2"},
          });
 }
 
