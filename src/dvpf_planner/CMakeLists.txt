@@ -19,7 +19,7 @@ dvpf_add_library(dvpf_planner_circle EXPORT_NAME circle SOURCES src/circle_exper
 
 # Pure logic: no transport calls, no clock.
 dvpf_add_library(dvpf_planner_logic EXPORT_NAME logic
-  SOURCES src/planner.cpp
+  SOURCES src/planner.cpp src/field_update.cpp
   PUBLIC dvpf_planner_circle dvpf_core::dvpf_core dvpf_msg_codec::dvpf_msg_codec)
 
 # The node and its parameters.
@@ -29,6 +29,9 @@ dvpf_add_library(dvpf_planner_node EXPORT_NAME node
 
 dvpf_add_executable(dvpf_planner SOURCES src/main.cpp
   LIBS dvpf_planner_node dvpf_transport_dds::dvpf_transport_dds)
+# The operator's client of field_update: operator (approve / discard the pending field).
+dvpf_add_executable(dvpf_field_approve SOURCES src/field_approve_main.cpp
+  LIBS dvpf_node::dvpf_node dvpf_transport::dvpf_transport dvpf_transport_dds::dvpf_transport_dds)
 
 include(CTest)
 if(BUILD_TESTING)
@@ -37,11 +40,12 @@ if(BUILD_TESTING)
     SOURCES test/planner_test.cpp test/circle_expert_test.cpp
     LIBS dvpf_planner_logic dvpf_testing::dvpf_testing)
   dvpf_add_gtest(dvpf_planner_node_test
-    SOURCES test/params_test.cpp test/planner_node_test.cpp
+    SOURCES test/params_test.cpp test/planner_node_test.cpp test/field_update_test.cpp
     LIBS dvpf_planner_node dvpf_testing::dvpf_testing)
   target_compile_definitions(dvpf_planner_node_test PRIVATE
     DVPF_PLANNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_test(NAME dvpf_planner_help COMMAND dvpf_planner --help)
+  add_test(NAME dvpf_field_approve_help COMMAND dvpf_field_approve --help)
   add_test(NAME dvpf_planner_default_params COMMAND dvpf_planner
     --params ${CMAKE_CURRENT_SOURCE_DIR}/config/planner.yaml --print-params)
   add_test(NAME dvpf_planner_expert_params COMMAND dvpf_planner

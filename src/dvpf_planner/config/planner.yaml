@@ -6,6 +6,12 @@ mode: dvpf                 # dvpf | vanilla | expert
 input: auto                # belief | pose | auto (belief for dvpf/vanilla, pose for expert)
 control_rate_hz: 50.0      # at most this many commands per second
 demo_file: ""              # expert: write the flown demonstration (CSV) here
+field_update: immediate    # immediate | safe_moment | operator: when a checked field flies
+field_check:               # what a new policy field must pass before it may fly
+  lattice: null            # null: any valid lattice; or {x: [min_m, max_m, bins], y: [...],
+                           #   z: [...], yaw_bins: N}: the only lattice a field may have
+  require_limits: true     # the field must carry every limit the planner flies with
+  require_provenance: true # learner version and >= 1 demonstration (name, steps, digest)
 policy:
   temperature: 1.0         # softmax temperature of the DVPF action memberships
   min_direction_l1: 0.001

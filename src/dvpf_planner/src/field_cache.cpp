@@ -3,11 +3,13 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/io_error.hpp"
 #include "dvpf/io/section_file.hpp"
+#include "dvpf/msg_codec/provenance.hpp"
 #include "dvpf/planner/planner.hpp"
 
 namespace dvpf::planner {
@@ -39,11 +41,19 @@ std::string encode_field_cache(const msg::PolicyField& f) {
                                         f.action_scale[2],
                                         f.action_scale[3]};
   w.add_f64("parameters", {7}, params);
+  const std::array<double, 4> limits = {f.limits.max_speed_xy_mps, f.limits.max_speed_z_mps,
+                                        f.limits.max_yaw_rate_radps, f.limits.max_accel_mps2};
+  w.add_f64("limits", {4}, limits);
+  const std::string text = msg_codec::provenance_to_text(f.provenance);
+  std::vector<std::int64_t> chars(text.begin(), text.end());
+  for (std::int64_t& c : chars) c &= 0xFF;  // bytes, whatever the sign of char
+  w.add_i64("provenance", {chars.size()}, chars);
   return w.bytes();
 }
 
 msg::PolicyField decode_field_cache(std::string_view bytes, const std::string& source) {
-  static constexpr std::array<std::uint32_t, 1> kVersions = {kFieldCacheVersion};
+  // Version 1 (before provenance): no limits, no provenance (the field checks judge that).
+  static constexpr std::array<std::uint32_t, 2> kVersions = {1, kFieldCacheVersion};
   const io::SectionFile file = io::SectionFile::parse(bytes, source, kFieldCacheMagic, kVersions);
   msg::PolicyField f;
   const std::vector<double>& b = file.require("lattice_bounds", io::DType::kF64, {3, 2}).f64;
@@ -86,6 +96,26 @@ msg::PolicyField decode_field_cache(std::string_view bytes, const std::string& s
   f.temperature = p[1];
   f.speed_prior_weight = p[2];
   f.action_scale = {p[3], p[4], p[5], p[6]};
+  if (file.version() < 2) return f;
+  const std::vector<double>& l = file.require("limits", io::DType::kF64, {4}).f64;
+  f.limits = {l[0], l[1], l[2], l[3]};
+  const io::Section* prov = file.find("provenance");
+  if (prov == nullptr || prov->dtype != io::DType::kI64 || prov->dims.size() != 1) {
+    throw io::IoError({source}, "section 'provenance': missing or not i64 [N]");
+  }
+  std::string text;
+  text.reserve(prov->i64.size());
+  for (const std::int64_t c : prov->i64) {
+    if (c < 0 || c > 255) {
+      throw io::IoError({source}, "section 'provenance': " + std::to_string(c) + " is not a byte");
+    }
+    text.push_back(static_cast<char>(static_cast<unsigned char>(c)));
+  }
+  try {
+    f.provenance = msg_codec::provenance_from_text(text, source);
+  } catch (const msg_codec::ConversionError& e) {
+    throw io::IoError({source}, e.what());
+  }
   return f;
 }
 

@@ -51,14 +51,19 @@ int main(int argc, char** argv) {
                 const auto s = node.stats();
                 const bool waiting = p.planner.mode != pl::PlannerMode::kExpert &&
                                      s.field_version == 0 && s.planner.fields_accepted == 0;
-                return std::pair{waiting ? dvpf::msg::Health::kWarn : dvpf::msg::Health::kOk,
-                                 std::string("mode ") + pl::to_string(p.planner.mode) +
-                                     (waiting ? ", waiting for a policy field" : "") +
-                                     ", commands " + std::to_string(s.commands_published) +
-                                     ", rejected inputs " + std::to_string(s.inputs_rejected) +
-                                     ", gated inputs " + std::to_string(s.planner.inputs_gated) +
-                                     ", fields " + std::to_string(s.fields_rejected) +
-                                     (s.expert_done ? ", expert flight done" : "")};
+                return std::pair{
+                    waiting ? dvpf::msg::Health::kWarn : dvpf::msg::Health::kOk,
+                    std::string("mode ") + pl::to_string(p.planner.mode) +
+                        (waiting ? ", waiting for a policy field" : "") + ", commands " +
+                        std::to_string(s.commands_published) + ", rejected inputs " +
+                        std::to_string(s.inputs_rejected) + ", gated inputs " +
+                        std::to_string(s.planner.inputs_gated) + ", field " +
+                        std::to_string(s.field_version) +
+                        (s.pending_version != 0 ? " (pending " + std::to_string(s.pending_version) +
+                                                      ", " + pl::to_string(p.field_update) + ")"
+                                                : std::string()) +
+                        ", fields rejected " + std::to_string(s.fields_rejected) +
+                        (s.expert_done ? ", expert flight done" : "")};
               },
               *clock);
           dvpf::io::log_info("planner running in mode ", pl::to_string(p.planner.mode), " on ",
@@ -70,15 +75,17 @@ int main(int argc, char** argv) {
           dvpf::io::log_info(
               "stopped by signal ", dvpf::io::stop_signal(), ": inputs ", s.inputs_received,
               " (rejected ", s.inputs_rejected, ", throttled ", s.inputs_throttled, "), fields ",
-              s.fields_received, " (rejected ", s.fields_rejected, "), commands ",
-              s.commands_published, ", publish failures ", s.publish_failures,
-              ", waiting for a field ", s.planner.waiting_for_field, ", belief fallbacks ",
-              s.planner.belief_fallbacks, ", bad inputs ", s.planner.bad_inputs, ", gated inputs ",
-              s.planner.inputs_gated, " (stream switches ", s.planner.input_switches,
-              "), demo rows ", s.demo_rows, ", heartbeats ", hb.published(),
-              "; shaped to the vehicle limits ", s.planner.commands_shaped, " (translation scaled ",
-              s.planner.translation_scaled, ", yaw rate clamped ", s.planner.yaw_clamped,
-              ", acceleration limited ", s.planner.accel_limited, ")");
+              s.fields_received, " (rejected ", s.fields_rejected, ", by a field check ",
+              s.fields_check_failed, "; installed ", s.fields_installed, ", held pending ",
+              s.fields_pending, ", superseded ", s.fields_superseded, ", discarded ",
+              s.fields_discarded, "), commands ", s.commands_published, ", publish failures ",
+              s.publish_failures, ", waiting for a field ", s.planner.waiting_for_field,
+              ", belief fallbacks ", s.planner.belief_fallbacks, ", bad inputs ",
+              s.planner.bad_inputs, ", gated inputs ", s.planner.inputs_gated, " (stream switches ",
+              s.planner.input_switches, "), demo rows ", s.demo_rows, ", heartbeats ",
+              hb.published(), "; shaped to the vehicle limits ", s.planner.commands_shaped,
+              " (translation scaled ", s.planner.translation_scaled, ", yaw rate clamped ",
+              s.planner.yaw_clamped, ", acceleration limited ", s.planner.accel_limited, ")");
         }
         return 0;
       },

@@ -1,6 +1,7 @@
 #include "dvpf/planner/params.hpp"
 
 #include <sstream>
+#include <stdexcept>
 
 namespace dvpf::planner {
 
@@ -16,10 +17,11 @@ PlannerParams parse_planner_params(std::string_view yaml, const std::string& sou
   std::string input = "auto";
   std::string demo;
   std::string cache;
+  std::string update = "immediate";
   if (!root.IsNull()) {
     auto keys = YamlReader::common_keys();
     keys.insert({"mode", "input", "control_rate_hz", "demo_file", "field_cache", "policy", "expert",
-                 "limits", "input_gate"});
+                 "limits", "input_gate", "field_update", "field_check"});
     r.check_keys(root, "", keys);
     r.get_common(root, &p.common);
     r.get(root, "", "mode", &mode);
@@ -27,6 +29,40 @@ PlannerParams parse_planner_params(std::string_view yaml, const std::string& sou
     r.get(root, "", "control_rate_hz", &p.control_rate_hz);
     r.get(root, "", "demo_file", &demo);
     r.get(root, "", "field_cache", &cache);
+    r.get(root, "", "field_update", &update);
+    if (const YAML::Node n = root["field_check"]) {
+      r.check_keys(n, "field_check", {"lattice", "require_limits", "require_provenance"});
+      FieldCheckOptions& fc = p.field_check;
+      r.get(n, "field_check", "require_limits", &fc.require_limits);
+      r.get(n, "field_check", "require_provenance", &fc.require_provenance);
+      if (const YAML::Node l = n["lattice"]; l && !l.IsNull()) {
+        r.check_keys(l, "field_check.lattice", {"x", "y", "z", "yaw_bins"});
+        core::LatticeSpec spec;
+        const auto axis = [&](const char* name, core::AxisSpec* a) {
+          const std::string key = std::string("field_check.lattice.") + name;
+          const YAML::Node v = l[name];
+          if (!v || !v.IsSequence() || v.size() != 3) r.fail(key, "expected [min_m, max_m, bins]");
+          try {
+            a->min_m = v[0].as<double>();
+            a->max_m = v[1].as<double>();
+            a->bins = v[2].as<int>();
+          } catch (const YAML::Exception&) {
+            r.fail(key, "expected [min_m, max_m, bins] (numbers, bins an integer)");
+          }
+        };
+        axis("x", &spec.x);
+        axis("y", &spec.y);
+        axis("z", &spec.z);
+        if (!l["yaw_bins"]) r.fail("field_check.lattice.yaw_bins", "missing");
+        r.get(l, "field_check.lattice", "yaw_bins", &spec.yaw_bins);
+        try {
+          (void)core::Lattice(spec);
+        } catch (const std::invalid_argument& e) {
+          r.fail("field_check.lattice", e.what());
+        }
+        fc.lattice = spec;
+      }
+    }
     if (const YAML::Node n = root["limits"]) {
       r.check_keys(n, "limits",
                    {"max_speed_xy_mps", "max_speed_z_mps", "max_yaw_rate_radps", "max_accel_mps2",
@@ -103,6 +139,11 @@ PlannerParams parse_planner_params(std::string_view yaml, const std::string& sou
     }
   }
   try {
+    p.field_update = parse_field_update(update);
+  } catch (const std::invalid_argument& e) {
+    r.fail("field_update", e.what());
+  }
+  try {
     p.planner.mode = parse_mode(mode);
   } catch (const std::invalid_argument& e) {
     r.fail("mode", e.what());
@@ -145,6 +186,17 @@ std::string to_yaml(const PlannerParams& p) {
     << "control_rate_hz: " << p.control_rate_hz << "\n"
     << "demo_file: \"" << p.demo_file.string() << "\"\n"
     << "field_cache: \"" << p.field_cache.string() << "\"\n"
+    << "field_update: " << to_string(p.field_update) << "\n"
+    << "field_check: {lattice: ";
+  if (const auto& l = p.field_check.lattice) {
+    s << "{x: [" << l->x.min_m << ", " << l->x.max_m << ", " << l->x.bins << "], y: [" << l->y.min_m
+      << ", " << l->y.max_m << ", " << l->y.bins << "], z: [" << l->z.min_m << ", " << l->z.max_m
+      << ", " << l->z.bins << "], yaw_bins: " << l->yaw_bins << "}";
+  } else {
+    s << "null";
+  }
+  s << ", require_limits: " << (p.field_check.require_limits ? "true" : "false")
+    << ", require_provenance: " << (p.field_check.require_provenance ? "true" : "false") << "}\n"
     << "policy: {temperature: " << o.temperature << ", min_direction_l1: " << o.min_direction_l1
     << ", vanilla_scaled_speed: " << o.vanilla_scaled_speed << ", dt_s: " << o.dt_s
     << ", speed_prior_weight: " << o.speed_prior_weight

@@ -3,11 +3,14 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "dvpf/io/log.hpp"
 #include "dvpf/msg_codec/conversions.hpp"
+#include "dvpf/msg_codec/provenance.hpp"
 #include "dvpf/planner/field_cache.hpp"
+#include "dvpf/transport/service.hpp"
 #include "dvpf/transport/topics.hpp"
 
 namespace dvpf::planner {
@@ -41,12 +44,36 @@ PlannerNode::PlannerNode(const PlannerParams& params, transport::Participant& pa
     field_sub_ = participant.create_subscriber<msg::PolicyField>(topics::kPolicyField,
                                                                  topics::model_qos(), fo);
   }
-  if (params_.limits_from_vehicle) {
+  if (params_.limits_from_vehicle || params_.field_update == FieldUpdate::kSafeMoment) {
     transport::SubscriberOptions<msg::VehicleStatus> so;
     so.on_message = [this](const msg::VehicleStatus& m) { on_status(m); };
     so.on_rejected = [this](const std::string& p) { on_rejected(topics::kVehicleStatus, p); };
     status_sub_ = participant.create_subscriber<msg::VehicleStatus>(topics::kVehicleStatus,
                                                                     topics::status_qos(), so);
+  }
+  if (params_.planner.mode != PlannerMode::kExpert &&
+      params_.field_update == FieldUpdate::kOperator) {
+    approval_pub_ = participant.create_publisher<msg::FieldApprovalReply>(
+        transport::reply_topic(topics::kFieldApprovalService), transport::Qos::service_reply());
+    transport::SubscriberOptions<msg::FieldApproval> ao;
+    ao.on_message = [this](const msg::FieldApproval& m) {
+      {
+        // As transport::ServiceServer: a request id is carried out once per client.
+        std::lock_guard lock(mutex_);
+        auto& last = approval_seen_[m.correlation.client_id];
+        if (m.correlation.request_id <= last) return;
+        last = m.correlation.request_id;
+      }
+      msg::FieldApprovalReply r = on_approval(m);
+      r.correlation = m.correlation;
+      if (!approval_pub_->publish(r)) io::log_warn("could not publish a field approval reply");
+    };
+    ao.on_rejected = [this](const std::string& p) {
+      on_rejected(transport::request_topic(topics::kFieldApprovalService), p);
+    };
+    approval_sub_ = participant.create_subscriber<msg::FieldApproval>(
+        transport::request_topic(topics::kFieldApprovalService), transport::Qos::service_request(),
+        ao);
   }
   if (params_.input == PlannerInput::kBelief) {
     transport::SubscriberOptions<msg::SparseBelief> bo;
@@ -64,6 +91,7 @@ PlannerNode::PlannerNode(const PlannerParams& params, transport::Participant& pa
 }
 
 PlannerNode::~PlannerNode() {
+  approval_sub_.reset();
   status_sub_.reset();
   pose_sub_.reset();
   belief_sub_.reset();
@@ -89,7 +117,8 @@ void PlannerNode::on_rejected(const std::string& topic, const std::string& probl
   if (topic == topics::kPolicyField) {
     ++stats_.fields_received;
     ++stats_.fields_rejected;
-  } else if (topic == topics::kVehicleStatus) {
+  } else if (topic == topics::kVehicleStatus ||
+             topic == transport::request_topic(topics::kFieldApprovalService)) {
     // not an input: only the problem is kept and logged
   } else {
     ++stats_.inputs_received;
@@ -103,35 +132,102 @@ void PlannerNode::on_rejected(const std::string& topic, const std::string& probl
 }
 
 void PlannerNode::on_field(const msg::PolicyField& m, bool from_cache) {
-  msg_codec::DecodedPolicyField f;
+  PendingField p;
   try {
-    f = msg_codec::decode_policy_field(m);
+    p.decoded = msg_codec::decode_policy_field(m);
   } catch (const std::exception& e) {
     if (from_cache) throw;
     on_rejected(topics::kPolicyField, e.what());
     return;
   }
+  bool installed = false;
   {
     std::lock_guard lock(mutex_);
     if (!from_cache) ++stats_.fields_received;
-    try {
-      planner_.set_policy_field(f);
-    } catch (const std::exception& e) {
-      if (from_cache) throw;
+    const FieldCheck c = check_field(p.decoded, params_.field_check, planner_.vehicle_limits());
+    if (!c.ok()) {
+      const std::string what = "policy field version " + std::to_string(m.version) +
+                               " refused by the field check '" + c.check + "': " + c.reason;
+      if (from_cache) throw std::runtime_error(what);
       ++stats_.fields_rejected;
-      stats_.last_problem = std::string("policy field: ") + e.what();
-      io::log_warn("rejected policy field version ", m.version, ": ", e.what());
+      ++stats_.fields_check_failed;
+      stats_.last_field_check = c.check + ": " + c.reason;
+      stats_.last_problem = what;
+      io::log_warn(what, "; version ", planner_.field_version(),
+                   planner_.has_policy_field() ? " keeps flying" : " (none) stays");
       return;
     }
-    if (from_cache) ++stats_.fields_from_cache;
+    p.message = m;
+    const FieldUpdate u = params_.field_update;
+    if (from_cache || u == FieldUpdate::kImmediate ||
+        (u == FieldUpdate::kSafeMoment && safe_moment_locked())) {
+      installed = install_locked(p, from_cache);
+      if (!installed && from_cache) throw std::runtime_error(stats_.last_problem);
+    } else {
+      if (pending_) {
+        ++stats_.fields_superseded;
+        io::log_info("pending policy field version ", pending_->message.version,
+                     " superseded by version ", m.version, " before it flew");
+      }
+      pending_ = std::move(p);
+      ++stats_.fields_pending;
+      stats_.pending_version = m.version;
+      io::log_info("policy field version ", m.version, " checked and held pending (", to_string(u),
+                   "): ",
+                   u == FieldUpdate::kOperator
+                       ? "waiting for an operator (dvpf_field_approve --version " +
+                             std::to_string(m.version) + ")"
+                       : std::string("waiting for a safe moment (no field flying, or the vehicle "
+                                     "idle, armed, in hold or landed)"),
+                   "; provenance: ", msg_codec::describe(m.provenance));
+      return;
+    }
   }
+  if (installed && !from_cache) save_cache(m);
+}
+
+bool PlannerNode::safe_moment_locked() const {
+  return !planner_.has_policy_field() ||
+         (last_vehicle_mode_ && safe_mode_for_update(*last_vehicle_mode_));
+}
+
+bool PlannerNode::install_locked(const PendingField& p, bool from_cache) {
+  const msg::PolicyField& m = p.message;
+  // Again at install time: a pending field waited, the vehicle's limits may have changed.
+  if (const FieldCheck c = check_field(p.decoded, params_.field_check, planner_.vehicle_limits());
+      !c.ok()) {
+    ++stats_.fields_rejected;
+    ++stats_.fields_check_failed;
+    stats_.last_field_check = c.check + ": " + c.reason;
+    stats_.last_problem = "policy field version " + std::to_string(m.version) +
+                          " refused by the field check '" + c.check + "': " + c.reason;
+    io::log_warn(stats_.last_problem);
+    return false;
+  }
+  try {
+    planner_.set_policy_field(p.decoded);
+  } catch (const std::exception& e) {
+    ++stats_.fields_rejected;
+    stats_.last_problem =
+        "policy field version " + std::to_string(m.version) + " refused: " + e.what();
+    io::log_warn("rejected policy field version ", m.version, ": ", e.what());
+    return false;
+  }
+  if (from_cache) ++stats_.fields_from_cache;
+  ++stats_.fields_installed;
+  stats_.field_provenance = m.provenance;
   io::log_info("policy field version ", m.version, " in use (", m.values_per_cell,
                " values per cell, ", m.values.size(), " values)",
                from_cache ? ", from the field cache " + params_.field_cache.string() +
                                 " until the learner publishes one"
-                          : std::string());
-  if (from_cache || params_.field_cache.empty()) return;
-  // Saved outside the lock: a field is rare, the commands must not wait for the disk.
+                          : std::string(),
+               "; provenance: ", msg_codec::describe(m.provenance));
+  return true;
+}
+
+// Outside mutex_: a field is rare, the commands must not wait for the disk.
+void PlannerNode::save_cache(const msg::PolicyField& m) {
+  if (params_.field_cache.empty()) return;
   try {
     save_field_cache(params_.field_cache, m);
   } catch (const std::exception& e) {
@@ -142,7 +238,77 @@ void PlannerNode::on_field(const msg::PolicyField& m, bool from_cache) {
   }
 }
 
+msg::FieldApprovalReply PlannerNode::on_approval(const msg::FieldApproval& a) {
+  msg::FieldApprovalReply r;
+  r.correlation = a.correlation;
+  r.header.stamp_ns = a.header.stamp_ns;
+  r.header.frame_id = params_.common.frame_id;
+  const std::string who = a.operator_name.empty() ? "an operator" : a.operator_name;
+  std::optional<msg::PolicyField> to_save;
+  {
+    std::lock_guard lock(mutex_);
+    const std::uint64_t flying = planner_.field_version();
+    const std::uint64_t pending = pending_ ? pending_->message.version : 0;
+    const auto refuse = [&](const std::string& why) {
+      ++stats_.approvals_refused;
+      r.accepted = false;
+      r.message = why;
+      io::log_warn("field approval from ", who, " for version ", a.version, " refused: ", why);
+    };
+    if (params_.field_update != FieldUpdate::kOperator) {
+      refuse(std::string("field_update is ") + to_string(params_.field_update) +
+             ": no field waits for an operator");
+    } else if (!pending_) {
+      refuse("no policy field is pending (flying: version " + std::to_string(flying) + ")");
+    } else if (a.version != pending) {
+      refuse("version " + std::to_string(a.version) + " is not the pending field (pending: " +
+             std::to_string(pending) + ", flying: " + std::to_string(flying) + ")");
+    } else if (!a.approve) {
+      ++stats_.approvals_accepted;
+      ++stats_.fields_discarded;
+      pending_.reset();
+      r.accepted = true;
+      r.message = "version " + std::to_string(a.version) + " discarded; version " +
+                  std::to_string(flying) + " keeps flying";
+      io::log_warn("policy field version ", a.version, " discarded by ", who);
+    } else {
+      PendingField p = std::move(*pending_);
+      pending_.reset();
+      if (install_locked(p, false)) {
+        ++stats_.approvals_accepted;
+        r.accepted = true;
+        r.message = "version " + std::to_string(a.version) + " approved by " + who + ": in use";
+        io::log_warn("policy field version ", a.version, " approved by ", who, ": in use");
+        to_save = std::move(p.message);
+      } else {
+        refuse("the planner refused version " + std::to_string(a.version) + ": " +
+               stats_.last_problem);
+      }
+    }
+    stats_.pending_version = pending_ ? pending_->message.version : 0;
+    r.flying_version = planner_.field_version();
+    r.pending_version = stats_.pending_version;
+  }
+  if (to_save) save_cache(*to_save);
+  return r;
+}
+
 void PlannerNode::on_status(const msg::VehicleStatus& m) {
+  std::optional<msg::PolicyField> to_save;
+  {
+    std::lock_guard lock(mutex_);
+    last_vehicle_mode_ = m.mode;
+    if (pending_ && params_.field_update == FieldUpdate::kSafeMoment && safe_moment_locked()) {
+      PendingField p = std::move(*pending_);
+      pending_.reset();
+      stats_.pending_version = 0;
+      io::log_info("safe moment (vehicle mode ", static_cast<int>(m.mode),
+                   "): installing the pending policy field version ", p.message.version);
+      if (install_locked(p, false)) to_save = std::move(p.message);
+    }
+  }
+  if (to_save) save_cache(*to_save);
+  if (!params_.limits_from_vehicle) return;
   core::VehicleLimits l;
   l.max_speed_xy_mps = m.max_speed_xy_mps;
   l.max_speed_z_mps = m.max_speed_z_mps;

@@ -56,5 +56,49 @@ TEST(PlannerParamsTest, InputGateRoundTrips) {
   EXPECT_EQ(q.planner.input_gate.confirm_after, 3U);
 }
 
+// Tests the safe-update keys: defaults, values, the lattice, errors naming the key, to_yaml.
+TEST(PlannerParamsTest, FieldUpdateAndChecksParseAndRoundTrip) {
+  const PlannerParams d = parse_planner_params("", "p.yaml", ".");
+  EXPECT_EQ(d.field_update, FieldUpdate::kImmediate);
+  EXPECT_FALSE(d.field_check.lattice.has_value());
+  EXPECT_TRUE(d.field_check.require_limits);
+  EXPECT_TRUE(d.field_check.require_provenance);
+  const PlannerParams p = parse_planner_params(
+      "field_update: operator\nfield_check: {lattice: {x: [-2, 2, 9], y: [-2, 2, 9], "
+      "z: [0, 2, 5], yaw_bins: 4}, require_limits: false, require_provenance: false}\n",
+      "p.yaml", ".");
+  EXPECT_EQ(p.field_update, FieldUpdate::kOperator);
+  ASSERT_TRUE(p.field_check.lattice.has_value());
+  EXPECT_EQ(p.field_check.lattice->x.bins, 9);
+  EXPECT_DOUBLE_EQ(p.field_check.lattice->z.max_m, 2.0);
+  EXPECT_EQ(p.field_check.lattice->yaw_bins, 4);
+  EXPECT_FALSE(p.field_check.require_limits);
+  const PlannerParams q = parse_planner_params(to_yaml(p), "again.yaml", ".");
+  EXPECT_EQ(q.field_update, FieldUpdate::kOperator);
+  EXPECT_EQ(q.field_check.lattice, p.field_check.lattice);
+  EXPECT_FALSE(q.field_check.require_provenance);
+  EXPECT_EQ(parse_planner_params("field_update: safe_moment\n", "p.yaml", ".").field_update,
+            FieldUpdate::kSafeMoment);
+  const auto message = [](const std::string& yaml) {
+    try {
+      (void)parse_planner_params(yaml, "p.yaml", ".");
+    } catch (const node::ParamsError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_TRUE(std::regex_search(message("field_update: later\n"),
+                                std::regex("p.yaml: field_update: .*later")))
+      << message("field_update: later\n");
+  EXPECT_TRUE(std::regex_search(message("field_check: {strict: true}\n"),
+                                std::regex("field_check.strict: unknown key")));
+  EXPECT_TRUE(std::regex_search(
+      message("field_check: {lattice: {x: [0, 1], y: [0, 1, 2], z: [0, 1, 2], yaw_bins: 3}}\n"),
+      std::regex("field_check.lattice.x")));
+  EXPECT_TRUE(std::regex_search(
+      message("field_check: {lattice: {x: [1, 0, 2], y: [0, 1, 2], z: [0, 1, 2], yaw_bins: 3}}\n"),
+      std::regex("field_check.lattice")));
+}
+
 }  // namespace
 }  // namespace dvpf::planner

@@ -109,7 +109,7 @@ TEST_F(PlannerNodeTest, DvpfUsesTheFieldAndSurvivesBadMessages) {
 
   const msg_codec::DecodedPolicyField f =
       testing::prefer_action(spec, static_cast<int>(core::Action::kPosY));
-  field_pub_->publish(msg_codec::encode_policy_field(l, f.q, nullptr, 5));
+  field_pub_->publish(testing::field_message(l, f.q, 5));
   EXPECT_EQ(node_->stats().field_version, 5U);
 
   msg::SparseBelief inconsistent = belief(100'000'000);
@@ -137,8 +137,10 @@ TEST_F(PlannerNodeTest, FieldCacheFliesTheLastFieldAfterARestart) {
   node_ = std::make_unique<PlannerNode>(p, *participant_);
   const core::LatticeSpec spec = testing::small_spec();
   const core::Lattice l(spec);
-  const msg::PolicyField plus_y = msg_codec::encode_policy_field(
-      l, testing::prefer_action(spec, static_cast<int>(core::Action::kPosY)).q, nullptr, 7);
+  // Limits and provenance are kept in the cache too (compared below).
+  const msg::PolicyField plus_y = testing::field_message(
+      l, testing::prefer_action(spec, static_cast<int>(core::Action::kPosY)).q, 7,
+      {2.0, 1.0, 1.5, 0.0});
   field_pub_->publish(plus_y);
   EXPECT_EQ(node_->stats().field_version, 7U);
   ASSERT_TRUE(std::filesystem::is_regular_file(p.field_cache));
@@ -164,8 +166,8 @@ TEST_F(PlannerNodeTest, FieldCacheFliesTheLastFieldAfterARestart) {
   // A new field over DDS replaces it and becomes the cache.
   field_pub_ =
       participant_->create_publisher<msg::PolicyField>(topics::kPolicyField, topics::model_qos());
-  field_pub_->publish(msg_codec::encode_policy_field(
-      l, testing::prefer_action(spec, static_cast<int>(core::Action::kNegX)).q, nullptr, 1));
+  field_pub_->publish(testing::field_message(
+      l, testing::prefer_action(spec, static_cast<int>(core::Action::kNegX)).q, 1));
   EXPECT_EQ(node_->stats().field_version, 1U);
   EXPECT_EQ(load_field_cache(p.field_cache).version, 1U);
   belief_pub_->publish(belief(200'000'000));
@@ -197,7 +199,7 @@ TEST_F(PlannerNodeTest, ShapesCommandsToTheLimitsTheVehicleAdvertises) {
   const auto belief = [&](std::int64_t t_ns) { return belief_at(l, t_ns); };
   const msg_codec::DecodedPolicyField f =
       testing::prefer_action(spec, static_cast<int>(core::Action::kPosY));
-  field_pub_->publish(msg_codec::encode_policy_field(l, f.q, nullptr, 5));
+  field_pub_->publish(testing::field_message(l, f.q, 5));
   belief_pub_->publish(belief(0));
   auto c = commands();
   ASSERT_EQ(c.size(), 1U);

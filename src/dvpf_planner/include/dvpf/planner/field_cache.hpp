@@ -1,7 +1,7 @@
 // The planner's field cache: the policy field it flies, kept on disk so a drone that reboots
 // while the ground station is unreachable flies the field it had (planner parameter
 // `field_cache`). The file is a section file (dvpf/io/section_file.hpp) with magic
-// "DVPF-FIELD", version 1, holding a msg::PolicyField as it arrived:
+// "DVPF-FIELD", version 2, holding a msg::PolicyField as it arrived:
 //
 //   | section          | dtype | dims   | content                                            |
 //   |------------------|-------|--------|----------------------------------------------------|
@@ -13,7 +13,13 @@
 //   | `values`         | f32   | [N]    | the message's values, N = cells * values_per_cell  |
 //   | `parameters`     | f64   | [7]    | dt_s, temperature, speed_prior_weight,             |
 //   |                  |       |        | action_scale[4] (0: not given, as in the message)  |
+//   | `limits`         | f64   | [4]    | PolicyField.limits: max_speed_xy_mps, max_speed_z_ |
+//   |                  |       |        | mps, max_yaw_rate_radps, max_accel_mps2 (0: none)  |
+//   | `provenance`     | i64   | [N]    | PolicyField.provenance in the text form of         |
+//   |                  |       |        | msg_codec/provenance.hpp, one byte (0..255) each   |
 //
+// Version 1 files (no `limits`, no `provenance`) are read too: their field has neither, so the
+// field checks refuse it unless field_check allows that (it is logged and counted).
 // A cached field goes through the same decoding and checks as one from DDS before it flies.
 #pragma once
 
@@ -27,7 +33,7 @@
 namespace dvpf::planner {
 
 inline constexpr std::string_view kFieldCacheMagic = "DVPF-FIELD";
-inline constexpr std::uint32_t kFieldCacheVersion = 1;
+inline constexpr std::uint32_t kFieldCacheVersion = 2;
 
 /// The file's bytes for `field` (frame_id is not kept: the planner's frame applies).
 std::string encode_field_cache(const msg::PolicyField& field);

@@ -8,6 +8,10 @@
 //   demo_file: ""             # expert: write the flown demonstration (CSV) here
 //   field_cache: ""           # dvpf / vanilla: keep the field in use here and fly it after a
 //                             # restart until the learner publishes one (field_cache.hpp)
+//   field_update: immediate   # immediate | safe_moment | operator (field_update.hpp)
+//   field_check: {lattice: null, require_limits: true, require_provenance: true}
+//                             # lattice: null (any valid) or {x: [min_m, max_m, bins], y: [...],
+//                             # z: [...], yaw_bins: N}: the only lattice a field may have
 //   policy: {temperature: 1.0, min_direction_l1: 0.001, vanilla_scaled_speed: 1.0,
 //            dt_s: 0.0625, speed_prior_weight: 1.0, fallback_scaled_speed: 1.0}
 //   limits: {max_speed_xy_mps: 0.0, max_speed_z_mps: 0.0, max_yaw_rate_radps: 0.0,
@@ -26,6 +30,7 @@
 #include <string_view>
 
 #include "dvpf/node/node_support.hpp"
+#include "dvpf/planner/field_update.hpp"
 #include "dvpf/planner/planner.hpp"
 
 namespace dvpf::planner {
@@ -43,6 +48,10 @@ struct PlannerParams {
   std::filesystem::path field_cache;
   /// Take the limits from the vehicle's status (they replace planner.limits).
   bool limits_from_vehicle = true;
+  /// When a checked field replaces the flying one (field_update.hpp).
+  FieldUpdate field_update = FieldUpdate::kImmediate;
+  /// What a field must pass before it may fly (field_update.hpp).
+  FieldCheckOptions field_check;
 };
 
 /// Throws node::ParamsError.
