@@ -38,6 +38,8 @@ target_include_directories(dvpf_bag PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # DT_RPATH: the vendor backends behind dvpf_transport_dds resolve through the executable.
 dvpf_add_executable(dvpf_bag_cli SOURCES src/main.cpp OUTPUT_NAME dvpf_bag DT_RPATH
   LIBS dvpf_bag dvpf_transport_dds::dvpf_transport_dds dvpf_io::dvpf_io dvpf_node::dvpf_node)
+# The version a bag's metadata names as its recorder (custom_data dvpf.recorded_by).
+target_compile_definitions(dvpf_bag_cli PRIVATE DVPF_BAG_VERSION="${PROJECT_VERSION}")
 # The record-rate benchmark (a CLI, not a test): see README.md "Measured".
 dvpf_add_executable(dvpf_bag_bench SOURCES bench/record_bench.cpp DT_RPATH
   LIBS dvpf_bag dvpf_transport_dds::dvpf_transport_dds dvpf_io::dvpf_io dvpf_node::dvpf_node)

@@ -236,6 +236,15 @@ std::string info_text(const BagReader& r) {
       << (t.topic.latched() ? " | latched" : "") << "\n";
   }
   if (first) o << "\n";
+  if (!m.custom_data.empty()) {
+    row("Custom data:");
+    first = true;
+    for (const auto& [k, v] : m.custom_data) {
+      if (!first) o << std::string(19, ' ');
+      first = false;
+      o << k << ": " << v << "\n";
+    }
+  }
   return o.str();
 }
 

@@ -52,6 +52,7 @@ BagWriter::BagWriter(fs::path dir, WriterOptions options)
     throw BagError(dir_.string() + ": cannot create the bag folder: " + ec.message());
   }
   if (dir_.filename().empty()) dir_ = dir_.parent_path();  // "bag/" -> "bag"
+  metadata_.custom_data = options_.custom_data;
   open_file();
   write_metadata(dir_, metadata_);
 }

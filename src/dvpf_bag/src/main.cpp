@@ -7,7 +7,10 @@
 #include <span>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 #include "dvpf/bag/bag_reader.hpp"
 #include "dvpf/bag/error.hpp"
@@ -134,6 +137,24 @@ std::unique_ptr<tr::Participant> open_participant(const Params& params,
 
 // ---------------------------------------------------------------- record
 
+// Who recorded a bag (its metadata's custom_data): the tool and its version, the host, when
+// the recording started (system clock, ns) and the command line.
+std::vector<std::pair<std::string, std::string>> recorded_by(std::span<const std::string> args) {
+  char host[256] = {};
+  if (gethostname(host, sizeof(host) - 1) != 0) host[0] = '\0';
+  std::string line = "dvpf_bag record";
+  for (const std::string& a : args) {
+    const bool plain = !a.empty() && a.find_first_of(" \t\"'\\") == std::string::npos;
+    line += " " + (plain ? a : "'" + a + "'");
+  }
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  return {{"dvpf.recorded_by", std::string("dvpf_bag ") + DVPF_BAG_VERSION},
+          {"dvpf.host", host},
+          {"dvpf.record_started_ns",
+           std::to_string(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count())},
+          {"dvpf.command_line", line}};
+}
+
 int cmd_record(std::span<const std::string> args) {
   const Split sp = split_args(args, {"--all", "--use-sim-time"});
   Common c;
@@ -190,6 +211,7 @@ int cmd_record(std::span<const std::string> args) {
     throw io::UsageError("--max-bag-duration must be at most 9.2e9 s");
   }
   ro.writer.max_bag_duration_ns = dvpf::core::to_nanos(dur);
+  ro.writer.custom_data = recorded_by(args);
   if (!(clock_wait_s > 0.0)) throw io::UsageError("--clock-wait-s: must be > 0");
   auto participant = open_participant(params, args);
   std::unique_ptr<dvpf::node::NodeClock> clock;

@@ -166,6 +166,10 @@ std::string metadata_to_yaml(const BagMetadata& m) {
     o << "      duration:\n        nanoseconds: " << f.duration_ns << "\n";
     o << "      message_count: " << f.message_count << "\n";
   }
+  if (!m.custom_data.empty()) {
+    o << "  custom_data:\n";
+    for (const auto& [k, v] : m.custom_data) o << "    " << quoted(k) << ": " << quoted(v) << "\n";
+  }
   return o.str();
 }
 
@@ -219,6 +223,11 @@ BagMetadata metadata_from_yaml(const std::string& text, const std::string& sourc
         fi.duration_ns = f["duration"]["nanoseconds"].as<std::int64_t>();
         fi.message_count = f["message_count"].as<std::uint64_t>();
         m.files.push_back(fi);
+      }
+    }
+    if (const YAML::Node c = n["custom_data"]; c && c.IsMap()) {
+      for (const auto& kv : c) {
+        m.custom_data.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
       }
     }
   } catch (const YAML::Exception& e) {

@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <numeric>
 #include <regex>
@@ -732,6 +733,15 @@ TEST_F(KillDrillTest, KilledRecorderLosesAtMost100Ms) {
   BagReader r2(dir2);
   EXPECT_EQ(r2.metadata().message_count, 30U) << rec2.log();
   EXPECT_EQ(r2.count_messages()["dvpf/it/pose2"], 30U);
+  // Who recorded it (metadata custom_data): the tool and version, the host, when, how.
+  std::map<std::string, std::string> who(r2.metadata().custom_data.begin(),
+                                         r2.metadata().custom_data.end());
+  EXPECT_EQ(who["dvpf.recorded_by"].rfind("dvpf_bag 0.1.0", 0), 0U) << who["dvpf.recorded_by"];
+  EXPECT_FALSE(who["dvpf.host"].empty());
+  EXPECT_GT(std::stoll(who["dvpf.record_started_ns"]), 1'600'000'000'000'000'000LL);
+  EXPECT_NE(who["dvpf.command_line"].find("dvpf_bag record -o " + dir2.string() + " --all"),
+            std::string::npos)
+      << who["dvpf.command_line"];
   fs::remove_all(root);
 }
 

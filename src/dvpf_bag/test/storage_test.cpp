@@ -135,6 +135,33 @@ TEST(MetadataTest, QosProfilesRoundTrip) {
   EXPECT_EQ(back[2], sensor);
 }
 
+// Tests that a bag's custom_data (who recorded it) is written to metadata.yaml, read back in
+// order (quotes and colons in values included) and shown by info; a bag without any writes no
+// custom_data key (rosbag2 Humble's layout unchanged).
+TEST_F(StorageTest, CustomDataRecordsWhoRecordedTheBag) {
+  WriterOptions o;
+  o.custom_data = {{"dvpf.recorded_by", "dvpf_bag 0.1.0"},
+                   {"dvpf.host", "drone-1"},
+                   {"dvpf.command_line", "dvpf_bag record -o 'a b' --all: \"x\""}};
+  {
+    BagWriter w(root_ / "bag", o);
+    write_poses(w, 3, kT0);
+  }
+  BagReader r(root_ / "bag");
+  EXPECT_EQ(r.metadata().custom_data, o.custom_data);
+  EXPECT_EQ(read_metadata(root_ / "bag").custom_data, o.custom_data);
+  const std::string info = info_text(r);
+  EXPECT_NE(info.find("Custom data:       dvpf.recorded_by: dvpf_bag 0.1.0"), std::string::npos)
+      << info;
+  {
+    BagWriter w(root_ / "plain");
+    write_poses(w, 1, kT0);
+  }
+  EXPECT_EQ(metadata_to_yaml(read_metadata(root_ / "plain")).find("custom_data"),
+            std::string::npos);
+  EXPECT_TRUE(read_metadata(root_ / "plain").custom_data.empty());
+}
+
 // Tests that messages come back in timestamp order with their bytes, with the topics, QoS,
 // definitions and counts.
 TEST_F(StorageTest, WrittenMessagesReadBackInOrderWithTheirBytes) {

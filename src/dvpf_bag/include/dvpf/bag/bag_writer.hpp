@@ -14,6 +14,8 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "dvpf/bag/metadata.hpp"
 
@@ -28,6 +30,8 @@ struct WriterOptions {
   std::uint64_t max_bag_size_bytes = 0;  ///< 0: no split by size (minimum 86016, as rosbag2)
   std::int64_t max_bag_duration_ns = 0;  ///< 0: no split by duration
   std::int64_t max_transaction_ns = 100'000'000;
+  /// BagMetadata::custom_data of the bag (who recorded it).
+  std::vector<std::pair<std::string, std::string>> custom_data;
 };
 
 class BagWriter {

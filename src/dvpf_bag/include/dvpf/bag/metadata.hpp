@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dvpf/transport/qos.hpp"
@@ -55,6 +56,11 @@ struct BagMetadata {
   std::string compression_mode;
   std::vector<std::string> relative_file_paths;
   std::vector<FileInfo> files;
+  /// Free key / value strings (rosbag2's `custom_data`, a map; written only when not empty,
+  /// ignored by readers that do not know it). `dvpf_bag record` puts who recorded the bag
+  /// there: dvpf.recorded_by (tool and version), dvpf.host, dvpf.record_started_ns (system
+  /// clock) and dvpf.command_line.
+  std::vector<std::pair<std::string, std::string>> custom_data;
 };
 
 /// rosbag2's offered_qos_profiles string (a YAML list, Humble's field names and enum values).
