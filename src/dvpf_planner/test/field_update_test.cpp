@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "dvpf/io/atomic_file.hpp"
+#include "dvpf/io/section_file.hpp"
 #include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/planner/field_cache.hpp"
 #include "dvpf/planner/planner_node.hpp"
@@ -309,6 +311,41 @@ TEST_F(FieldUpdateNodeTest, CachedFieldKeepsItsProvenanceAndIsChecked) {
   EXPECT_EQ(s.fields_from_cache, 0U);
   EXPECT_EQ(s.field_cache_failures, 1U);
   EXPECT_NE(s.last_problem.find("field check 'limits'"), std::string::npos) << s.last_problem;
+}
+
+// Tests that a version-1 field cache (before limits and provenance) still loads, without
+// either, and is then refused by the provenance check (counted), unless it is not required.
+TEST_F(FieldUpdateNodeTest, VersionOneCacheLoadsAndIsJudgedByTheChecks) {
+  const dvpf::testing::TempDir tmp("dvpf_planner_cache_v1");
+  const msg::PolicyField f = field(4);
+  io::SectionFileWriter w(std::string(kFieldCacheMagic), 1);
+  const msg::LatticeSpec& l = f.lattice;
+  w.add_f64("lattice_bounds", {3, 2},
+            std::vector<double>{l.x_min_m, l.x_max_m, l.y_min_m, l.y_max_m, l.z_min_m, l.z_max_m});
+  w.add_i64("lattice_bins", {4},
+            std::vector<std::int64_t>{l.x_bins, l.y_bins, l.z_bins, l.yaw_bins});
+  w.add_i64("version", {1}, std::vector<std::int64_t>{4});
+  w.add_i64("stamp_ns", {1}, std::vector<std::int64_t>{0});
+  w.add_i64("values_per_cell", {1}, std::vector<std::int64_t>{f.values_per_cell});
+  w.add_f32("values", {f.values.size()}, f.values);
+  w.add_f64("parameters", {7}, std::vector<double>(7, 0.0));
+  io::write_file_atomic(tmp / "field.dvpf", w.bytes());
+  const msg::PolicyField old = load_field_cache(tmp / "field.dvpf");
+  EXPECT_EQ(old.values, f.values);
+  EXPECT_EQ(old.provenance, msg::Provenance{});
+  EXPECT_EQ(old.limits, msg::VehicleLimits{});
+
+  PlannerParams p;
+  p.field_cache = tmp / "field.dvpf";
+  node_ = std::make_unique<PlannerNode>(p, *participant_);
+  EXPECT_EQ(node_->stats().fields_from_cache, 0U);
+  EXPECT_NE(node_->stats().last_problem.find("field check 'provenance'"), std::string::npos)
+      << node_->stats().last_problem;
+  node_.reset();
+  p.field_check.require_provenance = false;
+  node_ = std::make_unique<PlannerNode>(p, *participant_);
+  EXPECT_EQ(node_->stats().fields_from_cache, 1U);
+  EXPECT_EQ(node_->stats().field_version, 4U);
 }
 
 }  // namespace
