@@ -29,6 +29,22 @@ dvpf_add_library(dvpf_learner_service_lib STATIC NO_INSTALL
   SOURCES src/learner_service.cpp src/service_params.cpp src/request_params.cpp
   PUBLIC dvpf_learner_lib dvpf_node::dvpf_node dvpf_msg_codec::dvpf_msg_codec
          dvpf_transport::dvpf_transport)
+# The learner version every published model and field carries in its provenance: the package
+# version and, in a git checkout, "+<commit>" of the sources at configure time (a build from an
+# exported tree, e.g. a docker stage without .git, says the package version alone).
+set(DVPF_LEARNER_VERSION "${PROJECT_VERSION}")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} OUTPUT_VARIABLE _dvpf_commit
+    RESULT_VARIABLE _dvpf_git_rc OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(_dvpf_git_rc EQUAL 0 AND _dvpf_commit)
+    string(APPEND DVPF_LEARNER_VERSION "+${_dvpf_commit}")
+  endif()
+endif()
+set_source_files_properties(src/learner_service.cpp PROPERTIES
+  COMPILE_DEFINITIONS "DVPF_LEARNER_VERSION=\"${DVPF_LEARNER_VERSION}\"")
+message(STATUS "dvpf_learner: learner version ${DVPF_LEARNER_VERSION}")
 dvpf_add_executable(dvpf_learner_service SOURCES src/service_main.cpp
   LIBS dvpf_learner_service_lib dvpf_transport_dds::dvpf_transport_dds)
 
@@ -65,7 +81,8 @@ if(BUILD_TESTING)
       LIBS dvpf_learner_service_lib dvpf_transport_dds::dvpf_transport_dds)
     target_compile_definitions(dvpf_learner_${t}_test PRIVATE
       DVPF_LEARNER_SERVICE_EXE="$<TARGET_FILE:dvpf_learner_service>"
-      DVPF_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+      DVPF_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+      DVPF_EXPECTED_LEARNER_VERSION="${DVPF_LEARNER_VERSION}")
     add_dependencies(dvpf_learner_${t}_test dvpf_learner_service)
   endforeach()
   # One bad option value refused alike by dvpf_learn, the YAML parameters and a request.

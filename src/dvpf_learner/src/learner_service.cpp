@@ -2,11 +2,14 @@
 // request parameters in request_params.cpp, the job options of both in job_options.cpp.
 #include "dvpf/learner/learner_service.hpp"
 
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include <unistd.h>
 
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
@@ -19,6 +22,7 @@
 #include "dvpf/learner/transition_job.hpp"
 #include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/msg_codec/policy_field_codec.hpp"
+#include "dvpf/msg_codec/provenance.hpp"
 #include "dvpf/transport/topics.hpp"
 #include "request_params.hpp"
 
@@ -29,6 +33,70 @@ namespace {
 constexpr const char* kPersistedModel = "last_transition.dvpf";
 constexpr const char* kPersistedPolicy = "last_policy.dvpf";
 constexpr const char* kPersistedFieldKind = "last_field.txt";
+// Beside a model or policy file: its provenance (msg_codec/provenance.hpp text form).
+constexpr const char* kProvenanceSuffix = ".provenance";
+
+#ifndef DVPF_LEARNER_VERSION
+#define DVPF_LEARNER_VERSION "unknown"
+#endif
+
+std::filesystem::path provenance_path(const std::filesystem::path& model) {
+  return model.string() + kProvenanceSuffix;
+}
+
+void save_provenance(const std::filesystem::path& model, const msg::Provenance& p) {
+  io::write_file_atomic(provenance_path(model), msg_codec::provenance_to_text(p));
+}
+
+// The provenance beside `model`, or an empty one (logged) when there is none or it is bad.
+msg::Provenance load_provenance(const std::filesystem::path& model) {
+  const std::filesystem::path f = provenance_path(model);
+  if (!std::filesystem::exists(f)) {
+    io::log_warn("learner: ", model.string(), " has no provenance file ", f.string(),
+                 ": its field carries no provenance (planners that require one refuse it)");
+    return {};
+  }
+  try {
+    return msg_codec::provenance_from_text(io::read_file(f, 1 << 20), f.string());
+  } catch (const std::exception& e) {
+    io::log_error("learner: provenance not read: ", e.what());
+    return {};
+  }
+}
+
+std::string host_name() {
+  char host[256] = {};
+  if (gethostname(host, sizeof(host) - 1) != 0) return "unknown";
+  return host;
+}
+
+// The digest of a demonstration: of the CSV file's bytes; of a bag folder, of the steps read
+// from it (state and action doubles, in order).
+msg::DemonstrationRef demonstration_ref(const std::string& spec, const core::Demonstration& d) {
+  msg::DemonstrationRef r;
+  const DemoSource src = parse_demo_source(spec);
+  r.name = src.path.filename().string();
+  if (r.name.empty()) r.name = src.path.parent_path().filename().string();
+  r.steps = d.steps();
+  std::uint64_t h = 0;
+  if (!src.bag) {
+    h = msg_codec::fnv1a64(io::read_file(src.path));
+  } else {
+    h = msg_codec::fnv1a64(spec);
+    const auto add = [&h](const auto& v) {
+      for (Eigen::Index i = 0; i < v.size(); ++i) {
+        const double x = v[i];
+        char b[sizeof x];
+        std::memcpy(b, &x, sizeof x);
+        h = msg_codec::fnv1a64(std::string_view(b, sizeof b), h);
+      }
+    };
+    for (const core::State4& s : d.state) add(s);
+    for (const core::Velocity4& a : d.action) add(a);
+  }
+  r.digest = msg_codec::fnv1a64_digest(h);
+  return r;
+}
 
 core::PolicyKind parse_kind(const std::string& v, const std::string& what) {
   if (v == "dvpf") return core::PolicyKind::kDvpf;
@@ -47,17 +115,32 @@ struct LearnerService::Job {
   std::filesystem::path output_dir;
   std::int64_t start_steady_ns = 0;
 
-  std::vector<core::Demonstration> load_demos(double dt_s, io::CommandSampling sampling) const {
+  /// Also records each demonstration (name, steps, digest) in `demonstrations`.
+  std::vector<core::Demonstration> load_demos(double dt_s, io::CommandSampling sampling) {
     std::vector<core::Demonstration> demos;
+    demonstrations.clear();
     for (const std::string& f : request.demonstration_files) {
       // A CSV file or a bag folder (BAG[:POSE_TOPIC[,COMMAND_TOPIC]]) on this host.
       if (!demo_source_exists(f)) {
         throw BadRequest("demonstration file '" + f + "' does not exist");
       }
       demos.push_back(load_demonstration(f, {dt_s, sampling}));
+      demonstrations.push_back(demonstration_ref(f, demos.back()));
     }
     return demos;
   }
+  /// Who made a model in this job, from the demonstrations loaded last.
+  msg::Provenance provenance(const std::string& job, std::int64_t now_ns) const {
+    msg::Provenance p;
+    p.learner_version = DVPF_LEARNER_VERSION;
+    p.created_ns = now_ns;
+    p.host = host_name();
+    p.job = job;
+    p.request = request.correlation;
+    p.demonstrations = demonstrations;
+    return p;
+  }
+  std::vector<msg::DemonstrationRef> demonstrations;
   void require_demos() const {
     if (request.demonstration_files.empty()) {
       throw BadRequest("this request needs demonstration_files");
@@ -152,7 +235,8 @@ msg::LearnerReply LearnerService::handle(const msg::LearnerRequest& request) {
   Job job{
       request,
       request.output_dir.empty() ? params_.output_dir : std::filesystem::path(request.output_dir),
-      steady_now_ns_()};
+      steady_now_ns_(),
+      {}};
   io::log_info("learner: request ", request.correlation.client_id, "#",
                request.correlation.request_id, " kind ", static_cast<int>(request.kind), " with ",
                request.demonstration_files.size(), " demonstration files");
@@ -237,6 +321,8 @@ msg::LearnerReply LearnerService::learn_transition(Job& job) {
   write_metrics_json(json, r, config);
   io::write_file_atomic(job.out("transition.json"), json.str());
   last_model_ = r.model;
+  last_model_provenance_ = job.provenance("learn transition", wall_now_ns_());
+  save_provenance(model_path, last_model_provenance_);
   publish_model(r.model);
   msg::LearnerReply reply;
   reply.result_path = model_path.string();
@@ -313,6 +399,8 @@ msg::LearnerReply LearnerService::learn_reward(Job& job) {
   write_reward_metrics_json(json, r, options);
   io::write_file_atomic(job.out("reward.json"), json.str());
   last_policy_ = r.policy;
+  last_policy_provenance_ = job.provenance("learn reward", wall_now_ns_());
+  save_provenance(policy_path, last_policy_provenance_);
   publish_field(r.policy, field);
   msg::LearnerReply reply;
   reply.result_path = policy_path.string();
@@ -351,6 +439,7 @@ msg::LearnerReply LearnerService::plan(Job& job) {
     if (!std::filesystem::is_regular_file(*p))
       throw BadRequest("policy '" + *p + "' does not exist");
     last_policy_ = io::load_policy(*p);
+    last_policy_provenance_ = load_provenance(*p);
     policy_path = *p;
   } else if (!last_policy_) {
     throw BadRequest("no policy: give parameter 'policy' or learn a reward first");
@@ -385,7 +474,7 @@ msg::LearnerReply LearnerService::plan(Job& job) {
 }
 
 void LearnerService::publish_model(const core::DynamicsModel& model, bool persist) {
-  msg::TransitionModel m = msg_codec::to_msg(model, ++model_version_);
+  msg::TransitionModel m = msg_codec::to_msg(model, ++model_version_, last_model_provenance_);
   m.header.stamp_ns = wall_now_ns_();
   m.header.frame_id = params_.common.frame_id;
   model_pub_->publish(m);
@@ -397,6 +486,7 @@ void LearnerService::publish_model(const core::DynamicsModel& model, bool persis
   try {
     std::filesystem::create_directories(params_.persist_dir);
     io::save_dynamics_model(params_.persist_dir / kPersistedModel, model);
+    save_provenance(params_.persist_dir / kPersistedModel, last_model_provenance_);
   } catch (const std::exception& e) {
     io::log_error("learner: could not persist the transition model in ",
                   params_.persist_dir.string(), ": ", e.what());
@@ -411,6 +501,7 @@ void LearnerService::restore_persisted() {
   if (std::filesystem::exists(model)) {
     try {
       last_model_ = io::load_dynamics_model(model);
+      last_model_provenance_ = load_provenance(model);
       publish_model(*last_model_, /*persist=*/false);
       io::log_info("learner: republished the persisted transition model ", model.string());
     } catch (const std::exception& e) {
@@ -428,6 +519,7 @@ void LearnerService::restore_persisted() {
       }
       const core::PolicyKind k = parse_kind(name, kind.string());
       last_policy_ = std::move(bundle);
+      last_policy_provenance_ = load_provenance(policy);
       publish_field(*last_policy_, k, /*persist=*/false);
       io::log_info("learner: republished the persisted ", policy_kind_name(k), " policy field ",
                    policy.string());
@@ -450,8 +542,10 @@ void LearnerService::publish_field(const io::PolicyBundle& policy, core::PolicyK
   fp.temperature = policy.options.temperature;
   fp.speed_prior_weight = policy.speed.prior_weight;
   fp.scale = policy.dynamics.scale;
-  const msg::PolicyField m = msg_codec::encode_policy_field(lattice, policy.tables(kind).q, &speed,
-                                                            ++field_version_, header, fp);
+  fp.limits = policy.options.limits;
+  const msg::PolicyField m =
+      msg_codec::encode_policy_field(lattice, policy.tables(kind).q, &speed, ++field_version_,
+                                     header, fp, last_policy_provenance_);
   field_pub_->publish(m);
   {
     std::lock_guard lock(mutex_);
@@ -459,11 +553,13 @@ void LearnerService::publish_field(const io::PolicyBundle& policy, core::PolicyK
   }
   io::log_info("learner: published the ", policy_kind_name(kind), " policy field version ",
                field_version_, " (", lattice.describe(), ", dt ", fp.dt_s, " s, temperature ",
-               fp.temperature, ", speed prior weight ", fp.speed_prior_weight, ")");
+               fp.temperature, ", speed prior weight ", fp.speed_prior_weight,
+               "; provenance: ", msg_codec::describe(m.provenance), ")");
   if (!persist || params_.persist_dir.empty()) return;
   try {
     std::filesystem::create_directories(params_.persist_dir);
     io::save_policy(params_.persist_dir / kPersistedPolicy, policy);
+    save_provenance(params_.persist_dir / kPersistedPolicy, last_policy_provenance_);
     io::write_file_atomic(params_.persist_dir / kPersistedFieldKind,
                           std::string(policy_kind_name(kind)) + "\n");
   } catch (const std::exception& e) {

@@ -16,6 +16,7 @@
 #include "dvpf/io/policy_file.hpp"
 #include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/msg_codec/policy_field_codec.hpp"
+#include "dvpf/msg_codec/provenance.hpp"
 #include "dvpf/transport/inprocess.hpp"
 #include "dvpf/transport/service.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -190,6 +191,89 @@ TEST_F(LearnerServiceTest, PersistedModelAndFieldSurviveARestart) {
   participant_ = transport::make_inprocess_participant(kDomain + 3);
   service_ = std::make_unique<LearnerService>(params_, *participant_);
   EXPECT_EQ(service_->stats().models_published, 0u);
+}
+
+// Tests provenance: the published model and field say which learner version made them, in
+// which job, for which request, from which demonstrations (name, steps, FNV-1a 64 of the
+// file's bytes); the field carries the vehicle limits its speed model was shaped within; the
+// provenance is written beside the model and policy files and survives a restart of the
+// service (persist_dir) and a plan request of a policy file.
+TEST_F(LearnerServiceTest, PublishedModelsCarryTheirProvenance) {
+  LearnerServiceParams persistent = params_;
+  persistent.persist_dir = dir_ / "state";
+  persistent.reward.vehicle_limits = {1.5, 0.75, 2.0, 0.0};
+  service_.reset();
+  service_ = std::make_unique<LearnerService>(persistent, *participant_);
+  const std::string digest =
+      msg_codec::fnv1a64_digest(msg_codec::fnv1a64(io::read_file(dir_ / "circle.csv")));
+  ASSERT_EQ(digest.size(), 8u + 16u);
+
+  const msg::LearnerReply t = service_->handle(request(msg::LearnerRequestKind::kLearnTransition));
+  ASSERT_TRUE(t.success) << t.error_message;
+  auto model_sub = participant_->create_subscriber<msg::TransitionModel>(topics::kTransitionModel,
+                                                                         topics::model_qos());
+  const auto model = model_sub->take();
+  ASSERT_TRUE(model.has_value());
+  const msg::Provenance& mp = model->provenance;
+  EXPECT_EQ(mp.learner_version, DVPF_EXPECTED_LEARNER_VERSION);
+  EXPECT_EQ(mp.learner_version.rfind("0.1.0", 0), 0u) << mp.learner_version;
+  EXPECT_EQ(mp.job, "learn transition");
+  EXPECT_EQ(mp.request, (msg::Correlation{"test", 1}));
+  EXPECT_FALSE(mp.host.empty());
+  EXPECT_GT(mp.created_ns, 0);
+  ASSERT_EQ(mp.demonstrations.size(), 1u);
+  EXPECT_EQ(mp.demonstrations[0].name, "circle.csv");
+  EXPECT_EQ(mp.demonstrations[0].digest, digest);
+  // 1500 rows at 100 Hz resampled to the 1/16 s step: about 15 s / 0.0625 s = 240 steps.
+  EXPECT_GT(mp.demonstrations[0].steps, 200u);
+  EXPECT_LT(mp.demonstrations[0].steps, 1500u);
+
+  const msg::LearnerReply r = service_->handle(request(msg::LearnerRequestKind::kLearnReward));
+  ASSERT_TRUE(r.success) << r.error_message;
+  auto field_sub =
+      participant_->create_subscriber<msg::PolicyField>(topics::kPolicyField, topics::model_qos());
+  const auto field = field_sub->take();
+  ASSERT_TRUE(field.has_value());
+  const msg::Provenance& fp = field->provenance;
+  EXPECT_EQ(fp.learner_version, DVPF_EXPECTED_LEARNER_VERSION);
+  EXPECT_EQ(fp.job, "learn reward");
+  EXPECT_EQ(fp.request, (msg::Correlation{"test", 2}));
+  ASSERT_EQ(fp.demonstrations.size(), 1u);
+  EXPECT_EQ(fp.demonstrations[0].digest, digest);
+  EXPECT_EQ(fp.demonstrations[0].steps, mp.demonstrations[0].steps);
+  EXPECT_EQ(field->limits, (msg::VehicleLimits{1.5, 0.75, 2.0, 0.0}));
+  // Beside the policy file, and persisted.
+  EXPECT_EQ(msg_codec::provenance_from_text(io::read_file(r.result_path + ".provenance"), "p"), fp);
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "state" / "last_policy.dvpf.provenance"));
+
+  // A plan request of that policy file publishes the field with the same provenance.
+  msg::LearnerRequest plan = request(msg::LearnerRequestKind::kPlan, {{"policy", r.result_path}});
+  plan.demonstration_files.clear();  // publish only (no Table 2)
+  const msg::LearnerReply p = service_->handle(plan);
+  ASSERT_TRUE(p.success) << p.error_message;
+  const auto planned = field_sub->take();
+  ASSERT_TRUE(planned.has_value());
+  EXPECT_EQ(planned->version, field->version + 1);
+  EXPECT_EQ(planned->provenance, fp);
+  service_.reset();
+  model_sub.reset();
+  field_sub.reset();
+  progress_sub_.reset();
+
+  // A restarted service republishes both with their provenance.
+  participant_ = transport::make_inprocess_participant(kDomain + 4);
+  service_ = std::make_unique<LearnerService>(persistent, *participant_);
+  model_sub = participant_->create_subscriber<msg::TransitionModel>(topics::kTransitionModel,
+                                                                    topics::model_qos());
+  field_sub =
+      participant_->create_subscriber<msg::PolicyField>(topics::kPolicyField, topics::model_qos());
+  const auto restored_model = model_sub->take();
+  const auto restored_field = field_sub->take();
+  ASSERT_TRUE(restored_model.has_value());
+  ASSERT_TRUE(restored_field.has_value());
+  EXPECT_EQ(restored_model->provenance, mp);
+  EXPECT_EQ(restored_field->provenance, fp);
+  EXPECT_EQ(restored_field->limits, field->limits);
 }
 
 // Tests that the service times a job with the steady clock it was given and stamps its

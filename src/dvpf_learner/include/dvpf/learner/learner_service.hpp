@@ -49,17 +49,24 @@
 //   status QoS depth 64, after each epoch: stage "transition", "reward dvpf",
 //   "reward vanilla", "evaluate"; fraction of the whole request, iteration = epoch, loss).
 // - topics::kTransitionModel (msg::TransitionModel, latched model QoS): kernels as
-//   probabilities, version = 1, 2, ... per model published.
+//   probabilities, version = 1, 2, ... per model published, with its provenance.
 // - topics::kPolicyField (msg::PolicyField, latched model QoS), the layout of dvpf_msg_codec
 //   (msg_codec/policy_field_codec.hpp, version 1), encoded with msg_codec::encode_policy_field:
 //     values[cell * 10 + k], cell = flat 4D lattice index (core::Lattice, x innermost);
 //     k = 0..7 Q(cell, a_k) for +x -x +y -y +z -z +yaw -yaw (the chosen policy's Q),
 //     k = 8 speed-model weight[cell], k = 9 speed-model weighted_speed[cell];
 //     values_per_cell = 10, version = 1, 2, ... per field published.
-//   Not in the message, so the planner's parameters must match the policy file: policy.dt_s
-//   (the policy's dt_s; action scale ActionScale::from_lattice(lattice, dt_s), which is what
-//   dvpf_learn transition stores), policy.speed_prior_weight (the policy's prior weight),
-//   policy.temperature (the policy's temperature). The node logs them when it publishes.
+//   The message also carries the policy's dt_s, temperature, speed prior weight and action
+//   scale, the vehicle limits its speed model was shaped within (PolicyOptions::limits) and
+//   its provenance. The node logs them when it publishes.
+// - Provenance (msg::Provenance on both): learner_version = DVPF_LEARNER_VERSION (package
+//   version + "+<git commit>" at configure time), created_ns (the wall clock given), host,
+//   job ("learn transition", "learn reward"), request = the request's correlation, and per
+//   demonstration file: base name, steps loaded, digest "fnv1a64:<hex>" of the CSV file's
+//   bytes (of a bag folder: of the steps read). Written beside every model / policy file as
+//   NAME.provenance (msg_codec/provenance.hpp text form), persisted with them, republished
+//   after a restart; a plan of a policy file publishes the file's .provenance (none: an empty
+//   provenance, logged: planners that require one refuse that field).
 // - topics::kHeartbeat (msg::Heartbeat, node_name, health kOk idle / busy, detail).
 #pragma once
 
@@ -200,6 +207,9 @@ class LearnerService {
   std::unique_ptr<transport::Subscriber<msg::VehicleStatus>> status_sub_;
   std::optional<core::DynamicsModel> last_model_;
   std::optional<io::PolicyBundle> last_policy_;
+  /// Provenance of last_model_ / last_policy_ (what the published messages carry).
+  msg::Provenance last_model_provenance_;
+  msg::Provenance last_policy_provenance_;
   std::uint64_t model_version_ = 0;
   std::uint64_t field_version_ = 0;
   mutable std::mutex mutex_;  // guards stats_ (and its vehicle_limits, set from the status)
