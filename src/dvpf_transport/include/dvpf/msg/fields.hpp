@@ -30,10 +30,10 @@
   X(FieldApprovalReply)
 
 // Structs only used as members.
-#define DVPF_MSG_NESTED_TYPES(X)                                                        \
-  X(Header)                                                                             \
-  X(LatticeSpec) X(Correlation) X(KeyValue) X(Metric) X(DemonstrationRef) X(Provenance) \
-      X(VehicleLimits)
+#define DVPF_MSG_NESTED_TYPES(X) \
+  X(Header)                      \
+  X(LatticeSpec)                 \
+  X(Correlation) X(KeyValue) X(Metric) X(DemonstrationRef) X(Provenance) X(VehicleLimits)
 
 #define DVPF_MSG_ALL_TYPES(X) DVPF_MSG_NESTED_TYPES(X) DVPF_MSG_TOPIC_TYPES(X)
 
@@ -51,23 +51,26 @@
   F(max_speed_xy_mps) F(max_speed_z_mps) F(max_yaw_rate_radps) F(max_accel_mps2)
 #define DVPF_FIELDS_PoseStamped(F) \
   F(header) F(x_m) F(y_m) F(z_m) F(roll_rad) F(pitch_rad) F(yaw_rad)
-#define DVPF_FIELDS_Odometry(F)                                                       \
-  F(header)                                                                           \
-  F(child_frame_id)                                                                   \
-  F(x_m)                                                                              \
-  F(y_m)                                                                              \
-  F(z_m)                                                                              \
-  F(roll_rad) F(pitch_rad) F(yaw_rad) F(vx_mps) F(vy_mps) F(vz_mps) F(yaw_rate_radps) \
-      F(covariance)
+#define DVPF_FIELDS_Odometry(F) \
+  F(header)                     \
+  F(child_frame_id)             \
+  F(x_m)                        \
+  F(y_m)                        \
+  F(z_m)                        \
+  F(roll_rad) F(pitch_rad) F(yaw_rad) F(vx_mps) F(vy_mps) F(vz_mps) F(yaw_rate_radps) F(covariance)
 #define DVPF_FIELDS_VelocityCommand(F) F(header) F(vx_mps) F(vy_mps) F(vz_mps) F(yaw_rate_radps)
-#define DVPF_FIELDS_VehicleStatus(F)                                                              \
-  F(header)                                                                                       \
-  F(mode)                                                                                         \
-  F(armed)                                                                                        \
-  F(failsafe_active)                                                                              \
-  F(battery_fraction)                                                                             \
-  F(last_command_age_s) F(rejected_commands) F(message) F(saturated_commands) F(max_speed_xy_mps) \
-      F(max_speed_z_mps) F(max_yaw_rate_radps) F(max_accel_mps2) F(saturation_bound)
+#define DVPF_FIELDS_VehicleStatus(F)                                             \
+  F(header)                                                                      \
+  F(mode)                                                                        \
+  F(armed)                                                                       \
+  F(failsafe_active)                                                             \
+  F(battery_fraction)                                                            \
+  F(last_command_age_s)                                                          \
+  F(rejected_commands)                                                           \
+  F(message)                                                                     \
+  F(saturated_commands)                                                          \
+  F(max_speed_xy_mps) F(max_speed_z_mps) F(max_yaw_rate_radps) F(max_accel_mps2) \
+      F(saturation_bound)
 #define DVPF_FIELDS_Heartbeat(F) F(header) F(node_name) F(counter) F(health) F(detail)
 #define DVPF_FIELDS_OperatorRequest(F) \
   F(correlation) F(header) F(command) F(height_m) F(operator_name)
