@@ -140,6 +140,7 @@ void PlannerNode::on_field(const msg::PolicyField& m, bool from_cache) {
     on_rejected(topics::kPolicyField, e.what());
     return;
   }
+  p.message = m;  // a multi-megabyte copy: outside the lock the commands take
   bool installed = false;
   {
     std::lock_guard lock(mutex_);
@@ -157,7 +158,6 @@ void PlannerNode::on_field(const msg::PolicyField& m, bool from_cache) {
                    planner_.has_policy_field() ? " keeps flying" : " (none) stays");
       return;
     }
-    p.message = m;
     const FieldUpdate u = params_.field_update;
     if (from_cache || u == FieldUpdate::kImmediate ||
         (u == FieldUpdate::kSafeMoment && safe_moment_locked())) {
