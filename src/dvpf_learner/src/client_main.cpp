@@ -110,7 +110,8 @@ int main(int argc, char** argv) {
           dvpf::io::log_error("no learner service answered within ", p.server_timeout_s, " s");
           return kTimedOut;
         }
-        // Progress is volatile: match its writer before sending, or the first lines are lost.
+        // Match the progress writer before sending (its history is transient local, so lines
+        // written before the service's side matched still arrive).
         if (!progress->wait_for_publishers(1, seconds(p.server_timeout_s))) {
           dvpf::io::log_warn("the service's progress topic did not match: no progress shown");
         }

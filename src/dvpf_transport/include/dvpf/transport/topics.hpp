@@ -77,6 +77,9 @@ inline Qos cloud_qos() { return Qos::sensor(2); }
 inline Qos command_qos() { return Qos::command(kCommandDeadline); }
 inline Qos model_qos() { return Qos::latched_model(); }
 /// The learner service's progress topic (transport::progress_topic(kLearnerService)).
-inline Qos learner_progress_qos() { return Qos::status(64); }
+/// Transient local like the service's request and reply: a job can write its progress before
+/// the service's progress writer has matched a client's reader (a 20 ms job on a loaded host
+/// did, and the client showed none of it); keep last 64, each client filters its correlation.
+inline Qos learner_progress_qos() { return Qos::service_reply(); }
 
 }  // namespace dvpf::topics
