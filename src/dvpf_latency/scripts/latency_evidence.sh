@@ -18,9 +18,15 @@ expert: {center_m: [0.0, 0.0, 1.0], radius_m: 0.8, speed_mps: 1.0, laps: 50, lan
 YAML
 printf 'mocap: {dropout_probability: 0.0}\n' > "$tmp/vl.yaml"
 "$(bin dvpf_vehicle_link dvpf_vehicle_link)" --domain-id "$dom" --params "$tmp/vl.yaml" 2> "$tmp/vl.log" & pids+=($!)
+# The probe before the planner: its pose reader is matched first, so on this host a pose
+# reaches the probe before the planner answers it (started last, a fast command could come
+# back before the probe's copy of its pose and be dropped unmatched: the fastest samples lost).
+"$(bin dvpf_latency dvpf_command_latency)" --domain-id "$dom" --warmup-s 4 --duration-s "$((secs + 4))" &
+probe=$!
+sleep 1
 "$(bin dvpf_estimator dvpf_belief_tracker)" --domain-id "$dom" 2> "$tmp/bt.log" & pids+=($!)
 "$(bin dvpf_planner dvpf_planner)" --domain-id "$dom" --params "$tmp/planner.yaml" 2> "$tmp/pl.log" & pids+=($!)
-"$(bin dvpf_latency dvpf_command_latency)" --domain-id "$dom" --warmup-s 3 --duration-s "$secs"
+wait "$probe"
 echo "--- ddsperf ping/pong (Cyclone, loopback, domain $((dom + 1)), 10 s, listener mode, max rate)"
 ddsperf -i $((dom + 1)) -D 12 pong > "$tmp/pong.log" 2>&1 &
 pong=$!
