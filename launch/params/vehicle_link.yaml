@@ -6,4 +6,4 @@ time_scale: 1.0
 heartbeat_hz: 1.0
 rates: {status_hz: 10.0, camera_hz: 0.0}
 limits: {max_speed_xy_mps: 2.0, max_speed_z_mps: 1.0, max_yaw_rate_radps: 2.0, saturation_bound: 2.0}
-failsafe: {hold_after_s: 0.5, land_after_s: 3.0}
+failsafe: {hold_after_s: 0.5, land_after_s: 3.0, relaunch: operator}  # after a failsafe landing: the operator takes off and resumes
