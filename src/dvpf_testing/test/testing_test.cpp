@@ -7,8 +7,10 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "dvpf/testing/expect_throw.hpp"
+#include "dvpf/testing/node_process.hpp"
 #include "dvpf/testing/temp_dir.hpp"
 
 namespace dvpf::testing {
@@ -63,6 +65,27 @@ TEST(ExpectThrowTest, MatchingFailsWhenItShould) {
   EXPECT_NONFATAL_FAILURE(
       EXPECT_THROW_MATCHING(throw std::logic_error("gamma"), std::invalid_argument, "gamma"),
       "another exception");
+}
+
+// Tests that NodeGroup::restart kills the running process, starts the same command line again
+// in its place (a new process, the new log) and refuses an unknown name.
+TEST(NodeGroupTest, RestartReplacesTheProcessInPlace) {
+  TempDir dir("dvpf_testing_test");
+  NodeGroup group;
+  NodeProcess& first = group.start("sleeper", {"/bin/sleep", "30"}, dir / "sleeper.log");
+  group.start("other", {"/bin/sleep", "30"}, dir / "other.log");
+  const pid_t old_pid = first.pid();
+  ASSERT_TRUE(first.alive());
+  NodeProcess& again = group.restart("sleeper", dir / "sleeper.2.log");
+  EXPECT_NE(again.pid(), old_pid);
+  EXPECT_TRUE(again.alive());
+  EXPECT_EQ(again.args(), (std::vector<std::string>{"/bin/sleep", "30"}));
+  EXPECT_EQ(again.log_path(), dir / "sleeper.2.log");
+  EXPECT_EQ(group.find("sleeper"), &again);
+  EXPECT_EQ((*group.begin())->name(), "sleeper");  // its place in the start order
+  EXPECT_EQ(::kill(old_pid, 0), -1);               // the old one is gone (reaped)
+  EXPECT_THROW(group.restart("nobody", dir / "x.log"), std::invalid_argument);
+  group.tear_down(false, std::chrono::seconds(5));
 }
 
 }  // namespace

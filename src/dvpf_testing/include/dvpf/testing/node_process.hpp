@@ -18,6 +18,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -32,7 +33,7 @@ class NodeProcess {
  public:
   NodeProcess(std::string name, const std::vector<std::string>& args,
               const std::filesystem::path& log)
-      : name_(std::move(name)), log_(log) {
+      : name_(std::move(name)), args_(args), log_(log) {
     pid_ = fork();
     if (pid_ == 0) {
       const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -55,6 +56,9 @@ class NodeProcess {
   NodeProcess& operator=(const NodeProcess&) = delete;
 
   const std::string& name() const { return name_; }
+  /// The command line it was started with (argv[0] first) and its log file.
+  const std::vector<std::string>& args() const { return args_; }
+  const std::filesystem::path& log_path() const { return log_; }
   pid_t pid() const { return pid_; }
   bool alive() {
     if (exited_) return false;
@@ -101,6 +105,7 @@ class NodeProcess {
 
  private:
   std::string name_;
+  std::vector<std::string> args_;
   std::filesystem::path log_;
   pid_t pid_ = -1;
   bool exited_ = false;
@@ -116,6 +121,20 @@ class NodeGroup {
                      const std::filesystem::path& log) {
     nodes_.push_back(std::make_unique<NodeProcess>(std::move(name), args, log));
     return *nodes_.back();
+  }
+  /// Starts node `name` again with the command line it was started with, its output in `log`
+  /// (a new file: the first run's log stays); the old process is killed (SIGKILL) first if it
+  /// still runs. Keeps the node's place in the start order. Throws std::invalid_argument when
+  /// no node of that name was started.
+  NodeProcess& restart(const std::string& name, const std::filesystem::path& log) {
+    for (auto& n : nodes_) {
+      if (n->name() != name) continue;
+      n->kill_hard();
+      const std::vector<std::string> args = n->args();
+      n = std::make_unique<NodeProcess>(name, args, log);
+      return *n;
+    }
+    throw std::invalid_argument("NodeGroup::restart: no node named '" + name + "' was started");
   }
   /// nullptr when no node of that name was started.
   NodeProcess* find(const std::string& name) {
