@@ -5,17 +5,22 @@
 // The fixture starts and stops node processes (start_vehicle_link / start_tracker /
 // start_planner / start_node), records poses, estimates, commands and heartbeats, and prints
 // every node's log when a test fails. Later steps (learner service, learned field, failsafe on
-// a killed planner) add tests with the same fixture.
+// a killed planner) add tests with the same fixture; RestartDrillTest (issue 14's kill -9
+// drill) kills and restarts each node in turn, some nodes on Fast DDS in its mixed case.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <regex>
+#include <sstream>
 #include <unordered_map>
 
 #include <gtest/gtest.h>
 
+#include "../common/circle_policy.hpp"
 #include "dvpf/core/angle.hpp"
 #include "dvpf/core/path_metrics.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
@@ -45,6 +50,7 @@ struct Recorder {
   std::vector<msg::Odometry> estimates;
   std::vector<msg::VelocityCommand> commands;
   std::map<std::string, msg::Heartbeat> heartbeats;
+  std::map<std::string, std::size_t> heartbeat_counts;  ///< received per node name
   std::vector<msg::VehicleStatus> statuses;
   template <class F>
   auto with(F f) {
@@ -99,7 +105,10 @@ class ClosedLoopTest : public ::testing::Test {
                                                                          topics::command_qos(), co);
     transport::SubscriberOptions<msg::Heartbeat> ho;
     ho.on_message = [this](const msg::Heartbeat& m) {
-      rec_.with([&] { rec_.heartbeats[m.node_name] = m; });
+      rec_.with([&] {
+        rec_.heartbeats[m.node_name] = m;
+        ++rec_.heartbeat_counts[m.node_name];
+      });
     };
     heartbeat_sub_ = participant_->create_subscriber<msg::Heartbeat>(topics::kHeartbeat,
                                                                      topics::heartbeat_qos(), ho);
@@ -111,13 +120,18 @@ class ClosedLoopTest : public ::testing::Test {
                                                                       topics::status_qos(), so);
   }
 
-  /// Starts `exe` with a params file holding `yaml` (on this test's domain, Cyclone DDS).
+  /// The DDS vendor node `name` runs on: Cyclone DDS unless node_vendor_ names another.
+  std::string vendor_of(const std::string& name) const {
+    const auto it = node_vendor_.find(name);
+    return it == node_vendor_.end() ? "cyclonedds" : it->second;
+  }
+  /// Starts `exe` with a params file holding `yaml` (on this test's domain, its vendor_of).
   NodeProcess& start_node(const std::string& name, const std::string& exe, const std::string& yaml,
                           const std::vector<std::string>& extra_args = {}) {
     const auto params = dir_ / (name + ".yaml");
     std::ofstream(params) << "node_name: " << name << "\nheartbeat_hz: 5.0\n" << yaml;
     std::vector<std::string> args{
-        exe,        "--dds",        "cyclonedds", "--domain-id", std::to_string(domain_),
+        exe,        "--dds",        vendor_of(name), "--domain-id", std::to_string(domain_),
         "--params", params.string()};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     return nodes_.start(name, args, dir_ / (name + ".log"));
@@ -127,11 +141,11 @@ class ClosedLoopTest : public ::testing::Test {
     std::ofstream(params) << "node_name: vehicle_link\nmocap: {dropout_probability: 0.0}\n"
                              "heartbeat_hz: 5\nrates: {status_hz: 10}\n"
                           << yaml;
-    return nodes_.start(
-        "vehicle_link",
-        std::vector<std::string>{DVPF_VEHICLE_LINK_EXE, "--dds", "cyclonedds", "--domain-id",
-                                 std::to_string(domain_), "--params", params.string()},
-        dir_ / "vehicle_link.log");
+    return nodes_.start("vehicle_link",
+                        std::vector<std::string>{
+                            DVPF_VEHICLE_LINK_EXE, "--dds", vendor_of("vehicle_link"),
+                            "--domain-id", std::to_string(domain_), "--params", params.string()},
+                        dir_ / "vehicle_link.log");
   }
   NodeProcess& start_tracker(const std::string& yaml = "") {
     return start_node("belief_tracker", DVPF_BELIEF_TRACKER_EXE, yaml);
@@ -175,6 +189,7 @@ class ClosedLoopTest : public ::testing::Test {
   dvpf::testing::TempDir tmp_{"dvpf_closed_loop"};  // kept when the test fails
   std::filesystem::path dir_;
   NodeGroup nodes_;
+  std::map<std::string, std::string> node_vendor_;  ///< node name -> vendor (default Cyclone)
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<transport::Subscriber<msg::PoseStamped>> pose_sub_;
   std::unique_ptr<transport::Subscriber<msg::Odometry>> estimate_sub_;
@@ -539,6 +554,251 @@ TEST_F(ClosedLoopTest, LearnerTrainsFromTheFlownCircleAndThePlannerFliesTheLearn
   EXPECT_LT(max_m, 1.0);
   EXPECT_GE(progress * path_m, kMinLapShare * 2.0 * kPi * test_circle().radius_m);
   stop_all();
+}
+
+// The kill -9 drill (issue 14, "kill -9 and restart of each node in turn"), on one host: the
+// closed loop of the vehicle link, the belief tracker (waiting for a model: it tracks nothing
+// without one), the planner (flying the learned field from the beliefs: it commands nothing
+// without one) and the learner service (the latched model and field: a hand-made circle
+// policy it republishes from its persist_dir at start). Each node in turn is killed with
+// SIGKILL and, after an outage, started again with the same command line.
+class RestartDrillTest : public ClosedLoopTest {
+ protected:
+  static constexpr auto kFlying = static_cast<std::uint8_t>(msg::VehicleMode::kFlying);
+  static constexpr auto kHold = static_cast<std::uint8_t>(msg::VehicleMode::kHold);
+
+  struct Figures {
+    std::string node;
+    double outage_s = 0.0;         ///< from the kill to the restart
+    std::size_t others_beats = 0;  ///< fewest heartbeats another node sent during the outage
+    double rejoin_s = 0.0;         ///< restart -> its first heartbeat
+    double latched_s = -1.0;       ///< restart -> the latched model / field in use again
+    double flying_s = 0.0;         ///< restart -> the vehicle link flies commands again
+    double moving_s = 0.0;         ///< restart -> the vehicle moved 0.1 m along the field
+    std::size_t holds_after = 0;   ///< failsafe holds after the restart (until it moved again)
+  };
+
+  std::size_t beats(const std::string& n) {
+    return rec_.with([&] {
+      const auto it = rec_.heartbeat_counts.find(n);
+      return it == rec_.heartbeat_counts.end() ? std::size_t{0} : it->second;
+    });
+  }
+  static std::size_t count_of(const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  }
+  static double since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  }
+  /// A status after index `status_from` says flying (on the planner's commands).
+  bool flying_since(std::size_t status_from) {
+    return rec_.with(
+        [&] { return rec_.statuses.size() > status_from && rec_.statuses.back().mode == kFlying; });
+  }
+  /// The poses after index `pose_from` show the vehicle moving: over 0.1 m horizontally
+  /// between the first of the last 100 of them (1 s at 100 Hz) and the last. The field flies at
+  /// about 0.2-0.3 m/s; a holding vehicle moves a fraction of a millimetre.
+  bool moving_since(std::size_t pose_from) {
+    return rec_.with([&] {
+      if (rec_.poses.size() < pose_from + 10) return false;
+      const auto& a = rec_.poses[std::max(
+          pose_from, rec_.poses.size() - std::min<std::size_t>(rec_.poses.size(), 100))];
+      const auto& b = rec_.poses.back();
+      return std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) > 0.1;
+    });
+  }
+  /// The last status's mode, the last pose and the motion over the last 100 poses (for
+  /// failure messages).
+  std::string flight_state() {
+    return rec_.with([&] {
+      std::ostringstream o;
+      o << "statuses " << rec_.statuses.size() << " (last mode "
+        << (rec_.statuses.empty() ? -1 : int{rec_.statuses.back().mode}) << "), poses "
+        << rec_.poses.size();
+      if (rec_.poses.size() > 100) {
+        const auto& a = rec_.poses[rec_.poses.size() - 100];
+        const auto& b = rec_.poses.back();
+        o << " (last at " << b.x_m << ", " << b.y_m << ", " << b.z_m << "; moved "
+          << std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) << " m in the last 100)";
+      }
+      o << ", commands " << rec_.commands.size();
+      if (!rec_.commands.empty()) {
+        const auto& c = rec_.commands.back();
+        o << " (last " << c.vx_mps << ", " << c.vy_mps << ", " << c.vz_mps << ", "
+          << c.yaw_rate_radps << ")";
+      }
+      return o.str();
+    });
+  }
+  /// Statuses after index `from` that enter `mode` (the one before them in another mode).
+  std::size_t entered_since(std::size_t from, std::uint8_t mode) {
+    return rec_.with([&] {
+      std::size_t n = 0;
+      for (std::size_t i = std::max<std::size_t>(from, 1); i < rec_.statuses.size(); ++i) {
+        n += rec_.statuses[i].mode == mode && rec_.statuses[i - 1].mode != mode ? 1 : 0;
+      }
+      return n;
+    });
+  }
+  bool status_since(std::size_t from, std::uint8_t mode) {
+    return rec_.with([&] {
+      for (std::size_t i = from; i < rec_.statuses.size(); ++i) {
+        if (rec_.statuses[i].mode == mode) return true;
+      }
+      return false;
+    });
+  }
+
+  void run_drill(const std::string& label) {
+    start_system();
+    const auto persist = dir_ / "persist";
+    testing::write_circle_policy(persist);
+    // Holds while the loop is broken, never lands (a landing would need the operator's
+    // re-launch): each outage shows as a hold, and the flight resumes on fresh commands.
+    start_vehicle_link(
+        "initial_pose: {x_m: 0.8, y_m: 0.0, z_m: 1.0, yaw_rad: 0.0}\n"
+        "failsafe: {hold_after_s: 0.5, land_after_s: 600.0}\n");
+    start_node("learner_service", DVPF_LEARNER_SERVICE_EXE,
+               "output_dir: \"" + (dir_ / "learner").string() + "\"\npersist_dir: \"" +
+                   persist.string() + "\"\n");
+    start_tracker("wait_for_model: true\n");
+    start_planner("mode: dvpf\ninput: belief\n");
+    wait_for_heartbeats();
+    ASSERT_TRUE(wait_until([&] { return flying_since(0) && moving_since(0); }, 60s))
+        << "the loop does not fly the latched field: " << flight_state();
+
+    const std::string kField = "policy field version", kModel = "transition model version";
+    std::vector<Figures> figures;
+    const std::vector<std::string> order{"planner", "belief_tracker", "learner_service",
+                                         "vehicle_link"};
+    for (const std::string& name : order) {
+      SCOPED_TRACE("killed: " + name);
+      std::map<std::string, std::size_t> before;
+      for (auto& n : nodes_) before[n->name()] = beats(n->name());
+      const std::size_t status_mark = rec_.with([&] { return rec_.statuses.size(); });
+      const std::size_t commands_mark = command_count();
+      const std::size_t fields_mark = count_of(node("planner")->log(), kField);
+      const std::size_t models_mark = count_of(node("belief_tracker")->log(), kModel);
+      Figures f;
+      f.node = name;
+      node(name)->kill_hard();
+      const auto killed = Clock::now();
+      // The outage: every other node runs on and beats (8 heartbeats each: 1.6 s at 5 Hz).
+      const auto others_beat = [&](std::size_t k) {
+        for (auto& n : nodes_) {
+          if (n->name() != name && beats(n->name()) < before[n->name()] + k) return false;
+        }
+        return true;
+      };
+      ASSERT_TRUE(wait_until([&] { return others_beat(8); }, 20s))
+          << "a node's heartbeats stopped while " << name << " was down";
+      if (name == "planner" || name == "belief_tracker") {
+        // No beliefs or no planner: no commands; the vehicle link's watchdog holds.
+        ASSERT_TRUE(wait_until([&] { return status_since(status_mark, kHold); }, 10s))
+            << "the vehicle link did not hold without commands";
+      } else if (name == "learner_service") {
+        // The latched model and field are in use: the loop flies on undisturbed.
+        ASSERT_TRUE(wait_until([&] { return command_count() > commands_mark + 16; }, 10s))
+            << "commands stopped while the learner service was down";
+        EXPECT_FALSE(status_since(status_mark, kHold)) << "the flight was disturbed";
+      } else {
+        // No poses: the tracker and the planner wait, alive.
+        const std::size_t poses = rec_.with([&] { return rec_.poses.size(); });
+        ASSERT_TRUE(wait_until([&] { return others_beat(10); }, 20s));
+        EXPECT_LT(rec_.with([&] { return rec_.poses.size(); }), poses + 5)
+            << "poses without a link";
+      }
+      for (auto& n : nodes_) {
+        if (n->name() != name) {
+          ASSERT_TRUE(n->alive()) << n->name() << " died";
+        }
+      }
+      f.others_beats = std::numeric_limits<std::size_t>::max();
+      for (auto& n : nodes_) {
+        if (n->name() != name)
+          f.others_beats = std::min(f.others_beats, beats(n->name()) - before[n->name()]);
+      }
+      f.outage_s = since(killed);
+
+      const std::size_t beats_mark = beats(name);
+      const std::size_t status_mark2 = rec_.with([&] { return rec_.statuses.size(); });
+      const std::size_t pose_mark2 = rec_.with([&] { return rec_.poses.size(); });
+      NodeProcess& again = nodes_.restart(name, dir_ / (name + ".restarted.log"));
+      const auto restarted = Clock::now();
+      ASSERT_TRUE(wait_until([&] { return beats(name) > beats_mark; }, 30s))
+          << name << " sent no heartbeat after its restart";
+      f.rejoin_s = since(restarted);
+      // The latched model and field reach the restarted node (the learner's: its republished
+      // ones reach the tracker and the planner again).
+      std::function<bool()> latched;
+      if (name == "planner") {
+        latched = [&] { return count_of(again.log(), kField) >= 1; };
+      } else if (name == "belief_tracker") {
+        latched = [&] { return count_of(again.log(), kModel) >= 1; };
+      } else if (name == "learner_service") {
+        latched = [&] {
+          return count_of(node("planner")->log(), kField) > fields_mark &&
+                 count_of(node("belief_tracker")->log(), kModel) > models_mark;
+        };
+      }
+      if (latched) {
+        ASSERT_TRUE(wait_until(latched, 30s)) << "the latched model / field was not re-delivered";
+        f.latched_s = since(restarted);
+      }
+      ASSERT_TRUE(wait_until([&] { return flying_since(status_mark2); }, 30s))
+          << "the vehicle link flies no commands after the restart of " << name << ": "
+          << flight_state();
+      f.flying_s = since(restarted);
+      ASSERT_TRUE(wait_until([&] { return moving_since(pose_mark2); }, 30s))
+          << "the vehicle does not move again after the restart of " << name << ": "
+          << flight_state();
+      f.moving_s = since(restarted);
+      f.holds_after = entered_since(status_mark2, kHold);
+      figures.push_back(f);
+    }
+    const double r =
+        rec_.with([&] { return std::hypot(rec_.poses.back().x_m, rec_.poses.back().y_m); });
+    for (const Figures& f : figures) {
+      std::cout << "[measured] kill -9 drill (" << label << "): " << f.node << " down "
+                << f.outage_s << " s (the others sent >= " << f.others_beats
+                << " heartbeats each meanwhile); after its restart: heartbeat " << f.rejoin_s
+                << " s, latched model/field in use "
+                << (f.latched_s < 0.0 ? std::string("n/a") : std::to_string(f.latched_s) + " s")
+                << ", flying commands again " << f.flying_s << " s, moved 0.1 m " << f.moving_s
+                << " s; holds after it " << f.holds_after << "\n";
+    }
+    std::cout << "[measured] kill -9 drill (" << label << "): radius at the end " << r << " m\n";
+    EXPECT_NEAR(r, 0.8, 0.35) << "not on the field's circle at the end";
+    // Every failsafe of the drill was a hold, none a landing: one while the planner was down,
+    // one while the tracker was, and any seen after a restart (on a loaded machine the planner
+    // can pause its commands for 0.5 s while it builds a re-delivered field: the learner's
+    // restart). The first vehicle link's log (it was killed) has them all, each logged once.
+    std::size_t extra = 0;
+    for (const Figures& f : figures) {
+      if (f.node != "vehicle_link") extra += f.holds_after;
+    }
+    const std::string first_link = [&] {
+      std::ifstream in(dir_ / "vehicle_link.log");
+      std::stringstream t;
+      t << in.rdbuf();
+      return t.str();
+    }();
+    EXPECT_EQ(count_of(first_link, "failsafe: hold"), 2U + extra) << first_link;
+    EXPECT_EQ(count_of(first_link, "failsafe: landing"), 0U);
+    stop_all();
+  }
+};
+
+// Tests the drill with every node on Cyclone DDS.
+TEST_F(RestartDrillTest, KillNineAndRestartOfEachNodeInTurnCyclone) { run_drill("cyclonedds"); }
+
+// Tests the drill with the planner and the learner service on Fast DDS, the vehicle link and
+// the tracker on Cyclone DDS (fields, models, beliefs and commands cross vendors).
+TEST_F(RestartDrillTest, KillNineAndRestartOfEachNodeInTurnMixed) {
+  node_vendor_ = {{"planner", "fastdds"}, {"learner_service", "fastdds"}};
+  run_drill("mixed");
 }
 #endif
 
