@@ -9,21 +9,31 @@
 // the flight is not disturbed (no failsafe event on the drone, the vehicle kept flying the
 // circle: it moved during the cut).
 //
+// The drills of TwoHostDrillTest (issue 14, Cyclone DDS and mixed): 20 link cuts of seeded
+// random length with the planner on the ground (failsafe reactions against what the cut
+// lengths predict, policy fields published on the ground during each cut reaching the planner
+// on board), and dvpf_operator on the ground commanding the vehicle link on the drone.
+//
 // Needs root for the namespaces; skips with the reason otherwise.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <numbers>
+#include <random>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "../common/circle_policy.hpp"
 #include "../common/netns.hpp"
 #include "dvpf/testing/node_process.hpp"
 #include "dvpf/testing/temp_dir.hpp"
@@ -525,6 +535,570 @@ INSTANTIATE_TEST_SUITE_P(Vendors, TwoHostTest,
                                                       transport::Vendor::kCycloneDds, "cyclonedds"},
                                            VendorPair{transport::Vendor::kFastDds,
                                                       transport::Vendor::kFastDds, "fastdds"},
+                                           VendorPair{transport::Vendor::kCycloneDds,
+                                                      transport::Vendor::kFastDds, "mixed"}),
+                         [](const auto& tp) { return std::string(tp.param.name); });
+
+// ---- Link-fault and operator drills across the two hosts (issue 14) ----
+
+/// A row of `dvpf_topic echo dvpf/vehicle/status --csv --field header.stamp_ns mode
+/// failsafe_active last_command_age_s`.
+struct DrillStatus {
+  std::int64_t stamp_ns = 0;
+  int mode = 0;
+  bool failsafe = false;
+  double age_s = 0.0;
+};
+bool parse_status_row(const std::string& line, DrillStatus* row) {
+  static const std::regex kRow("^(-?[0-9]+),([0-9]+),(true|false),(-?[0-9.eE+-]+)$");
+  std::smatch m;
+  if (!std::regex_match(line, m, kRow)) return false;
+  *row = {std::stoll(m[1]), std::stoi(m[2]), m[3] == "true", std::stod(m[4])};
+  return true;
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+/// N of a "[NODE] ... policy field version N in use" line of a launcher's log (0: another
+/// line).
+std::uint64_t field_version_in_use(const std::string& line, const std::string& node) {
+  if (line.rfind("[" + node + "] ", 0) != 0) return 0;
+  static const std::regex kLine("policy field version ([0-9]+) in use");
+  std::smatch m;
+  return std::regex_search(line, m, kLine) ? std::stoull(m[1]) : 0;
+}
+
+/// Follows a growing log file: poll() hands each complete line written since the last poll to
+/// `on_line` (a drill polls its logs every few milliseconds; re-reading them whole would
+/// cost the loaded machine more and more).
+class LogFollower {
+ public:
+  explicit LogFollower(std::filesystem::path path) : path_(std::move(path)) {}
+  template <class F>
+  void poll(F&& on_line) {
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) return;
+    in.seekg(static_cast<std::streamoff>(offset_));
+    std::stringstream read;
+    read << in.rdbuf();
+    const std::string chunk = read.str();
+    offset_ += chunk.size();
+    partial_ += chunk;
+    std::size_t start = 0;
+    for (auto nl = partial_.find('\n'); nl != std::string::npos; nl = partial_.find('\n', start)) {
+      on_line(partial_.substr(start, nl - start));
+      start = nl + 1;
+    }
+    partial_.erase(0, start);
+  }
+
+ private:
+  std::filesystem::path path_;
+  std::size_t offset_ = 0;
+  std::string partial_;
+};
+
+/// The drills run on Cyclone DDS on both hosts and mixed (drone Cyclone, ground Fast DDS):
+/// the whole-Fast-DDS two-host case is covered by TwoHostTest (CI time, see the cmake file).
+class TwoHostDrillTest : public TwoHostTest {
+ protected:
+  /// Runs `exe args...` in the ground namespace with the ground's DDS configuration and vendor
+  /// until it exits (at most `timeout`): exit status (-1: did not exit) and output.
+  std::pair<int, std::string> run_on_ground(const std::string& name, const std::string& exe,
+                                            std::vector<std::string> args,
+                                            testing::Clock::duration timeout = 60s) {
+    NodeProcess& p = start_ground_tool(name, exe, std::move(args));
+    const int status = p.stop(timeout, 0);  // signal 0: wait for the exit
+    return {status, p.log()};
+  }
+  /// `exe args...` started in the ground namespace (ground DDS configuration and vendor).
+  NodeProcess& start_ground_tool(const std::string& name, const std::string& exe,
+                                 std::vector<std::string> args) {
+    std::vector<std::string> argv{"/usr/bin/env"};
+    argv.insert(argv.end(), ground_env_.begin(), ground_env_.end());
+    argv.push_back(exe);
+    argv.insert(argv.end(), args.begin(), args.end());
+    argv.insert(argv.end(), {"--dds", ground_vendor_, "--domain-id", lease_.id_string()});
+    procs_.push_back(std::make_unique<NodeProcess>(name, NetnsPair::in(net_->b(), argv),
+                                                   dir_ / (name + ".log")));
+    return *procs_.back();
+  }
+  std::pair<int, std::string> op(const std::string& command, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"--command", command, "--operator", "drill"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_on_ground("op_" + std::to_string(++op_runs_) + "_" + command, DVPF_OPERATOR_EXE,
+                         args);
+  }
+  int op_runs_ = 0;
+};
+
+/// Steady seconds since `t`.
+double seconds_since(testing::Clock::time_point t) {
+  return std::chrono::duration<double>(testing::Clock::now() - t).count();
+}
+
+#ifdef DVPF_LEARNER_SERVICE_EXE
+// Tests 20 cuts of the link in a row, of seeded random length (0.1-4 s, weighted towards short
+// ones: 0.1 + 3.9 u^2 for u uniform in [0, 1)) and gaps (0.5-1.5 s), with the
+// planner on the ground (every command crosses the link) and the learner service on the ground
+// asked for a new policy field with every cut (dvpf_learner_client --kind plan on the ground:
+// at the start of the cuts of 1.5 s or more, published while the link is down; after the
+// shorter ones) for a planner on board (in dvpf mode without beliefs: it takes
+// fields and flies nothing; the ground's expert flies). Asserts: every process
+// alive at the end and exiting 0 on SIGINT; each cut's failsafe reaction as its length predicts
+// (rule below); every hold and landing logged by the vehicle link and counted in its failsafe
+// events; the on-board planner's field version reaching the last one published after every cut
+// (0 lost policy updates).
+//
+// The rule: no command crosses a cut link, so the vehicle link's watchdog sees at least the
+// cut's length without commands: L, measured between the two `ip link` calls (a lower bound) and
+// taken on the vehicle's clock, which the watchdog counts (see below). It sees at most L plus the
+// last command's age when the cut began (one control period, 20 ms, and the latency) plus the time
+// the first fresh command needs after the link is back (a pose to the ground, the planner's
+// answer, the command back): D. So a cut with L >= hold_after_s (0.5 s) must hold, one with
+// L >= land_after_s (3 s) must land; one with L + D below the threshold must not; in between
+// either outcome passes ("edge"). D is 0.15 s for the hold (the first fresh command came
+// 0.00-0.13 s after the link's return in the runs here) and 1 s for the landing: a field crossing
+// the link just after a long cut (the request made in the cut) can hold up the ground planner's
+// commands for about a second on this loaded 2-core machine (seen: a 2.45 s cut landed, the
+// first commands after it built from poses 1 s old and refused as stale). After a failsafe
+// landing the vehicle flies again either on the next command (the re-launch rule `command`) or
+// after the operator's take-off and resume (rule `operator`): the drill does what the vehicle
+// needs and says which.
+TEST_P(TwoHostDrillTest, TwentyRandomLinkCutsPlannerOnTheGround) {
+  constexpr int kCuts = 20;
+  constexpr double kHoldS = 0.5, kLandS = 3.0, kHoldEdgeS = 0.15, kLandEdgeS = 1.0;
+  constexpr double kAskInCutS = 1.5;  // cuts at least this long: the field is asked for in them
+  constexpr int kFlying = 2, kHold = 3, kLanding = 4, kLanded = 5;
+  testing::write_circle_policy(dir_ / "ground_persist");
+  std::ofstream(dir_ / "onboard_planner.yaml")
+      << "node_name: onboard_planner\nmode: dvpf\ninput: belief\nheartbeat_hz: 5.0\n";
+  std::ofstream(dir_ / "learner.yaml")
+      << "heartbeat_hz: 5.0\noutput_dir: \"" << (dir_ / "learner").string() << "\"\npersist_dir: \""
+      << (dir_ / "ground_persist").string() << "\"\n";
+  std::ofstream(dir_ / "drone_drill.yaml")
+      << "name: drone_drill\ndds: " << vendor_ << "\ndomain_id: " << lease_.id()
+      << "\nstop_timeout_s: 10\nnodes:\n"
+      << "  - {name: vehicle_link, executable: " << DVPF_VEHICLE_LINK_EXE
+      << ", params: vehicle_link.yaml}\n"
+      << "  - {name: onboard_planner, executable: " << DVPF_PLANNER_EXE
+      << ", params: onboard_planner.yaml}\n";
+  std::ofstream(dir_ / "ground_drill.yaml")
+      << "name: ground_drill\ndds: " << ground_vendor_ << "\ndomain_id: " << lease_.id()
+      << "\nstop_timeout_s: 10\nnodes:\n"
+      << "  - {name: planner, executable: " << DVPF_PLANNER_EXE << ", params: planner.yaml}\n"
+      << "  - {name: learner_service, executable: " << DVPF_LEARNER_SERVICE_EXE
+      << ", params: learner.yaml}\n";
+  std::vector<std::string> args{DVPF_LAUNCH_EXE,    (dir_ / "drone_drill.yaml").string(),
+                                "--deployment",     (dir_ / "deployment.yaml").string(),
+                                "--host",           "drone",
+                                "--dds-config-dir", (dir_ / "drone").string()};
+  procs_.push_back(
+      std::make_unique<NodeProcess>("drone", NetnsPair::in(net_->a(), args), dir_ / "drone.log"));
+  NodeProcess& drone = *procs_.back();
+  NodeProcess& ground = start_ground_launch(dir_ / "ground_drill.yaml");
+  NodeProcess& status = start_drone_topic(
+      "drone_status",
+      {"echo", "dvpf/vehicle/status", "--type", "dvpf_msgs::VehicleStatus", "--csv", "--field",
+       "header.stamp_ns", "mode", "failsafe_active", "last_command_age_s"});
+  // Every pose sample's stamp, on the drone: the vehicle's own clock (below).
+  NodeProcess& pose_stamps = start_drone_topic(
+      "drone_pose", {"echo", "dvpf/vehicle/pose", "--type", "dvpf_msgs::PoseStamped", "--csv",
+                     "--field", "header.stamp_ns"});
+  // What the drill watches, read as the logs grow: the vehicle status and the pose stamps on
+  // the drone, and the field version in use on board (with the time it last changed).
+  LogFollower status_log(status.log_path()), drone_log(drone.log_path()),
+      pose_log(pose_stamps.log_path());
+  std::vector<DrillStatus> rows;
+  std::vector<std::int64_t> pose_ns;
+  std::uint64_t onboard_version = 0;
+  auto field_changed = testing::Clock::now();
+  const auto poll = [&] {
+    status_log.poll([&](const std::string& line) {
+      DrillStatus r;
+      if (parse_status_row(line, &r)) rows.push_back(r);
+    });
+    pose_log.poll([&](const std::string& line) {
+      if (!line.empty() && line.find_first_not_of("-0123456789") == std::string::npos) {
+        pose_ns.push_back(std::stoll(line));
+      }
+    });
+    drone_log.poll([&](const std::string& line) {
+      const std::uint64_t v = field_version_in_use(line, "onboard_planner");
+      if (v > onboard_version) {
+        onboard_version = v;
+        field_changed = testing::Clock::now();
+      }
+    });
+  };
+  // Flying on fresh commands from the ground, after `after_ns` (wall clock, the stamps' clock).
+  const auto flying_fresh = [&](std::int64_t after_ns) {
+    poll();
+    return !rows.empty() && rows.back().stamp_ns > after_ns && rows.back().mode == kFlying &&
+           rows.back().age_s < 0.2;
+  };
+  ASSERT_TRUE(wait_until([&] { return flying_fresh(0); }, 90s))
+      << "the ground's planner does not fly the drone";
+  // The learner's persisted field crossed the link at start.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        poll();
+        return onboard_version >= 1;
+      },
+      60s))
+      << "the on-board planner got no policy field from the ground";
+
+  struct Cut {
+    double drawn_s = 0.0, length_s = 0.0;
+    double vehicle_s = 0.0;  ///< the cut's length in the vehicle's (simulated) time
+    const char* expect_hold = "";
+    const char* expect_land = "";
+    bool hold = false, landing = false, operator_relaunch = false;
+    bool field_in_cut = false;  ///< the request was answered (the field published) in the cut
+    double recovery_s = -1.0;
+    std::uint64_t published = 0, received = 0;
+    double field_s = -1.0;
+    std::size_t rows_from = 0, rows_to = 0;  ///< the cut's status rows: its start to recovery
+  };
+  std::vector<Cut> cuts;
+  // Seeded: the same cuts every run. Seed 2 draws 4 cuts that must not hold, 8 that must hold
+  // only and 3 that must land, one of 0.349 s at the hold threshold's edge and 4 of 2.45-2.62 s
+  // at the landing threshold's.
+  constexpr std::uint64_t kSeed = 2;
+  std::mt19937_64 rng(kSeed);
+  const auto uniform = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  for (int k = 0; k < kCuts; ++k) {
+    SCOPED_TRACE("cut " + std::to_string(k + 1));
+    Cut c;
+    const double u = uniform();
+    c.drawn_s = 0.1 + 3.9 * u * u;
+    const double gap_s = 0.5 + 1.0 * uniform();
+    ASSERT_TRUE(wait_until([&] { return flying_fresh(0); }, 30s)) << "not flying before the cut";
+    poll();
+    const std::size_t rows_mark = rows.size();
+
+    ASSERT_TRUE(net_->set_link(false));
+    const auto down = testing::Clock::now();
+    const std::int64_t down_ns = wall_ns();
+    // A new field asked of the learner on the ground: at the start of a long cut (published
+    // while the link is down, delivered when it is back), after a short one (a request takes
+    // 0.3-1 s; its field then crosses the link while the commands fly again).
+    const auto ask_for_field = [&] {
+      return &start_ground_tool("plan_" + std::to_string(k + 1), DVPF_LEARNER_CLIENT_EXE,
+                                {"--kind", "plan", "--server-timeout", "30", "--timeout", "60"});
+    };
+    NodeProcess* plan = c.drawn_s >= kAskInCutS ? ask_for_field() : nullptr;
+    ASSERT_TRUE(wait_until([&] { return seconds_since(down) >= c.drawn_s; }, 30s));
+    c.field_in_cut = plan != nullptr && !plan->alive();
+    c.length_s = seconds_since(down);
+    ASSERT_TRUE(net_->set_link(true));
+    const auto up = testing::Clock::now();
+    const std::int64_t up_ns = wall_ns();
+
+    // Recovery: flying on fresh commands again; after a landing the operator may have to take
+    // off and resume (the vehicle sat landed for 1.5 s with the link back).
+    const auto sat_landed = [&] {
+      poll();
+      std::int64_t since_ns = -1;
+      for (std::size_t i = rows_mark; i < rows.size(); ++i) {
+        if (rows[i].stamp_ns <= up_ns) continue;
+        if (rows[i].mode != kLanded) {
+          since_ns = -1;
+        } else if (since_ns < 0) {
+          since_ns = rows[i].stamp_ns;
+        }
+      }
+      return since_ns > 0 && rows.back().stamp_ns - since_ns > 1'500'000'000;
+    };
+    ASSERT_TRUE(wait_until([&] { return flying_fresh(up_ns) || sat_landed(); }, 30s))
+        << "neither flying nor landed after the cut";
+    if (!flying_fresh(up_ns)) {
+      c.operator_relaunch = true;
+      auto [rc, out] = op("takeoff", {"--height-m", "1.0"});
+      ASSERT_EQ(rc, 0) << out;
+      ASSERT_TRUE(wait_until(
+          [&] {
+            poll();
+            return rows.back().mode == kHold && !rows.back().failsafe;  // the operator's hold
+          },
+          30s))
+          << "the take-off did not reach its height";
+      std::tie(rc, out) = op("resume");
+      ASSERT_EQ(rc, 0) << out;
+      ASSERT_TRUE(wait_until([&] { return flying_fresh(up_ns); }, 30s))
+          << "not flying after the operator's resume";
+    }
+    poll();
+    c.rows_from = rows_mark;
+    c.rows_to = rows.size();
+    for (std::size_t i = rows_mark; i < rows.size(); ++i) {
+      if (rows[i].failsafe && rows[i].mode == kHold) c.hold = true;
+      if (rows[i].failsafe && rows[i].mode == kLanding) c.landing = true;
+      if (c.recovery_s < 0.0 && rows[i].stamp_ns > up_ns && rows[i].mode == kFlying &&
+          rows[i].age_s < 0.2) {
+        c.recovery_s = 1e-9 * static_cast<double>(rows[i].stamp_ns - up_ns);
+      }
+    }
+    // The request completes; its field reaches the drone.
+    if (plan == nullptr) plan = ask_for_field();
+    ASSERT_TRUE(wait_until([&] { return !plan->alive(); }, 60s)) << "the learner request hung";
+    EXPECT_EQ(plan->stop(1s), 0) << plan->log();
+    std::smatch m;
+    const std::string plan_log = plan->log();
+    if (std::regex_search(plan_log, m, std::regex("field_version: ([0-9]+)"))) {
+      c.published = std::stoull(m[1]);
+    }
+    EXPECT_GT(c.published, 0U) << plan_log;
+    wait_until(
+        [&] {
+          poll();
+          return onboard_version >= c.published;
+        },
+        60s);
+    c.received = onboard_version;
+    c.field_s = std::chrono::duration<double>(field_changed - up).count();
+    EXPECT_EQ(c.received, c.published) << "a policy update was lost across the cut";
+
+    // The cut on the vehicle's clock: the watchdog counts simulated time, and a vehicle link
+    // that cannot keep up (a loaded machine) drops the wall time beyond 50 ms a step (its
+    // "lagging steps"): its pose samples (100 Hz of simulated time, stamped with the system
+    // time) then come further apart. Simulated time in the cut = (samples - 1) * 10 ms.
+    {
+      std::size_t n = 0;
+      std::int64_t first = 0, last = 0;
+      for (const std::int64_t t : pose_ns) {
+        if (t < down_ns || t > up_ns) continue;
+        if (n++ == 0) first = t;
+        last = t;
+      }
+      const double lost_s = n < 2 ? 0.0
+                                  : std::max(0.0, 1e-9 * static_cast<double>(last - first) -
+                                                      0.01 * static_cast<double>(n - 1));
+      c.vehicle_s = c.length_s - lost_s;
+    }
+    const auto predict = [&](double threshold, double edge) {
+      return c.vehicle_s >= threshold ? "yes" : c.vehicle_s < threshold - edge ? "no" : "edge";
+    };
+    c.expect_hold = predict(kHoldS, kHoldEdgeS);
+    c.expect_land = predict(kLandS, kLandEdgeS);
+    if (std::string(c.expect_hold) != "edge") {
+      EXPECT_EQ(c.hold, std::string(c.expect_hold) == "yes") << "cut of " << c.length_s << " s";
+    }
+    if (std::string(c.expect_land) != "edge") {
+      EXPECT_EQ(c.landing, std::string(c.expect_land) == "yes") << "cut of " << c.length_s << " s";
+    }
+    cuts.push_back(c);
+    const auto gap = testing::Clock::now();  // the drill's seeded pause between cuts
+    wait_until([&] { return seconds_since(gap) >= gap_s; }, 10s);
+  }
+
+  for (auto& p : procs_)
+    EXPECT_TRUE(p->alive() || p->name().rfind("plan_", 0) == 0 || p->name().rfind("op_", 0) == 0)
+        << p->name() << " is not running at the end of the drill";
+  EXPECT_EQ(status.stop(10s), 0);
+  EXPECT_EQ(ground.stop(30s), 0) << "the ground's launcher did not stop cleanly";
+  EXPECT_EQ(drone.stop(30s), 0) << "the drone's launcher did not stop cleanly";
+
+  std::size_t holds = 0, landings = 0, relaunches = 0, edges = 0;
+  std::cout << "[measured] " << GetParam().name << " 20-cut drill (seed " << kSeed
+            << ", planner on the ground, "
+            << "hold_after_s " << kHoldS << ", land_after_s " << kLandS << ", edges " << kHoldEdgeS
+            << " / " << kLandEdgeS << " s):\n"
+            << "[measured]  cut | drawn s | cut s (vehicle s) | hold exp/obs | landing exp/obs |"
+               " recovery s |"
+               " relaunch | field published (in the cut?) / received, s after up\n";
+  for (std::size_t i = 0; i < cuts.size(); ++i) {
+    const Cut& c = cuts[i];
+    holds += c.hold ? 1 : 0;
+    landings += c.landing ? 1 : 0;
+    relaunches += c.operator_relaunch ? 1 : 0;
+    edges += std::string(c.expect_hold) == "edge" || std::string(c.expect_land) == "edge" ? 1 : 0;
+    std::ostringstream row;
+    row.setf(std::ios::fixed);
+    row.precision(2);
+    row << "[measured] " << std::setw(4) << i + 1 << " | " << std::setw(7) << c.drawn_s << " | "
+        << std::setw(5) << c.length_s << " (" << c.vehicle_s << ") | " << std::setw(4)
+        << c.expect_hold << "/" << (c.hold ? "yes" : "no") << " | " << std::setw(4) << c.expect_land
+        << "/" << (c.landing ? "yes" : "no") << " | " << std::setw(6) << c.recovery_s << " | "
+        << (c.operator_relaunch ? "operator" : "-") << " | " << c.published
+        << (c.field_in_cut ? " (in)" : " (after)") << " / " << c.received << ", " << c.field_s
+        << "\n";
+    std::cout << row.str();
+  }
+  // Every failsafe in the status stream: in the cuts' windows (above), and outside them (between
+  // a recovery and the next cut: a field crossing the link after a short cut can hold up the
+  // ground planner's commands on this loaded machine, see the rule).
+  poll();
+  const auto entries = [&](std::size_t from, std::size_t to, int mode) {
+    std::size_t n = 0;
+    for (std::size_t i = std::max<std::size_t>(from, 1); i < to && i < rows.size(); ++i) {
+      const bool in = rows[i].failsafe && rows[i].mode == mode;
+      const bool before = rows[i - 1].failsafe && rows[i - 1].mode == mode;
+      n += in && !before ? 1 : 0;
+    }
+    return n;
+  };
+  std::size_t in_cuts_holds = 0, outside_holds = 0, outside_landings = 0;
+  for (std::size_t i = 0; i < cuts.size(); ++i) {
+    in_cuts_holds += entries(cuts[i].rows_from, cuts[i].rows_to, kHold);
+    const std::size_t next = i + 1 < cuts.size() ? cuts[i + 1].rows_from : rows.size();
+    outside_holds += entries(cuts[i].rows_to, next, kHold);
+    outside_landings += entries(cuts[i].rows_to, next, kLanding);
+  }
+  outside_holds += cuts.empty() ? 0 : entries(0, cuts.front().rows_from, kHold);
+  const std::string log = drone.log();
+  const std::size_t hold_lines = count_of(log, "] failsafe: hold (");
+  const std::size_t landing_lines = count_of(log, "] failsafe: landing (");
+  std::uint64_t failsafe_events = 0;
+  std::smatch m;
+  if (std::regex_search(log, m, std::regex("failsafe events ([0-9]+)"))) {
+    failsafe_events = std::stoull(m[1]);
+  }
+  const std::size_t clean_exits =
+      count_of(log, "' exited with status 0") + count_of(ground.log(), "' exited with status 0");
+  const std::size_t signalled =
+      count_of(log, "was killed by signal") + count_of(ground.log(), "was killed by signal");
+  std::cout << "[measured] " << GetParam().name << " 20-cut drill: holds " << holds << ", landings "
+            << landings << " (operator re-launches " << relaunches << "), edge cuts " << edges
+            << "; the vehicle link logged " << hold_lines << " holds and " << landing_lines
+            << " landings and counted " << failsafe_events
+            << " failsafe events; nodes exiting 0 on SIGINT " << clean_exits
+            << " of 4, killed by a signal " << signalled << "; failsafes outside the cuts: holds "
+            << outside_holds << ", landings " << outside_landings << "\n";
+  EXPECT_EQ(in_cuts_holds, holds) << "a cut held twice";
+  EXPECT_EQ(hold_lines, holds + outside_holds) << "a hold was not logged (or logged twice)";
+  EXPECT_EQ(landing_lines, landings + outside_landings)
+      << "a landing was not logged (or logged twice)";
+  EXPECT_EQ(failsafe_events, holds + outside_holds)
+      << "each hold is one failsafe event (a landing follows one)";
+  EXPECT_EQ(clean_exits, 4U) << log << ground.log();
+  EXPECT_EQ(signalled, 0U);
+  // The seeded draw covers every outcome with decisive cuts (a property of the seed).
+  std::size_t no_hold = 0, hold_only = 0, land = 0;
+  for (const Cut& c : cuts) {
+    no_hold += std::string(c.expect_hold) == "no" ? 1 : 0;
+    hold_only += std::string(c.expect_hold) == "yes" && std::string(c.expect_land) == "no" ? 1 : 0;
+    land += std::string(c.expect_land) == "yes" ? 1 : 0;
+  }
+  EXPECT_GE(no_hold, 2U);
+  EXPECT_GE(hold_only, 5U);
+  EXPECT_GE(land, 2U);
+}
+#endif
+
+// Tests operator commands across the two hosts: dvpf_operator on the ground commands the
+// vehicle link on the drone (take-off, hold, resume, land, a refusal, an emergency stop and
+// its latch, a disarm that clears it), each answer and exit status asserted (0 accepted,
+// 1 refused, 3 no answer: with the link cut, the operator learns that nobody answered).
+TEST_P(TwoHostDrillTest, OperatorCommandsTheDroneFromTheGround) {
+  std::ofstream(dir_ / "vehicle_link_ground.yaml")
+      << "start: ground\ninitial_pose: {x_m: 0.0, y_m: 0.0, z_m: 0.0}\n"
+         "mocap: {dropout_probability: 0.0}\nheartbeat_hz: 5\nrates: {status_hz: 10}\n";
+  std::ofstream(dir_ / "drone_link.yaml")
+      << "name: drone_link\ndds: " << vendor_ << "\ndomain_id: " << lease_.id()
+      << "\nstop_timeout_s: 10\nnodes:\n"
+      << "  - {name: vehicle_link, executable: " << DVPF_VEHICLE_LINK_EXE
+      << ", params: vehicle_link_ground.yaml}\n";
+  std::vector<std::string> args{DVPF_LAUNCH_EXE,    (dir_ / "drone_link.yaml").string(),
+                                "--deployment",     (dir_ / "deployment.yaml").string(),
+                                "--host",           "drone",
+                                "--dds-config-dir", (dir_ / "drone").string()};
+  procs_.push_back(
+      std::make_unique<NodeProcess>("drone", NetnsPair::in(net_->a(), args), dir_ / "drone.log"));
+  NodeProcess& drone = *procs_.back();
+  // The ground watches the height (rows: stamp, x, z).
+  NodeProcess& poses = start_ground_topic(
+      "ground_pose", {"echo", "dvpf/vehicle/pose", "--type", "dvpf_msgs::PoseStamped", "--csv",
+                      "--field", "header.stamp_ns", "x_m", "z_m"});
+  const auto z = [&] {
+    const auto r = pose_rows(poses.log());
+    return r.empty() ? -1.0 : r.back().y;  // the second field is z here
+  };
+  ASSERT_TRUE(wait_until([&] { return pose_rows(poses.log()).size() > 50; }, 60s))
+      << "no poses from the drone on the ground";
+  ASSERT_LT(z(), 0.1);
+
+  struct Step {
+    std::string command;
+    int status;
+    double seconds;
+    std::size_t resent;  ///< requests the tool sent again (the first arrived late: stale)
+  };
+  std::vector<Step> steps;
+  const auto run = [&](const std::string& command, std::vector<std::string> extra = {}) {
+    const auto t0 = testing::Clock::now();
+    auto r = op(command, std::move(extra));
+    steps.push_back(
+        {command, r.first, seconds_since(t0), count_of(r.second, "; sending it again")});
+    return r;
+  };
+  auto [rc, out] = run("takeoff", {"--height-m", "1.0"});
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("accepted: takeoff: taking off to 1 m"), std::string::npos) << out;
+  ASSERT_TRUE(wait_until([&] { return z() > 0.9; }, 30s)) << "z " << z();
+  std::tie(rc, out) = run("hold");
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("accepted: hold: holding the position"), std::string::npos) << out;
+  std::tie(rc, out) = run("resume");
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("accepted: resume"), std::string::npos) << out;
+  std::tie(rc, out) = run("land");
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("accepted: land: landing where it is"), std::string::npos) << out;
+  ASSERT_TRUE(wait_until([&] { return z() < 0.05; }, 30s)) << "z " << z();
+  // Landed by the operator: disarmed; a take-off needs an arm first.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        auto [r, o] = run("takeoff", {"--height-m", "1.0"});
+        return r == 1 && o.find("arm first") != std::string::npos;
+      },
+      30s))
+      << "a take-off of the disarmed vehicle was not refused";
+  std::tie(rc, out) = run("estop");
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("EMERGENCY STOP"), std::string::npos) << out;
+  std::tie(rc, out) = run("arm");
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("emergency stop is latched"), std::string::npos) << out;
+  // With the link cut nobody answers: exit 3, the reason named.
+  ASSERT_TRUE(net_->set_link(false));
+  std::tie(rc, out) = run("hold", {"--timeout-s", "2"});
+  ASSERT_TRUE(net_->set_link(true));
+  EXPECT_EQ(rc, 3) << out;
+  EXPECT_NE(out.find("no vehicle link answered"), std::string::npos) << out;
+  // Back: a disarm on the ground clears the latch, an arm is accepted again.
+  std::tie(rc, out) = run("disarm");
+  EXPECT_EQ(rc, 0) << out;
+  std::tie(rc, out) = run("arm");
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("armed"), std::string::npos) << out;
+
+  ASSERT_TRUE(drone.alive());
+  EXPECT_EQ(poses.stop(10s), 0);
+  EXPECT_EQ(drone.stop(30s), 0);
+  const std::string log = drone.log();
+  std::ostringstream line;
+  for (const Step& s : steps)
+    line << " " << s.command << "=" << s.status << " (" << s.seconds << " s"
+         << (s.resent > 0 ? ", sent again " + std::to_string(s.resent) : std::string()) << ")";
+  std::cout << "[measured] " << GetParam().name << " operator across the link:" << line.str()
+            << "; the vehicle link logged " << count_of(log, "operator command '")
+            << " operator commands\n";
+  // Every request that reached the vehicle link was logged by it: each answered one, and
+  // each first attempt refused as stale that the tool sent again (the cut one never arrived).
+  std::size_t reached = 0;
+  for (const Step& s : steps) reached += (s.status == 0 || s.status == 1 ? 1 : 0) + s.resent;
+  EXPECT_EQ(count_of(log, "operator command '"), reached);
+  EXPECT_NE(log.find("operator command 'emergency stop' from drill"), std::string::npos);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, TwoHostDrillTest,
+                         ::testing::Values(VendorPair{transport::Vendor::kCycloneDds,
+                                                      transport::Vendor::kCycloneDds, "cyclonedds"},
                                            VendorPair{transport::Vendor::kCycloneDds,
                                                       transport::Vendor::kFastDds, "mixed"}),
                          [](const auto& tp) { return std::string(tp.param.name); });
