@@ -4,9 +4,12 @@
 // around (0, 0) at a given radius and height: the horizontal direction is the tangent plus a
 // pull towards the radius, the vertical one a pull towards the height. Written in the learner
 // service's persist_dir layout (docs/ARCHITECTURE.md: last_transition.dvpf, last_policy.dvpf,
-// last_field.txt), so a learner service started on that folder republishes both at start.
+// last_field.txt), so a learner service started on that folder republishes both at start,
+// each with a provenance beside it (`.provenance`, msg_codec's text form: a hand-made policy
+// names itself as its one demonstration), so planners with the default checks accept it.
 //
-// Needs dvpf_io and dvpf_core (the consumer links them, e.g. through dvpf_planner::node).
+// Needs dvpf_io, dvpf_core and dvpf_msg_codec (the consumer links them, e.g. through
+// dvpf_planner::node).
 #pragma once
 
 #include <algorithm>
@@ -21,6 +24,7 @@
 #include "dvpf/io/config.hpp"
 #include "dvpf/io/model_file.hpp"
 #include "dvpf/io/policy_file.hpp"
+#include "dvpf/msg_codec/provenance.hpp"
 
 namespace dvpf::testing {
 
@@ -79,6 +83,18 @@ inline void write_circle_policy(const std::filesystem::path& dir, const CirclePo
   io::save_dynamics_model(dir / "last_transition.dvpf", model);
   io::save_policy(dir / "last_policy.dvpf", b);
   std::ofstream(dir / "last_field.txt") << "dvpf\n";
+  msg::Provenance prov;
+  prov.learner_version = "test circle policy (hand-made)";
+  prov.host = "test";
+  prov.job = "write_circle_policy";
+  msg::DemonstrationRef demo;
+  demo.name = "circle_policy.hpp";
+  demo.steps = 1;
+  demo.digest = msg_codec::fnv1a64_digest(msg_codec::fnv1a64("circle policy"));
+  prov.demonstrations.push_back(demo);
+  for (const char* f : {"last_transition.dvpf.provenance", "last_policy.dvpf.provenance"}) {
+    std::ofstream(dir / f) << msg_codec::provenance_to_text(prov);
+  }
 }
 
 }  // namespace dvpf::testing
