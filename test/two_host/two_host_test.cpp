@@ -157,14 +157,38 @@ class TwoHostTest : public ::testing::TestWithParam<VendorPair> {
     if (HasFailure()) tmp_.keep();  // the logs stay for the reader
   }
 
-  NodeProcess& start_drone(const fs::path& keystore = {}) {
-    std::vector<std::string> args{DVPF_LAUNCH_EXE,    (dir_ / "drone.yaml").string(),
+  /// dvpf_launch of `launch_file` (in the case's folder) on the drone host, with the
+  /// deployment's DDS configuration (and the keystore's identities when given).
+  NodeProcess& start_drone(const std::string& launch_file = "drone.yaml",
+                           const fs::path& keystore = {}) {
+    std::vector<std::string> args{DVPF_LAUNCH_EXE,    (dir_ / launch_file).string(),
                                   "--deployment",     (dir_ / "deployment.yaml").string(),
                                   "--host",           "drone",
                                   "--dds-config-dir", (dir_ / "drone").string()};
     if (!keystore.empty()) args.insert(args.end(), {"--security", keystore.string()});
     procs_.push_back(
         std::make_unique<NodeProcess>("drone", NetnsPair::in(net_->a(), args), dir_ / "drone.log"));
+    return *procs_.back();
+  }
+  /// Runs `exe args...` in the ground namespace with the ground's DDS configuration and vendor
+  /// until it exits (at most `timeout`): exit status (-1: did not exit) and output.
+  std::pair<int, std::string> run_on_ground(const std::string& name, const std::string& exe,
+                                            std::vector<std::string> args,
+                                            testing::Clock::duration timeout = 60s) {
+    NodeProcess& p = start_ground_tool(name, exe, std::move(args));
+    const int status = p.stop(timeout, 0);  // signal 0: wait for the exit
+    return {status, p.log()};
+  }
+  /// `exe args...` started in the ground namespace (ground DDS configuration and vendor).
+  NodeProcess& start_ground_tool(const std::string& name, const std::string& exe,
+                                 std::vector<std::string> args) {
+    std::vector<std::string> argv{"/usr/bin/env"};
+    argv.insert(argv.end(), ground_env_.begin(), ground_env_.end());
+    argv.push_back(exe);
+    argv.insert(argv.end(), args.begin(), args.end());
+    argv.insert(argv.end(), {"--dds", ground_vendor_, "--domain-id", lease_.id_string()});
+    procs_.push_back(std::make_unique<NodeProcess>(name, NetnsPair::in(net_->b(), argv),
+                                                   dir_ / (name + ".log")));
     return *procs_.back();
   }
   /// dvpf_topic on the ground host with the deployment's DDS configuration (or `env`).
@@ -359,13 +383,7 @@ TEST_P(TwoHostTest, PlannerOnTheGroundCutHoldsThenLandsAndStaleCommandsAreRefuse
       << "name: ground_planner\ndds: " << ground_vendor_ << "\ndomain_id: " << lease_.id()
       << "\nstop_timeout_s: 10\nnodes:\n"
       << "  - {name: planner, executable: " << DVPF_PLANNER_EXE << ", params: planner.yaml}\n";
-  std::vector<std::string> args{DVPF_LAUNCH_EXE,    (dir_ / "drone_link_only.yaml").string(),
-                                "--deployment",     (dir_ / "deployment.yaml").string(),
-                                "--host",           "drone",
-                                "--dds-config-dir", (dir_ / "drone").string()};
-  procs_.push_back(
-      std::make_unique<NodeProcess>("drone", NetnsPair::in(net_->a(), args), dir_ / "drone.log"));
-  NodeProcess& drone = *procs_.back();
+  NodeProcess& drone = start_drone("drone_link_only.yaml");
   NodeProcess& ground = start_ground_launch(dir_ / "ground_planner.yaml");
   NodeProcess& status = start_drone_topic(
       "drone_status", {"echo", "dvpf/vehicle/status", "--type", "dvpf_msgs::VehicleStatus", "--csv",
@@ -418,15 +436,10 @@ TEST_P(TwoHostTest, PlannerOnTheGroundCutHoldsThenLandsAndStaleCommandsAreRefuse
     }
   }
   const auto ground_operator = [&](const std::string& command, int attempt) {
-    std::vector<std::string> argv{"/usr/bin/env"};
-    argv.insert(argv.end(), ground_env_.begin(), ground_env_.end());
-    argv.insert(argv.end(),
-                {DVPF_OPERATOR_EXE, "--command", command, "--height-m", "1.0", "--timeout-s", "10",
-                 "--dds", ground_vendor_, "--domain-id", lease_.id_string()});
-    NodeProcess op("operator", NetnsPair::in(net_->b(), argv),
-                   dir_ / ("operator_" + command + std::to_string(attempt) + ".log"));
-    const int rc = op.stop(30s, 0);
-    if (rc != 0) std::cerr << op.log();
+    const auto [rc, log] =
+        run_on_ground("operator_" + command + std::to_string(attempt), DVPF_OPERATOR_EXE,
+                      {"--command", command, "--height-m", "1.0", "--timeout-s", "10"}, 30s);
+    if (rc != 0) std::cerr << log;
     return rc;
   };
   ASSERT_EQ(ground_operator("takeoff", 0), 0) << "the ground operator's take-off was refused";
@@ -543,7 +556,7 @@ TEST_P(TwoHostTest, SecurityAdmitsTheDeploymentsIdentitiesOnly) {
     EXPECT_NE(refused.log().find("identity 'vehicle_link'"), std::string::npos) << refused.log();
   }
 
-  NodeProcess& drone = start_drone(keys);
+  NodeProcess& drone = start_drone("drone.yaml", keys);
   const auto secure_env = dds_env("secure", keys, "ground_tool");
   const auto rogue_env = dds_env("rogue", rogue, "ground_tool");
   const auto tampered_env = dds_env("tampered", tampered, "ground_tool");
@@ -657,27 +670,6 @@ class LogFollower {
 /// the whole-Fast-DDS two-host case is covered by TwoHostTest (CI time, see the cmake file).
 class TwoHostDrillTest : public TwoHostTest {
  protected:
-  /// Runs `exe args...` in the ground namespace with the ground's DDS configuration and vendor
-  /// until it exits (at most `timeout`): exit status (-1: did not exit) and output.
-  std::pair<int, std::string> run_on_ground(const std::string& name, const std::string& exe,
-                                            std::vector<std::string> args,
-                                            testing::Clock::duration timeout = 60s) {
-    NodeProcess& p = start_ground_tool(name, exe, std::move(args));
-    const int status = p.stop(timeout, 0);  // signal 0: wait for the exit
-    return {status, p.log()};
-  }
-  /// `exe args...` started in the ground namespace (ground DDS configuration and vendor).
-  NodeProcess& start_ground_tool(const std::string& name, const std::string& exe,
-                                 std::vector<std::string> args) {
-    std::vector<std::string> argv{"/usr/bin/env"};
-    argv.insert(argv.end(), ground_env_.begin(), ground_env_.end());
-    argv.push_back(exe);
-    argv.insert(argv.end(), args.begin(), args.end());
-    argv.insert(argv.end(), {"--dds", ground_vendor_, "--domain-id", lease_.id_string()});
-    procs_.push_back(std::make_unique<NodeProcess>(name, NetnsPair::in(net_->b(), argv),
-                                                   dir_ / (name + ".log")));
-    return *procs_.back();
-  }
   std::pair<int, std::string> op(const std::string& command, std::vector<std::string> extra = {}) {
     std::vector<std::string> args{"--command", command, "--operator", "drill"};
     args.insert(args.end(), extra.begin(), extra.end());
@@ -744,13 +736,7 @@ TEST_P(TwoHostDrillTest, TwentyRandomLinkCutsPlannerOnTheGround) {
       << "  - {name: planner, executable: " << DVPF_PLANNER_EXE << ", params: planner.yaml}\n"
       << "  - {name: learner_service, executable: " << DVPF_LEARNER_SERVICE_EXE
       << ", params: learner.yaml}\n";
-  std::vector<std::string> args{DVPF_LAUNCH_EXE,    (dir_ / "drone_drill.yaml").string(),
-                                "--deployment",     (dir_ / "deployment.yaml").string(),
-                                "--host",           "drone",
-                                "--dds-config-dir", (dir_ / "drone").string()};
-  procs_.push_back(
-      std::make_unique<NodeProcess>("drone", NetnsPair::in(net_->a(), args), dir_ / "drone.log"));
-  NodeProcess& drone = *procs_.back();
+  NodeProcess& drone = start_drone("drone_drill.yaml");
   NodeProcess& ground = start_ground_launch(dir_ / "ground_drill.yaml");
   NodeProcess& status = start_drone_topic(
       "drone_status",
@@ -1054,13 +1040,7 @@ TEST_P(TwoHostDrillTest, OperatorCommandsTheDroneFromTheGround) {
       << "\nstop_timeout_s: 10\nnodes:\n"
       << "  - {name: vehicle_link, executable: " << DVPF_VEHICLE_LINK_EXE
       << ", params: vehicle_link_ground.yaml}\n";
-  std::vector<std::string> args{DVPF_LAUNCH_EXE,    (dir_ / "drone_link.yaml").string(),
-                                "--deployment",     (dir_ / "deployment.yaml").string(),
-                                "--host",           "drone",
-                                "--dds-config-dir", (dir_ / "drone").string()};
-  procs_.push_back(
-      std::make_unique<NodeProcess>("drone", NetnsPair::in(net_->a(), args), dir_ / "drone.log"));
-  NodeProcess& drone = *procs_.back();
+  NodeProcess& drone = start_drone("drone_link.yaml");
   // The ground watches the height (rows: stamp, x, z).
   NodeProcess& poses = start_ground_topic(
       "ground_pose", {"echo", "dvpf/vehicle/pose", "--type", "dvpf_msgs::PoseStamped", "--csv",
