@@ -116,14 +116,6 @@ void accumulate_block_build(const float* const* src, const float* const* wsrc, s
 using AccumulateBlock = void (*)(const float* const*, const float* const*, std::size_t, std::size_t,
                                  float (&)[kNumActions][kBlock]);
 
-[[maybe_unused]] bool cpu_has(SweepKernel k) {
-#if defined(__GNUC__) && defined(__x86_64__)
-  if (k == SweepKernel::kAvx512) return __builtin_cpu_supports("avx512f");
-  if (k == SweepKernel::kAvx2) return __builtin_cpu_supports("avx2");
-#endif
-  return k == SweepKernel::kBuild || k == SweepKernel::kScalar || k == SweepKernel::kAuto;
-}
-
 // The variant for a choice; nullptr when this build or this CPU does not have it.
 AccumulateBlock variant(SweepKernel k) {
   switch (k) {
@@ -135,7 +127,7 @@ AccumulateBlock variant(SweepKernel k) {
 #if defined(__AVX512F__)
       return accumulate_block_build;
 #elif defined(DVPF_VI_AVX512_VARIANT)
-      return cpu_has(k) ? accumulate_block_avx512 : nullptr;
+      return __builtin_cpu_supports("avx512f") ? accumulate_block_avx512 : nullptr;
 #else
       return nullptr;
 #endif
@@ -143,7 +135,7 @@ AccumulateBlock variant(SweepKernel k) {
 #if defined(__AVX2__) && !defined(__AVX512F__)
       return accumulate_block_build;  // this build's own variant is the AVX2 one
 #elif defined(DVPF_VI_AVX2_VARIANT)
-      return cpu_has(k) ? accumulate_block_avx2 : nullptr;
+      return __builtin_cpu_supports("avx2") ? accumulate_block_avx2 : nullptr;
 #else
       return nullptr;  // an AVX-512 build has no AVX2-only variant
 #endif
