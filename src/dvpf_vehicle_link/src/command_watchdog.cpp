@@ -149,8 +149,7 @@ CommandVerdict CommandWatchdog::on_command(const Command& command, std::int64_t 
     if (which.z) ++saturated_by_limit_[static_cast<int>(CommandVerdict::kSpeedZLimit)];
     if (which.yaw_rate) ++saturated_by_limit_[static_cast<int>(CommandVerdict::kYawRateLimit)];
   }
-  if (state_ == FailsafeState::kLanding ||
-      (state_ == FailsafeState::kLanded && params_.relaunch == Relaunch::kOperator)) {
+  if (state_ == FailsafeState::kLanding || awaiting_operator()) {
     ++ignored_;
     return verdict;
   }

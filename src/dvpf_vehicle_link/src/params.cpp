@@ -152,7 +152,7 @@ VehicleLinkParams parse_params(std::string_view yaml, const std::string& source,
       r.get(n, "failsafe", "relaunch", &s);
       const std::optional<Relaunch> relaunch = parse_relaunch(s);
       if (!relaunch) r.fail("failsafe.relaunch", "'" + s + "' is not one of operator, command");
-      p.watchdog.relaunch = relaunch.value_or(Relaunch::kOperator);
+      p.watchdog.relaunch = *relaunch;  // fail() does not return
     }
   }
   if (const YAML::Node n = root["geofence"]) {

@@ -120,8 +120,7 @@ OperatorView VehicleLinkNode::operator_view() const {
   v.landed = backend_->status().landed;
   v.have_position = std::isfinite(position_m_[2]);
   v.z_m = v.have_position ? position_m_[2] : 0.0;
-  v.failsafe_landed = watchdog_.state() == FailsafeState::kLanded &&
-                      params_.watchdog.relaunch == Relaunch::kOperator;
+  v.failsafe_landed = watchdog_.awaiting_operator();
   return v;
 }
 
@@ -319,7 +318,7 @@ void VehicleLinkNode::advance(std::int64_t dt_sim_ns) {
   if (changed) {
     last_transitions_ = watchdog_.transitions();
     const FailsafeState s = watchdog_.state();
-    if (s == FailsafeState::kLanded && params_.watchdog.relaunch == Relaunch::kOperator) {
+    if (watchdog_.awaiting_operator()) {
       if (watchdog_changed) {
         io::log_warn(
             "failsafe: landed; the planner's commands are ignored until the operator "

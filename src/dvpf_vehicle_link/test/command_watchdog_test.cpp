@@ -123,6 +123,7 @@ TEST(CommandWatchdogTest, AfterAFailsafeLandingOnlyTheOperatorRelaunchesByDefaul
     CommandWatchdog w(WatchdogParams{});
     EXPECT_EQ(w.params().relaunch, Relaunch::kOperator);
     land(w);
+    EXPECT_TRUE(w.awaiting_operator());
     for (int i = 0; i < 50; ++i) {
       const std::int64_t t = (4100 + 20 * i) * kMs;
       EXPECT_TRUE(is_accepted(w.on_command(kForward, t)));  // valid, but not flown
@@ -134,6 +135,7 @@ TEST(CommandWatchdogTest, AfterAFailsafeLandingOnlyTheOperatorRelaunchesByDefaul
     w.restart();  // the operator took off and resumed
     EXPECT_EQ(w.state(), S::kWaiting);
     EXPECT_FALSE(w.failsafe_active());
+    EXPECT_FALSE(w.awaiting_operator());
     w.on_command(kForward, 6000 * kMs);
     const Setpoint sp = w.update(6000 * kMs, false);
     EXPECT_EQ(w.state(), S::kTracking);
@@ -149,6 +151,7 @@ TEST(CommandWatchdogTest, AfterAFailsafeLandingOnlyTheOperatorRelaunchesByDefaul
     p.relaunch = Relaunch::kCommand;
     CommandWatchdog w(p);
     land(w);
+    EXPECT_FALSE(w.awaiting_operator());
     w.on_command(kForward, 4100 * kMs);
     EXPECT_EQ(w.update(4100 * kMs, true).kind, Kind::kVelocity);
     EXPECT_EQ(w.state(), S::kTracking);

@@ -146,6 +146,10 @@ class CommandWatchdog {
   FailsafeState state() const { return state_; }
   /// True in kHold, kLanding and kLanded.
   bool failsafe_active() const;
+  /// True in kLanded under Relaunch::kOperator: commands are ignored until restart().
+  bool awaiting_operator() const {
+    return state_ == FailsafeState::kLanded && params_.relaunch == Relaunch::kOperator;
+  }
   /// Seconds since the last accepted command at `now_sim_ns` (0 before the first one).
   double command_age_s(std::int64_t now_sim_ns) const;
   /// The current set point (as returned by the last update()).
