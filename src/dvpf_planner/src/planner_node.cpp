@@ -147,15 +147,8 @@ void PlannerNode::on_field(const msg::PolicyField& m, bool from_cache) {
     if (!from_cache) ++stats_.fields_received;
     const FieldCheck c = check_field(p.decoded, params_.field_check, planner_.vehicle_limits());
     if (!c.ok()) {
-      const std::string what = "policy field version " + std::to_string(m.version) +
-                               " refused by the field check '" + c.check + "': " + c.reason;
-      if (from_cache) throw std::runtime_error(what);
-      ++stats_.fields_rejected;
-      ++stats_.fields_check_failed;
-      stats_.last_field_check = c.check + ": " + c.reason;
-      stats_.last_problem = what;
-      io::log_warn(what, "; version ", planner_.field_version(),
-                   planner_.has_policy_field() ? " keeps flying" : " (none) stays");
+      if (from_cache) throw std::runtime_error(check_refusal(m.version, c));
+      record_check_failure_locked(m.version, c);
       return;
     }
     const FieldUpdate u = params_.field_update;
@@ -191,17 +184,26 @@ bool PlannerNode::safe_moment_locked() const {
          (last_vehicle_mode_ && safe_mode_for_update(*last_vehicle_mode_));
 }
 
+std::string PlannerNode::check_refusal(std::uint64_t version, const FieldCheck& c) {
+  return "policy field version " + std::to_string(version) + " refused by the field check '" +
+         c.check + "': " + c.reason;
+}
+
+void PlannerNode::record_check_failure_locked(std::uint64_t version, const FieldCheck& c) {
+  ++stats_.fields_rejected;
+  ++stats_.fields_check_failed;
+  stats_.last_field_check = c.check + ": " + c.reason;
+  stats_.last_problem = check_refusal(version, c);
+  io::log_warn(stats_.last_problem, "; version ", planner_.field_version(),
+               planner_.has_policy_field() ? " keeps flying" : " (none) stays");
+}
+
 bool PlannerNode::install_locked(const PendingField& p, bool from_cache) {
   const msg::PolicyField& m = p.message;
   // Again at install time: a pending field waited, the vehicle's limits may have changed.
   if (const FieldCheck c = check_field(p.decoded, params_.field_check, planner_.vehicle_limits());
       !c.ok()) {
-    ++stats_.fields_rejected;
-    ++stats_.fields_check_failed;
-    stats_.last_field_check = c.check + ": " + c.reason;
-    stats_.last_problem = "policy field version " + std::to_string(m.version) +
-                          " refused by the field check '" + c.check + "': " + c.reason;
-    io::log_warn(stats_.last_problem);
+    record_check_failure_locked(m.version, c);
     return false;
   }
   try {

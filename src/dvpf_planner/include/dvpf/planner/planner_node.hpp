@@ -104,6 +104,10 @@ class PlannerNode {
   // Under mutex_: installs `p` as the flying field; false (counted, logged) when the planner
   // refuses it. The caller saves p.message to the field cache outside the lock.
   bool install_locked(const PendingField& p, bool from_cache);
+  /// "policy field version N refused by the field check 'C': reason".
+  static std::string check_refusal(std::uint64_t version, const FieldCheck& c);
+  /// Counts, keeps and logs a failed check of a field that arrived (the flying one stays).
+  void record_check_failure_locked(std::uint64_t version, const FieldCheck& c);
   bool safe_moment_locked() const;
   void save_cache(const msg::PolicyField& m);
   PlannerParams params_;
