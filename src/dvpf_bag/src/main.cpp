@@ -10,8 +10,6 @@
 #include <utility>
 #include <vector>
 
-#include <unistd.h>
-
 #include "dvpf/bag/bag_reader.hpp"
 #include "dvpf/bag/error.hpp"
 #include "dvpf/bag/export_csv.hpp"
@@ -24,6 +22,7 @@
 #include "dvpf/io/stop_signal.hpp"
 #include "dvpf/node/node_support.hpp"
 #include "dvpf/transport/factory.hpp"
+#include "dvpf/transport/host.hpp"
 #include "dvpf/transport/topics.hpp"
 
 namespace {
@@ -140,8 +139,6 @@ std::unique_ptr<tr::Participant> open_participant(const Params& params,
 // Who recorded a bag (its metadata's custom_data): the tool and its version, the host, when
 // the recording started (system clock, ns) and the command line.
 std::vector<std::pair<std::string, std::string>> recorded_by(std::span<const std::string> args) {
-  char host[256] = {};
-  if (gethostname(host, sizeof(host) - 1) != 0) host[0] = '\0';
   std::string line = "dvpf_bag record";
   for (const std::string& a : args) {
     const bool plain = !a.empty() && a.find_first_of(" \t\"'\\") == std::string::npos;
@@ -149,7 +146,7 @@ std::vector<std::pair<std::string, std::string>> recorded_by(std::span<const std
   }
   const auto now = std::chrono::system_clock::now().time_since_epoch();
   return {{"dvpf.recorded_by", std::string("dvpf_bag ") + DVPF_BAG_VERSION},
-          {"dvpf.host", host},
+          {"dvpf.host", tr::host_name()},
           {"dvpf.record_started_ns",
            std::to_string(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count())},
           {"dvpf.command_line", line}};

@@ -9,8 +9,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include <unistd.h>
-
 #include "dvpf/io/atomic_file.hpp"
 #include "dvpf/io/demonstration_csv.hpp"
 #include "dvpf/io/io_error.hpp"
@@ -23,6 +21,7 @@
 #include "dvpf/msg_codec/conversions.hpp"
 #include "dvpf/msg_codec/policy_field_codec.hpp"
 #include "dvpf/msg_codec/provenance.hpp"
+#include "dvpf/transport/host.hpp"
 #include "dvpf/transport/topics.hpp"
 #include "request_params.hpp"
 
@@ -62,12 +61,6 @@ msg::Provenance load_provenance(const std::filesystem::path& model) {
     io::log_error("learner: provenance not read: ", e.what());
     return {};
   }
-}
-
-std::string host_name() {
-  char host[256] = {};
-  if (gethostname(host, sizeof(host) - 1) != 0) return "unknown";
-  return host;
 }
 
 // The digest of a demonstration: of the CSV file's bytes; of a bag folder, of the steps read
@@ -134,7 +127,7 @@ struct LearnerService::Job {
     msg::Provenance p;
     p.learner_version = DVPF_LEARNER_VERSION;
     p.created_ns = now_ns;
-    p.host = host_name();
+    p.host = transport::host_name();
     p.job = job;
     p.request = request.correlation;
     p.demonstrations = demonstrations;

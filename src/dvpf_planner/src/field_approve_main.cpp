@@ -4,17 +4,15 @@
 // versions after it). Exit 0: carried out; 1: refused (the reason is printed, e.g. another
 // version is pending); 2: usage; 3: no planner answered in time.
 #include <chrono>
-#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <string>
-
-#include <unistd.h>
 
 #include "dvpf/io/args.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/node/node_support.hpp"
 #include "dvpf/transport/factory.hpp"
+#include "dvpf/transport/host.hpp"
 #include "dvpf/transport/service.hpp"
 #include "dvpf/transport/topics.hpp"
 
@@ -26,19 +24,12 @@ namespace {
 
 constexpr int kTimedOut = 3;
 
-std::string default_operator_name() {
-  const char* user = std::getenv("USER");
-  char host[256] = {};
-  if (gethostname(host, sizeof(host) - 1) != 0) host[0] = '\0';
-  return std::string(user ? user : "operator") + "@" + host;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::uint64_t version = 0;
   bool reject = false;
-  std::string operator_name = default_operator_name();
+  std::string operator_name = transport::default_operator_name();
   double timeout_s = 10.0;
   return node::node_main(
       "dvpf_field_approve",

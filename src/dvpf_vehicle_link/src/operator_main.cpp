@@ -3,18 +3,16 @@
 // accepted; 1: refused (the reason is printed); 2: usage; 3: no vehicle link answered in time.
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <map>
 #include <optional>
 #include <string>
 
-#include <unistd.h>
-
 #include "dvpf/io/args.hpp"
 #include "dvpf/io/log.hpp"
 #include "dvpf/node/node_support.hpp"
 #include "dvpf/transport/factory.hpp"
+#include "dvpf/transport/host.hpp"
 #include "dvpf/transport/service.hpp"
 #include "dvpf/transport/topics.hpp"
 
@@ -41,19 +39,12 @@ const char* mode_name(std::uint8_t mode) {
   return mode <= msg::kVehicleModeMax ? names[mode] : "unknown";
 }
 
-std::string default_operator_name() {
-  const char* user = std::getenv("USER");
-  char host[256] = {};
-  if (gethostname(host, sizeof(host) - 1) != 0) host[0] = '\0';
-  return std::string(user ? user : "operator") + "@" + host;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string command;
   double height_m = 1.0;
-  std::string operator_name = default_operator_name();
+  std::string operator_name = transport::default_operator_name();
   double timeout_s = 10.0;
   return node::node_main(
       "dvpf_operator",
