@@ -1,11 +1,20 @@
 #include "dvpf/planner/params.hpp"
 
 #include <regex>
+#include <string>
 
 #include <gtest/gtest.h>
 
+#include "dvpf/testing/expect_throw.hpp"
+
 namespace dvpf::planner {
 namespace {
+
+// The ParamsError of parsing `yaml` as "p.yaml" ("" when it parses).
+std::string message(const std::string& yaml) {
+  return dvpf::testing::error_of<node::ParamsError>(
+      [&] { (void)parse_planner_params(yaml, "p.yaml", "."); });
+}
 
 // Tests that the shipped files parse and `input: auto` follows the mode.
 TEST(PlannerParamsTest, ShippedFilesParse) {
@@ -21,14 +30,6 @@ TEST(PlannerParamsTest, ShippedFilesParse) {
 
 // Tests that bad values name the key.
 TEST(PlannerParamsTest, BadValuesNameTheKey) {
-  const auto message = [](const std::string& yaml) {
-    try {
-      (void)parse_planner_params(yaml, "p.yaml", ".");
-    } catch (const node::ParamsError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   EXPECT_TRUE(std::regex_search(message("mode: fly\n"), std::regex("p.yaml: mode: .*fly")));
   EXPECT_TRUE(std::regex_search(message("expert: {radius: 1}\n"),
                                 std::regex("expert.radius: unknown key")));
@@ -79,14 +80,6 @@ TEST(PlannerParamsTest, FieldUpdateAndChecksParseAndRoundTrip) {
   EXPECT_FALSE(q.field_check.require_provenance);
   EXPECT_EQ(parse_planner_params("field_update: safe_moment\n", "p.yaml", ".").field_update,
             FieldUpdate::kSafeMoment);
-  const auto message = [](const std::string& yaml) {
-    try {
-      (void)parse_planner_params(yaml, "p.yaml", ".");
-    } catch (const node::ParamsError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   EXPECT_TRUE(std::regex_search(message("field_update: later\n"),
                                 std::regex("p.yaml: field_update: .*later")))
       << message("field_update: later\n");
