@@ -10,7 +10,21 @@ nodes:
   - name: learner_service
     executable: dvpf_learner_service
     package: dvpf_learner
+    params: params/ground_learner_service.yaml
     args: [--log-level, info]
     respawn: true        # a crashed training job must not stop the ground station
     respawn_limit: 3
     respawn_delay_s: 1.0
+  # What crosses the link (the drone's topics as the ground receives them, and the ground's
+  # own), a new bag at every start, in bags/ of the directory dvpf_launch runs in.
+  - name: recorder
+    executable: dvpf_bag
+    package: dvpf_bag
+    args: [record, --all, --output, "bags/ground_{host}_{time}", --status-period-s, "60",
+           --log-level, info]
+  # Monitoring: each node's heartbeat (up, LOST after 3 s, back, health) and the vehicle
+  # status, an event line as it happens and the table every 10 s, in the launcher's output.
+  - name: monitor
+    executable: dvpf_topic
+    package: dvpf_topic
+    args: [monitor, --table-period-s, "10", --log-level, info]

@@ -11,7 +11,8 @@ dvpf_find_package(dvpf_io)
 dvpf_find_package(dvpf_node)
 dvpf_find_package(yaml-cpp)
 
-# The sample formatter (header-only): CDR bytes -> YAML/flat text, rates and bandwidth.
+# The sample formatter (header-only): CDR bytes -> YAML/flat text, rates and bandwidth; the
+# system monitor's logic (monitor.hpp).
 dvpf_add_library(dvpf_topic_format INTERFACE EXPORT_NAME format
   PUBLIC dvpf_transport::dvpf_transport yaml-cpp)
 
@@ -25,7 +26,10 @@ if(BUILD_TESTING)
   find_package(dvpf_testing REQUIRED)
   dvpf_add_gtest(dvpf_topic_format_test SOURCES test/format_test.cpp
     LIBS dvpf_topic_format dvpf_testing::dvpf_testing)
+  dvpf_add_gtest(dvpf_topic_monitor_test SOURCES test/monitor_test.cpp
+    LIBS dvpf_topic_format dvpf_testing::dvpf_testing)
   add_test(NAME dvpf_topic_help COMMAND dvpf_topic --help)
+  add_test(NAME dvpf_topic_monitor_help COMMAND dvpf_topic monitor --help)
   add_test(NAME dvpf_topic_echo_help COMMAND dvpf_topic echo --help)
 endif()
 

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -69,6 +70,13 @@ class NetnsPair {
     return run({"ip", "-n", a_.netns, "link", "set", a_.dev, up ? "up" : "down"});
   }
 
+  /// Cuts (or restores) the link on host b's end only: host a's interface stays up, without
+  /// carrier (what a drone sees when the ground station is switched off or out of range; its
+  /// own radio interface keeps its address, so nodes can still start on it).
+  bool set_peer_link(bool up) const {
+    return run({"ip", "-n", b_.netns, "link", "set", b_.dev, up ? "up" : "down"});
+  }
+
   /// `argv` prefixed to run inside host `h`'s namespace.
   static std::vector<std::string> in(const Host& h, std::vector<std::string> argv) {
     std::vector<std::string> out{"/usr/bin/env", "ip", "netns", "exec", h.netns};
@@ -90,6 +98,22 @@ class NetnsPair {
       }
     }
     return -1;
+  }
+
+  /// Power loss of host `h`: SIGKILL to every process in its namespace (`ip netns pids`), no
+  /// cleanup anywhere. Returns how many were killed (their parents reap them).
+  static int kill_all(const Host& h) {
+    int killed = 0;
+    const std::string cmd = "ip netns pids " + h.netns;
+    FILE* p = ::popen(cmd.c_str(), "r");
+    if (p == nullptr) return 0;
+    char line[64];
+    while (std::fgets(line, sizeof line, p) != nullptr) {
+      const long pid = std::strtol(line, nullptr, 10);
+      if (pid > 1 && ::kill(static_cast<pid_t>(pid), SIGKILL) == 0) ++killed;
+    }
+    ::pclose(p);
+    return killed;
   }
 
   /// Runs a command to completion, output discarded; true when it exited 0.

@@ -35,6 +35,7 @@
 
 #include "../common/circle_policy.hpp"
 #include "../common/netns.hpp"
+#include "dvpf/core/path_metrics.hpp"
 #include "dvpf/testing/node_process.hpp"
 #include "dvpf/testing/temp_dir.hpp"
 #include "dvpf/transport/domain_lease.hpp"
@@ -67,6 +68,13 @@ std::vector<PoseRow> pose_rows(const std::string& log) {
     }
   }
   return rows;
+}
+
+/// How often `what` occurs in `text`.
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
 }
 
 /// The drone's vendor and the ground's (mixed: both on the wire across the link).
@@ -247,6 +255,8 @@ class TwoHostTest : public ::testing::TestWithParam<VendorPair> {
 // vehicle link never entered its failsafe.
 TEST_P(TwoHostTest, GroundSeesTheDroneAndACutDoesNotDisturbTheFlight) {
   NodeProcess& drone = start_drone();
+  // The ground station's monitor (launch/ground_station.yaml): heartbeats and status.
+  NodeProcess& monitor = start_ground_topic("ground_monitor", {"monitor", "--table-period-s", "0"});
   NodeProcess& poses = start_ground_topic(
       "ground_pose", {"echo", "dvpf/vehicle/pose", "--type", "dvpf_msgs::PoseStamped", "--csv",
                       "--field", "header.stamp_ns", "x_m", "y_m"});
@@ -277,6 +287,22 @@ TEST_P(TwoHostTest, GroundSeesTheDroneAndACutDoesNotDisturbTheFlight) {
   ASSERT_TRUE(wait_until([&] { return pose_rows(poses.log()).size() > during_cut + 300; }, 60s))
       << "the ground did not receive poses again after the link came back";
   ASSERT_TRUE(drone.alive()) << "the drone's launcher died";
+  // The monitor showed the loss and the recovery of the drone's nodes and of its status.
+  for (const char* node : {"vehicle_link", "planner"}) {
+    EXPECT_TRUE(wait_until(
+        [&] {
+          return monitor.log().find(std::string("node ") + node + " back after") !=
+                 std::string::npos;
+        },
+        30s))
+        << node << ": " << monitor.log();
+    EXPECT_NE(monitor.log().find(std::string("node ") + node + " LOST"), std::string::npos)
+        << monitor.log();
+  }
+  EXPECT_NE(monitor.log().find("vehicle status LOST"), std::string::npos) << monitor.log();
+  EXPECT_NE(monitor.log().find("vehicle status back after"), std::string::npos) << monitor.log();
+  EXPECT_EQ(monitor.stop(10s), 0) << "the monitor did not exit cleanly";
+  EXPECT_NE(monitor.log().find("[monitor] summary"), std::string::npos) << monitor.log();
 
   // Unicast only: no IPv4 multicast packet left either host (the DDS configuration generated
   // from the deployment file disables it; the link would carry it).
@@ -594,6 +620,257 @@ TEST_P(TwoHostTest, SecurityAdmitsTheDeploymentsIdentitiesOnly) {
   EXPECT_EQ(drone.stop(30s), 0);
 }
 
+#if defined(DVPF_LEARNER_SERVICE_EXE) && defined(DVPF_LEARNER_CLIENT_EXE) && \
+    defined(DVPF_BAG_EXE) && defined(DVPF_BELIEF_TRACKER_EXE)
+struct PoseRow3 {
+  std::int64_t stamp_ns = 0;
+  double x = 0.0, y = 0.0, z = 0.0;
+};
+
+// Rows of `dvpf_topic echo --csv --field header.stamp_ns x_m y_m z_m` (header line skipped).
+std::vector<PoseRow3> pose_rows3(const std::string& log) {
+  std::vector<PoseRow3> rows;
+  static const std::regex kRow("^(-?[0-9]+),(-?[0-9.eE+-]+),(-?[0-9.eE+-]+),(-?[0-9.eE+-]+)$");
+  std::istringstream in(log);
+  std::string line;
+  std::smatch m;
+  while (std::getline(in, line)) {
+    if (std::regex_match(line, m, kRow)) {
+      rows.push_back({std::stoll(m[1]), std::stod(m[2]), std::stod(m[3]), std::stod(m[4])});
+    }
+  }
+  return rows;
+}
+
+std::vector<core::State4> states_of(const std::vector<PoseRow3>& rows, std::size_t from,
+                                    std::size_t to) {
+  std::vector<core::State4> s;
+  for (std::size_t i = from; i < std::min(to, rows.size()); ++i) {
+    s.emplace_back(rows[i].x, rows[i].y, rows[i].z, 0.0);
+  }
+  return s;
+}
+
+// Tests the deployment's learning loop across the two hosts (issue 14): the drone flies a
+// demonstration (the circle expert on board) while the ground station records what crosses the
+// link (dvpf_bag: poses and commands); a learner client on the drone asks the ground's learner
+// service to learn the transition model and the reward from that bag, and the link is cut for
+// 5 s while the reward job is in flight (the reply arrives after the link is back); the drone,
+// started again with the planner in dvpf mode and the belief tracker, takes the new model and
+// field (latched) and flies the demonstrated lap again from its beliefs. Then the ground goes
+// off the air and the drone loses power (SIGKILL to every process in its namespace); it
+// restarts with the ground unreachable: the planner flies the field it kept on disk (its field
+// cache), and when the ground is back the tracker receives the learned model again (latched).
+TEST_P(TwoHostTest, GroundLearnsFromTheRecordedFlightAndTheDroneFliesItAlsoAfterAPowerLoss) {
+  const fs::path bag = dir_ / "ground_bag";
+  const fs::path cache = dir_ / "drone_disk" / "field.cache";
+  // The vehicle starts at the circle's centre (the expert flies out and one lap, as in the
+  // one-host closed loop) and holds, without landing, while the ground learns.
+  std::ofstream(dir_ / "vehicle_link_fly.yaml")
+      << "mocap: {dropout_probability: 0.0}\nheartbeat_hz: 5\nrates: {status_hz: 10}\n"
+      << "initial_pose: {x_m: 0.0, y_m: 0.0, z_m: 1.0, yaw_rad: 0.0}\n"
+      << "failsafe: {hold_after_s: 0.5, land_after_s: 600.0}\n";
+  std::ofstream(dir_ / "expert.yaml")
+      << "node_name: expert\nmode: expert\ninput: pose\nheartbeat_hz: 5.0\n"
+      << "expert: {center_m: [0.0, 0.0, 1.0], radius_m: 0.8, speed_mps: 1.0, laps: 1,"
+         " land_at_end: false}\n";
+  std::ofstream(dir_ / "fly_planner.yaml")
+      << "mode: dvpf\ninput: belief\nheartbeat_hz: 5.0\nfield_cache: \"" << cache.string()
+      << "\"\n";
+  std::ofstream(dir_ / "drone_fly.yaml")
+      << "name: drone_fly\ndds: " << vendor_ << "\ndomain_id: " << lease_.id()
+      << "\nstop_timeout_s: 10\nnodes:\n"
+      << "  - {name: vehicle_link, executable: " << DVPF_VEHICLE_LINK_EXE
+      << ", params: vehicle_link_fly.yaml}\n"
+      << "  - {name: belief_tracker, executable: " << DVPF_BELIEF_TRACKER_EXE << "}\n"
+      << "  - {name: planner, executable: " << DVPF_PLANNER_EXE << ", params: fly_planner.yaml}\n";
+  std::ofstream(dir_ / "learner.yaml")
+      << "output_dir: \"" << (dir_ / "learner").string() << "\"\npersist_dir: \""
+      << (dir_ / "learner_persist").string() << "\"\nreward: {epochs: 10}\nevaluate: {seeds: 1}\n";
+  std::ofstream(dir_ / "ground.yaml")
+      << "name: ground_test\ndds: " << ground_vendor_ << "\ndomain_id: " << lease_.id()
+      << "\nstop_timeout_s: 10\nnodes:\n"
+      << "  - {name: learner_service, executable: " << DVPF_LEARNER_SERVICE_EXE
+      << ", params: learner.yaml}\n";
+  if (drone_env_.empty()) drone_env_ = dds_env("drone_tools", {}, {}, "drone");
+  // A process on the drone (its DDS configuration and vendor), outside its launch file.
+  auto drone_tool = [&](const std::string& name, const std::string& exe,
+                        std::vector<std::string> args) -> NodeProcess& {
+    std::vector<std::string> argv{"/usr/bin/env"};
+    argv.insert(argv.end(), drone_env_.begin(), drone_env_.end());
+    argv.push_back(exe);
+    argv.insert(argv.end(), args.begin(), args.end());
+    argv.insert(argv.end(), {"--dds", vendor_, "--domain-id", lease_.id_string()});
+    procs_.push_back(std::make_unique<NodeProcess>(name, NetnsPair::in(net_->a(), argv),
+                                                   dir_ / (name + ".log")));
+    return *procs_.back();
+  };
+
+  // 1. The drone up (the planner waits for a field), the expert's demonstration on board,
+  // recorded on the ground from what crosses the link.
+  NodeProcess& ground = start_ground_launch(dir_ / "ground.yaml");
+  NodeProcess& recorder = start_ground_tool(
+      "recorder", DVPF_BAG_EXE,
+      {"record", "--output", bag.string(), "dvpf/vehicle/pose", "dvpf/vehicle/cmd_vel"});
+  NodeProcess& poses = start_ground_topic(
+      "ground_pose", {"echo", "dvpf/vehicle/pose", "--type", "dvpf_msgs::PoseStamped", "--csv",
+                      "--field", "header.stamp_ns", "x_m", "y_m", "z_m"});
+  NodeProcess* drone = &start_drone("drone_fly.yaml");
+  ASSERT_TRUE(wait_until([&] { return pose_rows3(poses.log()).size() > 50; }, 60s))
+      << "no poses from the drone on the ground host";
+  NodeProcess& expert =
+      drone_tool("expert", DVPF_PLANNER_EXE, {"--params", (dir_ / "expert.yaml").string()});
+  // Out to the circle and a whole lap on it (the angle swept at radius > 0.5 m), then a
+  // second for the recorder to take the last of it.
+  auto lap_angle = [](const std::vector<PoseRow3>& r) {
+    double swept = 0.0;
+    for (std::size_t i = 1; i < r.size(); ++i) {
+      if (std::hypot(r[i].x, r[i].y) < 0.5 || std::hypot(r[i - 1].x, r[i - 1].y) < 0.5) continue;
+      swept += std::remainder(std::atan2(r[i].y, r[i].x) - std::atan2(r[i - 1].y, r[i - 1].x),
+                              2.0 * std::numbers::pi);
+    }
+    return std::abs(swept);
+  };
+  ASSERT_TRUE(
+      wait_until([&] { return lap_angle(pose_rows3(poses.log())) > 2.0 * std::numbers::pi; }, 90s))
+      << "the expert did not fly its lap";
+  const std::size_t demo_end = pose_rows3(poses.log()).size() + 100;
+  ASSERT_TRUE(wait_until([&] { return pose_rows3(poses.log()).size() > demo_end; }, 30s));
+  EXPECT_EQ(expert.stop(30s), 0) << "the expert did not stop cleanly";
+  EXPECT_EQ(recorder.stop(30s), 0) << recorder.log();
+  std::vector<PoseRow3> demo_rows = pose_rows3(poses.log());
+  // The demonstration: from the expert's first motion (the vehicle hovered at the centre).
+  std::size_t demo_from = 0;
+  while (demo_from + 1 < demo_rows.size() &&
+         std::hypot(demo_rows[demo_from].x, demo_rows[demo_from].y) < 0.05) {
+    ++demo_from;
+  }
+  const std::vector<core::State4> demo_path = states_of(demo_rows, demo_from, demo_rows.size());
+
+  // 2. The drone asks the ground to learn from the ground's bag; a 5 s cut while the reward
+  // job runs.
+  NodeProcess& transition = drone_tool("learn_transition", DVPF_LEARNER_CLIENT_EXE,
+                                       {"--kind", "transition", "--demos", bag.string(),
+                                        "--timeout", "240", "--server-timeout", "60"});
+  ASSERT_EQ(transition.stop(300s, 0), 0) << transition.log();
+  NodeProcess& reward = drone_tool(
+      "learn_reward", DVPF_LEARNER_CLIENT_EXE,
+      {"--kind", "reward", "--demos", bag.string(), "--timeout", "400", "--server-timeout", "60"});
+  // The cut begins once the service works on the request (its progress reached the drone).
+  ASSERT_TRUE(wait_until(
+      [&] {
+        static const std::regex kProgress("progress [0-9]+%");
+        return !reward.alive() || std::regex_search(reward.log(), kProgress);
+      },
+      60s))
+      << reward.log();
+  const bool finished_before_cut = !reward.alive();
+  ASSERT_TRUE(net_->set_link(false));
+  const auto cut_start = testing::Clock::now();
+  ASSERT_TRUE(wait_until([&] { return testing::Clock::now() - cut_start >= 5s; }, 10s));
+  const bool replied_in_cut = !reward.alive();
+  ASSERT_TRUE(net_->set_link(true));
+  const auto link_back = testing::Clock::now();
+  const int reward_rc = reward.stop(400s, 0);
+  const double reply_after_s =
+      std::chrono::duration<double>(testing::Clock::now() - link_back).count();
+  ASSERT_EQ(reward_rc, 0) << reward.log();
+  EXPECT_FALSE(finished_before_cut) << "the reward job ended before the cut: nothing in flight";
+  EXPECT_FALSE(replied_in_cut) << "a reply reached the drone across a cut link";
+
+  // 3. The latched model and field reach the drone, which flies them from where it holds.
+  const std::size_t fly_from = pose_rows3(poses.log()).size();
+  ASSERT_TRUE(wait_until(
+      [&] { return drone->log().find("policy field version") != std::string::npos; }, 60s))
+      << "the drone's planner got no policy field";
+  ASSERT_TRUE(wait_until(
+      [&] { return drone->log().find("transition model version") != std::string::npos; }, 60s))
+      << "the drone's belief tracker got no transition model";
+  const std::string fly_log = drone->log();
+  EXPECT_NE(fly_log.find(bag.filename().string()), std::string::npos)
+      << "the field's provenance does not name the ground's bag";
+  // 12 s of the learned flight on the vehicle's clock.
+  std::int64_t flight_start_ns = 0;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const auto r = pose_rows3(poses.log());
+        if (r.size() <= fly_from) return false;
+        if (flight_start_ns == 0) flight_start_ns = r[fly_from].stamp_ns;
+        return r.back().stamp_ns - flight_start_ns >= 12'000'000'000LL;
+      },
+      90s))
+      << "the vehicle's clock did not advance 12 s";
+  const std::vector<PoseRow3> fly_rows = pose_rows3(poses.log());
+  std::size_t fly_to = fly_from;
+  while (fly_to < fly_rows.size() &&
+         fly_rows[fly_to].stamp_ns - flight_start_ns <= 12'000'000'000LL) {
+    ++fly_to;
+  }
+  const std::vector<core::State4> flown = states_of(fly_rows, fly_from, fly_to);
+  const double progress = core::path_progress(flown, demo_path);
+  const double demo_m = core::path_arc_length(demo_path);
+  const double lap_m = 2.0 * std::numbers::pi * 0.8;
+
+  // 4. The ground station goes off the air (its end of the link down: the drone's radio keeps
+  // its address, without carrier) and the drone loses power; it restarts with the ground
+  // unreachable.
+  ASSERT_TRUE(net_->set_peer_link(false));
+  int killed = 0;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const int n = NetnsPair::kill_all(net_->a());
+        killed += n;
+        return n == 0 && !drone->alive();  // until every process of the namespace is gone
+      },
+      10s));
+  ASSERT_FALSE(drone->alive());
+  drone = &start_drone("drone_fly.yaml");
+  NodeProcess& onboard = start_drone_topic(
+      "drone_pose", {"echo", "dvpf/vehicle/pose", "--type", "dvpf_msgs::PoseStamped", "--csv",
+                     "--field", "header.stamp_ns", "x_m", "y_m", "z_m"});
+  ASSERT_TRUE(wait_until(
+      [&] { return drone->log().find("from the field cache") != std::string::npos; }, 60s))
+      << "the restarted planner did not load its field cache";
+  // It flies the cached field on the nominal model (the learned one is on the ground): moving
+  // along the circle, 0.5 m within 10 s of the vehicle's clock.
+  double cached_moved_m = 0.0;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const auto r = pose_rows3(onboard.log());
+        if (r.size() < 50) return false;
+        double d = 0.0;
+        for (std::size_t i = 1; i < r.size(); ++i) {
+          d += std::hypot(r[i].x - r[i - 1].x, r[i].y - r[i - 1].y);
+        }
+        cached_moved_m = d;
+        return d > 0.5 || r.back().stamp_ns - r.front().stamp_ns > 10'000'000'000LL;
+      },
+      60s));
+  EXPECT_GT(cached_moved_m, 0.5) << "the restarted drone did not fly its cached field";
+  const std::size_t models_before = count_of(drone->log(), "transition model version");
+  ASSERT_TRUE(net_->set_peer_link(true));
+  ASSERT_TRUE(wait_until(
+      [&] { return count_of(drone->log(), "transition model version") > models_before; }, 60s))
+      << "the learned model did not reach the restarted drone after the link returned";
+
+  std::cout << "[measured] " << GetParam().name << " learning across the link: demonstration "
+            << demo_rows.size() << " poses on the ground (" << demo_m << " m); reward reply "
+            << reply_after_s << " s after the 5 s cut ended; learned flight (12 s): progress "
+            << 100.0 * progress << " % of the demonstration (" << progress * demo_m << " m of the "
+            << lap_m << " m lap); after the power loss (" << killed << " processes killed): moved "
+            << cached_moved_m << " m on the cached field, the model back after the link returned\n";
+  // The learned field flies along the demonstration, in its direction: at least 1 m of it in
+  // order (a hovering vehicle, or one flying the circle backwards, scores about 0). Not the
+  // whole lap: that is the learned policy's quality (dvpf_closed_loop_test asks 80 % of the
+  // lap on one host), which is not robust yet (issue 11): over 8 runs of this test the field
+  // learned from the same kind of flight either flew 6.5-6.6 m of the 7.1 m demonstration
+  // (91 %; 3 runs) or stalled at one spot after 2.06 m (29 %; 5 runs), on every vendor.
+  EXPECT_GE(progress * demo_m, 1.0);
+  EXPECT_EQ(drone->stop(30s), 0) << "the drone's launcher did not stop cleanly";
+  EXPECT_EQ(ground.stop(30s), 0) << "the ground's launcher did not stop cleanly";
+}
+#endif
+
 INSTANTIATE_TEST_SUITE_P(Vendors, TwoHostTest,
                          ::testing::Values(VendorPair{transport::Vendor::kCycloneDds,
                                                       transport::Vendor::kCycloneDds, "cyclonedds"},
@@ -619,12 +896,6 @@ bool parse_status_row(const std::string& line, DrillStatus* row) {
   if (!std::regex_match(line, m, kRow)) return false;
   *row = {std::stoll(m[1]), std::stoi(m[2]), m[3] == "true", std::stod(m[4])};
   return true;
-}
-
-std::size_t count_of(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
 }
 
 /// N of a "[NODE] ... policy field version N in use" line of a launcher's log (0: another

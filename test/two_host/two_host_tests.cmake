@@ -25,6 +25,12 @@ if(dvpf_learner_FOUND)
   target_compile_definitions(dvpf_two_host_test PRIVATE
     DVPF_LEARNER_SERVICE_EXE="${dvpf_learner_service_EXECUTABLE}"
     DVPF_LEARNER_CLIENT_EXE="${dvpf_learner_client_EXECUTABLE}")
+  # The learning loop across the two hosts: the ground records (dvpf_bag), the drone tracks.
+  if(dvpf_bag_FOUND AND dvpf_estimator_FOUND)
+    target_compile_definitions(dvpf_two_host_test PRIVATE
+      DVPF_BAG_EXE="${dvpf_bag_EXECUTABLE}"
+      DVPF_BELIEF_TRACKER_EXE="${dvpf_belief_tracker_EXECUTABLE}")
+  endif()
 else()
   message(STATUS "two_host: dvpf_learner not found, the 20-cut drill is skipped")
 endif()

@@ -2,6 +2,7 @@
 // ROS 2, on either vendor, in rosbag2's sqlite3 layout (see README.md).
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <set>
 #include <span>
@@ -152,6 +153,24 @@ std::vector<std::pair<std::string, std::string>> recorded_by(std::span<const std
           {"dvpf.command_line", line}};
 }
 
+// `--output` with {time} (UTC start time, YYYY_MM_DD-HH_MM_SS) and {host} replaced.
+std::string expand_output_name(std::string out) {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y_%m_%d-%H_%M_%S", &utc);
+  std::string host = dvpf::transport::host_name();
+  if (host.empty()) host = "host";
+  for (const auto& [key, value] : {std::pair<std::string, std::string>{"{time}", stamp},
+                                   std::pair<std::string, std::string>{"{host}", host}}) {
+    for (auto at = out.find(key); at != std::string::npos; at = out.find(key, at + value.size())) {
+      out.replace(at, key.size(), value);
+    }
+  }
+  return out;
+}
+
 int cmd_record(std::span<const std::string> args) {
   const Split sp = split_args(args, {"--all", "--use-sim-time"});
   Common c;
@@ -165,7 +184,11 @@ int cmd_record(std::span<const std::string> args) {
                   "vendors) into a rosbag2-layout bag folder until Ctrl-C or --duration-s. "
                   "Topics are subscribed as soon as they are discovered, with a QoS every "
                   "writer accepts (latched topics from their transient-local sample).");
-  p.option("--output", "DIR", "bag folder to create (also -o); must not exist or be empty", &out)
+  p.option("--output", "DIR",
+           "bag folder to create (also -o); must not exist or be empty; {time} in it becomes "
+           "the start time (UTC, YYYY_MM_DD-HH_MM_SS, as rosbag2 names bags) and {host} this "
+           "host's name, so a launch file can record a new bag at every start",
+           &out)
       .required();
   p.flag("--all", "record every topic discovered", &ro.all);
   p.option("--exclude", "REGEX", "never record topics matching it", &ro.exclude_regex);
@@ -188,6 +211,7 @@ int cmd_record(std::span<const std::string> args) {
     std::cout << p.help() << "  TOPIC...                  topics to record (DDS names)\n";
     return 0;
   }
+  out = expand_output_name(out);
   ro.topics = sp.positional;
   if (ro.all && !ro.topics.empty())
     throw io::UsageError("record: --all and TOPICs exclude each other");

@@ -650,6 +650,34 @@ TEST_F(PlayTest, CommandLinePlaysSelectedTopicsRemapped) {
   EXPECT_NE(bad.find("exit=2"), std::string::npos) << bad;
 }
 
+// Tests that `record --output` names a new bag by its start time and host ({time}, {host}):
+// what a launch file's recorder needs to record a new bag at every start. Two recordings into
+// the same pattern a second apart make two bags; a pattern without placeholders that exists
+// already is refused (nothing overwritten).
+TEST_F(PlayTest, RecordNamesItsBagByStartTimeAndHost) {
+  const fs::path root = fresh_dir("named");
+  const std::string pattern = (root / "onboard_{host}_{time}").string();
+  for (int i = 0; i < 2; ++i) {
+    const std::string out = run_capture(std::string(DVPF_BAG_EXE) + " record -o '" + pattern +
+                                        "' --all --duration-s 1.1 --domain-id " +
+                                        lease_.id_string() + "; echo exit=$?");
+    EXPECT_NE(out.find("exit=0"), std::string::npos) << out;
+  }
+  const std::regex kName("onboard_.+_[0-9]{4}_[0-9]{2}_[0-9]{2}-[0-9]{2}_[0-9]{2}_[0-9]{2}");
+  std::vector<std::string> bags;
+  for (const auto& e : fs::directory_iterator(root)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(std::regex_match(name, kName)) << name;
+    EXPECT_TRUE(fs::exists(e.path() / "metadata.yaml")) << name;
+    bags.push_back(name);
+  }
+  EXPECT_EQ(bags.size(), 2U) << "two recordings a second apart, two bags";
+  const std::string again =
+      run_capture(std::string(DVPF_BAG_EXE) + " record -o " + (root / bags.front()).string() +
+                  " --all --duration-s 0.2 --domain-id " + lease_.id_string() + "; echo exit=$?");
+  EXPECT_EQ(again.find("exit=0"), std::string::npos) << again;
+}
+
 // ---------------------------------------------------------------- kill -9 drill
 
 class KillDrillTest : public ::testing::Test {

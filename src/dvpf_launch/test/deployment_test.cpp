@@ -205,8 +205,9 @@ TEST(DeploymentTest, RepositoryDeploymentAndRoleLaunchFilesParse) {
     return out;
   };
   using V = std::vector<std::string>;
-  EXPECT_EQ(names("drone.yaml"), (V{"belief_tracker", "perception", "planner", "vehicle_link"}));
-  EXPECT_EQ(names("ground_station.yaml"), (V{"learner_service"}));
+  EXPECT_EQ(names("drone.yaml"),
+            (V{"belief_tracker", "perception", "planner", "recorder", "vehicle_link"}));
+  EXPECT_EQ(names("ground_station.yaml"), (V{"learner_service", "monitor", "recorder"}));
   EXPECT_EQ(names("drone_planner_on_ground.yaml"),
             (V{"belief_tracker", "perception", "vehicle_link"}));
   EXPECT_EQ(names("ground_station_with_planner.yaml"), (V{"learner_service", "planner"}));

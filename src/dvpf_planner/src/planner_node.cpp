@@ -231,6 +231,10 @@ bool PlannerNode::install_locked(const PendingField& p, bool from_cache) {
 void PlannerNode::save_cache(const msg::PolicyField& m) {
   if (params_.field_cache.empty()) return;
   try {
+    // A fresh drone's state folder may not exist yet.
+    if (params_.field_cache.has_parent_path()) {
+      std::filesystem::create_directories(params_.field_cache.parent_path());
+    }
     save_field_cache(params_.field_cache, m);
   } catch (const std::exception& e) {
     std::lock_guard lock(mutex_);

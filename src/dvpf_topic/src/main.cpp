@@ -24,6 +24,7 @@
 #include "dvpf/msg/cdr.hpp"
 #include "dvpf/node/node_support.hpp"
 #include "dvpf/topic/format.hpp"
+#include "dvpf/topic/monitor.hpp"
 #include "dvpf/transport/factory.hpp"
 #include "dvpf/transport/raw.hpp"
 #include "dvpf/transport/topics.hpp"
@@ -659,6 +660,64 @@ int cmd_pub(std::span<const std::string> args) {
   return failed == 0 ? 0 : 1;
 }
 
+// ---------------------------------------------------------------- monitor
+
+int cmd_monitor(std::span<const std::string> args) {
+  Common c;
+  double lost_after_s = 3.0, table_period_s = 5.0, duration_s = 0.0;
+  io::ArgParser p("dvpf_topic monitor",
+                  "Watches the system: every node's heartbeat (dvpf/heartbeat: up, LOST after "
+                  "--lost-after-s without one, back; health and detail) and the vehicle status "
+                  "(mode, failsafe). Prints one line per event as it happens and the table of "
+                  "all nodes every --table-period-s, until Ctrl-C or --duration-s; a summary at "
+                  "the end.");
+  add_common(p, c);
+  p.option("--lost-after-s", "S", "a node is LOST after S s without a heartbeat (default 3)",
+           &lost_after_s);
+  p.option("--table-period-s", "S", "print the table every S s (0: only at the end; default 5)",
+           &table_period_s);
+  p.option("--duration-s", "S", "stop after S seconds (0: until Ctrl-C)", &duration_s);
+  if (!p.parse(args)) {
+    std::cout << p.help();
+    return 0;
+  }
+  if (!(table_period_s >= 0.0)) throw io::UsageError("monitor: --table-period-s must be >= 0");
+  if (!(duration_s >= 0.0)) throw io::UsageError("monitor: --duration-s must be >= 0");
+  dvpf::topic::SystemMonitor mon(lost_after_s);
+  Session s = open_session(c, args);
+  auto beats = s.participant->create_subscriber<msg::Heartbeat>(dvpf::topics::kHeartbeat,
+                                                                dvpf::topics::heartbeat_qos());
+  auto statuses = s.participant->create_subscriber<msg::VehicleStatus>(dvpf::topics::kVehicleStatus,
+                                                                       dvpf::topics::status_qos());
+  const auto start = Clock::now();
+  auto next_table = start + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(table_period_s));
+  auto print = [](const std::vector<std::string>& events) {
+    for (const std::string& e : events) std::cout << "[monitor] " << e << "\n";
+    if (!events.empty()) std::cout << std::flush;
+  };
+  while (!io::stop_requested()) {
+    const auto now = Clock::now();
+    if (duration_s > 0.0 && now - start >= std::chrono::duration<double>(duration_s)) break;
+    // Waits on the heartbeats (the busier topic), at most 50 ms, then drains both.
+    if (auto hb = beats->wait_take(std::chrono::milliseconds(50))) {
+      print(mon.on_heartbeat(*hb, Clock::now()));
+    }
+    while (auto hb = beats->take()) print(mon.on_heartbeat(*hb, Clock::now()));
+    while (auto st = statuses->take()) print(mon.on_status(*st, Clock::now()));
+    print(mon.tick(Clock::now()));
+    if (table_period_s > 0.0 && now >= next_table) {
+      std::cout << mon.table(now) << std::flush;
+      next_table += std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(table_period_s));
+    }
+  }
+  std::cout << "[monitor] summary after "
+            << std::chrono::duration<double>(Clock::now() - start).count() << " s\n"
+            << mon.table(Clock::now()) << std::flush;
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -669,6 +728,8 @@ int main(int argc, char** argv) {
       {"bw", "bandwidth, message sizes and jitter", [](auto a) { return rate_command(a, true); }},
       {"info", "type, QoS per publisher and subscriber, matches", cmd_info},
       {"pub", "publish a message (YAML) once or at a rate", cmd_pub},
+      {"monitor", "every node's heartbeat (up, LOST, back, health) and the vehicle status",
+       cmd_monitor},
   };
   return io::run_subcommands("dvpf_topic",
                              "Topic introspection on the DVPF DDS domain (either vendor).",
