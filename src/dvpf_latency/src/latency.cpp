@@ -24,12 +24,21 @@ LatencySummary summarize_latencies(std::vector<double> v) {
 
 void LatencyMatcher::on_pose(std::int64_t stamp_ns, std::int64_t received_ns) {
   if (received_.contains(stamp_ns)) return;
-  received_[stamp_ns] = received_ns;
+  received_[stamp_ns] = Times{received_ns, -1, false};
   order_.push_back(stamp_ns);
   while (order_.size() > capacity_) {
     received_.erase(order_.front());
     order_.pop_front();
   }
+}
+
+bool LatencyMatcher::on_belief(std::int64_t stamp_ns, std::int64_t received_ns) {
+  const auto it = received_.find(stamp_ns);
+  if (it == received_.end()) return false;
+  if (it->second.belief_ns >= 0) return true;  // one belief per stamp counts
+  it->second.belief_ns = received_ns;
+  pose_to_belief_us_.push_back(static_cast<double>(received_ns - it->second.pose_ns) * 1e-3);
+  return true;
 }
 
 bool LatencyMatcher::on_command(std::int64_t stamp_ns, std::int64_t received_ns) {
@@ -38,12 +47,15 @@ bool LatencyMatcher::on_command(std::int64_t stamp_ns, std::int64_t received_ns)
     ++unmatched_;
     return false;
   }
-  if (it->second < 0) {
+  if (it->second.commanded) {
     ++duplicates_;
     return false;
   }
-  latencies_us_.push_back(static_cast<double>(received_ns - it->second) * 1e-3);
-  it->second = -1;
+  latencies_us_.push_back(static_cast<double>(received_ns - it->second.pose_ns) * 1e-3);
+  if (it->second.belief_ns >= 0) {
+    belief_to_command_us_.push_back(static_cast<double>(received_ns - it->second.belief_ns) * 1e-3);
+  }
+  it->second.commanded = true;
   return true;
 }
 

@@ -5,10 +5,15 @@
 // belief), so latency = (command received) - (that pose received), both on this process's
 // steady clock. This is the path vehicle link -> belief tracker -> planner -> command topic,
 // minus the pose's own hop to this probe (one loopback hop, about the ddsperf one-way time).
+// It also subscribes the belief (stamped with the pose it corrected with) and splits the path
+// into its hops: pose -> belief (the tracker's filter step and its DDS hop) and belief ->
+// command (the planner's compute and its hop); with the planner on poses there are no beliefs
+// and only the end-to-end row is printed.
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <mutex>
+#include <thread>
 
 #include "dvpf/core/duration.hpp"
 #include "dvpf/io/log.hpp"
@@ -45,7 +50,7 @@ int main(int argc, char** argv) {
         lat::LatencyMatcher matcher;
         const std::int64_t start_ns = steady_ns();
         const std::int64_t warm = dvpf::core::to_nanos(warmup_s);
-        std::uint64_t poses = 0;
+        std::uint64_t poses = 0, beliefs = 0;
         {
           dvpf::transport::SubscriberOptions<dvpf::msg::PoseStamped> po;
           po.on_message = [&](const dvpf::msg::PoseStamped& m) {
@@ -53,6 +58,13 @@ int main(int argc, char** argv) {
             std::lock_guard lock(mutex);
             ++poses;
             if (now - start_ns >= warm) matcher.on_pose(m.header.stamp_ns, now);
+          };
+          dvpf::transport::SubscriberOptions<dvpf::msg::SparseBelief> bo;
+          bo.on_message = [&](const dvpf::msg::SparseBelief& m) {
+            const std::int64_t now = steady_ns();
+            std::lock_guard lock(mutex);
+            ++beliefs;
+            matcher.on_belief(m.header.stamp_ns, now);
           };
           dvpf::transport::SubscriberOptions<dvpf::msg::VelocityCommand> co;
           co.on_message = [&](const dvpf::msg::VelocityCommand& m) {
@@ -62,6 +74,8 @@ int main(int argc, char** argv) {
           };
           auto pose_sub = participant->create_subscriber<dvpf::msg::PoseStamped>(
               dvpf::topics::kPose, dvpf::topics::pose_qos(), po);
+          auto belief_sub = participant->create_subscriber<dvpf::msg::SparseBelief>(
+              dvpf::topics::kBelief, dvpf::topics::pose_qos(), bo);
           auto cmd_sub = participant->create_subscriber<dvpf::msg::VelocityCommand>(
               dvpf::topics::kVelocityCommand, dvpf::topics::command_qos(), co);
           const auto end = std::chrono::steady_clock::now() + dvpf::core::to_duration(duration_s);
@@ -73,10 +87,24 @@ int main(int argc, char** argv) {
         const lat::LatencySummary s = lat::summarize_latencies(matcher.latencies_us());
         std::printf(
             "pose->command latency (%s, domain %d): samples %zu, median %.1f us, p90 %.1f us, "
-            "p99 %.1f us, min %.1f us, max %.1f us; poses %llu, unmatched commands %llu\n",
+            "p99 %.1f us, min %.1f us, max %.1f us; poses %llu, beliefs %llu, unmatched "
+            "commands %llu\n",
             participant->vendor().c_str(), participant->domain_id(), s.samples, s.median_us,
             s.p90_us, s.p99_us, s.min_us, s.max_us, static_cast<unsigned long long>(poses),
+            static_cast<unsigned long long>(beliefs),
             static_cast<unsigned long long>(matcher.unmatched()));
+        // The budget per hop (each includes one DDS hop; the probe's own hops cancel). Worded
+        // apart from the summary line above ("n", "p50"), which scripts parse.
+        const auto row = [](const char* hop, const lat::LatencySummary& h) {
+          std::printf("  hop %-36s n %zu, p50 %.1f, p90 %.1f, p99 %.1f, max %.1f (us)\n", hop,
+                      h.samples, h.median_us, h.p90_us, h.p99_us, h.max_us);
+        };
+        if (!matcher.pose_to_belief_us().empty()) {
+          row("pose -> belief (tracker + DDS):",
+              lat::summarize_latencies(matcher.pose_to_belief_us()));
+          row("belief -> command (planner + DDS):",
+              lat::summarize_latencies(matcher.belief_to_command_us()));
+        }
         return s.samples > 0 ? 0 : 3;
       },
       [&](dvpf::io::ArgParser& parser) {

@@ -20,6 +20,26 @@ TEST(LatencyTest, MatchesCommandsToPoses) {
   EXPECT_EQ(m.unmatched(), 1U);
 }
 
+// Tests the split into hops: pose -> belief once per stamp, belief -> command only for commands
+// whose belief came first; the hops add up to the end-to-end figure.
+TEST(LatencyTest, SplitsThePathIntoTrackerAndPlannerHops) {
+  LatencyMatcher m(8);
+  m.on_pose(100, 1'000);
+  m.on_pose(200, 2'000);
+  EXPECT_TRUE(m.on_belief(100, 31'000));
+  EXPECT_TRUE(m.on_belief(100, 35'000));  // a second belief of the same pose: not counted
+  EXPECT_FALSE(m.on_belief(999, 36'000));
+  EXPECT_TRUE(m.on_command(100, 81'000));
+  EXPECT_TRUE(m.on_command(200, 12'000));  // no belief seen (pose mode): end to end only
+  ASSERT_EQ(m.pose_to_belief_us().size(), 1U);
+  ASSERT_EQ(m.belief_to_command_us().size(), 1U);
+  ASSERT_EQ(m.latencies_us().size(), 2U);
+  EXPECT_DOUBLE_EQ(m.pose_to_belief_us()[0], 30.0);
+  EXPECT_DOUBLE_EQ(m.belief_to_command_us()[0], 50.0);
+  EXPECT_DOUBLE_EQ(m.latencies_us()[0], m.pose_to_belief_us()[0] + m.belief_to_command_us()[0]);
+  EXPECT_DOUBLE_EQ(m.latencies_us()[1], 10.0);
+}
+
 // Tests nearest-rank percentiles.
 TEST(LatencyTest, SummarizesWithNearestRank) {
   std::vector<double> v;
