@@ -67,13 +67,26 @@ SampleSet make_transition_samples(const Lattice& lattice, const ActionBasis& bas
   return set;
 }
 
-TransitionLoss::TransitionLoss(const Lattice& lattice, double moment_weight)
+TransitionLoss::TransitionLoss(const Lattice& lattice, double moment_weight,
+                               double likelihood_weight, double likelihood_floor)
     : lattice_(lattice),
       moment_weight_(moment_weight),
+      likelihood_weight_(likelihood_weight),
+      likelihood_floor_(likelihood_floor),
       scratch_(lattice.size(), 0.0),
+      dlik_(lattice.size(), 0.0),
       flags_(lattice.size(), 0) {
   if (!(moment_weight >= 0.0) || !std::isfinite(moment_weight)) {
-    throw std::invalid_argument("TransitionLoss: moment_weight must be finite and >= 0");
+    throw std::invalid_argument("TransitionLoss: moment_weight must be finite and >= 0 (got " +
+                                std::to_string(moment_weight) + ")");
+  }
+  if (!(likelihood_weight >= 0.0) || !std::isfinite(likelihood_weight)) {
+    throw std::invalid_argument("TransitionLoss: likelihood_weight must be finite and >= 0 (got " +
+                                std::to_string(likelihood_weight) + ")");
+  }
+  if (!(likelihood_floor > 0.0) || !std::isfinite(likelihood_floor)) {
+    throw std::invalid_argument("TransitionLoss: likelihood_floor must be finite and > 0 (got " +
+                                std::to_string(likelihood_floor) + ")");
   }
   touched_.reserve(4096);
 }
@@ -98,6 +111,18 @@ double TransitionLoss::evaluate(const TransitionModel& model, const TransitionSa
   const Kernel k = sample.speed < 1.0 ? speed_scaled_kernel(model.blend(sample.beta), sample.speed)
                                       : model.blend(sample.beta);
   predict_sparse_into(lattice_, k, sample.from, scratch_, flags_, touched_);
+  double loss = 0.0;
+  // Cross-entropy -w sum_s g(s) log(b'(s) + floor) (scratch holds b' here; 0 where untouched)
+  // and its derivative with respect to b'(s), kept in dlik_ for the gradient below.
+  if (likelihood_weight_ > 0.0) {
+    for (std::size_t i = 0; i < sample.to.size(); ++i) {
+      const std::uint32_t t = sample.to.index[i];
+      const double g = sample.to.prob[i];
+      const double bp = flags_[t] ? scratch_[t] : 0.0;
+      loss -= likelihood_weight_ * g * std::log(bp + likelihood_floor_);
+      dlik_[t] = -likelihood_weight_ * g / (bp + likelihood_floor_);
+    }
+  }
   // scratch := residual b' - g on the union of both supports.
   for (std::size_t i = 0; i < sample.to.size(); ++i) {
     const std::uint32_t t = sample.to.index[i];
@@ -107,7 +132,6 @@ double TransitionLoss::evaluate(const TransitionModel& model, const TransitionSa
       touched_.push_back(t);
     }
   }
-  double loss = 0.0;
   for (std::uint32_t t : touched_) loss += scratch_[t] * scratch_[t];
   // First moment: predicted displacement sum_i b_i sum_k K(k) folded_offset(i, k).
   Eigen::Vector4d moment_residual = Eigen::Vector4d::Zero();
@@ -124,7 +148,8 @@ double TransitionLoss::evaluate(const TransitionModel& model, const TransitionSa
     loss += moment_weight_ * moment_residual.squaredNorm();
   }
   if (dkernel != nullptr) {
-    // dL/dK(k) = sum_i b(i) [2 r(target(i, k)) + 2 w (m - d) . folded_offset(i, k)];
+    // dL/dK(k) = sum_i b(i) [2 r(n) + dlik(n) + 2 w (m - d) . folded_offset(i, k)], n the
+    // target of tap k from i (the fold);
     // dL/dT_j(k) = sigma beta_j dL/dK(k) (K = sigma sum_j beta_j T_j + (1 - sigma) identity).
     Kernel dk{};
     const Eigen::Vector4d m2 = 2.0 * moment_weight_ * moment_residual;
@@ -133,7 +158,8 @@ double TransitionLoss::evaluate(const TransitionModel& model, const TransitionSa
       const double p = sample.from.prob[i];
       for (int tap = 0; tap < kKernelTaps; ++tap) {
         const auto o = tap_offset(tap);
-        double g = 2.0 * scratch_[lattice_.neighbour(c, o[0], o[1], o[2], o[3])];
+        const std::size_t n = lattice_.neighbour(c, o[0], o[1], o[2], o[3]);
+        double g = 2.0 * scratch_[n] + dlik_[n];
         if (moment_weight_ > 0.0) g += m2.dot(folded_offset(lattice_, c, o));
         dk[static_cast<std::size_t>(tap)] += p * g;
       }
@@ -149,6 +175,9 @@ double TransitionLoss::evaluate(const TransitionModel& model, const TransitionSa
     flags_[t] = 0;
   }
   touched_.clear();
+  if (likelihood_weight_ > 0.0) {
+    for (std::size_t i = 0; i < sample.to.size(); ++i) dlik_[sample.to.index[i]] = 0.0;
+  }
   return loss;
 }
 
@@ -165,7 +194,7 @@ TransitionModel train_transition_model(
   std::mt19937_64 rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
   std::vector<std::size_t> order(samples.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  TransitionLoss loss_fn(lattice, options.moment_weight);
+  TransitionLoss loss_fn(lattice, options.moment_weight, options.likelihood_weight);
   std::array<Kernel, kNumActions> dkernel{};
   std::array<Kernel, kNumActions> dlogit{};
   std::array<Kernel, kNumActions> m1{};

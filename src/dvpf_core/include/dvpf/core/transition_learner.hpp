@@ -60,6 +60,7 @@ SampleSet make_transition_samples(const Lattice& lattice, const ActionBasis& bas
 /// The BP-RCNN training loss and its gradient with respect to every kernel tap:
 ///
 ///   L = sum_s (b'(s) - g(s))^2  +  moment_weight * |E_b'[s] - E_b[s] - d|^2
+///       - likelihood_weight * sum_s g(s) log(b'(s) + likelihood_floor)
 ///
 /// with b' = (sum_j beta_j T_j) * b the prediction, g the ground-truth belief and d the
 /// observed displacement in cells. The first term is the paper's squared belief loss. On its
@@ -67,10 +68,16 @@ SampleSet make_transition_samples(const Lattice& lattice, const ActionBasis& bas
 /// by 0.4 cell are not a kernel-shifted copy of the original's), and learns steps that are
 /// far too short, worst on the slowest axis. The second term matches the first moment of the
 /// prediction to the observed motion (memberships are mean preserving, so it is unbiased);
-/// moment_weight = 0 gives the paper's loss.
+/// moment_weight = 0 gives the paper's loss. The third is the cross-entropy of the next
+/// state's memberships under the predicted belief (the log-likelihood score_transition_model
+/// reports, with a smooth floor instead of its max(b', floor) so the gradient never vanishes):
+/// it trains the spread of the kernels, which the first two terms do not ask for.
 class TransitionLoss {
  public:
-  explicit TransitionLoss(const Lattice& lattice, double moment_weight = 0.0);
+  /// Throws std::invalid_argument when a weight is negative or not finite, or the floor is not
+  /// finite and > 0.
+  explicit TransitionLoss(const Lattice& lattice, double moment_weight = 0.0,
+                          double likelihood_weight = 0.0, double likelihood_floor = 1e-4);
   /// Returns L; when dkernel is not null, ADDS dL/dT_j(k) into it.
   double evaluate(const TransitionModel& model, const TransitionSample& sample,
                   std::array<Kernel, kNumActions>* dkernel);
@@ -78,7 +85,10 @@ class TransitionLoss {
  private:
   Lattice lattice_;
   double moment_weight_;
+  double likelihood_weight_;
+  double likelihood_floor_;
   std::vector<double> scratch_;
+  std::vector<double> dlik_;  ///< dL_likelihood/db'(s) on the support of g, zero elsewhere
   std::vector<std::uint8_t> flags_;
   std::vector<std::uint32_t> touched_;
 };
@@ -95,6 +105,8 @@ struct TransitionTrainOptions {
   double init_stddev = 0.1;  ///< random initial logits ~ N(0, init_stddev^2)
   /// Weight of the first-moment term of TransitionLoss (0: the paper's squared loss only).
   double moment_weight = 5.0;
+  /// Weight of the cross-entropy (next-state log-likelihood) term of TransitionLoss (0: none).
+  double likelihood_weight = 0.0;
   /// Learn a speed-scaled model (speed_scaled_kernel): the samples must carry their speed
   /// fraction (make_transition_samples(..., true)); the learner job does this. Not the paper.
   bool speed_scaled = false;
