@@ -113,6 +113,17 @@ Kernel TransitionPredictor::kernel(const Lattice& lattice, const ActionBasis& ba
   return fractional_shift_kernel(cells);
 }
 
+bool StepRule::steady(const Demonstration& d, std::size_t t) const {
+  const Velocity4& a = d.action.at(t);
+  if (!scored(a)) return false;
+  const auto back = static_cast<std::size_t>(std::ceil(steady_s / d.dt_s - 1e-9));
+  if (t < back) return false;
+  for (std::size_t i = t - back; i < t; ++i) {
+    if ((d.action[i] - a).cwiseAbs().maxCoeff() > steady_tolerance) return false;
+  }
+  return true;
+}
+
 void TransitionMetricsOptions::validate() const {
   const auto fail = [](const char* field, double v, const char* need) {
     std::ostringstream err;
@@ -125,6 +136,12 @@ void TransitionMetricsOptions::validate() const {
   }
   if (!(steps.moving_speed_mps >= 0.0) || !std::isfinite(steps.moving_speed_mps)) {
     fail("steps.moving_speed_mps", steps.moving_speed_mps, "finite and >= 0");
+  }
+  if (!(steps.steady_s >= 0.0) || !std::isfinite(steps.steady_s)) {
+    fail("steps.steady_s", steps.steady_s, "finite and >= 0");
+  }
+  if (!(steps.steady_tolerance >= 0.0) || !std::isfinite(steps.steady_tolerance)) {
+    fail("steps.steady_tolerance", steps.steady_tolerance, "finite and >= 0");
   }
   if (!(table1_min_speed_mps >= 0.0)) {
     fail("table1_min_speed_mps", table1_min_speed_mps, ">= 0");
@@ -146,6 +163,7 @@ TransitionScore score_transition_model(const Lattice& lattice, const ActionBasis
   TransitionScore score;
   Table1Accumulator all, moving;
   double sq_err = 0.0, sq_speed = 0.0, log_lik = 0.0, track = 0.0;
+  double sq_err_steady = 0.0, log_lik_steady = 0.0;
   std::vector<double> scratch(lattice.size(), 0.0);
   std::vector<std::uint8_t> flags(lattice.size(), 0);
   std::vector<std::uint32_t> touched;
@@ -179,6 +197,11 @@ TransitionScore score_transition_model(const Lattice& lattice, const ActionBasis
           ll += to.prob[i] * (p > options.likelihood_floor ? std::log(p) : log_floor);
         }
         log_lik += ll;
+        if (options.steps.steady(d, t)) {
+          sq_err_steady += (q - v).squaredNorm();
+          log_lik_steady += ll;
+          ++score.steady_samples;
+        }
         for (std::uint32_t c : touched) {
           scratch[c] = 0.0;
           flags[c] = 0;
@@ -208,6 +231,13 @@ TransitionScore score_transition_model(const Lattice& lattice, const ActionBasis
     score.log_likelihood = log_lik / n;
   } else {
     score.velocity_rmse_mps = score.velocity_rmse_relative = score.log_likelihood = nan;
+  }
+  if (score.steady_samples > 0) {
+    const double n = static_cast<double>(score.steady_samples);
+    score.velocity_rmse_steady_mps = std::sqrt(sq_err_steady / n);
+    score.log_likelihood_steady = log_lik_steady / n;
+  } else {
+    score.velocity_rmse_steady_mps = score.log_likelihood_steady = nan;
   }
   score.tracking_error_m =
       score.tracking_steps > 0 ? track / static_cast<double>(score.tracking_steps) : nan;

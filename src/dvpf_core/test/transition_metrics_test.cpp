@@ -218,5 +218,41 @@ TEST_F(TransitionMetricsTest, MovingStepsAndOptionErrors) {
   EXPECT_TRUE(std::regex_search(message(o), std::regex("likelihood_floor"))) << message(o);
 }
 
+// Tests the steady steps: on a flight whose vehicle follows each command change through a
+// first-order lag (0.2 s), the nominal model's RMSE over every step carries the transient
+// while over the steady steps (command unchanged for steady_s = 1 s, i.e. > 5 time constants)
+// it is near zero; the steady count is what the command history gives.
+TEST_F(TransitionMetricsTest, SteadyStepsExcludeTheResponseTransient) {
+  Demonstration d;
+  d.name = "lagged";
+  d.dt_s = kDt;
+  State4 s(0.2, 0.45, 0.25, 0.0);
+  d.state.push_back(s);
+  Velocity4 v = Velocity4::Zero();
+  constexpr int kSegment = 30;  // 3 s per command, +x and -x in turn at 0.2 m/s
+  constexpr double kTau = 0.2;
+  for (int t = 0; t < 4 * kSegment; ++t) {
+    Velocity4 cmd = Velocity4::Zero();
+    cmd[0] = (t / kSegment) % 2 == 0 ? 0.2 : -0.2;
+    d.action.push_back(cmd);
+    v += (cmd - v) * (1.0 - std::exp(-kDt / kTau));
+    s += v * kDt;
+    d.state.push_back(s);
+  }
+  const TransitionScore n =
+      score_transition_model(lattice_, basis_, TransitionPredictor::nominal(), {&d, 1}, options_);
+  // Steady: the last 20 of each segment's 30 steps (10 steps of 0.1 s with the same command
+  // before them).
+  EXPECT_EQ(n.steady_samples, 4u * 20u);
+  EXPECT_EQ(n.samples, 4u * kSegment);
+  EXPECT_GT(n.velocity_rmse_mps, 0.05);
+  EXPECT_LT(n.velocity_rmse_steady_mps, 0.01);
+  EXPECT_GT(n.log_likelihood_steady, n.log_likelihood);
+  TransitionMetricsOptions o = options_;
+  o.steps.steady_s = -1.0;
+  EXPECT_THROW(score_transition_model(lattice_, basis_, TransitionPredictor::nominal(), {&d, 1}, o),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace dvpf::core

@@ -33,15 +33,27 @@ Kernel fractional_shift_kernel(const Eigen::Vector4d& offset_cells);
 /// vehicle resting on the floor tells nothing about the model. A step is "moving" when its
 /// action's translational speed is at least moving_speed_mps (for `table1_moving`: hovers,
 /// position-hold transits with a near-zero command, take-off spin-up are not moving).
+///
+/// A scored step is "steady" when its action has not changed (every component within
+/// steady_tolerance, m/s or rad/s) over the steady_s before it: the vehicle's response to a
+/// command change (its velocity loop, ~0.33 s in dvpf_sim) has settled, so what is left
+/// between the command and the motion is what a per-action kernel can represent. The
+/// transient after a change depends on the command's history, which no per-action model (nor
+/// the linear map) sees; scores over steady steps separate that floor from the model's error.
 struct StepRule {
   double min_speed_mps = 0.05;
   double min_yaw_rate_radps = 0.05;
   double moving_speed_mps = 0.2;
+  double steady_s = 1.0;
+  double steady_tolerance = 0.02;
 
   bool scored(const Velocity4& action) const {
     return action.head<3>().norm() >= min_speed_mps || std::abs(action[3]) >= min_yaw_rate_radps;
   }
   bool moving(const Velocity4& action) const { return action.head<3>().norm() >= moving_speed_mps; }
+  /// Step t of `d` is scored and its action equals (within steady_tolerance) every action of
+  /// the steady_s before it (so no step earlier than steady_s into the demonstration).
+  bool steady(const Demonstration& d, std::size_t t) const;
 };
 
 /// The strongest simple baseline: an affine map from the action to the executed velocity,
@@ -132,6 +144,10 @@ struct TransitionScore {
   double tracking_error_m = 0.0;
   std::size_t samples = 0;         ///< scored steps (RMSE, log-likelihood)
   std::size_t tracking_steps = 0;  ///< withheld observations
+  /// velocity_rmse_mps and log_likelihood over the steady steps only (StepRule::steady).
+  double velocity_rmse_steady_mps = 0.0;
+  double log_likelihood_steady = 0.0;
+  std::size_t steady_samples = 0;
 };
 
 /// Scores one predictor. Deterministic. O(steps * support * 81). Throws std::invalid_argument
