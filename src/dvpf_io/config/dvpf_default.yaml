@@ -31,6 +31,9 @@ training:
   # Weight of the first-moment term of the loss (core::TransitionLoss): matches the predicted
   # mean displacement to the observed one. 0 is the paper's squared belief loss alone.
   moment_weight: 5
+  # Weight of the cross-entropy term (core::TransitionLoss): the next state's memberships under
+  # the predicted belief, the log-likelihood the metrics report. 0 leaves it out.
+  likelihood_weight: 0
   # Speed-scaled kernels (core::speed_scaled_kernel): T_j is the response to a command of one
   # cell per step, a slower command moves that fraction of it. false is the paper's model,
   # whose expected motion does not depend on the commanded speed.

@@ -124,10 +124,10 @@ class Parser {
     }
     if (const YAML::Node tr = root["training"]) {
       const std::string p = "training";
-      expect_map(
-          tr, p,
-          {"optimizer", "epochs", "batch_size", "learning_rate", "lr_decay", "seed", "init_stddev",
-           "moment_weight", "speed_scaled", "min_speed_mps", "min_yaw_rate_radps"});
+      expect_map(tr, p,
+                 {"optimizer", "epochs", "batch_size", "learning_rate", "lr_decay", "seed",
+                  "init_stddev", "moment_weight", "likelihood_weight", "speed_scaled",
+                  "min_speed_mps", "min_yaw_rate_radps"});
       core::TransitionTrainOptions& o = c.training;
       if (tr["optimizer"]) {
         std::string s;
@@ -147,9 +147,13 @@ class Parser {
       read(tr, p, "seed", o.seed);
       read(tr, p, "init_stddev", o.init_stddev);
       read(tr, p, "moment_weight", o.moment_weight);
+      read(tr, p, "likelihood_weight", o.likelihood_weight);
       read(tr, p, "speed_scaled", o.speed_scaled);
       if (!(o.moment_weight >= 0.0))
         fail(tr["moment_weight"], p + ".moment_weight", "must be >= 0");
+      if (!(o.likelihood_weight >= 0.0) || !std::isfinite(o.likelihood_weight)) {
+        fail(tr["likelihood_weight"], p + ".likelihood_weight", "must be finite and >= 0");
+      }
       read(tr, p, "min_speed_mps", c.min_speed_mps);
       read(tr, p, "min_yaw_rate_radps", c.min_yaw_rate_radps);
       if (!(c.min_speed_mps >= 0.0))
@@ -232,6 +236,7 @@ std::string to_yaml(const DvpfConfig& c) {
       << "  seed: " << o.seed << "\n"
       << "  init_stddev: " << o.init_stddev << "\n"
       << "  moment_weight: " << o.moment_weight << "\n"
+      << "  likelihood_weight: " << o.likelihood_weight << "\n"
       << "  speed_scaled: " << (o.speed_scaled ? "true" : "false") << "\n"
       << "  min_speed_mps: " << c.min_speed_mps << "\n"
       << "  min_yaw_rate_radps: " << c.min_yaw_rate_radps << "\n";

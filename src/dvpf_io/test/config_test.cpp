@@ -89,6 +89,8 @@ TEST(ConfigTest, RejectsBadDocumentsNamingTheKey) {
       {"training:\n  epochs: -1\n", R"(\(training\.epochs\): must be >= 0)"},
       {"training:\n  seed: -3\n", R"(\(training\.seed\): expected a nonnegative integer)"},
       {"training:\n  min_speed_mps: -0.1\n", R"(\(training\.min_speed_mps\): must be >= 0)"},
+      {"training:\n  likelihood_weight: -1\n",
+       R"(\(training\.likelihood_weight\): must be finite and >= 0)"},
       {"training:\n  optimizer: rmsprop\n", R"(\(training\.optimizer\): expected adam or sgd)"},
       {"training:\n  lr_decay: 1.5\n", R"(\(training\.lr_decay\): must be in \(0, 1\])"},
       {"training:\n  epochs: [1]\n", R"(\(training\.epochs\): expected a scalar)"},
