@@ -149,10 +149,12 @@ std::string format_table1(const core::Table1& t) {
 
 std::string format_comparison(const core::TransitionComparison& c, const std::string& title) {
   std::ostringstream out;
-  char buf[256];
+  char buf[512];
   out << "Learned model beside the baselines on the " << title << " (" << c.learned.samples
-      << " scored steps, " << c.learned.table1_moving.samples << " moving)\n";
-  out << "model     cos all  cos moving  rmse m/s  rmse rel  loglik    track m\n";
+      << " scored steps, " << c.learned.table1_moving.samples << " moving, "
+      << c.learned.steady_samples << " steady)\n";
+  out << "model     cos all  cos moving  rmse m/s  rmse rel  loglik    track m   "
+         "rmse steady  loglik steady\n";
   const auto cell = [](double v, const char* fmt, char* b, std::size_t n) {
     if (std::isfinite(v)) {
       std::snprintf(b, n, fmt, v);
@@ -163,15 +165,17 @@ std::string format_comparison(const core::TransitionComparison& c, const std::st
   const std::pair<const char*, const core::TransitionScore*> rows[] = {
       {"learned", &c.learned}, {"nominal", &c.nominal}, {"linear", &c.linear}};
   for (const auto& [name, s] : rows) {
-    char a[32], b[32], r[32], rr[32], l[32], tr[32];
+    char a[32], b[32], r[32], rr[32], l[32], tr[32], rs[32], ls[32];
     cell(s->table1.samples ? s->table1.all : kNaN, "%.4f", a, sizeof(a));
     cell(s->table1_moving.samples ? s->table1_moving.all : kNaN, "%.4f", b, sizeof(b));
     cell(s->velocity_rmse_mps, "%.4f", r, sizeof(r));
     cell(s->velocity_rmse_relative, "%.4f", rr, sizeof(rr));
     cell(s->log_likelihood, "%.4f", l, sizeof(l));
     cell(s->tracking_error_m, "%.4f", tr, sizeof(tr));
-    std::snprintf(buf, sizeof(buf), "%-9s %7s  %10s  %8s  %8s  %8s  %8s\n", name, a, b, r, rr, l,
-                  tr);
+    cell(s->velocity_rmse_steady_mps, "%.4f", rs, sizeof(rs));
+    cell(s->log_likelihood_steady, "%.4f", ls, sizeof(ls));
+    std::snprintf(buf, sizeof(buf), "%-9s %7s  %10s  %8s  %8s  %8s  %8s  %11s  %13s\n", name, a, b,
+                  r, rr, l, tr, rs, ls);
     out << buf;
   }
   return out.str();
@@ -196,6 +200,8 @@ io::Json score_json(const core::TransitionScore& s) {
           {"velocity_rmse_relative", s.velocity_rmse_relative},
           {"log_likelihood", s.log_likelihood},
           {"tracking_error_m", s.tracking_error_m},
+          {"velocity_rmse_steady_mps", s.velocity_rmse_steady_mps},
+          {"log_likelihood_steady", s.log_likelihood_steady},
           {"table1", table1_json(s.table1)},
           {"table1_moving", table1_json(s.table1_moving)}};
 }
@@ -206,6 +212,7 @@ io::Json comparison_json(const core::TransitionComparison& c) {
           {"linear", score_json(c.linear)},
           {"samples", c.learned.samples},
           {"moving_samples", c.learned.table1_moving.samples},
+          {"steady_samples", c.learned.steady_samples},
           {"tracking_steps", c.learned.tracking_steps}};
 }
 
@@ -237,6 +244,9 @@ void write_metrics_json(std::ostream& out, const TransitionJobResult& r,
                   {"yaw_bins", config.lattice.yaw_bins}};
   if (r.train) j["table1_moving"] = table1_json(r.train->learned.table1_moving);
   j["moving_speed_mps"] = metrics_options(config).steps.moving_speed_mps;
+  j["steady_s"] = metrics_options(config).steps.steady_s;
+  j["likelihood_weight"] = config.training.likelihood_weight;
+  j["moment_weight"] = config.training.moment_weight;
   j["commanded_actions"] = r.commanded_actions;
   j["warnings"] = io::Json::array();
   if (!r.commanded_actions) {
