@@ -4,10 +4,15 @@
 // next state with a higher likelihood; under each learnable error alone it beats the nominal
 // RMSE clearly; under zero-mean noise and without disturbance it matches the nominal RMSE; a
 // model trained on swapped actions fails; learning from the whole flight scores the manoeuvre
-// as well as learning from the manoeuvre. Not met, so not asserted (issue 10 note): half the
-// RMSE under each error alone (the vehicle's response transients, which no per-action kernel
-// can learn, leave about 0.2 m/s for every model), and a better likelihood under zero-mean
-// noise or a single error (the kernels the belief loss learns are broader than the shift).
+// as well as learning from the manoeuvre. Over steady steps (command unchanged for 1 s) the
+// learned RMSE is at most half the nominal one under all errors and under asymmetric drag.
+// With the cross-entropy term (likelihood_weight 0.5) the likelihood beats the nominal one
+// under every learnable error. Not met, so not asserted (README, issue 10): half the RMSE
+// over all steps under each error alone (the response transient after a command change); half
+// over steady steps under a push (a speed-scaled kernel scales every motion with the command,
+// so a drift independent of it cannot be represented; the linear map has a bias and does it)
+// or a gain error (0.52x); a better likelihood than nominal under zero-mean noise or without
+// disturbance (a tie within 0.01 nats).
 #include <algorithm>
 #include <iostream>
 #include <sstream>
@@ -71,8 +76,14 @@ class TransitionTargetsTest : public ::testing::Test {
     c.training.speed_scaled = true;
     return c;
   }
-  static Outcome run(const std::string& condition) {
-    const io::DvpfConfig c = config();
+  // The cross-entropy term beside the moment term (weight 0.5 with moment weight 5, chosen on
+  // dataset seed 1's whole flights, reported on seed 2 and on these flights: README, issue 10).
+  static io::DvpfConfig likelihood_config() {
+    io::DvpfConfig c = config();
+    c.training.likelihood_weight = 0.5;
+    return c;
+  }
+  static Outcome run(const std::string& condition, const io::DvpfConfig& c = config()) {
     return learn_and_evaluate(flights(condition, {1, 2}, c), flights(condition, {101}, c), c);
   }
   static void print(const std::string& condition, const Outcome& o) {
@@ -167,6 +178,53 @@ TEST_F(TransitionTargetsTest, WholeFlightDoesNotSpoilTheManoeuvre) {
   EXPECT_LE(w.eval.learned.velocity_rmse_mps, 1.05 * m.eval.learned.velocity_rmse_mps);
   // Every step (take-off, transits) is harder than the manoeuvre: table1 < table1_moving.
   EXPECT_LT(w.eval.learned.table1.all, w.eval.learned.table1_moving.all);
+}
+
+// Tests that over steady steps (the command unchanged for 1 s, so the vehicle's response
+// transient has settled) the learned model at most halves the nominal RMSE under the errors a
+// speed-scaled kernel can represent (a gain per direction: all errors at once, asymmetric
+// drag) while over every step it does not: the transient after a command change, which no
+// per-action model sees, is the floor there. The steady nominal RMSE is the error itself.
+TEST_F(TransitionTargetsTest, SteadyStepsHalveTheNominalError) {
+  for (const char* condition : {"learnable", "drag_asymmetry"}) {
+    const Outcome o = run(condition);
+    print(condition, o);
+    EXPECT_GT(o.eval.learned.steady_samples, 100u) << condition;
+    EXPECT_LT(o.eval.learned.steady_samples, o.eval.learned.samples / 2) << condition;
+    EXPECT_LE(o.eval.learned.velocity_rmse_steady_mps,
+              0.5 * o.eval.nominal.velocity_rmse_steady_mps)
+        << condition;
+  }
+  // Without disturbance the nominal model is nearly exact on steady steps: what is left over
+  // every step is the transient.
+  const Outcome clean = run("clean");
+  EXPECT_LT(clean.eval.nominal.velocity_rmse_steady_mps,
+            0.3 * clean.eval.nominal.velocity_rmse_mps);
+}
+
+// Tests that with the cross-entropy term the learned model predicts the next state with a
+// clearly higher likelihood than the nominal model under each learnable error and all of them
+// at once, and still beats the nominal RMSE there (measured on these flights: 0.49x all
+// errors, 0.80x push, 0.68x gain, 0.71x drag); under zero-mean noise and without disturbance
+// it matches the nominal likelihood (within 0.01 nats; it does not beat it: measured -0.005
+// and -0.001) and RMSE (within 10 %).
+TEST_F(TransitionTargetsTest, LikelihoodTermBeatsTheNominalLikelihood) {
+  const io::DvpfConfig c = likelihood_config();
+  for (const char* condition : {"learnable", "push", "gain", "drag_asymmetry"}) {
+    const Outcome o = run(condition, c);
+    print(std::string(condition) + " (likelihood term)", o);
+    EXPECT_GT(o.eval.learned.log_likelihood, o.eval.nominal.log_likelihood + 0.02) << condition;
+    const double bound = std::string(condition) == "learnable" ? 0.55 : 0.85;
+    EXPECT_LE(o.eval.learned.velocity_rmse_mps, bound * o.eval.nominal.velocity_rmse_mps)
+        << condition;
+  }
+  for (const char* condition : {"noise", "clean"}) {
+    const Outcome o = run(condition, c);
+    print(std::string(condition) + " (likelihood term)", o);
+    EXPECT_GT(o.eval.learned.log_likelihood, o.eval.nominal.log_likelihood - 0.01) << condition;
+    EXPECT_LE(o.eval.learned.velocity_rmse_mps, 1.1 * o.eval.nominal.velocity_rmse_mps)
+        << condition;
+  }
 }
 
 }  // namespace
