@@ -43,6 +43,21 @@ if(BUILD_TESTING)
   # Two hosts (network namespaces) with a deployment file: two_host/.
   find_package(dvpf_launch QUIET)
   include(two_host/two_host_tests.cmake)
+  # The shipped role files (launch/drone.yaml, ground_station.yaml) on one host: they start,
+  # record, monitor and stop cleanly (test/launch/role_files_test.sh).
+  if(dvpf_launch_FOUND AND dvpf_bag_FOUND AND dvpf_topic_FOUND AND dvpf_planner_FOUND
+     AND dvpf_estimator_FOUND AND dvpf_learner_FOUND AND dvpf_vehicle_link_FOUND)
+    set(_role_path "")
+    foreach(_exe dvpf_launch dvpf_domain_lease)
+      get_filename_component(_d ${${_exe}_EXECUTABLE} DIRECTORY)
+      string(APPEND _role_path "${_d}:")
+    endforeach()
+    add_test(NAME dvpf_role_files_test
+      COMMAND /usr/bin/env "PATH=${_role_path}/usr/bin:/bin" dvpf_domain_lease --
+              /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/role_files_test.sh
+              ${CMAKE_CURRENT_SOURCE_DIR}/../launch)
+    set_tests_properties(dvpf_role_files_test PROPERTIES TIMEOUT 180)
+  endif()
   # The docker runtime stage's promise, on this install (docker/Dockerfile): every installed
   # ELF file resolves its libraries with an empty environment, every library it links comes
   # from a package in docker/runtime-packages.txt, every executable answers --help.
