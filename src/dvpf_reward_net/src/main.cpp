@@ -36,6 +36,16 @@ struct Params {
   int vanilla_epochs = 20;
 };
 
+void set_gradient(const std::string& what, const std::string& v, NetTrainOptions& o) {
+  if (v == "held-fixed") {
+    o.gradient = NetTrainOptions::Gradient::kValueHeldFixed;
+  } else if (v == "fixed-point") {
+    o.gradient = NetTrainOptions::Gradient::kFixedPoint;
+  } else {
+    throw io::UsageError(what + ": '" + v + "': must be held-fixed or fixed-point");
+  }
+}
+
 void load_params(const std::string& path, Params& p) {
   const io::YamlReader r(path, &io::throw_as<io::UsageError>);
   const YAML::Node root = r.load(io::read_file(path));
@@ -44,7 +54,20 @@ void load_params(const std::string& path, Params& p) {
   if (const auto t = root["train"]) {
     r.check_keys(t, "train",
                  {"epochs", "learning_rate", "hidden", "temperature", "chunk_steps",
-                  "sweeps_per_trajectory", "gamma", "seed", "reward_bound"});
+                  "sweeps_per_trajectory", "gamma", "seed", "reward_bound", "gradient",
+                  "forward_sweeps", "adjoint_sweeps", "soft_temperature"});
+    if (t["gradient"])
+      set_gradient("train.gradient",
+                   r.value<std::string>(t["gradient"], "train.gradient", "a string"), p.train);
+    if (t["forward_sweeps"])
+      p.train.forward_sweeps =
+          r.value<int>(t["forward_sweeps"], "train.forward_sweeps", "an integer");
+    if (t["adjoint_sweeps"])
+      p.train.adjoint_sweeps =
+          r.value<int>(t["adjoint_sweeps"], "train.adjoint_sweeps", "an integer");
+    if (t["soft_temperature"])
+      p.train.vi.soft_temperature =
+          r.value<double>(t["soft_temperature"], "train.soft_temperature", "a number");
     if (t["reward_bound"])
       p.train.net.reward_bound =
           r.value<double>(t["reward_bound"], "train.reward_bound", "a number");
@@ -161,6 +184,7 @@ int run_train(std::span<const std::string> args) {
   std::vector<std::string> world_files, demo_files;
   std::string seeds_text = "1000:30", out_path, params_path;
   int epochs = -1;
+  std::string gradient;
   io::ArgParser p("dvpf_reward_net reward-net",
                   "Trains the fully convolutional reward network (paper Table 3) by QMDP-RCNN\n"
                   "inverse RL over many worlds (Algorithm 1, delayed feedback per trajectory).\n"
@@ -172,6 +196,11 @@ int run_train(std::span<const std::string> args) {
   p.option("--out", "NET", "network file to write (torch archive)", &out_path).required();
   p.option("--params", "YAML", "parameters (see config/reward_net.yaml)", &params_path);
   p.option("--epochs", "N", "epochs (overrides the params)", &epochs);
+  p.option("--gradient", "KIND",
+           "held-fixed (the paper's: per trajectory, V held fixed) or fixed-point (the exact "
+           "gradient through value iteration's fixed point, one update per world; overrides "
+           "the params)",
+           &gradient);
   io::add_log_level_option(p);
   if (!p.parse(args)) {
     std::cout << p.help();
@@ -183,6 +212,7 @@ int run_train(std::span<const std::string> args) {
   Params params;
   if (!params_path.empty()) load_params(params_path, params);
   if (epochs >= 0) params.train.epochs = epochs;
+  if (!gradient.empty()) set_gradient("--gradient", gradient, params.train);
   torch::set_num_threads(2);
   const auto& task = params.task;
   const auto worlds = load_or_make_worlds(task, world_files, demo_files,

@@ -1,10 +1,13 @@
 #include "dvpf/reward_net/net_trainer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <numeric>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 #include "dvpf/core/qmdp_policy.hpp"
 #include "dvpf/core/reward_learner.hpp"
@@ -56,6 +59,69 @@ double trajectory_loss(std::span<const float> q, std::size_t cells,
   return loss;
 }
 
+double fixed_point_gradient(core::ValueIteration& vi,
+                            std::span<const std::vector<NetSample>> chunks, double temperature,
+                            std::span<float> lambda, int adjoint_sweeps, std::span<double> grad4) {
+  const std::size_t n = vi.lattice().size();
+  constexpr auto kA = static_cast<std::size_t>(core::kNumActions);
+  if (grad4.size() != kA * n || lambda.size() != n) {
+    throw std::invalid_argument("fixed_point_gradient: grad4 has " + std::to_string(grad4.size()) +
+                                " entries (want " + std::to_string(kA * n) + "), lambda " +
+                                std::to_string(lambda.size()) + " (want " + std::to_string(n) +
+                                ")");
+  }
+  if (adjoint_sweeps < 1) {
+    throw std::invalid_argument("fixed_point_gradient: adjoint_sweeps " +
+                                std::to_string(adjoint_sweeps) + " < 1");
+  }
+  // g = dL/dQ with V fixed, for the mean loss over every sample.
+  std::fill(grad4.begin(), grad4.end(), 0.0);
+  const std::span<const float> q = vi.q();
+  double loss = 0.0;
+  std::size_t samples = 0;
+  for (const auto& chunk : chunks) {
+    loss += trajectory_loss(q, n, chunk, temperature, grad4);
+    samples += chunk.size();
+  }
+  if (samples == 0) return 0.0;
+  const double inv = 1.0 / static_cast<double>(samples);
+  for (auto& g : grad4) g *= inv;
+  // pi(a | s) = dV(s) / dQ(s, a) of the backup (the tabular learner's rule).
+  std::vector<float> pi(kA * n);
+  const double tau = vi.options().soft_temperature;
+  for (std::size_t s = 0; s < n; ++s) {
+    float m = q[s];
+    std::size_t best = 0;
+    for (std::size_t a = 1; a < kA; ++a) {
+      if (q[a * n + s] > m) {
+        m = q[a * n + s];
+        best = a;
+      }
+    }
+    if (tau > 0.0) {
+      std::array<double, core::kNumActions> e{};
+      double sum = 0.0;
+      for (std::size_t a = 0; a < kA; ++a) {
+        e[a] = std::exp(static_cast<double>(q[a * n + s] - m) / tau);
+        sum += e[a];
+      }
+      for (std::size_t a = 0; a < kA; ++a) pi[a * n + s] = static_cast<float>(e[a] / sum);
+    } else {
+      for (std::size_t a = 0; a < kA; ++a) pi[a * n + s] = a == best ? 1.0F : 0.0F;
+    }
+  }
+  // lambda = gamma sum_a T_a^T (g_a + pi_a lambda), iterated from the caller's lambda.
+  std::vector<float> w(kA * n);
+  for (int it = 0; it < adjoint_sweeps; ++it) {
+    for (std::size_t k = 0; k < kA * n; ++k)
+      w[k] = static_cast<float>(grad4[k] + static_cast<double>(pi[k] * lambda[k % n]));
+    vi.adjoint(w, lambda);
+  }
+  for (std::size_t k = 0; k < kA * n; ++k)
+    grad4[k] += static_cast<double>(pi[k]) * static_cast<double>(lambda[k % n]);
+  return loss * inv;
+}
+
 void solve_with_network(RewardNet& net, const FeatureGrid& features, core::ValueIteration& vi,
                         int max_sweeps) {
   torch::NoGradGuard no_grad;
@@ -74,10 +140,11 @@ RewardNetTrainer::RewardNetTrainer(const core::Lattice& lattice, const core::Tra
       vi_(lattice, model, options.vi),
       shuffle_state_(options.seed) {
   if (options_.epochs < 0 || !(options_.learning_rate > 0.0) || !(options_.temperature > 0.0) ||
-      options_.sweeps_per_trajectory < 1) {
+      options_.sweeps_per_trajectory < 1 || options_.forward_sweeps < 1 ||
+      options_.adjoint_sweeps < 1) {
     throw std::invalid_argument(
-        "NetTrainOptions: epochs >= 0, learning_rate > 0, temperature > 0 and "
-        "sweeps_per_trajectory >= 1 are required");
+        "NetTrainOptions: epochs >= 0, learning_rate > 0, temperature > 0, "
+        "sweeps_per_trajectory >= 1, forward_sweeps >= 1 and adjoint_sweeps >= 1 are required");
   }
   torch::manual_seed(options_.seed);
   net_ = RewardNet(options_.net);
@@ -90,13 +157,54 @@ RewardNetTrainer::RewardNetTrainer(const core::Lattice& lattice, const core::Tra
       throw std::invalid_argument("RewardNetTrainer: a world's features are not on the lattice");
     }
     values_.emplace_back(lattice.size(), 0.0F);
+    if (options_.gradient == NetTrainOptions::Gradient::kFixedPoint)
+      lambdas_.emplace_back(lattice.size(), 0.0F);
     inputs_.push_back(features_tensor(w.features));
   }
 }
 
 RewardNetTrainer::~RewardNetTrainer() = default;
 
+NetEpochReport RewardNetTrainer::train_epoch_fixed_point() {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::size_t> order(worlds_.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::mt19937_64 rng(shuffle_state_);
+  std::shuffle(order.begin(), order.end(), rng);
+  shuffle_state_ = rng();
+
+  std::vector<double> grad4(core::kNumActions * lattice_.size());
+  NetEpochReport report;
+  report.epoch = ++epoch_;
+  double loss_sum = 0.0;
+  net_->train();
+  for (const std::size_t w : order) {
+    const auto& chunks = worlds_[w].chunks;
+    std::size_t samples = 0;
+    for (const auto& c : chunks) samples += c.size();
+    if (samples == 0) continue;
+    optimizer_->zero_grad();
+    const auto r3 = net_->forward(inputs_[w]);
+    vi_.set_value(values_[w]);
+    broadcast_reward(r3, lattice_, vi_.reward());
+    vi_.solve(options_.forward_sweeps);
+    const double loss = fixed_point_gradient(vi_, chunks, options_.temperature, lambdas_[w],
+                                             options_.adjoint_sweeps, grad4);
+    r3.backward(reduce_reward_gradient(grad4, lattice_));
+    optimizer_->step();
+    const auto v = vi_.value();
+    std::copy(v.begin(), v.end(), values_[w].begin());
+    loss_sum += loss * static_cast<double>(samples);
+    report.steps += samples;
+    ++report.trajectories;
+  }
+  report.mean_loss = report.steps > 0 ? loss_sum / static_cast<double>(report.steps) : 0.0;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
 NetEpochReport RewardNetTrainer::train_epoch() {
+  if (options_.gradient == NetTrainOptions::Gradient::kFixedPoint) return train_epoch_fixed_point();
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::pair<std::size_t, std::size_t>> order;
   for (std::size_t w = 0; w < worlds_.size(); ++w) {

@@ -1,6 +1,7 @@
 // Algorithm 1 with the reward network: per world VI with R from the network, the QMDP softmax
-// over the belief along each demonstration, cross entropy against beta, and dL/dR (V held
-// fixed, the tabular learner's gradient) fed into the network's backward pass.
+// over the belief along each demonstration, cross entropy against beta, and dL/dR fed into the
+// network's backward pass: either with V held fixed (the paper's gradient) or the exact
+// gradient through value iteration's fixed point (the tabular learner's kFixedPoint).
 #pragma once
 
 #include <cstdint>
@@ -32,6 +33,18 @@ struct TrainWorld {
 };
 
 struct NetTrainOptions {
+  /// How dL/dR reaches the network.
+  /// kValueHeldFixed: the paper's Algorithm 1 (per trajectory, see chunk_steps).
+  /// kFixedPoint: per world, one update from the exact gradient of the world's mean loss at the
+  /// fixed point of value iteration (core::RewardTrainOptions::Gradient::kFixedPoint):
+  /// forward_sweeps VI sweeps from the world's V with R from the network, g = dL/dQ over the
+  /// world's samples, adjoint_sweeps iterations of lambda = gamma sum_a T_a^T (g_a + pi_a lambda)
+  /// from the world's lambda (both warm-started across epochs), dL/dR = g + pi lambda, summed
+  /// over yaw into the backward pass (fixed_point_gradient). Worlds shuffled per epoch.
+  enum class Gradient { kValueHeldFixed, kFixedPoint };
+  Gradient gradient = Gradient::kValueHeldFixed;
+  int forward_sweeps = 20;  ///< kFixedPoint: VI sweeps per update (>= 1; stops at vi.tolerance)
+  int adjoint_sweeps = 20;  ///< kFixedPoint: adjoint iterations per update (>= 1)
   int epochs = 10;
   double learning_rate = 1e-2;  ///< Adam
   double weight_decay = 0.0;
@@ -69,6 +82,19 @@ double trajectory_loss(std::span<const float> q, std::size_t cells,
                        std::span<const NetSample> samples, double temperature,
                        std::span<double> grad4);
 
+/// The mean of L_t over every sample of `chunks` under vi's current Q, and its gradient with
+/// respect to R at the fixed point of value iteration (treating vi's V as the fixed point, exact
+/// once it has converged), action-major 8 * N, into grad4 (overwritten):
+///   dL/dR(s, a) = g(s, a) + pi(a | s) lambda(s),  g = dL/dQ at fixed V (trajectory_loss / n),
+///   lambda = gamma sum_a T_a^T (g_a + pi_a lambda)   (core::ValueIteration::adjoint),
+/// pi(a | s) = dV(s)/dQ(s, a): the softmax of the soft backup (vi.options().soft_temperature)
+/// or the argmax of the hard one. `lambda` (one lattice array) is iterated adjoint_sweeps times
+/// from its value on entry (warm start) and left there. Throws std::invalid_argument on a size
+/// mismatch or adjoint_sweeps < 1.
+double fixed_point_gradient(core::ValueIteration& vi,
+                            std::span<const std::vector<NetSample>> chunks, double temperature,
+                            std::span<float> lambda, int adjoint_sweeps, std::span<double> grad4);
+
 /// Trains the network over many worlds (Algorithm 1). Deterministic for a seed (torch's
 /// global generator is seeded in the constructor; LibTorch on 2 threads).
 class RewardNetTrainer {
@@ -77,7 +103,8 @@ class RewardNetTrainer {
                    const NetTrainOptions& options, std::vector<TrainWorld> worlds);
   ~RewardNetTrainer();
 
-  /// One epoch: every trajectory of every world, in a seeded shuffled order.
+  /// One epoch: every trajectory of every world (kValueHeldFixed) or one update per world
+  /// (kFixedPoint; trajectories counts the worlds), in a seeded shuffled order.
   NetEpochReport train_epoch();
   std::vector<NetEpochReport> train(const std::function<void(const NetEpochReport&)>& progress,
                                     const std::function<bool()>& stop = {});
@@ -92,7 +119,9 @@ class RewardNetTrainer {
   core::Lattice lattice_;
   NetTrainOptions options_;
   std::vector<TrainWorld> worlds_;
-  std::vector<std::vector<float>> values_;  // per world V
+  std::vector<std::vector<float>> values_;   // per world V
+  std::vector<std::vector<float>> lambdas_;  // per world adjoint (kFixedPoint)
+  NetEpochReport train_epoch_fixed_point();
   std::vector<torch::Tensor> inputs_;
   RewardNet net_;
   std::unique_ptr<torch::optim::Adam> optimizer_;
