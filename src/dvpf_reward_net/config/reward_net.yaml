@@ -1,7 +1,11 @@
 # dvpf_reward_net parameters (--params). Every key is optional; these are the defaults.
 # Command-line flags override them.
 train:
-  epochs: 10
+  gradient: fixed-point      # or held-fixed (the paper's Algorithm 1)
+  forward_sweeps: 100        # fixed-point: VI sweeps per update (stops at the tolerance)
+  adjoint_sweeps: 100        # fixed-point: adjoint iterations per update
+  soft_temperature: 0.0      # > 0: soft backup (training and evaluate-goal)
+  epochs: 40
   learning_rate: 0.01
   hidden: 8
   reward_bound: 5.0

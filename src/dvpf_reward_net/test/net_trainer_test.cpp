@@ -321,7 +321,7 @@ void learns_goal_directed_reward(NetTrainOptions::Gradient gradient, int epochs)
   ASSERT_EQ(static_cast<int>(reports.size()), o.epochs);
   EXPECT_LT(reports.back().mean_loss, reports.front().mean_loss);
 
-  core::ValueIteration vi(lattice, model);
+  core::ValueIteration vi(lattice, model, o.vi);
   int steps_net = 0, steps_const = 0;
   double right_net = 0.0, right_const = 0.0;
   for (std::uint64_t s = 900; s < 906; ++s) {

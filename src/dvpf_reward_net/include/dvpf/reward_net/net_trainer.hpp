@@ -42,10 +42,15 @@ struct NetTrainOptions {
   /// from the world's lambda (both warm-started across epochs), dL/dR = g + pi lambda, summed
   /// over yaw into the backward pass (fixed_point_gradient). Worlds shuffled per epoch.
   enum class Gradient { kValueHeldFixed, kFixedPoint };
-  Gradient gradient = Gradient::kValueHeldFixed;
-  int forward_sweeps = 20;  ///< kFixedPoint: VI sweeps per update (>= 1; stops at vi.tolerance)
-  int adjoint_sweeps = 20;  ///< kFixedPoint: adjoint iterations per update (>= 1)
-  int epochs = 10;
+  /// The default: on the Table 3 task the held-fixed gradient leaves a value sink metres from
+  /// the goal (src/dvpf_reward_net/README.md).
+  Gradient gradient = Gradient::kFixedPoint;
+  /// kFixedPoint: VI sweeps per update (>= 1; solve() stops at vi.tolerance). The gradient is
+  /// exact at the fixed point only: with 20 sweeps the synthetic-world test's training
+  /// diverged after 58 epochs, with 100 it does not.
+  int forward_sweeps = 100;
+  int adjoint_sweeps = 100;  ///< kFixedPoint: adjoint iterations per update (>= 1)
+  int epochs = 40;
   double learning_rate = 1e-2;  ///< Adam
   double weight_decay = 0.0;
   double temperature = 1.0;
