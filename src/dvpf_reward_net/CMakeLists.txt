@@ -30,6 +30,11 @@ if(BUILD_TESTING)
   add_test(NAME dvpf_reward_net_cli_rejects_unknown_option
     COMMAND dvpf_reward_net_main reward-net --bogus)
   set_tests_properties(dvpf_reward_net_cli_rejects_unknown_option PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME dvpf_reward_net_cli_rejects_bad_gradient
+    COMMAND dvpf_reward_net_main reward-net --gradient sideways
+      --out ${CMAKE_CURRENT_BINARY_DIR}/unused.net)
+  set_tests_properties(dvpf_reward_net_cli_rejects_bad_gradient PROPERTIES
+    PASS_REGULAR_EXPRESSION "--gradient: 'sideways': must be held-fixed or fixed-point")
 endif()
 
 find_package(benchmark QUIET)

@@ -187,7 +187,9 @@ int run_train(std::span<const std::string> args) {
   std::string gradient;
   io::ArgParser p("dvpf_reward_net reward-net",
                   "Trains the fully convolutional reward network (paper Table 3) by QMDP-RCNN\n"
-                  "inverse RL over many worlds (Algorithm 1, delayed feedback per trajectory).\n"
+                  "inverse RL over many worlds (Algorithm 1; by default with the exact gradient\n"
+                  "through value iteration's fixed point, one update per world per epoch;\n"
+                  "--gradient held-fixed: the paper's, delayed feedback per trajectory).\n"
                   "Worlds come from --worlds/--demos or are generated from --world-seeds (the\n"
                   "goal expert flies one demonstration in each; the third-person camera's cloud\n"
                   "is integrated into an OctoMap and sampled on the lattice).");
