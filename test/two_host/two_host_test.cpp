@@ -52,19 +52,20 @@ using testing::wait_until;
 
 struct PoseRow {
   std::int64_t stamp_ns = 0;
-  double x = 0.0, y = 0.0;
+  double x = 0.0, y = 0.0, z = 0.0;  ///< z: 0 unless the echo printed it
 };
 
-// Rows of `dvpf_topic echo --csv --field header.stamp_ns x_m y_m` (header line skipped).
+// Rows of `dvpf_topic echo --csv --field header.stamp_ns x_m y_m [z_m]` (header line skipped).
 std::vector<PoseRow> pose_rows(const std::string& log) {
   std::vector<PoseRow> rows;
-  static const std::regex kRow("^(-?[0-9]+),(-?[0-9.eE+-]+),(-?[0-9.eE+-]+)$");
+  static const std::regex kRow("^(-?[0-9]+),(-?[0-9.eE+-]+),(-?[0-9.eE+-]+)(?:,(-?[0-9.eE+-]+))?$");
   std::istringstream in(log);
   std::string line;
   std::smatch m;
   while (std::getline(in, line)) {
     if (std::regex_match(line, m, kRow)) {
-      rows.push_back({std::stoll(m[1]), std::stod(m[2]), std::stod(m[3])});
+      rows.push_back({std::stoll(m[1]), std::stod(m[2]), std::stod(m[3]),
+                      m[4].matched ? std::stod(m[4]) : 0.0});
     }
   }
   return rows;
@@ -622,27 +623,7 @@ TEST_P(TwoHostTest, SecurityAdmitsTheDeploymentsIdentitiesOnly) {
 
 #if defined(DVPF_LEARNER_SERVICE_EXE) && defined(DVPF_LEARNER_CLIENT_EXE) && \
     defined(DVPF_BAG_EXE) && defined(DVPF_BELIEF_TRACKER_EXE)
-struct PoseRow3 {
-  std::int64_t stamp_ns = 0;
-  double x = 0.0, y = 0.0, z = 0.0;
-};
-
-// Rows of `dvpf_topic echo --csv --field header.stamp_ns x_m y_m z_m` (header line skipped).
-std::vector<PoseRow3> pose_rows3(const std::string& log) {
-  std::vector<PoseRow3> rows;
-  static const std::regex kRow("^(-?[0-9]+),(-?[0-9.eE+-]+),(-?[0-9.eE+-]+),(-?[0-9.eE+-]+)$");
-  std::istringstream in(log);
-  std::string line;
-  std::smatch m;
-  while (std::getline(in, line)) {
-    if (std::regex_match(line, m, kRow)) {
-      rows.push_back({std::stoll(m[1]), std::stod(m[2]), std::stod(m[3]), std::stod(m[4])});
-    }
-  }
-  return rows;
-}
-
-std::vector<core::State4> states_of(const std::vector<PoseRow3>& rows, std::size_t from,
+std::vector<core::State4> states_of(const std::vector<PoseRow>& rows, std::size_t from,
                                     std::size_t to) {
   std::vector<core::State4> s;
   for (std::size_t i = from; i < std::min(to, rows.size()); ++i) {
@@ -716,13 +697,13 @@ TEST_P(TwoHostTest, GroundLearnsFromTheRecordedFlightAndTheDroneFliesItAlsoAfter
       "ground_pose", {"echo", "dvpf/vehicle/pose", "--type", "dvpf_msgs::PoseStamped", "--csv",
                       "--field", "header.stamp_ns", "x_m", "y_m", "z_m"});
   NodeProcess* drone = &start_drone("drone_fly.yaml");
-  ASSERT_TRUE(wait_until([&] { return pose_rows3(poses.log()).size() > 50; }, 60s))
+  ASSERT_TRUE(wait_until([&] { return pose_rows(poses.log()).size() > 50; }, 60s))
       << "no poses from the drone on the ground host";
   NodeProcess& expert =
       drone_tool("expert", DVPF_PLANNER_EXE, {"--params", (dir_ / "expert.yaml").string()});
   // Out to the circle and a whole lap on it (the angle swept at radius > 0.5 m), then a
   // second for the recorder to take the last of it.
-  auto lap_angle = [](const std::vector<PoseRow3>& r) {
+  auto lap_angle = [](const std::vector<PoseRow>& r) {
     double swept = 0.0;
     for (std::size_t i = 1; i < r.size(); ++i) {
       if (std::hypot(r[i].x, r[i].y) < 0.5 || std::hypot(r[i - 1].x, r[i - 1].y) < 0.5) continue;
@@ -732,13 +713,13 @@ TEST_P(TwoHostTest, GroundLearnsFromTheRecordedFlightAndTheDroneFliesItAlsoAfter
     return std::abs(swept);
   };
   ASSERT_TRUE(
-      wait_until([&] { return lap_angle(pose_rows3(poses.log())) > 2.0 * std::numbers::pi; }, 90s))
+      wait_until([&] { return lap_angle(pose_rows(poses.log())) > 2.0 * std::numbers::pi; }, 90s))
       << "the expert did not fly its lap";
-  const std::size_t demo_end = pose_rows3(poses.log()).size() + 100;
-  ASSERT_TRUE(wait_until([&] { return pose_rows3(poses.log()).size() > demo_end; }, 30s));
+  const std::size_t demo_end = pose_rows(poses.log()).size() + 100;
+  ASSERT_TRUE(wait_until([&] { return pose_rows(poses.log()).size() > demo_end; }, 30s));
   EXPECT_EQ(expert.stop(30s), 0) << "the expert did not stop cleanly";
   EXPECT_EQ(recorder.stop(30s), 0) << recorder.log();
-  std::vector<PoseRow3> demo_rows = pose_rows3(poses.log());
+  std::vector<PoseRow> demo_rows = pose_rows(poses.log());
   // The demonstration: from the expert's first motion (the vehicle hovered at the centre).
   std::size_t demo_from = 0;
   while (demo_from + 1 < demo_rows.size() &&
@@ -779,7 +760,7 @@ TEST_P(TwoHostTest, GroundLearnsFromTheRecordedFlightAndTheDroneFliesItAlsoAfter
   EXPECT_FALSE(replied_in_cut) << "a reply reached the drone across a cut link";
 
   // 3. The latched model and field reach the drone, which flies them from where it holds.
-  const std::size_t fly_from = pose_rows3(poses.log()).size();
+  const std::size_t fly_from = pose_rows(poses.log()).size();
   ASSERT_TRUE(wait_until(
       [&] { return drone->log().find("policy field version") != std::string::npos; }, 60s))
       << "the drone's planner got no policy field";
@@ -793,14 +774,14 @@ TEST_P(TwoHostTest, GroundLearnsFromTheRecordedFlightAndTheDroneFliesItAlsoAfter
   std::int64_t flight_start_ns = 0;
   ASSERT_TRUE(wait_until(
       [&] {
-        const auto r = pose_rows3(poses.log());
+        const auto r = pose_rows(poses.log());
         if (r.size() <= fly_from) return false;
         if (flight_start_ns == 0) flight_start_ns = r[fly_from].stamp_ns;
         return r.back().stamp_ns - flight_start_ns >= 12'000'000'000LL;
       },
       90s))
       << "the vehicle's clock did not advance 12 s";
-  const std::vector<PoseRow3> fly_rows = pose_rows3(poses.log());
+  const std::vector<PoseRow> fly_rows = pose_rows(poses.log());
   std::size_t fly_to = fly_from;
   while (fly_to < fly_rows.size() &&
          fly_rows[fly_to].stamp_ns - flight_start_ns <= 12'000'000'000LL) {
@@ -836,7 +817,7 @@ TEST_P(TwoHostTest, GroundLearnsFromTheRecordedFlightAndTheDroneFliesItAlsoAfter
   double cached_moved_m = 0.0;
   ASSERT_TRUE(wait_until(
       [&] {
-        const auto r = pose_rows3(onboard.log());
+        const auto r = pose_rows(onboard.log());
         if (r.size() < 50) return false;
         double d = 0.0;
         for (std::size_t i = 1; i < r.size(); ++i) {
@@ -862,9 +843,9 @@ TEST_P(TwoHostTest, GroundLearnsFromTheRecordedFlightAndTheDroneFliesItAlsoAfter
   // The learned field flies along the demonstration, in its direction: at least 1 m of it in
   // order (a hovering vehicle, or one flying the circle backwards, scores about 0). Not the
   // whole lap: that is the learned policy's quality (dvpf_closed_loop_test asks 80 % of the
-  // lap on one host), which is not robust yet (issue 11): over 8 runs of this test the field
-  // learned from the same kind of flight either flew 6.5-6.6 m of the 7.1 m demonstration
-  // (91 %; 3 runs) or stalled at one spot after 2.06 m (29 %; 5 runs), on every vendor.
+  // lap on one host), which is not robust yet (issue 11): over 9 runs of this test the field
+  // learned from the same kind of flight flew 6.5-6.6 m of the 7.1 m demonstration (91 %) in
+  // 3, 4.5 m (63 %) in 1, and stalled at one spot after 2.06 m (29 %) in 5, on every vendor.
   EXPECT_GE(progress * demo_m, 1.0);
   EXPECT_EQ(drone->stop(30s), 0) << "the drone's launcher did not stop cleanly";
   EXPECT_EQ(ground.stop(30s), 0) << "the ground's launcher did not stop cleanly";
