@@ -843,9 +843,9 @@ TEST_P(TwoHostTest, GroundLearnsFromTheRecordedFlightAndTheDroneFliesItAlsoAfter
   // The learned field flies along the demonstration, in its direction: at least 1 m of it in
   // order (a hovering vehicle, or one flying the circle backwards, scores about 0). Not the
   // whole lap: that is the learned policy's quality (dvpf_closed_loop_test asks 80 % of the
-  // lap on one host), which is not robust yet (issue 11): over 9 runs of this test the field
+  // lap on one host), which is not robust yet (issue 11): over 12 runs of this test the field
   // learned from the same kind of flight flew 6.5-6.6 m of the 7.1 m demonstration (91 %) in
-  // 3, 4.5 m (63 %) in 1, and stalled at one spot after 2.06 m (29 %) in 5, on every vendor.
+  // 4, 4.5 m (63 %) in 1, and stalled after 2.06-2.47 m (29-35 %) in 7, on every vendor.
   EXPECT_GE(progress * demo_m, 1.0);
   EXPECT_EQ(drone->stop(30s), 0) << "the drone's launcher did not stop cleanly";
   EXPECT_EQ(ground.stop(30s), 0) << "the ground's launcher did not stop cleanly";
