@@ -48,7 +48,7 @@ if(BUILD_TESTING)
   if(dvpf_launch_FOUND AND dvpf_bag_FOUND AND dvpf_topic_FOUND AND dvpf_planner_FOUND
      AND dvpf_estimator_FOUND AND dvpf_learner_FOUND AND dvpf_vehicle_link_FOUND)
     set(_role_path "")
-    foreach(_exe dvpf_launch dvpf_domain_lease)
+    foreach(_exe dvpf_launch dvpf_domain_lease dvpf_topic)
       get_filename_component(_d ${${_exe}_EXECUTABLE} DIRECTORY)
       string(APPEND _role_path "${_d}:")
     endforeach()

@@ -35,6 +35,9 @@ done
 wait_for ground.log 60 "[monitor] vehicle "
 wait_for drone.log 60 "[recorder] [info] recording into bags/drone_"
 wait_for ground.log 60 "[recorder] [info] recording into bags/ground_"
+# Two seconds of flight (200 poses seen on the domain) before the drone stops.
+timeout 60 dvpf_topic echo dvpf/vehicle/pose --count 200 --field header.stamp_ns > poses.log 2>&1 \
+  || fail "200 poses not seen within 60 s"
 kill -INT "${pids[1]}"; rc_drone=0; wait "${pids[1]}" || rc_drone=$?
 # The ground's monitor sees the drone go: its nodes LOST within 3 s (5 s allowed).
 wait_for ground.log 10 "[monitor] node vehicle_link LOST"
@@ -45,7 +48,7 @@ pids=()
 grep -q "exiting with status 0" drone.log || fail "drone: a node did not exit 0"
 grep -q "exiting with status 0" ground.log || fail "ground: a node did not exit 0"
 n_poses=$(sed -nE 's/.*\[recorder\] \[info\] recorded .* dvpf\/vehicle\/pose=([0-9]+).*/\1/p' drone.log)
-[ "${n_poses:-0}" -gt 20 ] || fail "the drone's bag holds ${n_poses:-no} poses"
+[ "${n_poses:-0}" -gt 100 ] || fail "the drone's bag holds ${n_poses:-no} poses"
 grep -qE "\[recorder\] \[info\] recorded .* dvpf/vehicle/pose=[0-9]+" ground.log \
   || fail "the ground's bag holds no pose"
 ls -d bags/drone_*_[0-9][0-9][0-9][0-9]_[0-9][0-9]_[0-9][0-9]-* bags/ground_*_[0-9][0-9][0-9][0-9]_* \
