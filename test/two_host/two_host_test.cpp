@@ -188,31 +188,33 @@ class TwoHostTest : public ::testing::TestWithParam<VendorPair> {
     const int status = p.stop(timeout, 0);  // signal 0: wait for the exit
     return {status, p.log()};
   }
+  /// `exe args... --dds VENDOR --domain-id DOMAIN` started in host `h`'s namespace with the
+  /// environment `env` (a host's DDS configuration), its output in NAME.log.
+  NodeProcess& start_in(const NetnsPair::Host& h, const std::vector<std::string>& env,
+                        const std::string& vendor, const std::string& domain,
+                        const std::string& name, const std::string& exe,
+                        std::vector<std::string> args) {
+    std::vector<std::string> argv{"/usr/bin/env"};
+    argv.insert(argv.end(), env.begin(), env.end());
+    argv.push_back(exe);
+    argv.insert(argv.end(), args.begin(), args.end());
+    argv.insert(argv.end(), {"--dds", vendor, "--domain-id", domain});
+    procs_.push_back(
+        std::make_unique<NodeProcess>(name, NetnsPair::in(h, argv), dir_ / (name + ".log")));
+    return *procs_.back();
+  }
   /// `exe args...` started in the ground namespace (ground DDS configuration and vendor).
   NodeProcess& start_ground_tool(const std::string& name, const std::string& exe,
                                  std::vector<std::string> args) {
-    std::vector<std::string> argv{"/usr/bin/env"};
-    argv.insert(argv.end(), ground_env_.begin(), ground_env_.end());
-    argv.push_back(exe);
-    argv.insert(argv.end(), args.begin(), args.end());
-    argv.insert(argv.end(), {"--dds", ground_vendor_, "--domain-id", lease_.id_string()});
-    procs_.push_back(std::make_unique<NodeProcess>(name, NetnsPair::in(net_->b(), argv),
-                                                   dir_ / (name + ".log")));
-    return *procs_.back();
+    return start_in(net_->b(), ground_env_, ground_vendor_, lease_.id_string(), name, exe,
+                    std::move(args));
   }
   /// dvpf_topic on the ground host with the deployment's DDS configuration (or `env`).
   NodeProcess& start_ground_topic(const std::string& name, std::vector<std::string> args,
                                   const std::vector<std::string>* env = nullptr) {
-    std::vector<std::string> argv{"/usr/bin/env"};
-    const std::vector<std::string>& e = env != nullptr ? *env : ground_env_;
-    argv.insert(argv.end(), e.begin(), e.end());
-    argv.push_back(DVPF_TOPIC_EXE);
-    argv.insert(argv.end(), args.begin(), args.end());
-    argv.insert(argv.end(), {"--dds", ground_vendor_, "--domain-id",
-                             domain_override_.empty() ? lease_.id_string() : domain_override_});
-    procs_.push_back(std::make_unique<NodeProcess>(name, NetnsPair::in(net_->b(), argv),
-                                                   dir_ / (name + ".log")));
-    return *procs_.back();
+    return start_in(net_->b(), env != nullptr ? *env : ground_env_, ground_vendor_,
+                    domain_override_.empty() ? lease_.id_string() : domain_override_, name,
+                    DVPF_TOPIC_EXE, std::move(args));
   }
 
   /// dvpf_launch of `launch_file` on the ground host (the deployment's DDS configuration).
@@ -225,17 +227,16 @@ class TwoHostTest : public ::testing::TestWithParam<VendorPair> {
                                                    dir_ / "ground_launch.log"));
     return *procs_.back();
   }
-  /// dvpf_topic on the drone host (its DDS configuration from the deployment file).
-  NodeProcess& start_drone_topic(const std::string& name, std::vector<std::string> args) {
+  /// `exe args...` started in the drone namespace (its DDS configuration from the deployment
+  /// file, the drone's vendor), outside its launch file.
+  NodeProcess& start_drone_tool(const std::string& name, const std::string& exe,
+                                std::vector<std::string> args) {
     if (drone_env_.empty()) drone_env_ = dds_env("drone_tools", {}, {}, "drone");
-    std::vector<std::string> argv{"/usr/bin/env"};
-    argv.insert(argv.end(), drone_env_.begin(), drone_env_.end());
-    argv.push_back(DVPF_TOPIC_EXE);
-    argv.insert(argv.end(), args.begin(), args.end());
-    argv.insert(argv.end(), {"--dds", vendor_, "--domain-id", lease_.id_string()});
-    procs_.push_back(std::make_unique<NodeProcess>(name, NetnsPair::in(net_->a(), argv),
-                                                   dir_ / (name + ".log")));
-    return *procs_.back();
+    return start_in(net_->a(), drone_env_, vendor_, lease_.id_string(), name, exe, std::move(args));
+  }
+  /// dvpf_topic on the drone host.
+  NodeProcess& start_drone_topic(const std::string& name, std::vector<std::string> args) {
+    return start_drone_tool(name, DVPF_TOPIC_EXE, std::move(args));
   }
 
   std::vector<std::string> drone_env_;
@@ -673,20 +674,6 @@ TEST_P(TwoHostTest, GroundLearnsFromTheRecordedFlightAndTheDroneFliesItAlsoAfter
       << "\nstop_timeout_s: 10\nnodes:\n"
       << "  - {name: learner_service, executable: " << DVPF_LEARNER_SERVICE_EXE
       << ", params: learner.yaml}\n";
-  if (drone_env_.empty()) drone_env_ = dds_env("drone_tools", {}, {}, "drone");
-  // A process on the drone (its DDS configuration and vendor), outside its launch file.
-  auto drone_tool = [&](const std::string& name, const std::string& exe,
-                        std::vector<std::string> args) -> NodeProcess& {
-    std::vector<std::string> argv{"/usr/bin/env"};
-    argv.insert(argv.end(), drone_env_.begin(), drone_env_.end());
-    argv.push_back(exe);
-    argv.insert(argv.end(), args.begin(), args.end());
-    argv.insert(argv.end(), {"--dds", vendor_, "--domain-id", lease_.id_string()});
-    procs_.push_back(std::make_unique<NodeProcess>(name, NetnsPair::in(net_->a(), argv),
-                                                   dir_ / (name + ".log")));
-    return *procs_.back();
-  };
-
   // 1. The drone up (the planner waits for a field), the expert's demonstration on board,
   // recorded on the ground from what crosses the link.
   NodeProcess& ground = start_ground_launch(dir_ / "ground.yaml");
@@ -700,7 +687,7 @@ TEST_P(TwoHostTest, GroundLearnsFromTheRecordedFlightAndTheDroneFliesItAlsoAfter
   ASSERT_TRUE(wait_until([&] { return pose_rows(poses.log()).size() > 50; }, 60s))
       << "no poses from the drone on the ground host";
   NodeProcess& expert =
-      drone_tool("expert", DVPF_PLANNER_EXE, {"--params", (dir_ / "expert.yaml").string()});
+      start_drone_tool("expert", DVPF_PLANNER_EXE, {"--params", (dir_ / "expert.yaml").string()});
   // Out to the circle and a whole lap on it (the angle swept at radius > 0.5 m), then a
   // second for the recorder to take the last of it.
   auto lap_angle = [](const std::vector<PoseRow>& r) {
@@ -730,11 +717,11 @@ TEST_P(TwoHostTest, GroundLearnsFromTheRecordedFlightAndTheDroneFliesItAlsoAfter
 
   // 2. The drone asks the ground to learn from the ground's bag; a 5 s cut while the reward
   // job runs.
-  NodeProcess& transition = drone_tool("learn_transition", DVPF_LEARNER_CLIENT_EXE,
-                                       {"--kind", "transition", "--demos", bag.string(),
-                                        "--timeout", "240", "--server-timeout", "60"});
+  NodeProcess& transition = start_drone_tool("learn_transition", DVPF_LEARNER_CLIENT_EXE,
+                                             {"--kind", "transition", "--demos", bag.string(),
+                                              "--timeout", "240", "--server-timeout", "60"});
   ASSERT_EQ(transition.stop(300s, 0), 0) << transition.log();
-  NodeProcess& reward = drone_tool(
+  NodeProcess& reward = start_drone_tool(
       "learn_reward", DVPF_LEARNER_CLIENT_EXE,
       {"--kind", "reward", "--demos", bag.string(), "--timeout", "400", "--server-timeout", "60"});
   // The cut begins once the service works on the request (its progress reached the drone).
